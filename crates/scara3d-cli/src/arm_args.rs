@@ -1,0 +1,1 @@
+//! The arm options shared by `ik`, `fk` and `jacobian` (kinematics work in progress).

@@ -1,0 +1,84 @@
+//! `scara3d`: the command-line interface. It parses arguments, calls the library and
+//! prints; all logic lives in the `scara3d` crate.
+//!
+//! Exit codes: 0 success, 1 a planning or validation failure, 2 a usage error.
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
+mod arm_args;
+mod kin;
+mod planning;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Exact motion planning for 3D SCARA arms.
+#[derive(Debug, Parser)]
+#[command(name = "scara3d", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Plan a job: sample the joint trajectory and write it (CSV, JSON or NPY).
+    Plan(planning::PlanArgs),
+    /// Plan and check a job without writing samples; print the summary.
+    Check(planning::CheckArgs),
+    /// Inverse kinematics: joint angles that put the tool at X Y Z (m).
+    Ik(kin::IkArgs),
+    /// Forward kinematics: tool position for joint angles T1 T2 T3 (rad).
+    Fk(kin::FkArgs),
+    /// The Jacobian J, its inverse, its derivative J̇ and det J at T1 T2 T3.
+    Jacobian(kin::JacobianArgs),
+}
+
+/// A failure to report: the one-line reason and the exit code.
+pub(crate) struct Failure {
+    /// 1 for a planning or validation failure, 2 for a usage error.
+    pub(crate) code: u8,
+    /// One line (a longer diagnostic may follow on later lines).
+    pub(crate) message: String,
+}
+
+impl Failure {
+    /// A planning or validation failure (exit code 1).
+    pub(crate) fn failed(message: impl std::fmt::Display) -> Self {
+        Failure {
+            code: 1,
+            message: message.to_string(),
+        }
+    }
+
+    /// A usage error (exit code 2).
+    pub(crate) fn usage(message: impl std::fmt::Display) -> Self {
+        Failure {
+            code: 2,
+            message: message.to_string(),
+        }
+    }
+}
+
+impl From<scara3d::Error> for Failure {
+    fn from(e: scara3d::Error) -> Self {
+        Failure::failed(e)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Plan(a) => planning::plan(a),
+        Command::Check(a) => planning::check(a),
+        Command::Ik(a) => kin::ik(a),
+        Command::Fk(a) => kin::fk(a),
+        Command::Jacobian(a) => kin::jacobian(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            ExitCode::from(f.code)
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! io (under construction in this session).

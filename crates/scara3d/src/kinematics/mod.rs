@@ -1,0 +1,1 @@
+//! kinematics (under construction in this session).

@@ -1,0 +1,99 @@
+//! The capability traits every path implements.
+
+use crate::math::Vec3;
+
+/// A point of a curve with its first three derivatives with respect to the curve
+/// parameter u: C(u) in m, C'(u) in m/[u], C''(u) in m/[u]², C'''(u) in m/[u]³.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CurvePoint {
+    /// C(u), m.
+    pub p: Vec3,
+    /// C'(u).
+    pub d1: Vec3,
+    /// C''(u).
+    pub d2: Vec3,
+    /// C'''(u).
+    pub d3: Vec3,
+}
+
+/// Smoothness of a curve over its whole domain (the lowest class at any joint).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Continuity {
+    /// Continuous position only (a corner at some joint).
+    C0,
+    /// Continuous tangent (first derivative) but a jump in the second.
+    C1,
+    /// Continuous second derivative (or smoother).
+    C2,
+}
+
+impl Continuity {
+    /// Lower-case name, e.g. `"C2"`.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Continuity::C0 => "C0",
+            Continuity::C1 => "C1",
+            Continuity::C2 => "C2",
+        }
+    }
+}
+
+/// A parametric space curve C(u), u ∈ [u0, u1], with exact derivatives.
+///
+/// Implementations give C and its first three derivatives analytically (or by
+/// automatic differentiation), never by finite differences. Evaluation must not
+/// allocate. Outside the domain an implementation may extrapolate or clamp; callers
+/// stay inside it.
+pub trait Curve: Send + Sync + std::fmt::Debug {
+    /// The parameter domain `(u0, u1)`, u0 < u1.
+    fn domain(&self) -> (f64, f64);
+
+    /// C(u) and its first three derivatives. May contain non-finite numbers where the
+    /// curve itself is undefined (a user formula such as `sqrt(t - 1)`); callers
+    /// check with [`CurvePoint::is_finite`].
+    fn eval(&self, u: f64) -> CurvePoint;
+
+    /// C(u) only. The default evaluates everything; override when cheaper.
+    fn position(&self, u: f64) -> Vec3 {
+        self.eval(u).p
+    }
+
+    /// C'(u) only (the speed |C'| drives arc length). Override when cheaper.
+    fn tangent(&self, u: f64) -> Vec3 {
+        self.eval(u).d1
+    }
+
+    /// The smoothness class over the whole domain.
+    fn continuity(&self) -> Continuity {
+        Continuity::C2
+    }
+
+    /// Interior parameters (strictly inside the domain, increasing) where the curve
+    /// changes piece: a derivative of some order may jump there, so quadrature splits
+    /// at these points. Empty for a curve that is analytic on its whole domain.
+    /// Called once at set-up, never on a hot path.
+    fn breakpoints(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// The job-file name of the path type, e.g. `"helix"`.
+    fn kind(&self) -> &'static str;
+
+    /// When `eval(u)` is not finite, a short explanation in words of why (e.g.
+    /// "sqrt of a negative number (-0.25) in x"), for error messages. Slow path only.
+    fn diagnose(&self, _u: f64) -> Option<String> {
+        None
+    }
+}
+
+impl CurvePoint {
+    /// True when C and all three derivatives are finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        crate::math::is_finite3(&self.p)
+            && crate::math::is_finite3(&self.d1)
+            && crate::math::is_finite3(&self.d2)
+            && crate::math::is_finite3(&self.d3)
+    }
+}

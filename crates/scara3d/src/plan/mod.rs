@@ -1,0 +1,1 @@
+//! plan (under construction in this session).
