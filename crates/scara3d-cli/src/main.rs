@@ -7,6 +7,7 @@
 mod arm_args;
 mod kin;
 mod planning;
+mod plotting;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -31,6 +32,8 @@ enum Command {
     Fk(kin::FkArgs),
     /// The Jacobian J, its inverse, its derivative J̇ and det J at T1 T2 T3.
     Jacobian(kin::JacobianArgs),
+    /// Plot a trajectory CSV (joint angles, velocities, accelerations; the path in 3D).
+    Plot(plotting::PlotArgs),
 }
 
 /// A failure to report: the one-line reason and the exit code.
@@ -73,6 +76,7 @@ fn main() -> ExitCode {
         Command::Ik(a) => kin::ik(a),
         Command::Fk(a) => kin::fk(a),
         Command::Jacobian(a) => kin::jacobian(a),
+        Command::Plot(a) => plotting::plot(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
