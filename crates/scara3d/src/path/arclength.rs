@@ -1,0 +1,652 @@
+//! Arc length s(u) and its inverse u(s): the [`Path`] type.
+//!
+//! # Method
+//! - The domain is split at the curve's [`Curve::breakpoints`] into smooth pieces.
+//! - Each piece is cut into 8 equal intervals and integrated with G7–K15 to get a
+//!   first length estimate L₀; then every interval [a, b] is bisected until its
+//!   error estimate |K15 − G7| is at most `tolerance · L₀ · (b − a)/(u1 − u0) / 2`.
+//!   The accepted intervals form the table (u_k, s_k) with s_k the cumulative K15
+//!   values, so the length satisfies |L − L_exact| ≤ Σ|K15 − G7| ≤ tolerance · L / 2
+//!   up to rounding (the bound is pessimistic: it is the error of the 7-point rule;
+//!   K15's own error is orders of magnitude smaller on a smooth integrand). The bound
+//!   actually reached is [`Path::error_bound`].
+//! - s(u) between two nodes is s_k + K15 on [u_k, u]: a subinterval of an accepted
+//!   interval, on which K15 is at least as accurate (its error scales like the width
+//!   to the 23rd power times a derivative of |C'|), so no more data per interval is
+//!   stored and s(u) stays continuous (it equals s_{k+1} at u_{k+1}). 15 evaluations
+//!   of |C'|, no allocation.
+//! - u(s): the interval is found from the cursor (O(1) when s moves forward in small
+//!   steps, else a binary search); then safeguarded Newton on f(u) = s(u) − s with
+//!   f' = |C'(u)|, keeping a bracket [lo, hi] and bisecting whenever a Newton step
+//!   leaves it or the speed vanishes. It stops when |s(u) − s| ≤ 1e-12 · L (+ a
+//!   rounding floor), typically after 1–2 Newton steps from the warm start.
+
+use super::curve::{Continuity, Curve, CurvePoint};
+use super::error::PathError;
+use super::quadrature::{gk15, k15};
+
+/// The default relative tolerance of the arc length: |L − L_exact| ≤ 1e-10 · L.
+pub const DEFAULT_TOLERANCE: f64 = 1e-10;
+
+/// The inversion stops when |s(u) − s| ≤ `INVERSION_TOL · L`.
+pub const INVERSION_TOL: f64 = 1e-12;
+
+/// Smallest and largest accepted relative tolerance.
+const TOL_RANGE: (f64, f64) = (1e-14, 0.1);
+
+/// Lengths below this are "zero", m.
+const ZERO_LENGTH: f64 = 1e-12;
+
+/// Initial number of intervals per smooth piece.
+const INITIAL_SPLIT: usize = 8;
+
+/// Bisection depth limit below the initial split (2⁻⁵⁰ of a piece).
+const MAX_DEPTH: u32 = 50;
+
+/// A curve with its arc-length table: length, s(u) and the inverse u(s).
+///
+/// The arc length is s(u) = ∫_{u0}^{u} |C'(v)| dv, in m.
+#[derive(Debug)]
+pub struct Path {
+    curve: Box<dyn Curve>,
+    tolerance: f64,
+    /// Table nodes u_0 = u0 < u_1 < … < u_N = u1 (breakpoints are nodes).
+    u: Vec<f64>,
+    /// Cumulative arc length at the nodes, s_0 = 0, s_N = L, m.
+    s: Vec<f64>,
+    error_bound: f64,
+}
+
+/// Warm-start state for sequential [`Path::locate`] calls: the last interval, the
+/// last parameter, its arc length and speed. Cheap to copy; one per sampling loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArcCursor {
+    /// Index of the table interval of the last result.
+    k: usize,
+    /// Last parameter u.
+    u: f64,
+    /// s(u) at the last parameter, m.
+    s: f64,
+    /// |C'(u)| at the last parameter, m per unit of u.
+    speed: f64,
+}
+
+/// The result of [`Path::locate`]: the parameter u(s) and the curve point there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Located {
+    /// The parameter u with s(u) = s (to `1e-12 · L`).
+    pub u: f64,
+    /// C(u), C'(u), C''(u), C'''(u) at that parameter.
+    pub point: CurvePoint,
+}
+
+impl Path {
+    /// Builds the arc-length table of `curve` to the relative `tolerance`
+    /// ([`DEFAULT_TOLERANCE`] is 1e-10).
+    ///
+    /// # Errors
+    /// [`PathError::BadTolerance`] outside [1e-14, 0.1]; [`PathError::BadDomain`] for an
+    /// empty, reversed or non-finite domain; [`PathError::NonFinite`] when C or a
+    /// derivative is NaN/∞ somewhere the table samples (with the parameter and the
+    /// curve's own diagnosis); [`PathError::ZeroLength`] when L < 1e-12 m.
+    pub fn new(curve: Box<dyn Curve>, tolerance: f64) -> Result<Path, PathError> {
+        if !(tolerance >= TOL_RANGE.0 && tolerance <= TOL_RANGE.1) {
+            return Err(PathError::BadTolerance {
+                field: "tolerance".into(),
+                value: tolerance,
+            });
+        }
+        let (u0, u1) = curve.domain();
+        if !(u0.is_finite() && u1.is_finite() && u0 < u1) {
+            return Err(PathError::BadDomain {
+                field: "domain".into(),
+                u0,
+                u1,
+            });
+        }
+        let mut cuts = vec![u0];
+        for b in curve.breakpoints() {
+            if b > *cuts.last().unwrap_or(&u0) && b < u1 {
+                cuts.push(b);
+            }
+        }
+        cuts.push(u1);
+
+        let kind = curve.kind();
+        let non_finite = |c: &dyn Curve, u: f64| PathError::NonFinite {
+            kind: kind.into(),
+            u,
+            detail: c.diagnose(u).unwrap_or_else(|| {
+                let p = c.eval(u);
+                format!(
+                    "C = {:?}, C' = {:?}, C'' = {:?}, C''' = {:?}",
+                    p.p.as_slice(),
+                    p.d1.as_slice(),
+                    p.d2.as_slice(),
+                    p.d3.as_slice()
+                )
+            }),
+        };
+
+        // First pass: coarse estimate of the length.
+        let c: &dyn Curve = curve.as_ref();
+        let mut speed = |v: f64| c.tangent(v).norm();
+        let mut initial: Vec<(f64, f64)> = Vec::new();
+        let mut l0 = 0.0;
+        for w in cuts.windows(2) {
+            let h = (w[1] - w[0]) / INITIAL_SPLIT as f64;
+            for i in 0..INITIAL_SPLIT {
+                let a = w[0] + h * i as f64;
+                let b = if i + 1 == INITIAL_SPLIT { w[1] } else { a + h };
+                let r = gk15(&mut speed, a, b);
+                if !r.finite {
+                    return Err(non_finite(c, r.bad_x));
+                }
+                l0 += r.value;
+                initial.push((a, b));
+            }
+        }
+        if !(l0 >= ZERO_LENGTH) {
+            return Err(PathError::ZeroLength {
+                kind: kind.into(),
+                length: l0,
+            });
+        }
+
+        // Second pass: adaptive bisection to the local tolerance.
+        let per_u = 0.5 * tolerance * l0 / (u1 - u0);
+        let mut us = vec![u0];
+        let mut ss = vec![0.0];
+        let mut err = 0.0;
+        let mut stack: Vec<(f64, f64, u32)> = Vec::new();
+        for &(a, b) in initial.iter().rev() {
+            stack.push((a, b, 0));
+        }
+        while let Some((a, b, depth)) = stack.pop() {
+            let r = gk15(&mut speed, a, b);
+            if !r.finite {
+                return Err(non_finite(c, r.bad_x));
+            }
+            let m = 0.5 * (a + b);
+            if r.error <= per_u * (b - a) || depth >= MAX_DEPTH || !(m > a && m < b) {
+                let last = *ss.last().unwrap_or(&0.0);
+                us.push(b);
+                ss.push(last + r.value);
+                err += r.error;
+            } else {
+                stack.push((m, b, depth + 1));
+                stack.push((a, m, depth + 1));
+            }
+        }
+        // Every node must give a finite point with finite derivatives.
+        for w in us.windows(2) {
+            for v in [w[0], 0.5 * (w[0] + w[1])] {
+                if !c.eval(v).is_finite() {
+                    return Err(non_finite(c, v));
+                }
+            }
+        }
+        if !c.eval(u1).is_finite() {
+            return Err(non_finite(c, u1));
+        }
+        let length = *ss.last().unwrap_or(&0.0);
+        if !(length >= ZERO_LENGTH) {
+            return Err(PathError::ZeroLength {
+                kind: kind.into(),
+                length,
+            });
+        }
+        Ok(Path {
+            curve,
+            tolerance,
+            u: us,
+            s: ss,
+            error_bound: err,
+        })
+    }
+
+    /// Builds the table with [`DEFAULT_TOLERANCE`].
+    ///
+    /// # Errors
+    /// As [`Path::new`].
+    pub fn with_default_tolerance(curve: Box<dyn Curve>) -> Result<Path, PathError> {
+        Path::new(curve, DEFAULT_TOLERANCE)
+    }
+
+    /// The underlying curve.
+    #[must_use]
+    pub fn curve(&self) -> &dyn Curve {
+        self.curve.as_ref()
+    }
+
+    /// Total arc length L, m.
+    #[must_use]
+    pub fn length(&self) -> f64 {
+        *self.s.last().unwrap_or(&0.0)
+    }
+
+    /// The requested relative tolerance of the arc length.
+    #[must_use]
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// Σ |K15 − G7| over the table: an estimated upper bound of |L − L_exact|, m.
+    #[must_use]
+    pub fn error_bound(&self) -> f64 {
+        self.error_bound
+    }
+
+    /// Number of table intervals.
+    #[must_use]
+    pub fn table_len(&self) -> usize {
+        self.u.len() - 1
+    }
+
+    /// The parameter domain (u0, u1) of the curve.
+    #[must_use]
+    pub fn domain(&self) -> (f64, f64) {
+        (self.u[0], *self.u.last().unwrap_or(&self.u[0]))
+    }
+
+    /// The job-file name of the path type.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        self.curve.kind()
+    }
+
+    /// The smoothness class of the curve.
+    #[must_use]
+    pub fn continuity(&self) -> Continuity {
+        self.curve.continuity()
+    }
+
+    /// C(u) and its first three derivatives (shorthand for `curve().eval(u)`).
+    #[must_use]
+    pub fn eval(&self, u: f64) -> CurvePoint {
+        self.curve.eval(u)
+    }
+
+    /// The interval index k with u_k ≤ u ≤ u_{k+1} (u inside the domain).
+    fn interval_of_u(&self, u: f64) -> usize {
+        let n = self.u.len() - 1;
+        self.u
+            .partition_point(|&x| x <= u)
+            .saturating_sub(1)
+            .min(n - 1)
+    }
+
+    /// s(u) for u inside interval k.
+    fn s_in(&self, k: usize, u: f64) -> f64 {
+        let a = self.u[k];
+        if u <= a {
+            return self.s[k];
+        }
+        if u >= self.u[k + 1] {
+            return self.s[k + 1];
+        }
+        let c = self.curve.as_ref();
+        self.s[k] + k15(&mut |v: f64| c.tangent(v).norm(), a, u)
+    }
+
+    /// Arc length from u0 to u, m (u clamped to the domain). No allocation.
+    #[must_use]
+    pub fn s_at(&self, u: f64) -> f64 {
+        let (u0, u1) = self.domain();
+        if u.is_nan() || u <= u0 {
+            return 0.0;
+        }
+        if u >= u1 {
+            return self.length();
+        }
+        let k = self.interval_of_u(u);
+        self.s_in(k, u)
+    }
+
+    /// A cursor at the start of the path, for sequential [`Path::locate`] calls.
+    #[must_use]
+    pub fn cursor(&self) -> ArcCursor {
+        let u0 = self.u[0];
+        ArcCursor {
+            k: 0,
+            u: u0,
+            s: 0.0,
+            speed: self.curve.tangent(u0).norm(),
+        }
+    }
+
+    /// The interval index k with s_k ≤ s ≤ s_{k+1}, starting from the cursor's.
+    fn interval_of_s(&self, s: f64, hint: usize) -> usize {
+        let n = self.u.len() - 1;
+        if hint < n {
+            // Forward or backward walk of a few intervals, else binary search.
+            let mut k = hint;
+            for _ in 0..4 {
+                if s < self.s[k] {
+                    if k == 0 {
+                        return 0;
+                    }
+                    k -= 1;
+                } else if s > self.s[k + 1] {
+                    if k + 1 == n {
+                        return k;
+                    }
+                    k += 1;
+                } else {
+                    return k;
+                }
+            }
+        }
+        self.s
+            .partition_point(|&x| x <= s)
+            .saturating_sub(1)
+            .min(n - 1)
+    }
+
+    /// The parameter u with s(u) = s, and the curve point there.
+    ///
+    /// `s` is clamped to [0, L] (NaN counts as 0). `cursor` is read as a warm start and
+    /// updated; when s increases in steps of a few table intervals or less, a call
+    /// costs O(1) (one or two Newton steps, each 16 evaluations of C'). Result:
+    /// |s(u) − s| ≤ 1e-12 · L (+ rounding). No allocation.
+    pub fn locate(&self, s: f64, cursor: &mut ArcCursor) -> Located {
+        let length = self.length();
+        let s = if s.is_nan() {
+            0.0
+        } else {
+            s.clamp(0.0, length)
+        };
+        let k = self.interval_of_s(s, cursor.k);
+        let (mut lo, mut hi) = (self.u[k], self.u[k + 1]);
+        let (s_lo, s_hi) = (self.s[k], self.s[k + 1]);
+        let tol = INVERSION_TOL * length + 8.0 * f64::EPSILON * s.abs().max(length);
+        let mut u;
+        let mut s_u;
+        if s - s_lo <= tol.min(0.5 * (s_hi - s_lo)) {
+            u = lo;
+            s_u = s_lo;
+        } else if s_hi - s <= tol.min(0.5 * (s_hi - s_lo)) {
+            u = hi;
+            s_u = s_hi;
+        } else {
+            let warm = cursor.k == k && cursor.speed > 0.0 && cursor.u > lo && cursor.u < hi;
+            u = if warm {
+                cursor.u + (s - cursor.s) / cursor.speed
+            } else {
+                lo + (s - s_lo) / (s_hi - s_lo) * (hi - lo)
+            };
+            if !(u > lo && u < hi) {
+                u = lo + (s - s_lo) / (s_hi - s_lo) * (hi - lo);
+            }
+            let c = self.curve.as_ref();
+            s_u = self.s_in(k, u);
+            for _ in 0..100 {
+                let f = s_u - s;
+                if f.abs() <= tol {
+                    break;
+                }
+                if f > 0.0 {
+                    hi = u;
+                } else {
+                    lo = u;
+                }
+                let sp = c.tangent(u).norm();
+                let mut next = u - f / sp;
+                if !(next > lo && next < hi) {
+                    next = 0.5 * (lo + hi);
+                }
+                if next == u || !(hi > lo) {
+                    break;
+                }
+                u = next;
+                s_u = self.s_in(k, u);
+            }
+        }
+        let point = self.curve.eval(u);
+        *cursor = ArcCursor {
+            k,
+            u,
+            s: s_u,
+            speed: point.d1.norm(),
+        };
+        Located { u, point }
+    }
+
+    /// u(s) from a cold start (a fresh cursor). See [`Path::locate`].
+    #[must_use]
+    pub fn u_at(&self, s: f64) -> f64 {
+        let mut c = self.cursor();
+        self.locate(s, &mut c).u
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    /// Parabola C(u) = (u, a u², 0), u ∈ [0, x1].
+    #[derive(Debug)]
+    struct Parabola {
+        a: f64,
+        x1: f64,
+    }
+    impl Curve for Parabola {
+        fn domain(&self) -> (f64, f64) {
+            (0.0, self.x1)
+        }
+        fn eval(&self, u: f64) -> CurvePoint {
+            CurvePoint {
+                p: Vec3::new(u, self.a * u * u, 0.0),
+                d1: Vec3::new(1.0, 2.0 * self.a * u, 0.0),
+                d2: Vec3::new(0.0, 2.0 * self.a, 0.0),
+                d3: Vec3::zeros(),
+            }
+        }
+        fn kind(&self) -> &'static str {
+            "test-parabola"
+        }
+    }
+    /// Closed form: ∫_0^X sqrt(1 + 4a²x²) dx = X sqrt(1+4a²X²)/2 + asinh(2aX)/(4a).
+    fn parabola_length(a: f64, x: f64) -> f64 {
+        0.5 * x * (1.0 + 4.0 * a * a * x * x).sqrt() + (2.0 * a * x).asinh() / (4.0 * a)
+    }
+
+    /// C(u) = (u³, u, 0)·scale with a configurable domain, or a NaN region.
+    #[derive(Debug)]
+    struct Test {
+        domain: (f64, f64),
+        cube: bool,
+        nan_above: f64,
+        scale: f64,
+    }
+    impl Curve for Test {
+        fn domain(&self) -> (f64, f64) {
+            self.domain
+        }
+        fn eval(&self, u: f64) -> CurvePoint {
+            let k = self.scale;
+            let mut p = if self.cube {
+                CurvePoint {
+                    p: Vec3::new(u * u * u, 0.0, 0.0) * k,
+                    d1: Vec3::new(3.0 * u * u, 0.0, 0.0) * k,
+                    d2: Vec3::new(6.0 * u, 0.0, 0.0) * k,
+                    d3: Vec3::new(6.0, 0.0, 0.0) * k,
+                }
+            } else {
+                CurvePoint {
+                    p: Vec3::new(u, 0.0, 0.0) * k,
+                    d1: Vec3::x() * k,
+                    ..Default::default()
+                }
+            };
+            if u > self.nan_above {
+                p.d1.y = (self.nan_above - u).sqrt();
+            }
+            p
+        }
+        fn kind(&self) -> &'static str {
+            "test"
+        }
+        fn diagnose(&self, u: f64) -> Option<String> {
+            (u > self.nan_above).then(|| format!("sqrt of {}", self.nan_above - u))
+        }
+    }
+
+    #[test]
+    fn parabola_length_at_every_tolerance() {
+        for &(a, x1) in &[(1.0, 1.0), (3.0, 2.0), (0.05, 10.0)] {
+            let exact = parabola_length(a, x1);
+            for e in 4..=12 {
+                let tol = 10f64.powi(-e);
+                let p = Path::new(Box::new(Parabola { a, x1 }), tol).unwrap();
+                let err = (p.length() - exact).abs();
+                assert!(
+                    err <= tol * exact + 1e-14 * exact,
+                    "a={a} tol={tol:e}: err {err:e}"
+                );
+                assert!(p.error_bound() <= 0.5 * tol * exact * 1.01 + 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn s_at_matches_closed_form_inside() {
+        let p = Path::new(Box::new(Parabola { a: 2.0, x1: 1.5 }), 1e-12).unwrap();
+        let mut x = 0.0;
+        while x <= 1.5 {
+            let e = (p.s_at(x) - parabola_length(2.0, x)).abs();
+            assert!(e < 1e-12 * p.length(), "x={x}: {e:e}");
+            x += 0.0137;
+        }
+        assert_eq!(p.s_at(-1.0), 0.0);
+        assert_eq!(p.s_at(9.0), p.length());
+    }
+
+    #[test]
+    fn inverse_round_trip_sequential_and_cold() {
+        let p = Path::new(Box::new(Parabola { a: 2.0, x1: 1.5 }), 1e-10).unwrap();
+        let l = p.length();
+        // u(s(u)) = u on pseudo-random u (fixed LCG seed).
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..500 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let u = 1.5 * ((state >> 11) as f64 / (1u64 << 53) as f64);
+            let back = p.u_at(p.s_at(u));
+            assert!((back - u).abs() < 1e-11, "u={u} back={back}");
+        }
+        // Sequential == cold, and |s(u) - s| small.
+        let mut cur = p.cursor();
+        let n = 2000;
+        for i in 0..=n {
+            let s = l * f64::from(i) / f64::from(n);
+            let seq = p.locate(s, &mut cur);
+            let cold = p.u_at(s);
+            assert!((seq.u - cold).abs() < 1e-11, "s={s}");
+            assert!((p.s_at(seq.u) - s).abs() <= 2e-12 * l, "s={s}");
+            assert_eq!(seq.point, p.eval(seq.u));
+            // Independent check: x(s) from the closed form by bisection.
+            let (mut lo, mut hi) = (0.0, 1.5);
+            for _ in 0..200 {
+                let m = 0.5 * (lo + hi);
+                if parabola_length(2.0, m) < s {
+                    lo = m
+                } else {
+                    hi = m
+                }
+            }
+            assert!((seq.u - 0.5 * (lo + hi)).abs() < 1e-10, "s={s}");
+        }
+    }
+
+    #[test]
+    fn speed_times_du_ds_is_one() {
+        let p = Path::new(Box::new(Parabola { a: 1.0, x1: 2.0 }), 1e-12).unwrap();
+        let h = 1e-5;
+        for i in 1..20 {
+            let s = p.length() * f64::from(i) / 20.0;
+            let dudz = (p.u_at(s + h) - p.u_at(s - h)) / (2.0 * h);
+            let speed = p.eval(p.u_at(s)).d1.norm();
+            assert!((speed * dudz - 1.0).abs() < 1e-7, "s={s}: {}", speed * dudz);
+        }
+    }
+
+    #[test]
+    fn backwards_and_jumps_and_clamping() {
+        let p = Path::new(Box::new(Parabola { a: 1.0, x1: 2.0 }), 1e-10).unwrap();
+        let mut cur = p.cursor();
+        for &s in &[3.0, 0.1, 4.5, 4.4, 0.0, -1.0, 1e9, f64::NAN, 2.0] {
+            let r = p.locate(s, &mut cur);
+            let sc = if s.is_nan() {
+                0.0
+            } else {
+                s.clamp(0.0, p.length())
+            };
+            assert!((p.s_at(r.u) - sc).abs() <= 2e-12 * p.length(), "s={s}");
+        }
+    }
+
+    #[test]
+    fn zero_speed_point_uses_bisection() {
+        // C = (u³, 0, 0) on [-1, 1]: speed 3u² vanishes at u = 0; s(u) = u³ + 1.
+        let c = Test {
+            domain: (-1.0, 1.0),
+            cube: true,
+            nan_above: f64::INFINITY,
+            scale: 1.0,
+        };
+        let p = Path::new(Box::new(c), 1e-10).unwrap();
+        assert!((p.length() - 2.0).abs() < 2e-10);
+        for &s in &[0.5, 1.0, 1.0 + 1e-9, 1.7] {
+            let u = p.u_at(s);
+            assert!((u * u * u + 1.0 - s).abs() < 1e-11, "s={s} u={u}");
+        }
+    }
+
+    #[test]
+    fn errors() {
+        let ok = || Test {
+            domain: (0.0, 1.0),
+            cube: false,
+            nan_above: f64::INFINITY,
+            scale: 1.0,
+        };
+        for tol in [0.0, -1.0, 1e-16, 0.5, f64::NAN] {
+            assert!(matches!(
+                Path::new(Box::new(ok()), tol),
+                Err(PathError::BadTolerance { .. })
+            ));
+        }
+        for d in [
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, f64::INFINITY),
+            (f64::NAN, 1.0),
+        ] {
+            let c = Test { domain: d, ..ok() };
+            assert!(matches!(
+                Path::new(Box::new(c), 1e-10),
+                Err(PathError::BadDomain { .. })
+            ));
+        }
+        let c = Test {
+            nan_above: 0.6,
+            ..ok()
+        };
+        let e = Path::new(Box::new(c), 1e-10).unwrap_err();
+        match &e {
+            PathError::NonFinite { u, detail, .. } => {
+                assert!(*u > 0.6 && detail.contains("sqrt of -"), "{e}");
+            }
+            _ => panic!("{e}"),
+        }
+        let c = Test { scale: 0.0, ..ok() };
+        assert!(matches!(
+            Path::new(Box::new(c), 1e-10),
+            Err(PathError::ZeroLength { .. })
+        ));
+        assert!(e.to_string().contains("u = 0.6"), "{e}");
+    }
+}

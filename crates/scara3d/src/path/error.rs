@@ -1,0 +1,270 @@
+//! The error type of the path module.
+
+/// Everything that can go wrong while building a path or its arc-length table.
+///
+/// Messages name the job-file field (e.g. `path.points[3]`), the offending value and
+/// what would be valid. Constructors called directly from Rust name their argument
+/// (`points[3]`); the job-file layer prefixes `path.` (or `path.segments[2].`) with
+/// [`PathError::prefixed`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PathError {
+    /// A value is out of its valid range or otherwise unusable.
+    #[error("{field} = {value}: {expected}")]
+    Invalid {
+        /// The field, e.g. `path.radius`.
+        field: String,
+        /// The offending value, formatted.
+        value: String,
+        /// What would be valid.
+        expected: String,
+    },
+    /// A key the path type needs is missing.
+    #[error("{field} is missing: a path of type \"{kind}\" needs it ({needs})")]
+    Missing {
+        /// The missing field, e.g. `path.to`.
+        field: String,
+        /// The path type.
+        kind: String,
+        /// The keys this type takes.
+        needs: String,
+    },
+    /// A key that exists in the job-file schema but does not belong to this type.
+    #[error("{field} is not a key of type \"{kind}\"; {kind} takes {allowed}")]
+    NotForType {
+        /// The field, e.g. `path.radius`.
+        field: String,
+        /// The path type.
+        kind: String,
+        /// The keys this type takes.
+        allowed: String,
+    },
+    /// An unknown `type`.
+    #[error(
+        "{field} = \"{value}\" is not a path type; valid: line, arc, helix, parametric, spherical, bezier, spline, spherical-spline, bezier-spline, composite"
+    )]
+    UnknownType {
+        /// The field, `path.type`.
+        field: String,
+        /// The given type.
+        value: String,
+    },
+    /// A quantity is given both in radians and in degrees.
+    #[error(
+        "{field} and {field}_deg both given: give the angle once (radians, or degrees under {field}_deg)"
+    )]
+    DegConflict {
+        /// The radian key, e.g. `path.angle`.
+        field: String,
+    },
+    /// Fewer waypoints or control points than the type needs.
+    #[error("{field} has {got} point(s); at least {need} are needed")]
+    TooFewPoints {
+        /// The field, e.g. `path.points`.
+        field: String,
+        /// Number given.
+        got: usize,
+        /// Minimum number.
+        need: usize,
+    },
+    /// Two consecutive waypoints coincide (a spline cannot pass twice through a point
+    /// with a strictly increasing knot).
+    #[error(
+        "{field}[{i}] and {field}[{j}] are the same point {point}: consecutive waypoints must differ"
+    )]
+    RepeatedPoint {
+        /// The field, e.g. `path.points`.
+        field: String,
+        /// Index of the first point.
+        i: usize,
+        /// Index of the second point (i + 1).
+        j: usize,
+        /// The point, formatted, m.
+        point: String,
+    },
+    /// A path whose length is zero (or below 1e-12 m).
+    #[error("the {kind} path has zero length ({length:e} m): it must move")]
+    ZeroLength {
+        /// The path type.
+        kind: String,
+        /// Its computed length, m.
+        length: f64,
+    },
+    /// The curve gives a non-finite value (NaN or ±∞) at some parameter.
+    #[error("the {kind} path is not finite at u = {u}: {detail}")]
+    NonFinite {
+        /// The path type.
+        kind: String,
+        /// The parameter where it happened.
+        u: f64,
+        /// Why, from [`crate::path::Curve::diagnose`] when it knows.
+        detail: String,
+    },
+    /// An empty, reversed or non-finite parameter domain.
+    #[error("{field} = [{u0}, {u1}]: the domain must be finite with start < end")]
+    BadDomain {
+        /// The field, e.g. `path.t`.
+        field: String,
+        /// Start.
+        u0: f64,
+        /// End.
+        u1: f64,
+    },
+    /// Arc-length tolerance outside its range.
+    #[error("{field} = {value:e}: the relative arc-length tolerance must lie in [1e-14, 0.1]")]
+    BadTolerance {
+        /// The field, `path.tolerance` or `tolerance`.
+        field: String,
+        /// The given value.
+        value: f64,
+    },
+    /// Consecutive segments of a composite do not meet.
+    #[error(
+        "{field}: segment {joint} ends at {end} but segment {next} starts at {start}, a gap of {gap:e} m (at most 1e-9 m allowed)"
+    )]
+    Gap {
+        /// The field, `path.segments`.
+        field: String,
+        /// Index of the segment that ends.
+        joint: usize,
+        /// Index of the segment that starts (joint + 1).
+        next: usize,
+        /// The gap, m.
+        gap: f64,
+        /// End point of segment `joint`, formatted.
+        end: String,
+        /// Start point of segment `next`, formatted.
+        start: String,
+    },
+    /// A formula (parametric or spherical path) that does not parse, names an unknown
+    /// variable or function, or cannot be differentiated.
+    #[error("{field}: {message}")]
+    Formula {
+        /// The field, e.g. `path.x`.
+        field: String,
+        /// The formula engine's message (with the position in the formula).
+        message: String,
+    },
+}
+
+impl PathError {
+    /// The same error with `prefix` put in front of its field name (`"path."` turns
+    /// `points[3]` into `path.points[3]`). Errors without a field are unchanged.
+    #[must_use]
+    pub fn prefixed(self, prefix: &str) -> PathError {
+        let p = |f: String| format!("{prefix}{f}");
+        match self {
+            PathError::Invalid {
+                field,
+                value,
+                expected,
+            } => PathError::Invalid {
+                field: p(field),
+                value,
+                expected,
+            },
+            PathError::Missing { field, kind, needs } => PathError::Missing {
+                field: p(field),
+                kind,
+                needs,
+            },
+            PathError::NotForType {
+                field,
+                kind,
+                allowed,
+            } => PathError::NotForType {
+                field: p(field),
+                kind,
+                allowed,
+            },
+            PathError::UnknownType { field, value } => PathError::UnknownType {
+                field: p(field),
+                value,
+            },
+            PathError::DegConflict { field } => PathError::DegConflict { field: p(field) },
+            PathError::TooFewPoints { field, got, need } => PathError::TooFewPoints {
+                field: p(field),
+                got,
+                need,
+            },
+            PathError::RepeatedPoint { field, i, j, point } => PathError::RepeatedPoint {
+                field: p(field),
+                i,
+                j,
+                point,
+            },
+            PathError::BadDomain { field, u0, u1 } => PathError::BadDomain {
+                field: p(field),
+                u0,
+                u1,
+            },
+            PathError::BadTolerance { field, value } => PathError::BadTolerance {
+                field: p(field),
+                value,
+            },
+            PathError::Gap {
+                field,
+                joint,
+                next,
+                gap,
+                end,
+                start,
+            } => PathError::Gap {
+                field: p(field),
+                joint,
+                next,
+                gap,
+                end,
+                start,
+            },
+            PathError::Formula { field, message } => PathError::Formula {
+                field: p(field),
+                message,
+            },
+            e @ (PathError::ZeroLength { .. } | PathError::NonFinite { .. }) => e,
+        }
+    }
+
+    /// Shorthand for [`PathError::Invalid`].
+    pub(crate) fn invalid(
+        field: impl Into<String>,
+        value: impl Into<String>,
+        expected: impl Into<String>,
+    ) -> Self {
+        PathError::Invalid {
+            field: field.into(),
+            value: value.into(),
+            expected: expected.into(),
+        }
+    }
+}
+
+/// Formats a point as `[x, y, z]` (shortest round-trip decimals), m.
+pub(crate) fn fmt_point(p: &crate::math::Vec3) -> String {
+    format!("[{}, {}, {}]", p.x, p.y, p.z)
+}
+
+/// Checks that a point is finite; `field` names it in the error.
+pub(crate) fn check_point(field: &str, p: &crate::math::Vec3) -> Result<(), PathError> {
+    if crate::math::is_finite3(p) {
+        Ok(())
+    } else {
+        Err(PathError::invalid(
+            field,
+            fmt_point(p),
+            "every coordinate must be a finite number (m)",
+        ))
+    }
+}
+
+/// Checks that a scalar is finite; `field` names it in the error.
+pub(crate) fn check_finite(field: &str, v: f64, unit: &str) -> Result<f64, PathError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(PathError::invalid(
+            field,
+            v.to_string(),
+            format!("must be a finite number ({unit})"),
+        ))
+    }
+}

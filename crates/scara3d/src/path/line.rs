@@ -1,0 +1,62 @@
+//! Straight line segment.
+
+use super::curve::{Curve, CurvePoint};
+use super::error::{PathError, check_point};
+use crate::math::Vec3;
+
+/// The segment C(u) = a + u (b − a), u ∈ [0, 1]: C' = b − a (m per unit u),
+/// C'' = C''' = 0. Length |b − a|.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Line {
+    /// Start point a, m.
+    pub from: Vec3,
+    /// End point b, m.
+    pub to: Vec3,
+}
+
+impl Line {
+    /// A segment from `from` to `to` (m).
+    ///
+    /// # Errors
+    /// A non-finite coordinate (`from`, `to`), or `from == to` ([`PathError::ZeroLength`]).
+    pub fn new(from: Vec3, to: Vec3) -> Result<Line, PathError> {
+        check_point("from", &from)?;
+        check_point("to", &to)?;
+        let length = (to - from).norm();
+        if !(length >= 1e-12) {
+            return Err(PathError::ZeroLength {
+                kind: "line".into(),
+                length,
+            });
+        }
+        Ok(Line { from, to })
+    }
+}
+
+impl Curve for Line {
+    fn domain(&self) -> (f64, f64) {
+        (0.0, 1.0)
+    }
+
+    fn eval(&self, u: f64) -> CurvePoint {
+        let d = self.to - self.from;
+        CurvePoint {
+            p: self.from + d * u,
+            d1: d,
+            d2: Vec3::zeros(),
+            d3: Vec3::zeros(),
+        }
+    }
+
+    fn position(&self, u: f64) -> Vec3 {
+        self.from + (self.to - self.from) * u
+    }
+
+    fn tangent(&self, _u: f64) -> Vec3 {
+        self.to - self.from
+    }
+
+    fn kind(&self) -> &'static str {
+        "line"
+    }
+}
