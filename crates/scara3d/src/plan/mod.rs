@@ -1,1 +1,5 @@
-//! plan (under construction in this session).
+//! The planner: path + profile + arm → a checked, time-sampled joint trajectory.
+
+mod sample;
+
+pub use sample::{COLUMNS, Sample};
