@@ -3,13 +3,19 @@
 //! Every path type implements [`Curve`]; [`Path`] adds the arc-length table (length,
 //! s(u), u(s)). [`PathSpec`] is the job file's `[path]` table.
 
+mod arc;
 mod arclength;
+mod bezier;
 mod curve;
 mod error;
+mod helix;
 mod line;
 mod quadrature;
 
+pub use arc::Arc;
 pub use arclength::{ArcCursor, DEFAULT_TOLERANCE, INVERSION_TOL, Located, Path};
+pub use bezier::{Bezier, MAX_BEZIER_DEGREE};
 pub use curve::{Continuity, Curve, CurvePoint};
 pub use error::PathError;
+pub use helix::Helix;
 pub use line::Line;

@@ -1,0 +1,266 @@
+//! Circular arc.
+
+use super::curve::{Curve, CurvePoint};
+use super::error::{PathError, check_finite, check_point, fmt_point};
+use crate::math::Vec3;
+use std::f64::consts::TAU;
+
+/// A circular arc C(u) = c + R (cos u · e1 + sin u · e2), u ∈ [0, α] (u is the swept
+/// angle in rad, so |C'| = R m/rad), with centre c, radius R > 0, orthonormal e1
+/// (centre → start) and e2 (the direction of motion at the start), sweep α > 0 (may
+/// exceed 2π for several turns).
+///
+/// C' = R(−sin u e1 + cos u e2), C'' = −R(cos u e1 + sin u e2), C''' = R(sin u e1 − cos u e2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arc {
+    /// Centre c, m.
+    pub center: Vec3,
+    /// Radius R, m.
+    pub radius: f64,
+    /// Unit vector from the centre to the start point.
+    pub e1: Vec3,
+    /// Unit vector along the start tangent (⊥ e1).
+    pub e2: Vec3,
+    /// Swept angle α > 0, rad.
+    pub sweep: f64,
+}
+
+impl Arc {
+    /// The arc about `center` from `start`, turning by `angle` (rad) about `normal`
+    /// with the right-hand rule: a positive angle turns counter-clockwise seen from
+    /// the tip of `normal` (start → normal × (start − centre) direction), a negative
+    /// one clockwise. |angle| may exceed 2π.
+    ///
+    /// # Errors
+    /// Non-finite input; a zero `normal`; `start` at the centre; `start − center` not
+    /// perpendicular to `normal` (more than 1e-9 · R out of plane); `angle` = 0.
+    pub fn from_center(
+        center: Vec3,
+        normal: Vec3,
+        start: Vec3,
+        angle: f64,
+    ) -> Result<Arc, PathError> {
+        check_point("center", &center)?;
+        check_point("normal", &normal)?;
+        check_point("start", &start)?;
+        check_finite("angle", angle, "rad")?;
+        let nn = normal.norm();
+        if !(nn > 0.0) {
+            return Err(PathError::invalid(
+                "normal",
+                fmt_point(&normal),
+                "the arc's plane normal must be a non-zero vector",
+            ));
+        }
+        let n = normal / nn;
+        let r = start - center;
+        let radius = r.norm();
+        if !(radius >= 1e-12) {
+            return Err(PathError::invalid(
+                "start",
+                fmt_point(&start),
+                "the start point must differ from the centre",
+            ));
+        }
+        let off = r.dot(&n);
+        if off.abs() > 1e-9 * radius {
+            return Err(PathError::invalid(
+                "start",
+                fmt_point(&start),
+                format!(
+                    "start − center must be perpendicular to normal (it is {off:e} m out of the plane)"
+                ),
+            ));
+        }
+        if angle == 0.0 {
+            return Err(PathError::invalid(
+                "angle",
+                "0",
+                "the swept angle must be non-zero (rad; positive = counter-clockwise about normal)",
+            ));
+        }
+        let e1 = r / radius;
+        let e2 = n.cross(&e1) * angle.signum();
+        Ok(Arc {
+            center,
+            radius,
+            e1,
+            e2,
+            sweep: angle.abs(),
+        })
+    }
+
+    /// The arc from `p0` through `p1` to `p2` (on the circle through the three points).
+    ///
+    /// # Errors
+    /// Non-finite input, or points that coincide or are collinear (no unique circle).
+    pub fn through(p0: Vec3, p1: Vec3, p2: Vec3) -> Result<Arc, PathError> {
+        check_point("through[0]", &p0)?;
+        check_point("through[1]", &p1)?;
+        check_point("through[2]", &p2)?;
+        let a = p0 - p2;
+        let b = p1 - p2;
+        let axb = a.cross(&b);
+        let scale = a.norm() * b.norm();
+        if !(axb.norm() > 1e-12 * scale) || !(scale > 0.0) {
+            return Err(PathError::invalid(
+                "through",
+                format!(
+                    "[{}, {}, {}]",
+                    fmt_point(&p0),
+                    fmt_point(&p1),
+                    fmt_point(&p2)
+                ),
+                "three distinct points that are not collinear",
+            ));
+        }
+        // Circumcentre: p2 + ((|a|² b − |b|² a) × (a × b)) / (2 |a × b|²).
+        let center = p2
+            + (b * a.norm_squared() - a * b.norm_squared()).cross(&axb)
+                / (2.0 * axb.norm_squared());
+        let n = (p1 - p0).cross(&(p2 - p1)).normalize();
+        let radius = (p0 - center).norm();
+        let e1 = (p0 - center) / radius;
+        let e2 = n.cross(&e1);
+        let v = (p2 - center) / radius;
+        let mut sweep = v.dot(&e2).atan2(v.dot(&e1));
+        if sweep <= 0.0 {
+            sweep += TAU;
+        }
+        Ok(Arc {
+            center,
+            radius,
+            e1,
+            e2,
+            sweep,
+        })
+    }
+}
+
+impl Curve for Arc {
+    fn domain(&self) -> (f64, f64) {
+        (0.0, self.sweep)
+    }
+
+    fn eval(&self, u: f64) -> CurvePoint {
+        let (s, c) = u.sin_cos();
+        let r = self.radius;
+        let radial = self.e1 * c + self.e2 * s;
+        let along = self.e2 * c - self.e1 * s;
+        CurvePoint {
+            p: self.center + radial * r,
+            d1: along * r,
+            d2: -radial * r,
+            d3: -along * r,
+        }
+    }
+
+    fn tangent(&self, u: f64) -> Vec3 {
+        let (s, c) = u.sin_cos();
+        (self.e2 * c - self.e1 * s) * self.radius
+    }
+
+    fn kind(&self) -> &'static str {
+        "arc"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::Path;
+
+    fn fd_check(c: &dyn Curve) {
+        let (u0, u1) = c.domain();
+        let h = 1e-5;
+        for k in 1..40 {
+            let u = u0 + (u1 - u0) * f64::from(k) / 40.0;
+            let (m, e, p) = (c.eval(u - h), c.eval(u), c.eval(u + h));
+            let sc = 1.0 + e.d1.norm() + e.d2.norm() + e.d3.norm();
+            assert!(
+                ((p.p - m.p) / (2.0 * h) - e.d1).norm() < 1e-8 * sc,
+                "d1 at {u}"
+            );
+            assert!(
+                ((p.d1 - m.d1) / (2.0 * h) - e.d2).norm() < 1e-8 * sc,
+                "d2 at {u}"
+            );
+            assert!(
+                ((p.d2 - m.d2) / (2.0 * h) - e.d3).norm() < 1e-8 * sc,
+                "d3 at {u}"
+            );
+        }
+    }
+
+    #[test]
+    fn center_form_geometry_and_handedness() {
+        let c = Vec3::new(0.3, 0.1, 0.2);
+        let a = Arc::from_center(c, Vec3::z(), c + Vec3::new(0.1, 0.0, 0.0), 1.0).unwrap();
+        // Positive angle about +z: counter-clockwise seen from above, so y increases.
+        assert!(a.eval(0.1).p.y > c.y);
+        let e = a.eval(1.0);
+        assert!((e.p - (c + Vec3::new(0.1 * 1f64.cos(), 0.1 * 1f64.sin(), 0.0))).norm() < 1e-15);
+        let b = Arc::from_center(c, Vec3::z(), c + Vec3::new(0.1, 0.0, 0.0), -1.0).unwrap();
+        assert!(
+            (b.eval(1.0).p - (c + Vec3::new(0.1 * 1f64.cos(), -0.1 * 1f64.sin(), 0.0))).norm()
+                < 1e-15
+        );
+        fd_check(&a);
+        fd_check(&b);
+    }
+
+    #[test]
+    fn through_three_points() {
+        let (p0, p1, p2) = (
+            Vec3::new(0.2, 0.0, 0.1),
+            Vec3::new(0.25, 0.1, 0.15),
+            Vec3::new(0.1, 0.2, 0.3),
+        );
+        let a = Arc::through(p0, p1, p2).unwrap();
+        assert!((a.eval(0.0).p - p0).norm() < 1e-14);
+        assert!((a.eval(a.sweep).p - p2).norm() < 1e-14);
+        // p1 lies on the arc between the ends: some u in (0, sweep) reaches it.
+        let v = (p1 - a.center) / a.radius;
+        let mut u1 = v.dot(&a.e2).atan2(v.dot(&a.e1));
+        if u1 < 0.0 {
+            u1 += TAU;
+        }
+        assert!(u1 > 0.0 && u1 < a.sweep && (a.eval(u1).p - p1).norm() < 1e-14);
+        // Same for the reversed order (sweep > π case when p1 is the far side).
+        let b = Arc::through(p0, p2, p1).unwrap();
+        assert!((b.eval(b.sweep).p - p1).norm() < 1e-14);
+        fd_check(&a);
+    }
+
+    #[test]
+    fn length_is_r_theta_at_every_tolerance() {
+        let c = Vec3::new(0.3, 0.1, 0.2);
+        let n = Vec3::new(0.3, -0.2, 1.0);
+        let start = c + n.cross(&Vec3::x()).normalize() * 0.15;
+        for &angle in &[0.3, 2.5, -4.0, 20.0] {
+            for e in 4..=12 {
+                let tol = 10f64.powi(-e);
+                let p = Path::new(Box::new(Arc::from_center(c, n, start, angle).unwrap()), tol)
+                    .unwrap();
+                let exact = 0.15 * angle.abs();
+                assert!(
+                    (p.length() - exact).abs() <= tol * exact + 1e-15,
+                    "{angle} {tol:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn errors() {
+        let c = Vec3::zeros();
+        assert!(Arc::from_center(c, Vec3::zeros(), Vec3::x(), 1.0).is_err());
+        assert!(Arc::from_center(c, Vec3::z(), c, 1.0).is_err());
+        assert!(Arc::from_center(c, Vec3::z(), Vec3::new(1.0, 0.0, 0.1), 1.0).is_err());
+        assert!(Arc::from_center(c, Vec3::z(), Vec3::x(), 0.0).is_err());
+        assert!(Arc::from_center(c, Vec3::z(), Vec3::x(), f64::NAN).is_err());
+        let e = Arc::through(Vec3::zeros(), Vec3::x(), Vec3::x() * 2.0).unwrap_err();
+        assert!(e.to_string().contains("collinear"), "{e}");
+        assert!(Arc::through(Vec3::zeros(), Vec3::zeros(), Vec3::x()).is_err());
+    }
+}
