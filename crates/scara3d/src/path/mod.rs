@@ -6,16 +6,20 @@
 mod arc;
 mod arclength;
 mod bezier;
+mod bezier_spline;
 mod curve;
 mod error;
 mod helix;
 mod line;
 mod quadrature;
+mod spline;
 
 pub use arc::Arc;
 pub use arclength::{ArcCursor, DEFAULT_TOLERANCE, INVERSION_TOL, Located, Path};
 pub use bezier::{Bezier, MAX_BEZIER_DEGREE};
+pub use bezier_spline::BezierSpline;
 pub use curve::{Continuity, Curve, CurvePoint};
 pub use error::PathError;
 pub use helix::Helix;
 pub use line::Line;
+pub use spline::{CubicSpline, EndCondition, Knots};

@@ -1,0 +1,275 @@
+//! C2 cubic interpolating spline through waypoints (paper 5.4 (a)), and the knot and
+//! end-condition options shared by the three splines.
+
+use super::curve::{Curve, CurvePoint};
+use super::error::{PathError, check_point, fmt_point};
+use crate::math::Vec3;
+
+/// How the spline parameter is spaced between consecutive waypoints. Whatever the
+/// choice, the knots are scaled so the parameter runs from 0 to the total chord
+/// length Σ|Pᵢ₊₁ − Pᵢ| (m): a tangent of length 1 then means "about arc-length speed"
+/// for every knot type.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Knots {
+    /// Equal parameter steps.
+    Uniform,
+    /// Steps proportional to the chord |Pᵢ₊₁ − Pᵢ| (the default).
+    #[default]
+    Chord,
+    /// Steps proportional to sqrt(|Pᵢ₊₁ − Pᵢ|) (Catmull–Rom's "centripetal").
+    Centripetal,
+}
+
+impl Knots {
+    /// The job-file name: `"uniform"`, `"chord"`, `"centripetal"`.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Knots::Uniform => "uniform",
+            Knots::Chord => "chord",
+            Knots::Centripetal => "centripetal",
+        }
+    }
+}
+
+/// The end conditions of an interpolating spline.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum EndCondition {
+    /// C''(u) = 0 at both ends (the default).
+    #[default]
+    Natural,
+    /// Given end tangents dC/du at the first and last waypoint, with u the spline
+    /// parameter (which runs over the total chord length, see [`Knots`]); the tangent
+    /// is dimensionless (m per m of parameter) and a unit vector gives roughly
+    /// arc-length speed at that end.
+    Clamped {
+        /// dC/du at the first waypoint.
+        start: Vec3,
+        /// dC/du at the last waypoint.
+        end: Vec3,
+    },
+}
+
+/// Checks the waypoints (≥ 2, finite, no two consecutive equal) and returns the knot
+/// vector t₀ = 0 < t₁ < … < tₙ = Σ|Pᵢ₊₁ − Pᵢ| (m).
+///
+/// # Errors
+/// [`PathError::TooFewPoints`], a non-finite point, or [`PathError::RepeatedPoint`]
+/// when two consecutive points are closer than 1e-12 m.
+pub(crate) fn knot_vector(points: &[Vec3], knots: Knots) -> Result<Vec<f64>, PathError> {
+    if points.len() < 2 {
+        return Err(PathError::TooFewPoints {
+            field: "points".into(),
+            got: points.len(),
+            need: 2,
+        });
+    }
+    for (i, p) in points.iter().enumerate() {
+        check_point(&format!("points[{i}]"), p)?;
+    }
+    let mut chords = Vec::with_capacity(points.len() - 1);
+    for (i, w) in points.windows(2).enumerate() {
+        let d = (w[1] - w[0]).norm();
+        if !(d > 1e-12) {
+            return Err(PathError::RepeatedPoint {
+                field: "points".into(),
+                i,
+                j: i + 1,
+                point: fmt_point(&w[0]),
+            });
+        }
+        chords.push(d);
+    }
+    let total: f64 = chords.iter().sum();
+    let steps: Vec<f64> = chords
+        .iter()
+        .map(|&d| match knots {
+            Knots::Uniform => 1.0,
+            Knots::Chord => d,
+            Knots::Centripetal => d.sqrt(),
+        })
+        .collect();
+    let scale = total / steps.iter().sum::<f64>();
+    let mut t = Vec::with_capacity(points.len());
+    t.push(0.0);
+    let mut acc = 0.0;
+    for s in &steps {
+        acc += s * scale;
+        t.push(acc);
+    }
+    // The last knot is exactly the total chord length.
+    if let Some(last) = t.last_mut() {
+        *last = total;
+    }
+    Ok(t)
+}
+
+/// Checks a clamped end tangent is finite.
+pub(crate) fn check_end(end: &EndCondition) -> Result<(), PathError> {
+    if let EndCondition::Clamped { start, end } = end {
+        check_point("start_tangent", start)?;
+        check_point("end_tangent", end)?;
+    }
+    Ok(())
+}
+
+/// Solves a tridiagonal system by the Thomas algorithm (no pivoting; the systems
+/// here are diagonally dominant). `sub[i]` multiplies x[i−1] in row i (sub[0] unused),
+/// `diag[i]` x[i], `sup[i]` x[i+1] (last unused); `rhs` is overwritten with x.
+pub(crate) fn thomas(sub: &[f64], diag: &[f64], sup: &[f64], rhs: &mut [Vec3]) {
+    let n = rhs.len();
+    let mut c = vec![0.0; n];
+    c[0] = sup[0] / diag[0];
+    rhs[0] /= diag[0];
+    for i in 1..n {
+        let w = diag[i] - sub[i] * c[i - 1];
+        c[i] = if i + 1 < n { sup[i] / w } else { 0.0 };
+        let prev = rhs[i - 1];
+        rhs[i] = (rhs[i] - prev * sub[i]) / w;
+    }
+    for i in (0..n - 1).rev() {
+        let next = rhs[i + 1];
+        rhs[i] -= next * c[i];
+    }
+}
+
+/// A C2 cubic spline of 3-vectors in the second-derivative ("moment") form: on
+/// [tᵢ, tᵢ₊₁] with h = tᵢ₊₁ − tᵢ, a = tᵢ₊₁ − t, b = t − tᵢ,
+/// S = Mᵢ a³/6h + Mᵢ₊₁ b³/6h + (yᵢ/h − Mᵢ h/6) a + (yᵢ₊₁/h − Mᵢ₊₁ h/6) b,
+/// with the moments M = S'' at the knots from the tridiagonal system
+/// hᵢ₋₁ Mᵢ₋₁ + 2(hᵢ₋₁ + hᵢ) Mᵢ + hᵢ Mᵢ₊₁ = 6((yᵢ₊₁ − yᵢ)/hᵢ − (yᵢ − yᵢ₋₁)/hᵢ₋₁).
+/// Used for Cartesian points and for spherical coordinates (ρ, φ, θ).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct MomentSpline {
+    pub(crate) t: Vec<f64>,
+    pub(crate) y: Vec<Vec3>,
+    pub(crate) m: Vec<Vec3>,
+}
+
+impl MomentSpline {
+    /// The spline through (tᵢ, yᵢ); `slopes` = Some((y'(t₀), y'(tₙ))) clamps the ends,
+    /// None gives natural ends (S'' = 0). Needs ≥ 2 strictly increasing knots.
+    pub(crate) fn new(t: Vec<f64>, y: Vec<Vec3>, slopes: Option<(Vec3, Vec3)>) -> MomentSpline {
+        let n = t.len() - 1;
+        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        let mut sub = vec![0.0; n + 1];
+        let mut diag = vec![0.0; n + 1];
+        let mut sup = vec![0.0; n + 1];
+        let mut rhs = vec![Vec3::zeros(); n + 1];
+        for i in 1..n {
+            sub[i] = h[i - 1];
+            diag[i] = 2.0 * (h[i - 1] + h[i]);
+            sup[i] = h[i];
+            rhs[i] = ((y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1]) * 6.0;
+        }
+        match slopes {
+            None => {
+                diag[0] = 1.0;
+                diag[n] = 1.0;
+            }
+            Some((s0, s1)) => {
+                diag[0] = 2.0 * h[0];
+                sup[0] = h[0];
+                rhs[0] = ((y[1] - y[0]) / h[0] - s0) * 6.0;
+                sub[n] = h[n - 1];
+                diag[n] = 2.0 * h[n - 1];
+                rhs[n] = (s1 - (y[n] - y[n - 1]) / h[n - 1]) * 6.0;
+            }
+        }
+        thomas(&sub, &diag, &sup, &mut rhs);
+        MomentSpline { t, y, m: rhs }
+    }
+
+    /// The piece index i with tᵢ ≤ u < tᵢ₊₁ (clamped to the first/last piece).
+    pub(crate) fn piece(&self, u: f64) -> usize {
+        let n = self.t.len() - 1;
+        self.t
+            .partition_point(|&x| x <= u)
+            .saturating_sub(1)
+            .min(n - 1)
+    }
+
+    /// S, S', S'', S''' at u using piece i's polynomial (also outside the piece: the
+    /// one-sided limits at its ends).
+    pub(crate) fn eval_piece(&self, i: usize, u: f64) -> [Vec3; 4] {
+        let h = self.t[i + 1] - self.t[i];
+        let a = self.t[i + 1] - u;
+        let b = u - self.t[i];
+        let (m0, m1) = (self.m[i], self.m[i + 1]);
+        let c0 = self.y[i] / h - m0 * (h / 6.0);
+        let c1 = self.y[i + 1] / h - m1 * (h / 6.0);
+        [
+            m0 * (a * a * a / (6.0 * h)) + m1 * (b * b * b / (6.0 * h)) + c0 * a + c1 * b,
+            m1 * (b * b / (2.0 * h)) - m0 * (a * a / (2.0 * h)) + c1 - c0,
+            m0 * (a / h) + m1 * (b / h),
+            (m1 - m0) / h,
+        ]
+    }
+
+    /// S, S', S'', S''' at u.
+    pub(crate) fn eval(&self, u: f64) -> [Vec3; 4] {
+        self.eval_piece(self.piece(u), u)
+    }
+
+    /// The interior knots.
+    pub(crate) fn interior_knots(&self) -> Vec<f64> {
+        self.t[1..self.t.len() - 1].to_vec()
+    }
+}
+
+/// The C2 cubic vector spline through waypoints P₀…Pₙ (paper 5.4 (a)): C(tᵢ) = Pᵢ on
+/// the knots of [`Knots`] (domain [0, Σ|Pᵢ₊₁ − Pᵢ|]), solved in the moment form by
+/// the Thomas algorithm. Continuity C2; breakpoints at the interior knots, where C'''
+/// jumps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CubicSpline {
+    pub(crate) s: MomentSpline,
+}
+
+impl CubicSpline {
+    /// The spline through `points` (m) with the given knot spacing and end conditions.
+    ///
+    /// # Errors
+    /// Fewer than 2 points, a non-finite point or tangent, or repeated consecutive
+    /// points (naming both indices).
+    pub fn new(
+        points: Vec<Vec3>,
+        knots: Knots,
+        end: EndCondition,
+    ) -> Result<CubicSpline, PathError> {
+        let t = knot_vector(&points, knots)?;
+        check_end(&end)?;
+        let slopes = match end {
+            EndCondition::Natural => None,
+            EndCondition::Clamped { start, end } => Some((start, end)),
+        };
+        Ok(CubicSpline {
+            s: MomentSpline::new(t, points, slopes),
+        })
+    }
+
+    /// The knots t₀…tₙ (parameter of each waypoint), m.
+    #[must_use]
+    pub fn knots(&self) -> &[f64] {
+        &self.s.t
+    }
+}
+
+impl Curve for CubicSpline {
+    fn domain(&self) -> (f64, f64) {
+        (0.0, *self.s.t.last().unwrap_or(&0.0))
+    }
+
+    fn eval(&self, u: f64) -> CurvePoint {
+        let [p, d1, d2, d3] = self.s.eval(u);
+        CurvePoint { p, d1, d2, d3 }
+    }
+
+    fn breakpoints(&self) -> Vec<f64> {
+        self.s.interior_knots()
+    }
+
+    fn kind(&self) -> &'static str {
+        "spline"
+    }
+}
