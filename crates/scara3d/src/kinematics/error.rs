@@ -1,0 +1,262 @@
+//! The errors of the kinematics domain.
+
+use super::arm::Reach;
+use std::fmt;
+
+/// A number formatted for an error message: at most 9 significant decimals, trailing
+/// zeros trimmed, `-0` printed as `0` (so "0.35" rather than "0.35000000000000003").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if !v.is_finite() {
+            return write!(f, "{v}");
+        }
+        if v == 0.0 {
+            return f.write_str("0");
+        }
+        let mag = v.abs();
+        if !(1e-4..1e9).contains(&mag) {
+            return write!(f, "{v:.6e}");
+        }
+        // 9 significant digits in fixed notation.
+        let int_digits = mag.log10().floor() as i32 + 1;
+        let decimals = (9 - int_digits).clamp(0, 12) as usize;
+        let mut buf = [0u8; 48];
+        let mut w = SliceWriter {
+            buf: &mut buf,
+            len: 0,
+        };
+        fmt::write(&mut w, format_args!("{v:.decimals$}"))?;
+        let len = w.len;
+        let s = core::str::from_utf8(&buf[..len]).map_err(|_| fmt::Error)?;
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            s
+        };
+        if s == "-0" {
+            f.write_str("0")
+        } else {
+            f.write_str(s)
+        }
+    }
+}
+
+/// A `fmt::Write` into a fixed stack buffer (no heap).
+struct SliceWriter<'a> {
+    buf: &'a mut [u8],
+    len: usize,
+}
+
+impl fmt::Write for SliceWriter<'_> {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let b = s.as_bytes();
+        let end = self.len + b.len();
+        if end > self.buf.len() {
+            return Err(fmt::Error);
+        }
+        self.buf[self.len..end].copy_from_slice(b);
+        self.len = end;
+        Ok(())
+    }
+}
+
+/// Which singularity a configuration is at or near.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SingularityKind {
+    /// The tool point is on the yaw axis (r = 0): the heading θ3 is undefined.
+    YawAxis,
+    /// The arm is stretched (θ2 − θ1 = 0): the outer boundary of the workspace.
+    Stretched,
+    /// The arm is folded (θ2 − θ1 = π): the inner boundary of the workspace.
+    Folded,
+}
+
+impl fmt::Display for SingularityKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            SingularityKind::YawAxis => {
+                "tool on the yaw axis (|r| is the tool's distance from the axis, in m)"
+            }
+            SingularityKind::Stretched => "arm stretched (|sin(theta2 - theta1)|, 0 = stretched)",
+            SingularityKind::Folded => "arm folded (|sin(theta2 - theta1)|, 0 = folded)",
+        })
+    }
+}
+
+/// A joint-space derivative that a rate limit applies to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Rate {
+    /// Joint velocity, rad/s (`omega`).
+    Velocity,
+    /// Joint acceleration, rad/s² (`alpha`).
+    Acceleration,
+    /// Joint jerk, rad/s³ (`jerk`).
+    Jerk,
+}
+
+impl Rate {
+    /// The name used in job files and CSV columns: `omega`, `alpha`, `jerk`.
+    #[must_use]
+    pub fn key(self) -> &'static str {
+        match self {
+            Rate::Velocity => "omega",
+            Rate::Acceleration => "alpha",
+            Rate::Jerk => "jerk",
+        }
+    }
+
+    /// The unit: `rad/s`, `rad/s^2`, `rad/s^3`.
+    #[must_use]
+    pub fn unit(self) -> &'static str {
+        match self {
+            Rate::Velocity => "rad/s",
+            Rate::Acceleration => "rad/s^2",
+            Rate::Jerk => "rad/s^3",
+        }
+    }
+}
+
+/// Which side of the reachable annulus a point lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// Farther than L1 + L2 from the shoulder (in the arm plane).
+    Beyond,
+    /// Closer than |L1 − L2| to the shoulder (in the arm plane).
+    Inside,
+}
+
+/// Everything the kinematics can refuse. Each message names the field or joint, the
+/// value and what would be valid.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum KinematicsError {
+    /// An arm parameter is out of its domain (a non-positive or non-finite length, a
+    /// non-finite base or tool coordinate, a non-positive rate limit, …).
+    #[error("arm.{field} = {value} is invalid: {reason}", value = Num(*value))]
+    InvalidArm {
+        /// The field, as named in the `[arm]` table (e.g. `l1`, `limits.omega[2]`).
+        field: &'static str,
+        /// The value given (SI units: m, rad, rad/s, …).
+        value: f64,
+        /// What would be valid.
+        reason: &'static str,
+    },
+    /// A position-limit range with min > max (or a non-finite bound).
+    #[error(
+        "arm.{field} = [{min}, {max}] rad is invalid: need finite min <= max",
+        min = Num(*min),
+        max = Num(*max)
+    )]
+    InvalidRange {
+        /// The field, e.g. `limits.theta2`.
+        field: &'static str,
+        /// Lower bound, rad.
+        min: f64,
+        /// Upper bound, rad.
+        max: f64,
+    },
+    /// An input value is NaN or infinite.
+    #[error("{field} = {value} is not a finite number; give a finite value")]
+    NonFinite {
+        /// The input, e.g. `point.x`, `theta2`, `velocity.z`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A point outside the reachable annulus of the arm on the requested reach.
+    #[error(
+        "point ({x}, {y}, {z}) is {d} m {where_} of the arm on reach {reach} \
+         (|w,dz| must lie in [|L1-L2|, L1+L2] = [{lo}, {hi}] m, it is {dist} m)",
+        x = Num(point[0]), y = Num(point[1]), z = Num(point[2]),
+        d = Num(*distance_outside),
+        where_ = match side { Side::Beyond => "beyond the reach", Side::Inside => "inside the inner limit of the reach" },
+        lo = Num(*inner), hi = Num(*outer), dist = Num(*distance)
+    )]
+    Unreachable {
+        /// The requested tool point, world frame, m.
+        point: [f64; 3],
+        /// The reach that was tried.
+        reach: Reach,
+        /// Which boundary the point lies outside.
+        side: Side,
+        /// How far outside the annulus the wrist point is, m (> 0).
+        distance_outside: f64,
+        /// Distance of the wrist point from the shoulder in the arm plane, |w, dz|, m.
+        distance: f64,
+        /// Inner radius |L1 − L2|, m.
+        inner: f64,
+        /// Outer radius L1 + L2, m.
+        outer: f64,
+    },
+    /// The configuration is at or too near a singularity for J⁻¹ to be used.
+    #[error(
+        "configuration is singular: {kind}; measure {m} is below the threshold {t}",
+        m = Num(*measure),
+        t = Num(*threshold)
+    )]
+    Singular {
+        /// Which singularity.
+        kind: SingularityKind,
+        /// The measure (|r| in m for the yaw axis, |sin(θ2 − θ1)| for the elbow).
+        measure: f64,
+        /// The threshold it fell below (same unit as `measure`).
+        threshold: f64,
+    },
+    /// A joint angle outside its position limits (also after any 2π shift).
+    #[error(
+        "theta{joint} = {v} rad is outside its limits [{lo}, {hi}] rad",
+        v = Num(*value),
+        lo = Num(*min),
+        hi = Num(*max)
+    )]
+    JointLimit {
+        /// The joint, 1..=3.
+        joint: u8,
+        /// Its angle, rad.
+        value: f64,
+        /// Lower limit, rad.
+        min: f64,
+        /// Upper limit, rad.
+        max: f64,
+    },
+    /// A joint rate (velocity, acceleration or jerk) above its limit in magnitude.
+    #[error(
+        "{key}{joint} = {v} {unit} exceeds its limit |{key}{joint}| <= {m} {unit}",
+        key = rate.key(),
+        unit = rate.unit(),
+        v = Num(*value),
+        m = Num(*max)
+    )]
+    RateLimit {
+        /// The joint, 1..=3.
+        joint: u8,
+        /// Which derivative.
+        rate: Rate,
+        /// Its value, rad/s^k.
+        value: f64,
+        /// The limit on its magnitude, rad/s^k.
+        max: f64,
+    },
+    /// A name that is not one of the accepted words (e.g. `elbow = "sideways"`).
+    #[error("{field} = {value:?} is not valid; expected {expected}")]
+    InvalidName {
+        /// The field, e.g. `elbow`.
+        field: &'static str,
+        /// The text given.
+        value: String,
+        /// The accepted words.
+        expected: &'static str,
+    },
+    /// Both the radian key and its `_deg` twin were given.
+    #[error("arm.limits: give either {key} (rad) or {key}_deg (degrees), not both")]
+    ConflictingKeys {
+        /// The radian key, e.g. `theta1`.
+        key: &'static str,
+    },
+    /// The arm description could not be parsed (TOML syntax, unknown key, wrong type).
+    #[error("{0}")]
+    Spec(String),
+}

@@ -1,0 +1,240 @@
+//! The `[arm]` table of a job file (serde), and its conversion to an [`Arm`].
+//!
+//! ```toml
+//! [arm]
+//! l1 = 0.30                 # m
+//! l2 = 0.25                 # m
+//! base = [0.0, 0.0, 0.0]    # optional, shoulder point, m
+//! tool = [0.0, 0.0]         # optional, [d_r, d_z], m
+//! elbow = "up"              # optional, "up" (θ2 − θ1 < 0) | "down"
+//! reach = "front"           # optional, "front" | "back"
+//! [arm.limits]              # optional, every key optional
+//! theta1 = [-1.5, 1.5]      # rad; or theta1_deg = [-85, 85]; likewise theta2, theta3
+//! omega = [2.0, 2.0, 3.0]   # max |joint velocity|, rad/s (or omega_deg, deg/s)
+//! alpha = [10.0, 10.0, 15.0]# max |joint acceleration|, rad/s² (or alpha_deg)
+//! jerk = [200.0, 200.0, 300.0] # max |joint jerk|, rad/s³ (or jerk_deg)
+//! ```
+
+use super::arm::{Arm, Branch, Elbow, Reach, ToolOffset};
+use super::error::KinematicsError;
+use super::limits::JointLimits;
+use crate::math::Vec3;
+
+/// The `[arm]` table: link lengths (m), optional base point and tool offset (m),
+/// optional branch and limits. Unknown keys are rejected.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSpec {
+    /// Link 1 length, m.
+    pub l1: f64,
+    /// Link 2 length, m.
+    pub l2: f64,
+    /// Shoulder point `[x0, y0, z0]`, m (default origin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<[f64; 3]>,
+    /// Tool offset `[d_r, d_z]`, m (default `[0, 0]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tool: Option<[f64; 2]>,
+    /// Elbow branch (default up).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elbow: Option<Elbow>,
+    /// Reach branch (default front).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach: Option<Reach>,
+    /// Joint limits (default none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsSpec>,
+}
+
+impl Default for ArmSpec {
+    /// The default arm: l1 = 0.30 m, l2 = 0.25 m, nothing else given.
+    fn default() -> Self {
+        ArmSpec {
+            l1: 0.30,
+            l2: 0.25,
+            base: None,
+            tool: None,
+            elbow: None,
+            reach: None,
+            limits: None,
+        }
+    }
+}
+
+/// The `[arm.limits]` table. Position ranges `[min, max]` in rad (`thetaN`) or degrees
+/// (`thetaN_deg`); rate limits as 3-element arrays of max |rate| per joint, in rad/s^k
+/// (`omega`, `alpha`, `jerk`) or deg/s^k (`…_deg`). Giving a key and its `_deg` twin
+/// is an error. Unknown keys are rejected.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)] // each field is documented by the table above
+pub struct LimitsSpec {
+    /// θ1 range, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta1: Option<[f64; 2]>,
+    /// θ2 range, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta2: Option<[f64; 2]>,
+    /// θ3 range, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta3: Option<[f64; 2]>,
+    /// θ1 range, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta1_deg: Option<[f64; 2]>,
+    /// θ2 range, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta2_deg: Option<[f64; 2]>,
+    /// θ3 range, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta3_deg: Option<[f64; 2]>,
+    /// Max |joint velocity| per joint, rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<[f64; 3]>,
+    /// Max |joint acceleration| per joint, rad/s².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<[f64; 3]>,
+    /// Max |joint jerk| per joint, rad/s³.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jerk: Option<[f64; 3]>,
+    /// Max |joint velocity| per joint, deg/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_deg: Option<[f64; 3]>,
+    /// Max |joint acceleration| per joint, deg/s².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_deg: Option<[f64; 3]>,
+    /// Max |joint jerk| per joint, deg/s³.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jerk_deg: Option<[f64; 3]>,
+}
+
+fn pick<const N: usize>(
+    key: &'static str,
+    rad: Option<[f64; N]>,
+    deg: Option<[f64; N]>,
+) -> Result<Option<[f64; N]>, KinematicsError> {
+    match (rad, deg) {
+        (Some(_), Some(_)) => Err(KinematicsError::ConflictingKeys { key }),
+        (Some(r), None) => Ok(Some(r)),
+        (None, Some(d)) => Ok(Some(d.map(f64::to_radians))),
+        (None, None) => Ok(None),
+    }
+}
+
+impl LimitsSpec {
+    /// The limits in SI units (degrees converted to radians), validated.
+    pub fn build(&self) -> Result<JointLimits, KinematicsError> {
+        let pos = [
+            pick("theta1", self.theta1, self.theta1_deg)?,
+            pick("theta2", self.theta2, self.theta2_deg)?,
+            pick("theta3", self.theta3, self.theta3_deg)?,
+        ];
+        let split = |v: Option<[f64; 3]>| match v {
+            Some(a) => a.map(Some),
+            None => [None; 3],
+        };
+        let limits = JointLimits {
+            position: pos,
+            velocity: split(pick("omega", self.omega, self.omega_deg)?),
+            acceleration: split(pick("alpha", self.alpha, self.alpha_deg)?),
+            jerk: split(pick("jerk", self.jerk, self.jerk_deg)?),
+        };
+        limits.validate()?;
+        Ok(limits)
+    }
+}
+
+impl ArmSpec {
+    /// The validated arm and the branch (defaults: elbow up, reach front).
+    pub fn build(&self) -> Result<(Arm, Branch), KinematicsError> {
+        let base = self.base.unwrap_or([0.0; 3]);
+        let [d_r, d_z] = self.tool.unwrap_or([0.0; 2]);
+        let arm = Arm {
+            l1: self.l1,
+            l2: self.l2,
+            base: Vec3::new(base[0], base[1], base[2]),
+            tool: ToolOffset { d_r, d_z },
+            limits: match &self.limits {
+                Some(l) => l.build()?,
+                None => JointLimits::default(),
+            },
+        };
+        arm.validate()?;
+        Ok((
+            arm,
+            Branch {
+                elbow: self.elbow.unwrap_or_default(),
+                reach: self.reach.unwrap_or_default(),
+            },
+        ))
+    }
+}
+
+/// A TOML document with an `[arm]` table; every other table is ignored (so a whole
+/// job file works).
+#[derive(serde::Deserialize)]
+struct ArmFile {
+    arm: ArmSpec,
+}
+
+/// One line describing a TOML error: the message and its line number.
+fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
+    let msg = e.message().trim().replace('\n', "; ");
+    match e.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            format!("line {line}: {msg}")
+        }
+        None => msg,
+    }
+}
+
+/// The arm and branch from the `[arm]` table of a TOML document (a job file or a file
+/// with only `[arm]`). Errors are one line: [`KinematicsError::Spec`] for TOML syntax,
+/// unknown keys, missing or mistyped values (with the line number), else the
+/// validation error of [`ArmSpec::build`].
+pub fn arm_from_toml(text: &str) -> Result<(Arm, Branch), KinematicsError> {
+    let file: ArmFile = toml::from_str(text)
+        .map_err(|e| KinematicsError::Spec(format!("[arm]: {}", toml_error_line(text, &e))))?;
+    file.arm.build()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deg_keys_convert_to_radians() {
+        let (arm, branch) = arm_from_toml(
+            "[arm]\nl1 = 0.4\nl2 = 0.3\nelbow = \"down\"\nreach = \"back\"\n\
+             [arm.limits]\ntheta1_deg = [-90, 45]\nomega_deg = [180, 90, 360]\n\
+             theta3 = [-3, 3]\n[path]\ntype = \"line\"\n",
+        )
+        .unwrap();
+        assert_eq!(branch.elbow, Elbow::Down);
+        assert_eq!(branch.reach, Reach::Back);
+        let p = arm.limits.position[0].unwrap();
+        assert!((p[0] + std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!((p[1] - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+        assert_eq!(arm.limits.position[2], Some([-3.0, 3.0]));
+        assert!((arm.limits.velocity[0].unwrap() - std::f64::consts::PI).abs() < 1e-15);
+        assert!((arm.limits.velocity[2].unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-15);
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let e = arm_from_toml("[arm]\nl1 = 0.3\nl2 = 0.2\nlength = 3\n").unwrap_err();
+        assert!(e.to_string().contains("length"), "{e}");
+        assert!(!e.to_string().contains('\n'), "{e}");
+        let e = arm_from_toml(
+            "[arm]\nl1 = 0.3\nl2 = 0.2\n[arm.limits]\ntheta2 = [0, 1]\ntheta2_deg = [0, 1]\n",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("theta2_deg"), "{e}");
+        let e = arm_from_toml("[arm]\nl1 = 0.0\nl2 = 0.2\n").unwrap_err();
+        assert!(e.to_string().contains("arm.l1 = 0"), "{e}");
+        let e = arm_from_toml("[arm]\nl1 = 0.3\nl2 = 0.2\nelbow = \"left\"\n").unwrap_err();
+        assert!(e.to_string().contains("left"), "{e}");
+        let e = arm_from_toml("[path]\ntype = \"line\"\n").unwrap_err();
+        assert!(e.to_string().contains("arm"), "{e}");
+    }
+}
