@@ -1,5 +1,120 @@
 //! The planner: path + profile + arm → a checked, time-sampled joint trajectory.
+//!
+//! At time t: s = s(t) from the profile → u = u(s) by arc-length inversion → C(u),
+//! C', C'', C''' → p, ṗ, p̈, p⃛ (see [`Sampler::at`]) → IK on the kept branch with θ3
+//! unwrapped → q̇ = J⁻¹ṗ, q̈ = J⁻¹(p̈ − J̇q̇), q⃛. Time maps to s through the
+//! profile, never by proportion (the paper's eq. 18 holds only at constant speed).
 
+mod check;
+mod run;
 mod sample;
+mod summary;
+mod trajectory;
 
+pub use check::{
+    Checker, Place, Report, SingularityMargin, SingularityThresholds, Violation, ViolationKind,
+};
+pub use run::{DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Outcome, RunOptions, fit, guard_count, run};
 pub use sample::{COLUMNS, Sample};
+pub use summary::{JointSummary, Summary};
+pub use trajectory::{Sampler, Samples, Trajectory};
+
+use crate::io::IoError;
+use crate::kinematics::KinematicsError;
+
+/// Failures of planning.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// The arm cannot follow the path at a place (unreachable, singular, …).
+    #[error("at {place}: {source}")]
+    Kinematics {
+        /// Where.
+        place: Place,
+        /// Why.
+        source: KinematicsError,
+    },
+    /// The path evaluates to NaN or infinity at a place.
+    #[error("the path is not finite at {place}{}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
+    NonFinitePath {
+        /// Where.
+        place: Place,
+        /// The path's own explanation, if it has one.
+        reason: Option<String>,
+    },
+    /// |C'(u)| = 0 while moving: the path parameter is stationary (a cusp of the
+    /// parametrisation, e.g. repeated Bézier control points).
+    #[error(
+        "the path's parameter speed |C'(u)| is zero at {place} while the tool moves; remove repeated control points or reparametrise the path"
+    )]
+    StationaryParameter {
+        /// Where.
+        place: Place,
+    },
+    /// The heading θ3 jumps along the path: it passes through the yaw axis.
+    #[error(
+        "the arm heading theta3 turns by {jump:.3} rad within a tiny step near s = {s:.6} m: the path passes through (or too close to) the yaw axis, where the heading is undefined"
+    )]
+    HeadingJump {
+        /// Arc length, m.
+        s: f64,
+        /// Heading change, rad.
+        jump: f64,
+    },
+    /// The profile was built for another length than the path's.
+    #[error("the profile covers {profile} m but the path is {path} m long")]
+    LengthMismatch {
+        /// Path length, m.
+        path: f64,
+        /// Profile length, m.
+        profile: f64,
+    },
+    /// A time scale outside (0, 1e6].
+    #[error("time scale {value} is invalid: it must be a finite number in (0, 1e6]")]
+    InvalidTimeScale {
+        /// The value.
+        value: f64,
+    },
+    /// A sampling rate that is not a finite positive number.
+    #[error("output.rate = {value} Hz is invalid: it must be a finite number > 0")]
+    InvalidRate {
+        /// The value, Hz.
+        value: f64,
+    },
+    /// An option out of range.
+    #[error("{field} = {value} is invalid: it must be {valid}")]
+    InvalidOption {
+        /// The option's name.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is valid.
+        valid: &'static str,
+    },
+    /// The run would produce more samples than allowed.
+    #[error(
+        "the plan would produce {samples:.0} samples ({duration:.3} s at {rate} Hz), more than the limit of {limit}; lower the rate or raise the limit (output.max_samples or --max-samples)"
+    )]
+    TooManySamples {
+        /// Samples the run would produce.
+        samples: f64,
+        /// The limit.
+        limit: u64,
+        /// Rate, Hz.
+        rate: f64,
+        /// Duration, s.
+        duration: f64,
+    },
+    /// Fitting to the joint limits did not converge.
+    #[error(
+        "fitting to the joint limits did not converge after {passes} passes (time scale {scale})"
+    )]
+    FitFailed {
+        /// Passes made.
+        passes: u32,
+        /// The last time scale tried.
+        scale: f64,
+    },
+    /// Writing the output failed.
+    #[error(transparent)]
+    Io(#[from] IoError),
+}

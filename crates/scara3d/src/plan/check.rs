@@ -1,0 +1,451 @@
+//! Checks at every sample: joint limits, nearness to singularities, and the
+//! round-trip error |FK(q) − C(u)|.
+
+use crate::kinematics::{Arm, JointLimits};
+use crate::math::Vec3;
+
+use super::Sample;
+
+/// Where something happened along the motion.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Place {
+    /// Time, s (NaN when the place was found before timing, e.g. while checking
+    /// reachability along the path).
+    pub t: f64,
+    /// Arc length, m.
+    pub s: f64,
+    /// Curve parameter.
+    pub u: f64,
+    /// Tool position, m.
+    pub p: [f64; 3],
+}
+
+impl Place {
+    /// A place from its parts.
+    #[must_use]
+    pub fn new(t: f64, s: f64, u: f64, p: &Vec3) -> Place {
+        Place {
+            t,
+            s,
+            u,
+            p: [p.x, p.y, p.z],
+        }
+    }
+
+    fn of(sample: &Sample) -> Place {
+        Place::new(sample.t, sample.s, sample.u, &sample.cart.p)
+    }
+}
+
+impl std::fmt::Display for Place {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.t.is_finite() {
+            write!(f, "t = {:.6} s, ", self.t)?;
+        }
+        write!(
+            f,
+            "s = {:.6} m, u = {:.6}, p = ({:.6}, {:.6}, {:.6}) m",
+            self.s, self.u, self.p[0], self.p[1], self.p[2]
+        )
+    }
+}
+
+/// What a violation is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViolationKind {
+    /// A joint angle outside its range (rad).
+    Position,
+    /// |joint velocity| above its limit (rad/s).
+    Velocity,
+    /// |joint acceleration| above its limit (rad/s²).
+    Acceleration,
+    /// |joint jerk| above its limit (rad/s³).
+    Jerk,
+    /// The tool closer to the yaw axis than the threshold (m).
+    NearYawAxis,
+    /// The arm nearer stretched or folded than the threshold (|sin(θ2 − θ1)|).
+    NearStretchedOrFolded,
+}
+
+impl ViolationKind {
+    /// Whether a uniform slow-down of the motion can cure it.
+    #[must_use]
+    pub fn cured_by_slowing(self) -> bool {
+        matches!(
+            self,
+            ViolationKind::Velocity | ViolationKind::Acceleration | ViolationKind::Jerk
+        )
+    }
+
+    fn unit(self) -> &'static str {
+        match self {
+            ViolationKind::Position => "rad",
+            ViolationKind::Velocity => "rad/s",
+            ViolationKind::Acceleration => "rad/s²",
+            ViolationKind::Jerk => "rad/s³",
+            ViolationKind::NearYawAxis => "m",
+            ViolationKind::NearStretchedOrFolded => "",
+        }
+    }
+}
+
+/// One limit broken along the motion: where it first broke and where it was worst.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Violation {
+    /// What was broken.
+    pub kind: ViolationKind,
+    /// The joint (1, 2 or 3), for joint limits.
+    pub joint: Option<u8>,
+    /// The limit: the bound crossed (position) or the largest allowed magnitude.
+    pub limit: f64,
+    /// The first sample where it broke.
+    pub first: Place,
+    /// The value there.
+    pub first_value: f64,
+    /// The sample where it was worst.
+    pub worst: Place,
+    /// The value there.
+    pub worst_value: f64,
+    /// Samples that broke it.
+    pub samples: u64,
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let unit = self.kind.unit();
+        match (self.kind, self.joint) {
+            (ViolationKind::Position, Some(j)) => write!(
+                f,
+                "theta{j} = {:.6} {unit} crosses its limit {:.6} {unit}",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::NearYawAxis, _) => write!(
+                f,
+                "tool {:.6} m from the yaw axis, nearer than the threshold {} m",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::NearStretchedOrFolded, _) => write!(
+                f,
+                "arm nearly stretched or folded: |sin(theta2 - theta1)| = {:.6} below the threshold {}",
+                self.worst_value, self.limit
+            )?,
+            (kind, j) => {
+                let name = match kind {
+                    ViolationKind::Velocity => "omega",
+                    ViolationKind::Acceleration => "alpha",
+                    _ => "jerk",
+                };
+                write!(
+                    f,
+                    "|{name}{}| = {:.6} {unit} exceeds its limit {} {unit} (by {:.1}%)",
+                    j.unwrap_or(0),
+                    self.worst_value.abs(),
+                    self.limit,
+                    100.0 * (self.worst_value.abs() / self.limit - 1.0)
+                )?
+            }
+        }
+        write!(
+            f,
+            "; worst at {}; first at {} ({} samples)",
+            self.worst, self.first, self.samples
+        )
+    }
+}
+
+/// Thresholds of "near a singularity" for the checks (larger than the hard guard at
+/// which J⁻¹ is refused).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SingularityThresholds {
+    /// The tool nearer the yaw axis than this is reported, m. Default 0.005.
+    #[serde(default = "default_radius")]
+    pub radius: f64,
+    /// |sin(θ2 − θ1)| below this is reported (arm stretched or folded). Default
+    /// 0.02 (about 1.15°).
+    #[serde(default = "default_elbow")]
+    pub elbow: f64,
+}
+
+fn default_radius() -> f64 {
+    0.005
+}
+fn default_elbow() -> f64 {
+    0.02
+}
+
+impl Default for SingularityThresholds {
+    fn default() -> Self {
+        SingularityThresholds {
+            radius: default_radius(),
+            elbow: default_elbow(),
+        }
+    }
+}
+
+/// The nearest approach to each singularity over the motion.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SingularityMargin {
+    /// Smallest distance of the tool from the yaw axis, m.
+    pub radius: f64,
+    /// Where.
+    pub radius_at: Place,
+    /// Smallest |sin(θ2 − θ1)| (0 = stretched or folded).
+    pub elbow: f64,
+    /// Where.
+    pub elbow_at: Place,
+}
+
+/// Everything the checks found over one pass of samples.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Report {
+    /// Samples checked.
+    pub samples: u64,
+    /// Time of the last sample, s.
+    pub last_t: f64,
+    /// max |θ̇| per joint, rad/s.
+    pub peak_omega: [f64; 3],
+    /// max |θ̈| per joint, rad/s².
+    pub peak_alpha: [f64; 3],
+    /// max |θ⃛| per joint, rad/s³.
+    pub peak_jerk: [f64; 3],
+    /// [min, max] of each joint angle, rad.
+    pub theta_range: [[f64; 2]; 3],
+    /// max |ṗ|, m/s.
+    pub peak_speed: f64,
+    /// max |p̈|, m/s².
+    pub peak_acceleration: f64,
+    /// Nearest approach to the singularities.
+    pub singularity: SingularityMargin,
+    /// max |FK(q) − C(u)| over the samples, m: the round-trip check of IK.
+    pub max_position_error: f64,
+    /// max | |ṗ| − ṡ | over the samples, m/s: the speed along the path is the
+    /// profile's.
+    pub max_speed_error: f64,
+    /// Every limit broken, in the order first broken.
+    pub violations: Vec<Violation>,
+}
+
+/// Accumulates a [`Report`] sample by sample, in constant memory.
+#[derive(Debug)]
+pub struct Checker {
+    arm: Arm,
+    limits: JointLimits,
+    thresholds: SingularityThresholds,
+    report: Report,
+    // Index into report.violations per (kind, joint) slot, or usize::MAX.
+    slots: [usize; 14],
+}
+
+impl Checker {
+    /// A checker for `arm`'s limits with the given singularity thresholds.
+    #[must_use]
+    pub fn new(arm: &Arm, thresholds: SingularityThresholds) -> Checker {
+        let far = Place {
+            t: f64::NAN,
+            s: f64::NAN,
+            u: f64::NAN,
+            p: [f64::NAN; 3],
+        };
+        Checker {
+            arm: arm.clone(),
+            limits: arm.limits.clone(),
+            thresholds,
+            report: Report {
+                samples: 0,
+                last_t: 0.0,
+                peak_omega: [0.0; 3],
+                peak_alpha: [0.0; 3],
+                peak_jerk: [0.0; 3],
+                theta_range: [[f64::INFINITY, f64::NEG_INFINITY]; 3],
+                peak_speed: 0.0,
+                peak_acceleration: 0.0,
+                singularity: SingularityMargin {
+                    radius: f64::INFINITY,
+                    radius_at: far,
+                    elbow: f64::INFINITY,
+                    elbow_at: far,
+                },
+                max_position_error: 0.0,
+                max_speed_error: 0.0,
+                violations: Vec::new(),
+            },
+            slots: [usize::MAX; 14],
+        }
+    }
+
+    /// Checks one sample; `path_speed` is the profile's ṡ at it (m/s).
+    pub fn observe(&mut self, sample: &Sample, path_speed: f64) {
+        let r = &mut self.report;
+        r.samples += 1;
+        r.last_t = sample.t;
+        let js = &sample.joints;
+        for i in 0..3 {
+            let (q, w, a, j) = (js.q[i], js.qd[i], js.qdd[i], js.qddd[i]);
+            r.peak_omega[i] = r.peak_omega[i].max(w.abs());
+            r.peak_alpha[i] = r.peak_alpha[i].max(a.abs());
+            r.peak_jerk[i] = r.peak_jerk[i].max(j.abs());
+            r.theta_range[i][0] = r.theta_range[i][0].min(q);
+            r.theta_range[i][1] = r.theta_range[i][1].max(q);
+        }
+        let speed = sample.cart.v.norm();
+        r.peak_speed = r.peak_speed.max(speed);
+        r.peak_acceleration = r.peak_acceleration.max(sample.cart.a.norm());
+        r.max_speed_error = r.max_speed_error.max((speed - path_speed.abs()).abs());
+        let err = (self.arm.forward(&js.q) - sample.cart.p).norm();
+        r.max_position_error = r.max_position_error.max(err);
+        let sing = self.arm.singularity(&js.q);
+        if sing.radius < r.singularity.radius {
+            r.singularity.radius = sing.radius;
+            r.singularity.radius_at = Place::of(sample);
+        }
+        if sing.elbow < r.singularity.elbow {
+            r.singularity.elbow = sing.elbow;
+            r.singularity.elbow_at = Place::of(sample);
+        }
+
+        for i in 0..3 {
+            let joint = Some(i as u8 + 1);
+            if let Some([lo, hi]) = self.limits.position[i] {
+                let q = js.q[i];
+                if q < lo {
+                    self.record(i, ViolationKind::Position, joint, lo, q, lo - q, sample);
+                } else if q > hi {
+                    self.record(i, ViolationKind::Position, joint, hi, q, q - hi, sample);
+                }
+            }
+            let checks = [
+                (
+                    3 + i,
+                    ViolationKind::Velocity,
+                    self.limits.velocity[i],
+                    js.qd[i],
+                ),
+                (
+                    6 + i,
+                    ViolationKind::Acceleration,
+                    self.limits.acceleration[i],
+                    js.qdd[i],
+                ),
+                (9 + i, ViolationKind::Jerk, self.limits.jerk[i], js.qddd[i]),
+            ];
+            for (slot, kind, limit, value) in checks {
+                if let Some(max) = limit
+                    && value.abs() > max
+                {
+                    self.record(slot, kind, joint, max, value, value.abs() - max, sample);
+                }
+            }
+        }
+        if sing.radius < self.thresholds.radius {
+            let th = self.thresholds.radius;
+            self.record(
+                12,
+                ViolationKind::NearYawAxis,
+                None,
+                th,
+                sing.radius,
+                th - sing.radius,
+                sample,
+            );
+        }
+        if sing.elbow < self.thresholds.elbow {
+            let th = self.thresholds.elbow;
+            self.record(
+                13,
+                ViolationKind::NearStretchedOrFolded,
+                None,
+                th,
+                sing.elbow,
+                th - sing.elbow,
+                sample,
+            );
+        }
+    }
+
+    /// Records a broken limit; `excess` ranks how bad it is (larger is worse).
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &mut self,
+        slot: usize,
+        kind: ViolationKind,
+        joint: Option<u8>,
+        limit: f64,
+        value: f64,
+        excess: f64,
+        sample: &Sample,
+    ) {
+        let place = Place::of(sample);
+        let idx = self.slots[slot];
+        if idx == usize::MAX {
+            self.slots[slot] = self.report.violations.len();
+            self.report.violations.push(Violation {
+                kind,
+                joint,
+                limit,
+                first: place,
+                first_value: value,
+                worst: place,
+                worst_value: value,
+                samples: 1,
+            });
+            return;
+        }
+        let v = &mut self.report.violations[idx];
+        v.samples += 1;
+        let worst_excess = match kind {
+            ViolationKind::Position => (v.worst_value - v.limit).abs(),
+            ViolationKind::NearYawAxis | ViolationKind::NearStretchedOrFolded => {
+                v.limit - v.worst_value
+            }
+            _ => v.worst_value.abs() - v.limit,
+        };
+        if excess > worst_excess {
+            v.worst = place;
+            v.worst_value = value;
+            // A position limit can be crossed on either side: keep the bound crossed.
+            v.limit = limit;
+        }
+    }
+
+    /// The report so far.
+    #[must_use]
+    pub fn report(&self) -> &Report {
+        &self.report
+    }
+
+    /// The finished report.
+    #[must_use]
+    pub fn finish(self) -> Report {
+        self.report
+    }
+}
+
+impl Report {
+    /// The uniform time scale factor (≤ 1) that brings every velocity, acceleration and
+    /// jerk peak within `limits`, given that slowing by λ scales them by λ, λ², λ³.
+    /// 1 when every peak is already within its limit.
+    #[must_use]
+    pub fn fit_factor(&self, limits: &JointLimits) -> f64 {
+        let mut f: f64 = 1.0;
+        for i in 0..3 {
+            if let Some(m) = limits.velocity[i]
+                && self.peak_omega[i] > m
+            {
+                f = f.min(m / self.peak_omega[i]);
+            }
+            if let Some(m) = limits.acceleration[i]
+                && self.peak_alpha[i] > m
+            {
+                f = f.min((m / self.peak_alpha[i]).sqrt());
+            }
+            if let Some(m) = limits.jerk[i]
+                && self.peak_jerk[i] > m
+            {
+                f = f.min((m / self.peak_jerk[i]).cbrt());
+            }
+        }
+        f
+    }
+}

@@ -1,0 +1,213 @@
+//! The summary of a planning run, for people (Display) and programs (JSON).
+
+use serde::Serialize;
+
+use super::{Outcome, Place, Trajectory, Violation};
+
+/// Peak and limit of one joint quantity.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct JointSummary {
+    /// Largest magnitude over the samples.
+    pub peak: f64,
+    /// The limit, if any.
+    pub limit: Option<f64>,
+    /// limit − peak (negative: over the limit), if limited.
+    pub margin: Option<f64>,
+}
+
+/// The nearest approach to each singularity.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MarginSummary {
+    /// Smallest distance of the tool from the yaw axis, m.
+    pub radius: f64,
+    /// Where.
+    pub radius_at: Place,
+    /// Smallest |sin(θ2 − θ1)| (0 = stretched or folded).
+    pub elbow: f64,
+    /// Where.
+    pub elbow_at: Place,
+}
+
+/// What a run did and found: the object `check --json` prints.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Path type, e.g. "helix".
+    pub path_type: &'static str,
+    /// Continuity class of the path.
+    pub continuity: &'static str,
+    /// Profile type, e.g. "s-curve".
+    pub profile_type: &'static str,
+    /// Path length, m.
+    pub length: f64,
+    /// Duration, s.
+    pub duration: f64,
+    /// Samples checked.
+    pub samples: u64,
+    /// Sampling rate, Hz.
+    pub rate: f64,
+    /// Time scale of the motion (1 = the profile as given).
+    pub time_scale: f64,
+    /// The scale chosen by fitting to the joint limits (present only when fitting).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit_scale: Option<f64>,
+    /// max |θ̇| per joint, rad/s.
+    pub peak_omega: [f64; 3],
+    /// max |θ̈| per joint, rad/s².
+    pub peak_alpha: [f64; 3],
+    /// max |θ⃛| per joint, rad/s³.
+    pub peak_jerk: [f64; 3],
+    /// Velocity peaks against limits, per joint.
+    pub omega: [JointSummary; 3],
+    /// Acceleration peaks against limits, per joint.
+    pub alpha: [JointSummary; 3],
+    /// Jerk peaks against limits, per joint.
+    pub jerk: [JointSummary; 3],
+    /// [min, max] of each joint angle, rad.
+    pub theta_range: [[f64; 2]; 3],
+    /// max |ṗ|, m/s.
+    pub peak_speed: f64,
+    /// max |p̈|, m/s².
+    pub peak_acceleration: f64,
+    /// max |FK(q) − C(u)|, m.
+    pub max_position_error: f64,
+    /// max | |ṗ| − ṡ |, m/s.
+    pub max_speed_error: f64,
+    /// Smallest singularity margin: the smaller of the distance from the yaw axis
+    /// (m) and |sin(θ2 − θ1)| is in `singularity`; this is their minimum as numbers.
+    pub singularity_margin: f64,
+    /// The nearest approach to each singularity.
+    pub singularity: MarginSummary,
+    /// Every limit broken.
+    pub violations: Vec<Violation>,
+}
+
+fn joint(peak: f64, limit: Option<f64>) -> JointSummary {
+    JointSummary {
+        peak,
+        limit,
+        margin: limit.map(|l| l - peak),
+    }
+}
+
+impl Summary {
+    /// The summary of `outcome`, a run of `trajectory` at `rate` Hz; `fitted` says
+    /// whether the time scale came from fitting.
+    #[must_use]
+    pub fn new(trajectory: &Trajectory, outcome: &Outcome, rate: f64, fitted: bool) -> Summary {
+        let r = &outcome.report;
+        let l = trajectory.limits();
+        let per = |peaks: [f64; 3], lim: [Option<f64>; 3]| {
+            [
+                joint(peaks[0], lim[0]),
+                joint(peaks[1], lim[1]),
+                joint(peaks[2], lim[2]),
+            ]
+        };
+        Summary {
+            path_type: trajectory.path().kind(),
+            continuity: trajectory.path().continuity().as_str(),
+            profile_type: trajectory.profile().kind(),
+            length: outcome.length,
+            duration: outcome.duration,
+            samples: outcome.samples,
+            rate,
+            time_scale: outcome.time_scale,
+            fit_scale: fitted.then_some(outcome.time_scale),
+            peak_omega: r.peak_omega,
+            peak_alpha: r.peak_alpha,
+            peak_jerk: r.peak_jerk,
+            omega: per(r.peak_omega, l.velocity),
+            alpha: per(r.peak_alpha, l.acceleration),
+            jerk: per(r.peak_jerk, l.jerk),
+            theta_range: r.theta_range,
+            peak_speed: r.peak_speed,
+            peak_acceleration: r.peak_acceleration,
+            max_position_error: r.max_position_error,
+            max_speed_error: r.max_speed_error,
+            singularity_margin: r.singularity.radius.min(r.singularity.elbow),
+            singularity: MarginSummary {
+                radius: r.singularity.radius,
+                radius_at: r.singularity.radius_at,
+                elbow: r.singularity.elbow,
+                elbow_at: r.singularity.elbow_at,
+            },
+            violations: r.violations.clone(),
+        }
+    }
+
+    /// The summary as one JSON object (non-finite numbers become `null`).
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+}
+
+impl std::fmt::Display for Summary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "path        {} ({}), length {:.6} m",
+            self.path_type, self.continuity, self.length
+        )?;
+        write!(
+            f,
+            "profile     {}, duration {:.6} s",
+            self.profile_type, self.duration
+        )?;
+        match self.fit_scale {
+            Some(s) if s < 1.0 => {
+                writeln!(f, " (slowed to fit the joint limits: time scale {s:.6})")?
+            }
+            Some(_) => writeln!(f, " (already within the joint limits: time scale 1)")?,
+            None => writeln!(f)?,
+        }
+        writeln!(f, "samples     {} at {} Hz", self.samples, self.rate)?;
+        writeln!(
+            f,
+            "tool        peak speed {:.6} m/s, peak acceleration {:.6} m/s²",
+            self.peak_speed, self.peak_acceleration
+        )?;
+        writeln!(
+            f,
+            "joint       peak |omega| rad/s     peak |alpha| rad/s²     peak |jerk| rad/s³     range rad"
+        )?;
+        for i in 0..3 {
+            let cell = |j: &JointSummary| match (j.limit, j.margin) {
+                (Some(l), Some(m)) => format!("{:.4} / {} ({:+.4})", j.peak, l, m),
+                _ => format!("{:.4}", j.peak),
+            };
+            writeln!(
+                f,
+                "theta{}      {:<24}{:<24}{:<23}[{:.4}, {:.4}]",
+                i + 1,
+                cell(&self.omega[i]),
+                cell(&self.alpha[i]),
+                cell(&self.jerk[i]),
+                self.theta_range[i][0],
+                self.theta_range[i][1]
+            )?;
+        }
+        writeln!(
+            f,
+            "singularity nearest the yaw axis {:.6} m (at t = {:.4} s); smallest |sin(theta2 - theta1)| {:.6} (at t = {:.4} s)",
+            self.singularity.radius,
+            self.singularity.radius_at.t,
+            self.singularity.elbow,
+            self.singularity.elbow_at.t
+        )?;
+        writeln!(
+            f,
+            "checks      max |FK(q) - C(u)| = {:.3e} m, max ||v| - s'| = {:.3e} m/s",
+            self.max_position_error, self.max_speed_error
+        )?;
+        if self.violations.is_empty() {
+            write!(f, "violations  none")
+        } else {
+            write!(f, "violations  {}", self.violations.len())?;
+            for v in &self.violations {
+                write!(f, "\n  - {v}")?;
+            }
+            Ok(())
+        }
+    }
+}

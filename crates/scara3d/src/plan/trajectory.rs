@@ -1,0 +1,405 @@
+//! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
+
+use crate::kinematics::{Arm, Branch, JointLimits, SingularityGuard};
+use crate::math::{CartesianState, Vec3};
+use crate::path::{ArcCursor, Path};
+use crate::profile::Profile;
+
+use super::{Place, PlanError, Sample};
+
+/// Largest heading change allowed between neighbouring nodes of the θ3 reference
+/// table, rad. Beyond it the table is refined; it bounds how far the interpolated
+/// reference can be from the true heading (a quarter of it), far below the π that
+/// would make the unwrapping pick the wrong turn.
+const MAX_HEADING_STEP: f64 = std::f64::consts::FRAC_PI_4;
+
+/// Nodes of the θ3 reference table: first try, and the most it may grow to.
+const HEADING_NODES_MIN: usize = 1025;
+const HEADING_NODES_MAX: usize = 1 << 20;
+
+/// Below this |C'(u)| (m per unit of u, relative to the path length) the path
+/// parameter is stationary (a cusp of the parametrisation) and u̇ = ṡ/|C'| is undefined.
+const MIN_PARAMETER_SPEED: f64 = 1e-12;
+
+/// A planned motion: an arm, a branch, a path with its arc-length table, a profile on
+/// that length, and a uniform time scale. Evaluating it at a time is pure: the same
+/// t always gives the same sample, whether reached in sequence or directly.
+#[derive(Debug)]
+pub struct Trajectory {
+    arm: Arm,
+    branch: Branch,
+    path: Path,
+    profile: Box<dyn Profile>,
+    guard: SingularityGuard,
+    /// Time scale λ ∈ (0, 1]: this trajectory runs the profile as s(λ t).
+    scale: f64,
+    /// θ3 reference at uniformly spaced s, unwrapped and shifted by the chosen 2π turn.
+    heading: Vec<f64>,
+}
+
+impl Trajectory {
+    /// Joins an arm (with its limits), the IK branch to keep, a path and a profile
+    /// whose length must be the path's. Builds the heading reference over the whole
+    /// path, which also proves that every point of it is reachable on `branch`:
+    /// otherwise the error names the first place where it leaves the workspace.
+    pub fn new(
+        arm: Arm,
+        branch: Branch,
+        path: Path,
+        profile: Box<dyn Profile>,
+        guard: SingularityGuard,
+    ) -> Result<Trajectory, PlanError> {
+        let (l, lp) = (path.length(), profile.length());
+        if (l - lp).abs() > 1e-9 * l.max(1.0) {
+            return Err(PlanError::LengthMismatch {
+                path: l,
+                profile: lp,
+            });
+        }
+        let heading = heading_table(&arm, branch, &path)?;
+        Ok(Trajectory {
+            arm,
+            branch,
+            path,
+            profile,
+            guard,
+            scale: 1.0,
+            heading,
+        })
+    }
+
+    /// The same motion run uniformly slower (`scale` < 1) or faster: s(t) becomes
+    /// s(scale·t), so joint velocities scale by `scale`, accelerations by scale² and
+    /// jerks by scale³, and the duration by 1/scale. `scale` must be in (0, 1e6].
+    pub fn with_time_scale(mut self, scale: f64) -> Result<Trajectory, PlanError> {
+        if !(scale.is_finite() && scale > 0.0 && scale <= 1e6) {
+            return Err(PlanError::InvalidTimeScale { value: scale });
+        }
+        self.scale = scale;
+        Ok(self)
+    }
+
+    /// The arm.
+    #[must_use]
+    pub fn arm(&self) -> &Arm {
+        &self.arm
+    }
+    /// The IK branch kept along the motion.
+    #[must_use]
+    pub fn branch(&self) -> Branch {
+        self.branch
+    }
+    /// The path.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+    /// The profile (before time scaling).
+    #[must_use]
+    pub fn profile(&self) -> &dyn Profile {
+        self.profile.as_ref()
+    }
+    /// The time scale λ: the profile runs as s(λ t).
+    #[must_use]
+    pub fn time_scale(&self) -> f64 {
+        self.scale
+    }
+    /// The joint limits checked along the motion.
+    #[must_use]
+    pub fn limits(&self) -> &JointLimits {
+        &self.arm.limits
+    }
+    /// Path length L, m.
+    #[must_use]
+    pub fn length(&self) -> f64 {
+        self.path.length()
+    }
+    /// Duration T / λ, s.
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.profile.duration() / self.scale
+    }
+
+    /// A sequential evaluator: samples taken in increasing time reuse the previous
+    /// arc-length inversion, so each costs O(1).
+    #[must_use]
+    pub fn sampler(&self) -> Sampler<'_> {
+        Sampler {
+            traj: self,
+            cursor: self.path.cursor(),
+        }
+    }
+
+    /// The sample at time `t` (s); before 0 and after the duration the motion rests
+    /// at its ends.
+    pub fn sample(&self, t: f64) -> Result<Sample, PlanError> {
+        self.sampler().at(t)
+    }
+
+    /// The number of samples at `rate` Hz: times i/rate for i = 0, 1, … up to the
+    /// first at or after the duration (the last one is the rest state at the end).
+    pub fn sample_count(&self, rate: f64) -> Result<u64, PlanError> {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(PlanError::InvalidRate { value: rate });
+        }
+        let steps = (self.duration() * rate * (1.0 - 1e-12)).ceil();
+        if !(steps.is_finite() && steps < 1e15) {
+            return Err(PlanError::TooManySamples {
+                samples: f64::INFINITY,
+                limit: u64::MAX,
+                rate,
+                duration: self.duration(),
+            });
+        }
+        Ok(steps as u64 + 1)
+    }
+
+    /// The samples at `rate` Hz, as a stream (constant memory).
+    pub fn samples(&self, rate: f64) -> Result<Samples<'_>, PlanError> {
+        let count = self.sample_count(rate)?;
+        Ok(Samples {
+            sampler: self.sampler(),
+            rate,
+            next: 0,
+            count,
+        })
+    }
+
+    /// θ3 reference at arc length s (linear interpolation in the heading table).
+    #[inline]
+    fn heading_at(&self, s: f64) -> f64 {
+        let n = self.heading.len() - 1;
+        let l = self.path.length();
+        if l <= 0.0 {
+            return self.heading[0];
+        }
+        let x = (s / l).clamp(0.0, 1.0) * n as f64;
+        let i = (x as usize).min(n - 1);
+        let f = x - i as f64;
+        self.heading[i] + f * (self.heading[i + 1] - self.heading[i])
+    }
+}
+
+/// Builds the θ3 reference: headings at uniformly spaced s, unwrapped, refined until
+/// no step exceeds [`MAX_HEADING_STEP`], shifted by the 2π turn that fits the θ3 limit.
+fn heading_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<f64>, PlanError> {
+    // Reachability and heading only: limits are checked per sample, not here.
+    let free = Arm {
+        limits: JointLimits::default(),
+        ..arm.clone()
+    };
+    let l = path.length();
+    let mut nodes = HEADING_NODES_MIN;
+    loop {
+        let mut table = Vec::with_capacity(nodes);
+        let mut cursor = path.cursor();
+        let mut prev = 0.0;
+        let mut worst_step = (0.0f64, 0.0f64);
+        for k in 0..nodes {
+            let s = if nodes > 1 {
+                l * k as f64 / (nodes - 1) as f64
+            } else {
+                0.0
+            };
+            let loc = path.locate(s, &mut cursor);
+            let q = free
+                .inverse(&loc.point.p, branch)
+                .map_err(|e| PlanError::Kinematics {
+                    place: Place::new(f64::NAN, s, loc.u, &loc.point.p),
+                    source: e,
+                })?;
+            let h = if k == 0 {
+                q.z
+            } else {
+                let h = unwrap_near(q.z, prev);
+                if (h - prev).abs() > worst_step.0 {
+                    worst_step = ((h - prev).abs(), s);
+                }
+                h
+            };
+            table.push(h);
+            prev = h;
+        }
+        if worst_step.0 <= MAX_HEADING_STEP {
+            shift_into_limits(&mut table, arm.limits.position[2]);
+            return Ok(table);
+        }
+        if nodes >= HEADING_NODES_MAX {
+            return Err(PlanError::HeadingJump {
+                s: worst_step.1,
+                jump: worst_step.0,
+            });
+        }
+        nodes = (nodes - 1) * 4 + 1;
+        if nodes > HEADING_NODES_MAX {
+            nodes = HEADING_NODES_MAX;
+        }
+    }
+}
+
+/// `angle` shifted by the multiple of 2π that brings it nearest to `near`.
+#[inline]
+pub(crate) fn unwrap_near(angle: f64, near: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    angle + ((near - angle) / tau).round() * tau
+}
+
+/// Shifts the whole heading table by the 2π turn (nearest to none) that puts its range
+/// inside `limit`, when one exists; otherwise leaves it (the per-sample check then
+/// reports the violation).
+fn shift_into_limits(table: &mut [f64], limit: Option<[f64; 2]>) {
+    let Some([lo, hi]) = limit else { return };
+    let min = table.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = table.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let tau = std::f64::consts::TAU;
+    let fits = |k: f64| min + k * tau >= lo - 1e-12 && max + k * tau <= hi + 1e-12;
+    for k in [0.0, 1.0, -1.0, 2.0, -2.0, 3.0, -3.0] {
+        if fits(k) {
+            if k != 0.0 {
+                for h in table.iter_mut() {
+                    *h += k * tau;
+                }
+            }
+            return;
+        }
+    }
+}
+
+/// Sequential evaluation of a [`Trajectory`] (see [`Trajectory::sampler`]).
+#[derive(Debug)]
+pub struct Sampler<'a> {
+    traj: &'a Trajectory,
+    cursor: ArcCursor,
+}
+
+impl Sampler<'_> {
+    /// The sample at time `t`, s.
+    ///
+    /// With λ the time scale and g(u) = |C'(u)|, g' = C'·C''/g and
+    /// g'' = (|C''|² + C'·C''')/g − g'²/g (derivatives of the arc-length rate), the
+    /// chain rule on s = σ(u), σ' = g gives ṡ = g u̇, s̈ = g' u̇² + g ü and
+    /// s⃛ = g'' u̇³ + 3 g' u̇ ü + g u⃛, hence
+    ///
+    /// u̇ = ṡ/g,  ü = (s̈ − g' u̇²)/g,  u⃛ = (s⃛ − g'' u̇³ − 3 g' u̇ ü)/g,
+    ///
+    /// p = C, ṗ = C' u̇, p̈ = C'' u̇² + C' ü, p⃛ = C''' u̇³ + 3 C'' u̇ ü + C' u⃛
+    /// (p̈ contains the centripetal term ṡ² κ N: the paper's eq. 20 drops it), then
+    /// IK on the kept branch with θ3 unwrapped and q̇, q̈, q⃛ from the Jacobian maps.
+    pub fn at(&mut self, t: f64) -> Result<Sample, PlanError> {
+        let tr = self.traj;
+        let lambda = tr.scale;
+        let ps = tr.profile.eval(lambda * t);
+        let (v, a, j) = (
+            lambda * ps.v,
+            lambda * lambda * ps.a,
+            lambda * lambda * lambda * ps.j,
+        );
+        let loc = tr.path.locate(ps.s, &mut self.cursor);
+        let c = &loc.point;
+        let place = || Place::new(t, ps.s, loc.u, &c.p);
+        if !c.is_finite() {
+            return Err(PlanError::NonFinitePath {
+                place: place(),
+                reason: tr.path.curve().diagnose(loc.u),
+            });
+        }
+        let g = c.d1.norm();
+        if !(g > MIN_PARAMETER_SPEED * tr.path.length().max(1e-300)) {
+            if v == 0.0 && a == 0.0 && j == 0.0 {
+                // At rest on a stationary point of the parametrisation: nothing moves.
+                return rest_sample(tr, t, ps.s, loc.u, c.p, place);
+            }
+            return Err(PlanError::StationaryParameter { place: place() });
+        }
+        let g1 = c.d1.dot(&c.d2) / g;
+        let g2 = (c.d2.norm_squared() + c.d1.dot(&c.d3)) / g - g1 * g1 / g;
+        let ud = v / g;
+        let udd = (a - g1 * ud * ud) / g;
+        let uddd = (j - g2 * ud * ud * ud - 3.0 * g1 * ud * udd) / g;
+        let cart = CartesianState {
+            p: c.p,
+            v: c.d1 * ud,
+            a: c.d2 * (ud * ud) + c.d1 * udd,
+            j: c.d3 * (ud * ud * ud) + c.d2 * (3.0 * ud * udd) + c.d1 * uddd,
+        };
+        let near = tr.heading_at(ps.s);
+        let joints = tr
+            .arm
+            .inverse_state(&cart, tr.branch, near, &tr.guard)
+            .map_err(|e| PlanError::Kinematics {
+                place: place(),
+                source: e,
+            })?;
+        Ok(Sample {
+            t,
+            s: ps.s,
+            u: loc.u,
+            cart,
+            joints,
+        })
+    }
+}
+
+/// The sample of a motionless instant at p (all derivatives zero).
+fn rest_sample(
+    tr: &Trajectory,
+    t: f64,
+    s: f64,
+    u: f64,
+    p: Vec3,
+    place: impl Fn() -> Place,
+) -> Result<Sample, PlanError> {
+    let cart = CartesianState {
+        p,
+        ..CartesianState::default()
+    };
+    let joints = tr
+        .arm
+        .inverse_state(&cart, tr.branch, tr.heading_at(s), &tr.guard)
+        .map_err(|e| PlanError::Kinematics {
+            place: place(),
+            source: e,
+        })?;
+    Ok(Sample {
+        t,
+        s,
+        u,
+        cart,
+        joints,
+    })
+}
+
+/// The samples of a trajectory at a fixed rate (see [`Trajectory::samples`]).
+#[derive(Debug)]
+pub struct Samples<'a> {
+    sampler: Sampler<'a>,
+    rate: f64,
+    next: u64,
+    count: u64,
+}
+
+impl Samples<'_> {
+    /// How many samples the stream yields in all.
+    #[must_use]
+    pub fn count_total(&self) -> u64 {
+        self.count
+    }
+}
+
+impl Iterator for Samples<'_> {
+    type Item = Result<Sample, PlanError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.next >= self.count {
+            return None;
+        }
+        let t = self.next as f64 / self.rate;
+        self.next += 1;
+        Some(self.sampler.at(t))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = usize::try_from(self.count - self.next).unwrap_or(usize::MAX);
+        (left, Some(left))
+    }
+}
