@@ -12,6 +12,7 @@ mod error;
 mod helix;
 mod line;
 mod quadrature;
+mod spherical_spline;
 mod spline;
 
 pub use arc::Arc;
@@ -22,4 +23,5 @@ pub use curve::{Continuity, Curve, CurvePoint};
 pub use error::PathError;
 pub use helix::Helix;
 pub use line::Line;
+pub use spherical_spline::SphericalSpline;
 pub use spline::{CubicSpline, EndCondition, Knots};
