@@ -449,3 +449,110 @@ impl Report {
         f
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::Arm;
+    use crate::math::Vec3;
+
+    fn sample_at(arm: &Arm, t: f64, q: Vec3, qd: Vec3) -> Sample {
+        let mut s = Sample {
+            t,
+            s: t,
+            u: t,
+            ..Sample::default()
+        };
+        s.joints.q = q;
+        s.joints.qd = qd;
+        s.cart.p = arm.forward(&q);
+        s
+    }
+
+    fn limited_arm() -> Arm {
+        let mut arm = Arm::default();
+        arm.limits.velocity = [Some(1.0), None, Some(2.0)];
+        arm.limits.acceleration = [Some(4.0), None, None];
+        arm.limits.jerk = [None, Some(27.0), None];
+        arm.limits.position = [None, None, Some([-1.0, 1.0])];
+        arm
+    }
+
+    #[test]
+    fn records_first_and_worst_place_of_each_violation() {
+        let arm = limited_arm();
+        let mut c = Checker::new(&arm, SingularityThresholds::default());
+        let q = Vec3::new(0.3, -0.4, 0.2);
+        for (t, w) in [(0.0, 0.5), (1.0, 1.5), (2.0, -3.0), (3.0, 1.2), (4.0, 0.1)] {
+            c.observe(&sample_at(&arm, t, q, Vec3::new(w, 0.0, 0.0)), 0.0);
+        }
+        let r = c.finish();
+        assert_eq!(r.samples, 5);
+        assert_eq!(r.peak_omega[0], 3.0);
+        assert_eq!(r.violations.len(), 1);
+        let v = r.violations[0];
+        assert_eq!(
+            (v.kind, v.joint, v.limit),
+            (ViolationKind::Velocity, Some(1), 1.0)
+        );
+        assert_eq!((v.first.t, v.first_value), (1.0, 1.5));
+        assert_eq!((v.worst.t, v.worst_value), (2.0, -3.0));
+        assert_eq!(v.samples, 3);
+        let msg = v.to_string();
+        assert!(
+            msg.contains("omega1") && msg.contains("t = 2.000000 s"),
+            "{msg}"
+        );
+        // The position error of an exact FK sample is zero.
+        assert!(r.max_position_error < 1e-15);
+    }
+
+    #[test]
+    fn position_limit_keeps_the_bound_crossed() {
+        let arm = limited_arm();
+        let mut c = Checker::new(&arm, SingularityThresholds::default());
+        c.observe(
+            &sample_at(&arm, 0.0, Vec3::new(0.3, -0.4, 1.2), Vec3::zeros()),
+            0.0,
+        );
+        c.observe(
+            &sample_at(&arm, 1.0, Vec3::new(0.3, -0.4, -1.5), Vec3::zeros()),
+            0.0,
+        );
+        let v = c.finish().violations[0];
+        assert_eq!(v.kind, ViolationKind::Position);
+        assert_eq!((v.first_value, v.worst_value, v.limit), (1.2, -1.5, -1.0));
+    }
+
+    #[test]
+    fn singularity_nearness_is_reported_with_its_place() {
+        let arm = Arm::default();
+        let mut c = Checker::new(&arm, SingularityThresholds::default());
+        // Stretched arm: θ1 = θ2.
+        c.observe(
+            &sample_at(&arm, 0.5, Vec3::new(0.2, 0.2 + 1e-3, 0.0), Vec3::zeros()),
+            0.0,
+        );
+        let r = c.finish();
+        assert!(r.singularity.elbow < 2e-3);
+        assert_eq!(r.singularity.elbow_at.t, 0.5);
+        assert_eq!(r.violations[0].kind, ViolationKind::NearStretchedOrFolded);
+    }
+
+    /// Slowing by λ scales velocity by λ, acceleration by λ², jerk by λ³: the factor
+    /// is the smallest of limit/peak, sqrt(limit/peak), cbrt(limit/peak).
+    #[test]
+    fn fit_factor_uses_the_power_of_each_derivative() {
+        let arm = limited_arm();
+        let mut r = Checker::new(&arm, SingularityThresholds::default()).finish();
+        assert_eq!(r.fit_factor(&arm.limits), 1.0);
+        r.peak_omega = [2.0, 100.0, 1.0];
+        assert_eq!(r.fit_factor(&arm.limits), 0.5);
+        r.peak_alpha = [16.0, 0.0, 0.0];
+        assert_eq!(r.fit_factor(&arm.limits), 0.5);
+        r.peak_alpha = [25.0, 0.0, 0.0];
+        assert!((r.fit_factor(&arm.limits) - 0.4).abs() < 1e-15);
+        r.peak_jerk = [0.0, 27.0 * 1000.0, 0.0];
+        assert!((r.fit_factor(&arm.limits) - 0.1).abs() < 1e-15);
+    }
+}
