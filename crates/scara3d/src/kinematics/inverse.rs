@@ -84,6 +84,8 @@ struct RawIk {
     q: Joints,
     s3: f64,
     c3: f64,
+    /// Signed radius of the tool from the yaw axis, ±ρ (exactly 0 on the axis), m.
+    r: f64,
 }
 
 fn check_point(p: &Vec3) -> Result<(), KinematicsError> {
@@ -104,21 +106,22 @@ impl Arm {
         let dy = p.y - self.base.y;
         let dz = p.z - self.base.z - self.tool.d_z;
         let rho = dx.hypot(dy);
-        let (theta3, s3, c3, w) = if rho > 0.0 {
+        let (theta3, s3, c3, r) = if rho > 0.0 {
             let t = dx.atan2(dy);
             match branch.reach {
-                Reach::Front => (t, dx / rho, dy / rho, rho - self.tool.d_r),
+                Reach::Front => (t, dx / rho, dy / rho, rho),
                 Reach::Back => (
                     if t <= 0.0 { t + PI } else { t - PI },
                     -dx / rho,
                     -dy / rho,
-                    -rho - self.tool.d_r,
+                    -rho,
                 ),
             }
         } else {
             let (s, c) = on_axis.sin_cos();
-            (on_axis, s, c, -self.tool.d_r)
+            (on_axis, s, c, 0.0)
         };
+        let w = r - self.tool.d_r;
         // Planar two-link problem in the arm plane: L1 (C1, S1) + L2 (C2, S2) = (w, dz).
         let dist = w.hypot(dz);
         let outer = l1 + l2;
@@ -157,6 +160,7 @@ impl Arm {
             q: Joints::new(theta1, theta2, theta3),
             s3,
             c3,
+            r,
         })
     }
 
@@ -272,7 +276,10 @@ impl Arm {
         q.z += TAU * ((theta3_near - q.z) / TAU).round();
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
-        let t = Trig::from_parts(self, s1, c1, s2, c2, raw.s3, raw.c3);
+        let mut t = Trig::from_parts(self, s1, c1, s2, c2, raw.s3, raw.c3);
+        // The radius from the input (±ρ) rather than from the angles: exactly 0 on the
+        // axis, and J⁻¹'s third row is then (C3, −S3, 0)/(±ρ) with ρ as measured.
+        t.r = raw.r;
         guard.check_raw(t.r.abs(), t.d.abs(), t.cd)?;
         let ji = jinv_from(self, &t);
         let qd = ji * cart.v;
