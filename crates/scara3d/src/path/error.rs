@@ -268,3 +268,25 @@ pub(crate) fn check_finite(field: &str, v: f64, unit: &str) -> Result<f64, PathE
         ))
     }
 }
+
+impl From<super::parametric::ParametricError> for PathError {
+    fn from(e: super::parametric::ParametricError) -> PathError {
+        use super::parametric::ParametricError as P;
+        match e {
+            P::Formula { field, source } => PathError::Formula {
+                field: field.into(),
+                message: source.to_string(),
+            },
+            P::Domain { field, t0, t1 } => PathError::BadDomain {
+                field: field.into(),
+                u0: t0,
+                u1: t1,
+            },
+            P::NonFinite { field, value } => PathError::invalid(
+                field,
+                fmt_point(&value),
+                "every coordinate must be a finite number (m)",
+            ),
+        }
+    }
+}

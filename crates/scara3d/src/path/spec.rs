@@ -1,0 +1,666 @@
+//! The job file's `[path]` table.
+//!
+//! One flat table with a `type` key; each type takes its own keys (below, with units).
+//! Unknown keys are rejected by the TOML reader with the key, its line and column;
+//! keys that exist but belong to another type are rejected with the list of keys the
+//! type takes. Angles are radians; a key ending in `_deg` gives the same angle in
+//! degrees (giving both is an error). Every table also takes an optional
+//! `tolerance` (relative arc-length tolerance, default 1e-10) at the top level.
+//!
+//! ```toml
+//! [path]
+//! type = "line"                    # from = [x, y, z], to = [x, y, z]   (m)
+//!
+//! type = "arc"                     # through = [p0, p1, p2]: from p0 via p1 to p2
+//! type = "arc"                     # center, normal, start (m), angle (rad) or angle_deg:
+//!                                  # positive = counter-clockwise about normal
+//!
+//! type = "helix"                   # center (axis point at the start height, m), radius (m),
+//!                                  # pitch (m per turn), turns, start_angle (rad, default 0)
+//!                                  # or start_angle_deg, axis (default [0, 0, 1])
+//!
+//! type = "parametric"              # x, y, z = "formula in t" (m), t = [t0, t1]
+//! type = "spherical"               # center (m), rho (m), phi, theta (rad) = "formula in t",
+//!                                  # t = [t0, t1]; x = cx + ρ cos θ cos φ, y = cy + ρ cos θ sin φ,
+//!                                  # z = cz + ρ sin θ (θ = elevation)
+//!
+//! type = "bezier"                  # points = [p0, …, pn] (n ≥ 1), u_end (default 1; > 1 extrapolates)
+//!
+//! type = "spline"                  # points (≥ 2), knots = "uniform" | "chord" (default) |
+//! type = "bezier-spline"           # "centripetal", end = "natural" (default) | "clamped"
+//!                                  # with start_tangent, end_tangent (dC/du, u over the
+//!                                  # total chord length: a unit vector ≈ unit speed)
+//! type = "spherical-spline"        # center, points, knots, end (+ tangents) as above
+//!
+//! type = "composite"               # [[path.segments]] tables, each a path of any type
+//! ```
+
+use serde::Deserialize;
+
+use super::arc::Arc;
+use super::arclength::{DEFAULT_TOLERANCE, Path};
+use super::bezier::Bezier;
+use super::bezier_spline::BezierSpline;
+use super::composite::Composite;
+use super::curve::Curve;
+use super::error::PathError;
+use super::helix::Helix;
+use super::line::Line;
+use super::parametric::Parametric;
+use super::spherical::Spherical;
+use super::spherical_spline::SphericalSpline;
+use super::spline::{CubicSpline, EndCondition, Knots};
+use crate::math::Vec3;
+
+/// The `[path]` table as written (before validation). Every key but `type` is
+/// optional here; [`PathSpec::build`] checks which keys the type needs and allows.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathSpec {
+    /// The path type: `line`, `arc`, `helix`, `parametric`, `spherical`, `bezier`,
+    /// `spline`, `spherical-spline`, `bezier-spline` or `composite`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Relative arc-length tolerance (top-level table only), default 1e-10.
+    pub tolerance: Option<f64>,
+    /// line: start point, m.
+    pub from: Option<[f64; 3]>,
+    /// line: end point, m.
+    pub to: Option<[f64; 3]>,
+    /// arc: three points, start, via, end, m.
+    pub through: Option<Vec<[f64; 3]>>,
+    /// arc, helix, spherical, spherical-spline: centre, m.
+    pub center: Option<[f64; 3]>,
+    /// arc: plane normal (any length).
+    pub normal: Option<[f64; 3]>,
+    /// arc: start point, m.
+    pub start: Option<[f64; 3]>,
+    /// arc: swept angle, rad (positive = counter-clockwise about `normal`).
+    pub angle: Option<f64>,
+    /// arc: swept angle, degrees.
+    pub angle_deg: Option<f64>,
+    /// helix: radius, m.
+    pub radius: Option<f64>,
+    /// helix: rise per turn, m.
+    pub pitch: Option<f64>,
+    /// helix: number of turns (> 0).
+    pub turns: Option<f64>,
+    /// helix: start angle, rad (from the frame's e1, +x for the default axis).
+    pub start_angle: Option<f64>,
+    /// helix: start angle, degrees.
+    pub start_angle_deg: Option<f64>,
+    /// helix: axis direction, default `[0, 0, 1]`.
+    pub axis: Option<[f64; 3]>,
+    /// parametric: x(t) formula, m.
+    pub x: Option<String>,
+    /// parametric: y(t) formula, m.
+    pub y: Option<String>,
+    /// parametric: z(t) formula, m.
+    pub z: Option<String>,
+    /// parametric, spherical: parameter domain `[t0, t1]`.
+    pub t: Option<[f64; 2]>,
+    /// spherical: ρ(t) formula, m.
+    pub rho: Option<String>,
+    /// spherical: φ(t) formula (azimuth from +x toward +y), rad.
+    pub phi: Option<String>,
+    /// spherical: θ(t) formula (elevation), rad.
+    pub theta: Option<String>,
+    /// bezier: control points; splines: waypoints; m.
+    pub points: Option<Vec<[f64; 3]>>,
+    /// bezier: end of the domain (default 1; > 1 extrapolates).
+    pub u_end: Option<f64>,
+    /// splines: `"uniform"`, `"chord"` (default) or `"centripetal"`.
+    pub knots: Option<String>,
+    /// splines: `"natural"` (default) or `"clamped"`.
+    pub end: Option<String>,
+    /// splines, clamped: dC/du at the first waypoint.
+    pub start_tangent: Option<[f64; 3]>,
+    /// splines, clamped: dC/du at the last waypoint.
+    pub end_tangent: Option<[f64; 3]>,
+    /// composite: the segments, in order.
+    pub segments: Option<Vec<PathSpec>>,
+}
+
+/// The keys each type takes (besides `type` and `tolerance`).
+fn allowed(kind: &str) -> Option<&'static [&'static str]> {
+    Some(match kind {
+        "line" => &["from", "to"],
+        "arc" => &["through", "center", "normal", "start", "angle", "angle_deg"],
+        "helix" => &[
+            "center",
+            "radius",
+            "pitch",
+            "turns",
+            "start_angle",
+            "start_angle_deg",
+            "axis",
+        ],
+        "parametric" => &["x", "y", "z", "t"],
+        "spherical" => &["center", "rho", "phi", "theta", "t"],
+        "bezier" => &["points", "u_end"],
+        "spline" | "bezier-spline" => &["points", "knots", "end", "start_tangent", "end_tangent"],
+        "spherical-spline" => &[
+            "center",
+            "points",
+            "knots",
+            "end",
+            "start_tangent",
+            "end_tangent",
+        ],
+        "composite" => &["segments"],
+        _ => return None,
+    })
+}
+
+fn v3(a: [f64; 3]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
+impl PathSpec {
+    /// The keys that are set, in declaration order (without `type`).
+    fn set_keys(&self) -> Vec<&'static str> {
+        let mut k = Vec::new();
+        let mut add = |name: &'static str, set: bool| {
+            if set {
+                k.push(name);
+            }
+        };
+        add("tolerance", self.tolerance.is_some());
+        add("from", self.from.is_some());
+        add("to", self.to.is_some());
+        add("through", self.through.is_some());
+        add("center", self.center.is_some());
+        add("normal", self.normal.is_some());
+        add("start", self.start.is_some());
+        add("angle", self.angle.is_some());
+        add("angle_deg", self.angle_deg.is_some());
+        add("radius", self.radius.is_some());
+        add("pitch", self.pitch.is_some());
+        add("turns", self.turns.is_some());
+        add("start_angle", self.start_angle.is_some());
+        add("start_angle_deg", self.start_angle_deg.is_some());
+        add("axis", self.axis.is_some());
+        add("x", self.x.is_some());
+        add("y", self.y.is_some());
+        add("z", self.z.is_some());
+        add("t", self.t.is_some());
+        add("rho", self.rho.is_some());
+        add("phi", self.phi.is_some());
+        add("theta", self.theta.is_some());
+        add("points", self.points.is_some());
+        add("u_end", self.u_end.is_some());
+        add("knots", self.knots.is_some());
+        add("end", self.end.is_some());
+        add("start_tangent", self.start_tangent.is_some());
+        add("end_tangent", self.end_tangent.is_some());
+        add("segments", self.segments.is_some());
+        k
+    }
+
+    /// Validates the table and builds the path with its arc-length table (tolerance
+    /// from `tolerance`, default [`DEFAULT_TOLERANCE`]).
+    ///
+    /// # Errors
+    /// Any [`PathError`], naming the field as `path.<key>` (or
+    /// `path.segments[i].<key>`).
+    pub fn build(&self) -> Result<Path, PathError> {
+        let curve = self.build_curve()?;
+        let tol = self.tolerance.unwrap_or(DEFAULT_TOLERANCE);
+        Path::new(curve, tol).map_err(|e| e.prefixed("path."))
+    }
+
+    /// Validates the table and builds the curve only (no arc-length table).
+    ///
+    /// # Errors
+    /// Any [`PathError`], naming the field as `path.<key>`.
+    pub fn build_curve(&self) -> Result<Box<dyn Curve>, PathError> {
+        if let Some(t) = self.tolerance
+            && !(t >= 1e-14 && t <= 0.1)
+        {
+            return Err(PathError::BadTolerance {
+                field: "path.tolerance".into(),
+                value: t,
+            });
+        }
+        self.curve_at("path.", true)
+    }
+
+    fn curve_at(&self, prefix: &str, top: bool) -> Result<Box<dyn Curve>, PathError> {
+        let kind = self.kind.as_str();
+        let Some(keys) = allowed(kind) else {
+            return Err(PathError::UnknownType {
+                field: format!("{prefix}type"),
+                value: self.kind.clone(),
+            });
+        };
+        for key in self.set_keys() {
+            if key == "tolerance" {
+                if top {
+                    continue;
+                }
+                return Err(PathError::invalid(
+                    format!("{prefix}tolerance"),
+                    self.tolerance.map_or_else(String::new, |t| t.to_string()),
+                    "set tolerance on the top-level [path] table, not on a segment",
+                ));
+            }
+            if !keys.contains(&key) {
+                return Err(PathError::NotForType {
+                    field: format!("{prefix}{key}"),
+                    kind: kind.into(),
+                    allowed: keys.join(", "),
+                });
+            }
+        }
+        let missing = |key: &str| PathError::Missing {
+            field: format!("{prefix}{key}"),
+            kind: kind.into(),
+            needs: keys.join(", "),
+        };
+        let req3 = |v: Option<[f64; 3]>, key: &str| v.map(v3).ok_or_else(|| missing(key));
+        let reqf = |v: Option<f64>, key: &str| v.ok_or_else(|| missing(key));
+        let reqs = |v: &Option<String>, key: &str| v.clone().ok_or_else(|| missing(key));
+        let deg =
+            |rad: Option<f64>, degv: Option<f64>, key: &str| -> Result<Option<f64>, PathError> {
+                match (rad, degv) {
+                    (Some(_), Some(_)) => Err(PathError::DegConflict {
+                        field: format!("{prefix}{key}"),
+                    }),
+                    (Some(r), None) => Ok(Some(r)),
+                    (None, Some(d)) => Ok(Some(d.to_radians())),
+                    (None, None) => Ok(None),
+                }
+            };
+        let pre = |e: PathError| e.prefixed(prefix);
+        let curve: Box<dyn Curve> = match kind {
+            "line" => {
+                Box::new(Line::new(req3(self.from, "from")?, req3(self.to, "to")?).map_err(pre)?)
+            }
+            "arc" => {
+                let angle = deg(self.angle, self.angle_deg, "angle")?;
+                if let Some(t) = &self.through {
+                    let other = [
+                        ("center", self.center.is_some()),
+                        ("normal", self.normal.is_some()),
+                        ("start", self.start.is_some()),
+                        ("angle", angle.is_some()),
+                    ];
+                    if let Some((key, _)) = other.iter().find(|(_, set)| *set) {
+                        return Err(PathError::invalid(
+                            format!("{prefix}{key}"),
+                            "given with through",
+                            "an arc is either through = [p0, p1, p2], or center, normal, start and angle; not both",
+                        ));
+                    }
+                    if t.len() != 3 {
+                        return Err(PathError::invalid(
+                            format!("{prefix}through"),
+                            format!("{} points", t.len()),
+                            "exactly 3 points [start, via, end] (m)",
+                        ));
+                    }
+                    Box::new(Arc::through(v3(t[0]), v3(t[1]), v3(t[2])).map_err(pre)?)
+                } else {
+                    let (Some(c), Some(n), Some(s), Some(a)) =
+                        (self.center, self.normal, self.start, angle)
+                    else {
+                        let key = if self.center.is_none() {
+                            "center"
+                        } else if self.normal.is_none() {
+                            "normal"
+                        } else if self.start.is_none() {
+                            "start"
+                        } else {
+                            "angle"
+                        };
+                        return Err(PathError::Missing {
+                            field: format!("{prefix}{key}"),
+                            kind: "arc".into(),
+                            needs: "through = [p0, p1, p2], or center, normal, start and angle (or angle_deg)".into(),
+                        });
+                    };
+                    Box::new(Arc::from_center(v3(c), v3(n), v3(s), a).map_err(pre)?)
+                }
+            }
+            "helix" => {
+                let start =
+                    deg(self.start_angle, self.start_angle_deg, "start_angle")?.unwrap_or(0.0);
+                Box::new(
+                    Helix::new(
+                        req3(self.center, "center")?,
+                        reqf(self.radius, "radius")?,
+                        reqf(self.pitch, "pitch")?,
+                        reqf(self.turns, "turns")?,
+                        start,
+                        self.axis.map_or_else(Vec3::z, v3),
+                    )
+                    .map_err(pre)?,
+                )
+            }
+            "parametric" => {
+                let (x, y, z) = (
+                    reqs(&self.x, "x")?,
+                    reqs(&self.y, "y")?,
+                    reqs(&self.z, "z")?,
+                );
+                let t = self.t.ok_or_else(|| missing("t"))?;
+                Box::new(Parametric::new(&x, &y, &z, t[0], t[1]).map_err(|e| pre(e.into()))?)
+            }
+            "spherical" => {
+                let c = req3(self.center, "center")?;
+                let (r, p, th) = (
+                    reqs(&self.rho, "rho")?,
+                    reqs(&self.phi, "phi")?,
+                    reqs(&self.theta, "theta")?,
+                );
+                let t = self.t.ok_or_else(|| missing("t"))?;
+                Box::new(Spherical::new(c, &r, &p, &th, t[0], t[1]).map_err(|e| pre(e.into()))?)
+            }
+            "bezier" => {
+                let pts = self.points.as_ref().ok_or_else(|| missing("points"))?;
+                Box::new(
+                    Bezier::new(
+                        pts.iter().copied().map(v3).collect(),
+                        self.u_end.unwrap_or(1.0),
+                    )
+                    .map_err(pre)?,
+                )
+            }
+            "spline" | "bezier-spline" | "spherical-spline" => {
+                let pts: Vec<Vec3> = self
+                    .points
+                    .as_ref()
+                    .ok_or_else(|| missing("points"))?
+                    .iter()
+                    .copied()
+                    .map(v3)
+                    .collect();
+                let knots = match self.knots.as_deref() {
+                    None | Some("chord") => Knots::Chord,
+                    Some("uniform") => Knots::Uniform,
+                    Some("centripetal") => Knots::Centripetal,
+                    Some(other) => {
+                        return Err(PathError::invalid(
+                            format!("{prefix}knots"),
+                            format!("\"{other}\""),
+                            "one of \"uniform\", \"chord\", \"centripetal\"",
+                        ));
+                    }
+                };
+                let end = match self.end.as_deref() {
+                    None | Some("natural") => {
+                        if let Some(key) = [
+                            ("start_tangent", self.start_tangent),
+                            ("end_tangent", self.end_tangent),
+                        ]
+                        .iter()
+                        .find_map(|(k, v)| v.map(|_| *k))
+                        {
+                            return Err(PathError::invalid(
+                                format!("{prefix}{key}"),
+                                "given",
+                                "end tangents are used only with end = \"clamped\"",
+                            ));
+                        }
+                        EndCondition::Natural
+                    }
+                    Some("clamped") => EndCondition::Clamped {
+                        start: req3(self.start_tangent, "start_tangent")?,
+                        end: req3(self.end_tangent, "end_tangent")?,
+                    },
+                    Some(other) => {
+                        return Err(PathError::invalid(
+                            format!("{prefix}end"),
+                            format!("\"{other}\""),
+                            "\"natural\" or \"clamped\" (with start_tangent and end_tangent)",
+                        ));
+                    }
+                };
+                match kind {
+                    "spline" => Box::new(CubicSpline::new(pts, knots, end).map_err(pre)?),
+                    "bezier-spline" => Box::new(BezierSpline::new(pts, knots, end).map_err(pre)?),
+                    _ => Box::new(
+                        SphericalSpline::new(req3(self.center, "center")?, pts, knots, end)
+                            .map_err(pre)?,
+                    ),
+                }
+            }
+            _ => {
+                // "composite"
+                let segs = self.segments.as_ref().ok_or_else(|| missing("segments"))?;
+                let mut curves = Vec::with_capacity(segs.len());
+                for (i, s) in segs.iter().enumerate() {
+                    curves.push(s.curve_at(&format!("{prefix}segments[{i}]."), false)?);
+                }
+                Box::new(Composite::new(curves).map_err(pre)?)
+            }
+        };
+        Ok(curve)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::Continuity;
+    use std::f64::consts::{PI, TAU};
+
+    #[derive(Debug, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Wrapper {
+        path: PathSpec,
+    }
+
+    fn parse(text: &str) -> Result<PathSpec, String> {
+        toml::from_str::<Wrapper>(text)
+            .map(|w| w.path)
+            .map_err(|e| e.to_string())
+    }
+
+    fn build(text: &str) -> Result<Path, String> {
+        parse(text)?.build().map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn every_example_path_builds() {
+        #[derive(Deserialize)]
+        struct Job {
+            path: PathSpec,
+        }
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let p = entry.unwrap().path();
+            if p.extension().and_then(|e| e.to_str()) != Some("toml") {
+                continue;
+            }
+            let job: Job = toml::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+            let path = job
+                .path
+                .build()
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            assert_eq!(path.kind(), job.path.kind, "{}", p.display());
+            assert!(path.length() > 0.0);
+            n += 1;
+        }
+        assert!(n >= 10, "only {n} examples found");
+    }
+
+    #[test]
+    fn every_type_with_closed_form_lengths() {
+        let p = build("[path]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [0.3, 0.4, 0]\n").unwrap();
+        assert!((p.length() - 0.5).abs() < 1e-15);
+        let p = build(
+            "[path]\ntype = \"arc\"\ncenter = [0.1, 0, 0]\nnormal = [0, 0, 1]\nstart = [0.3, 0, 0]\nangle_deg = 90\n",
+        )
+        .unwrap();
+        assert!((p.length() - 0.2 * PI / 2.0).abs() < 1e-12);
+        let p = build("[path]\ntype = \"helix\"\ncenter = [0, 0.3, 0]\nradius = 0.05\npitch = 0.02\nturns = 3\nstart_angle_deg = 45\n")
+            .unwrap();
+        assert!((p.length() - 3.0 * ((TAU * 0.05f64).powi(2) + 4e-4).sqrt()).abs() < 1e-11);
+        assert!(
+            (p.eval(0.0).p
+                - Vec3::new(0.05 * (PI / 4.0).cos(), 0.3 + 0.05 * (PI / 4.0).sin(), 0.0))
+            .norm()
+                < 1e-15
+        );
+        // Parametric parabola x = t, y = t², length closed form.
+        let p = build("[path]\ntype = \"parametric\"\nx = \"t\"\ny = \"t^2\"\nz = \"0.1\"\nt = [0, 1]\ntolerance = 1e-12\n").unwrap();
+        let exact = 0.5 * 5f64.sqrt() + 2f64.asinh() / 4.0;
+        assert!((p.length() - exact).abs() < 1e-12 * exact);
+        // Spherical circle: rho = 0.2, phi = t, theta = 0.
+        let p = build("[path]\ntype = \"spherical\"\ncenter = [0, 0, 0.1]\nrho = \"0.2\"\nphi = \"t\"\ntheta = \"0\"\nt = [0, 3]\n").unwrap();
+        assert!((p.length() - 0.6).abs() < 1e-12);
+        let p =
+            build("[path]\ntype = \"bezier\"\npoints = [[0, 0, 0], [0.1, 0, 0]]\nu_end = 2.0\n")
+                .unwrap();
+        assert!((p.length() - 0.2).abs() < 1e-15);
+        for kind in ["spline", "bezier-spline", "spherical-spline"] {
+            let text = format!(
+                "[path]\ntype = \"{kind}\"\n{}points = [[0.3, 0, 0], [0.2, 0.2, 0.1], [0, 0.3, 0]]\nknots = \"centripetal\"\nend = \"clamped\"\nstart_tangent = [0, 1, 0]\nend_tangent = [-1, 0, 0]\n",
+                if kind == "spherical-spline" {
+                    "center = [0, 0, 0]\n"
+                } else {
+                    ""
+                }
+            );
+            let p = build(&text).unwrap();
+            assert_eq!(p.kind(), kind);
+            assert_eq!(p.curve().breakpoints().len(), 1);
+        }
+        let p = build(
+            "[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [0.1, 0, 0]\n[[path.segments]]\ntype = \"line\"\nfrom = [0.1, 0, 0]\nto = [0.1, 0.2, 0]\n",
+        )
+        .unwrap();
+        assert!((p.length() - 0.3).abs() < 1e-15);
+        assert_eq!(p.continuity(), Continuity::C0);
+    }
+
+    #[test]
+    fn unknown_key_keeps_its_line_and_column() {
+        let e = parse("[path]\ntype = \"line\"\nfrom = [0, 0, 0]\nradiuss = 3\nto = [1, 0, 0]\n")
+            .unwrap_err();
+        assert!(e.contains("radiuss") && e.contains("line 4"), "{e}");
+        // Inside a segment too.
+        let e = parse(
+            "[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrm = [0, 0, 0]\n",
+        )
+        .unwrap_err();
+        assert!(e.contains("frm") && e.contains("line 5"), "{e}");
+        // A wrong-length point is located as well.
+        let e = parse("[path]\ntype = \"line\"\nfrom = [0, 0]\nto = [1, 0, 0]\n").unwrap_err();
+        assert!(e.contains("line 3"), "{e}");
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let cases: &[(&str, &str)] = &[
+            (
+                "type = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\nradius = 1\n",
+                "path.radius is not a key of type \"line\"; line takes from, to",
+            ),
+            ("type = \"line\"\nfrom = [0, 0, 0]\n", "path.to is missing"),
+            (
+                "type = \"lines\"\n",
+                "path.type = \"lines\" is not a path type",
+            ),
+            (
+                "type = \"line\"\nfrom = [0, 0, 0]\nto = [0, 0, 0]\n",
+                "zero length",
+            ),
+            (
+                "type = \"arc\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\nstart = [1, 0, 0]\nangle = 1\nangle_deg = 57\n",
+                "path.angle and path.angle_deg both given",
+            ),
+            (
+                "type = \"helix\"\ncenter = [0, 0, 0]\nradius = 1\npitch = 0\nturns = 1\nstart_angle = 0\nstart_angle_deg = 0\n",
+                "path.start_angle and path.start_angle_deg",
+            ),
+            (
+                "type = \"arc\"\nthrough = [[0, 0, 0], [1, 0, 0]]\n",
+                "path.through",
+            ),
+            (
+                "type = \"arc\"\nthrough = [[0, 0, 0], [1, 0, 0], [2, 0, 0]]\n",
+                "collinear",
+            ),
+            (
+                "type = \"arc\"\nthrough = [[0, 0, 0], [1, 0, 0], [2, 1, 0]]\nangle = 1\n",
+                "path.angle",
+            ),
+            (
+                "type = \"spline\"\npoints = [[0, 0, 0], [1, 0, 0], [1, 0, 0], [2, 0, 0]]\n",
+                "path.points[1] and path.points[2] are the same point",
+            ),
+            (
+                "type = \"spline\"\npoints = [[0, 0, 0]]\n",
+                "path.points has 1 point(s); at least 2",
+            ),
+            (
+                "type = \"bezier\"\npoints = [[0, 0, 0]]\n",
+                "path.points has 1 point(s)",
+            ),
+            (
+                "type = \"bezier\"\npoints = [[0, 0, 0], [0, 0, 0], [0, 0, 0]]\n",
+                "zero length",
+            ),
+            (
+                "type = \"spline\"\npoints = [[0, 0, 0], [1, 0, 0]]\nknots = \"even\"\n",
+                "path.knots = \"even\"",
+            ),
+            (
+                "type = \"spline\"\npoints = [[0, 0, 0], [1, 0, 0]]\nend = \"clamped\"\nstart_tangent = [1, 0, 0]\n",
+                "path.end_tangent is missing",
+            ),
+            (
+                "type = \"spline\"\npoints = [[0, 0, 0], [1, 0, 0]]\nstart_tangent = [1, 0, 0]\n",
+                "path.start_tangent",
+            ),
+            (
+                "type = \"spherical-spline\"\ncenter = [0, 0, 0]\npoints = [[1, 0, 0], [0, 0, 1]]\n",
+                "path.points[1]",
+            ),
+            (
+                "type = \"parametric\"\nx = \"t\"\ny = \"t\"\nz = \"0\"\nt = [1, 0]\n",
+                "path.t = [1, 0]",
+            ),
+            (
+                "type = \"parametric\"\nx = \"t\"\ny = \"t\"\nz = \"0\"\nt = [1, 1]\n",
+                "path.t",
+            ),
+            (
+                "type = \"parametric\"\nx = \"t +* 2\"\ny = \"t\"\nz = \"0\"\nt = [0, 1]\n",
+                "path.x",
+            ),
+            (
+                "type = \"parametric\"\nx = \"sqrt(t - 0.5)\"\ny = \"t\"\nz = \"0\"\nt = [0, 1]\n",
+                "not finite at u = ",
+            ),
+            (
+                "type = \"spherical\"\ncenter = [0, 0, 0]\nrho = \"1\"\nphi = \"foo(t)\"\ntheta = \"0\"\nt = [0, 1]\n",
+                "path.phi",
+            ),
+            (
+                "type = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\ntolerance = 0\n",
+                "path.tolerance = 0",
+            ),
+            (
+                "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\ntolerance = 1e-8\n",
+                "path.segments[0].tolerance",
+            ),
+            (
+                "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\n[[path.segments]]\ntype = \"line\"\nfrom = [1, 0.001, 0]\nto = [2, 0, 0]\n",
+                "path.segments: segment 0 ends at [1, 0, 0] but segment 1 starts at [1, 0.001, 0], a gap of 1e-3 m",
+            ),
+            (
+                "type = \"composite\"\n[[path.segments]]\ntype = \"helix\"\ncenter = [0, 0, 0]\nradius = -1\npitch = 0\nturns = 1\n",
+                "path.segments[0].radius = -1",
+            ),
+            ("type = \"composite\"\n", "path.segments is missing"),
+        ];
+        for (body, want) in cases {
+            let e = build(&format!("[path]\n{body}")).expect_err(body);
+            assert!(e.contains(want), "for\n{body}\ngot: {e}\nwant: {want}");
+        }
+    }
+}
