@@ -1,0 +1,209 @@
+//! Reading a trajectory CSV by its header names, streaming and decimating.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+
+use super::data::{DEFAULT_MAX_POINTS, PlotData, PlotDecimator};
+use super::{PlotError, REQUIRED_COLUMNS};
+
+impl PlotData {
+    /// Reads a trajectory CSV (the `plan` output; DESIGN.md "Contracts").
+    ///
+    /// Columns are found by their header names `t, x, y, z, theta1..3, omega1..3,
+    /// alpha1..3` (SI units: s, m, rad, rad/s, rad/s²), in any order; other columns are
+    /// allowed and ignored. Blank lines are skipped. The file is streamed line by line
+    /// and decimated while it is read ([`PlotDecimator`] with [`DEFAULT_MAX_POINTS`]),
+    /// so memory stays bounded for millions of rows while every series' minimum and
+    /// maximum and the first and last sample are kept.
+    ///
+    /// Errors name the file, the line and, for a field, the column: a missing or
+    /// duplicated column, a row with the wrong number of fields, a field that is not a
+    /// number, or one that is NaN or infinite.
+    pub fn from_csv_path(path: &Path) -> Result<PlotData, PlotError> {
+        let file = File::open(path).map_err(|source| PlotError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        read_csv(
+            BufReader::with_capacity(1 << 16, file),
+            path,
+            DEFAULT_MAX_POINTS,
+        )
+    }
+}
+
+/// Streams CSV text from `reader` (named `path` in errors) into a decimator bounded by
+/// `max_points`.
+pub(super) fn read_csv<R: BufRead>(
+    mut reader: R,
+    path: &Path,
+    max_points: usize,
+) -> Result<PlotData, PlotError> {
+    let line_err = |line: u64, reason: String| PlotError::Line {
+        path: path.to_path_buf(),
+        line,
+        reason,
+    };
+    let mut buf = Vec::with_capacity(512);
+    let mut line_no: u64 = 0;
+
+    // The header: the first non-blank line.
+    let header: Vec<String> = loop {
+        buf.clear();
+        let n = reader
+            .read_until(b'\n', &mut buf)
+            .map_err(|source| PlotError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        line_no += 1;
+        if n == 0 {
+            return Err(line_err(
+                line_no,
+                "the file is empty; expected a header line naming the columns".to_string(),
+            ));
+        }
+        let text = std::str::from_utf8(&buf)
+            .map_err(|e| line_err(line_no, format!("not valid UTF-8 text ({e})")))?;
+        let text = text.trim_start_matches('\u{feff}').trim();
+        if !text.is_empty() {
+            break text.split(',').map(|s| s.trim().to_string()).collect();
+        }
+    };
+    let header_line = line_no;
+
+    // Which field feeds which value (storage order of REQUIRED_COLUMNS).
+    let mut slot_of: Vec<Option<usize>> = vec![None; header.len()];
+    for (slot, want) in REQUIRED_COLUMNS.iter().enumerate() {
+        let mut found = header
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| h.as_str() == *want);
+        match (found.next(), found.next()) {
+            (None, _) => {
+                return Err(PlotError::MissingColumn {
+                    path: path.to_path_buf(),
+                    column: want,
+                });
+            }
+            (Some((_, _)), Some((j, _))) => {
+                return Err(line_err(
+                    header_line,
+                    format!("column `{want}` appears twice (again as column {})", j + 1),
+                ));
+            }
+            (Some((j, _)), None) => slot_of[j] = Some(slot),
+        }
+    }
+
+    let mut decimator = PlotDecimator::with_max_points(max_points);
+    let mut row = [0.0_f64; 13];
+    loop {
+        buf.clear();
+        let n = reader
+            .read_until(b'\n', &mut buf)
+            .map_err(|source| PlotError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        if n == 0 {
+            break;
+        }
+        line_no += 1;
+        let text = std::str::from_utf8(&buf)
+            .map_err(|e| line_err(line_no, format!("not valid UTF-8 text ({e})")))?;
+        let text = text.trim_end_matches(['\n', '\r']);
+        if text.trim().is_empty() {
+            continue;
+        }
+        let mut count = 0;
+        for (j, field) in text.split(',').enumerate() {
+            count = j + 1;
+            let Some(Some(slot)) = slot_of.get(j) else {
+                continue;
+            };
+            let field = field.trim();
+            let field_err = |reason: String| PlotError::Field {
+                path: path.to_path_buf(),
+                line: line_no,
+                column: j + 1,
+                name: header[j].clone(),
+                reason,
+            };
+            let value: f64 = field.parse().map_err(|_| {
+                field_err(format!(
+                    "`{field}` is not a number; expected a finite decimal number"
+                ))
+            })?;
+            if !value.is_finite() {
+                return Err(field_err(format!(
+                    "`{field}` is not finite; expected a finite decimal number"
+                )));
+            }
+            row[*slot] = value;
+        }
+        if count != header.len() {
+            return Err(line_err(
+                line_no,
+                format!(
+                    "{count} fields, but the header (line {header_line}) has {} columns",
+                    header.len()
+                ),
+            ));
+        }
+        decimator.push_row(row);
+    }
+    Ok(decimator.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str) -> Result<PlotData, PlotError> {
+        read_csv(text.as_bytes(), Path::new("mem.csv"), DEFAULT_MAX_POINTS)
+    }
+
+    const HEADER: &str = "t,s,x,y,z,vx,vy,vz,ax,ay,az,theta1,theta2,theta3,omega1,omega2,omega3,alpha1,alpha2,alpha3";
+
+    #[test]
+    fn reads_the_design_header() {
+        let text = format!(
+            "{HEADER}\n0,0,1,2,3,0,0,0,0,0,0,0.1,0.2,0.3,1,2,3,10,20,30\n\
+             0.5,0,4,5,6,0,0,0,0,0,0,0.4,0.5,0.6,4,5,6,40,50,60\r\n\n"
+        );
+        let d = read(&text).unwrap();
+        assert_eq!(d.t, vec![0.0, 0.5]);
+        assert_eq!(d.position, vec![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
+        assert_eq!(d.theta[1], [0.4, 0.5, 0.6]);
+        assert_eq!(d.omega[0], [1.0, 2.0, 3.0]);
+        assert_eq!(d.alpha[1], [40.0, 50.0, 60.0]);
+    }
+
+    #[test]
+    fn header_only_gives_no_samples() {
+        assert!(read(&format!("{HEADER}\n")).unwrap().is_empty());
+    }
+
+    #[test]
+    fn empty_file_is_an_error() {
+        let e = read("").unwrap_err().to_string();
+        assert!(e.contains("line 1") && e.contains("empty"), "{e}");
+    }
+
+    #[test]
+    fn wrong_field_count_names_the_line() {
+        let text = format!("{HEADER}\n0,0,1,2,3\n");
+        let e = read(&text).unwrap_err().to_string();
+        assert!(e.contains("line 2") && e.contains("5 fields"), "{e}");
+    }
+
+    #[test]
+    fn duplicated_column_is_an_error() {
+        let e = read("t,x,y,z,theta1,theta2,theta3,omega1,omega2,omega3,alpha1,alpha2,alpha3,x\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`x` appears twice"), "{e}");
+    }
+}

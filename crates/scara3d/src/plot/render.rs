@@ -1,0 +1,977 @@
+//! Drawing the plot with plotters (bitmap or SVG backend) and writing it atomically.
+
+use std::error::Error as StdError;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use super::data::DEFAULT_MAX_POINTS;
+use super::geometry::ArmPose;
+use super::{ArmGeometry, PlotData, PlotError, PlotLimits, PlotOptions};
+
+/// The font family every text uses; the bundled font is registered under it.
+const FONT: &str = "sans-serif";
+/// The bundled font (DejaVu Sans Mono; license in `assets/DejaVu-LICENSE.txt`).
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSansMono.ttf");
+
+/// Colours of joints 1..3 (Okabe–Ito: blue, vermillion, bluish green).
+const JOINT_COLORS: [RGBColor; 3] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+];
+const PATH_COLOR: RGBColor = RGBColor(40, 40, 140);
+const ARM_COLOR: RGBColor = RGBColor(60, 60, 60);
+const START_COLOR: RGBColor = RGBColor(0, 150, 60);
+const END_COLOR: RGBColor = RGBColor(200, 20, 20);
+const WARN_COLOR: RGBColor = RGBColor(190, 0, 0);
+/// Number of instants at which the arm is drawn.
+const ARM_INSTANTS: usize = 5;
+/// A tool point further than this from the path's point means the arm geometry does
+/// not belong to the trajectory, m.
+const ARM_MISMATCH_TOLERANCE: f64 = 1e-4;
+
+type DrawResult<T = ()> = Result<T, Box<dyn StdError>>;
+
+/// Draws `data` into `out`; the format follows the extension: `.png` (RGB bitmap) or
+/// `.svg` (text kept as text). Anything else is [`PlotError::Format`].
+///
+/// Panels: joint angles (rad), joint velocities (rad/s) and joint accelerations
+/// (rad/s²) against time (s), each with the three joints, a legend and the given
+/// limits as dashed lines; the tool path in 3D and seen from above (x–y, equal
+/// scales), with the start and end marked and, when `options.arm` is given, the arm
+/// (base → elbow → wrist → tool) at [`ARM_INSTANTS`] evenly spaced instants. More
+/// than [`DEFAULT_MAX_POINTS`] samples are first decimated (extremes kept).
+///
+/// The file is written atomically: the image goes to a temporary file in the same
+/// directory, renamed over `out` only when complete; on any error the temporary file
+/// is removed and an existing `out` is left untouched.
+pub fn render(data: &PlotData, options: &PlotOptions, out: &Path) -> Result<(), PlotError> {
+    let format = Format::of(out)?;
+    options.validate()?;
+    data.validate()?;
+    let reduced;
+    let data = if data.len() > DEFAULT_MAX_POINTS {
+        reduced = data.decimated(DEFAULT_MAX_POINTS)?;
+        &reduced
+    } else {
+        data
+    };
+    ensure_font(out)?;
+    let temp = TempFile::create(out, format)?;
+    let size = (options.width, options.height);
+    let drawn = match format {
+        Format::Png => {
+            // The backend is dropped at the end of this block, before the temporary
+            // file is renamed or removed (its Drop may still write the file).
+            let root = BitMapBackend::new(&temp.path, size).into_drawing_area();
+            draw(&root, true, data, options).and_then(|()| Ok(root.present()?))
+        }
+        Format::Svg => {
+            let mut text = String::new();
+            let result = {
+                let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                draw(&root, false, data, options).and_then(|()| Ok(root.present()?))
+            };
+            result.and_then(|()| Ok(std::fs::write(&temp.path, text.as_bytes())?))
+        }
+    };
+    match drawn {
+        Ok(()) => temp.commit(out),
+        Err(e) => Err(PlotError::Draw {
+            path: out.to_path_buf(),
+            reason: e.to_string(),
+        }),
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Png,
+    Svg,
+}
+
+impl Format {
+    fn of(out: &Path) -> Result<Format, PlotError> {
+        let ext = out
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        match ext.as_str() {
+            "png" => Ok(Format::Png),
+            "svg" => Ok(Format::Svg),
+            _ => Err(PlotError::Format {
+                path: out.to_path_buf(),
+                extension: out
+                    .extension()
+                    .map(|e| e.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+            }),
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            Format::Png => "png",
+            Format::Svg => "svg",
+        }
+    }
+}
+
+/// A temporary file beside the target, removed on drop unless committed.
+struct TempFile {
+    path: PathBuf,
+    committed: bool,
+}
+
+impl TempFile {
+    fn create(target: &Path, format: Format) -> Result<TempFile, PlotError> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let io = |source| PlotError::Io {
+            path: target.to_path_buf(),
+            source,
+        };
+        let name = target.file_name().ok_or_else(|| {
+            io(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "the output path has no file name",
+            ))
+        })?;
+        let dir = match target.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let mut temp_name = std::ffi::OsString::from(".");
+        temp_name.push(name);
+        temp_name.push(format!(
+            ".{}-{}.tmp.{}",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed),
+            // The bitmap encoder picks the format from the extension.
+            format.extension()
+        ));
+        let path = dir.join(temp_name);
+        std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .map_err(io)?;
+        Ok(TempFile {
+            path,
+            committed: false,
+        })
+    }
+
+    fn commit(mut self, target: &Path) -> Result<(), PlotError> {
+        std::fs::rename(&self.path, target).map_err(|source| PlotError::Io {
+            path: target.to_path_buf(),
+            source,
+        })?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
+}
+
+fn ensure_font(out: &Path) -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(PlotError::Draw {
+            path: out.to_path_buf(),
+            reason: "the bundled font (DejaVu Sans Mono) could not be loaded".to_string(),
+        })
+    }
+}
+
+/// Sizes that scale with the image.
+#[derive(Clone, Copy, Debug)]
+struct Scale {
+    s: f64,
+}
+
+impl Scale {
+    fn new(width: u32, height: u32) -> Scale {
+        let s = (f64::from(width) / 1600.0).min(f64::from(height) / 1000.0);
+        Scale { s: s.max(0.4) }
+    }
+    /// `v` pixels at the reference size 1600 × 1000, at least 1.
+    fn px(self, v: f64) -> u32 {
+        (v * self.s).round().max(1.0) as u32
+    }
+    fn pxi(self, v: f64) -> i32 {
+        self.px(v) as i32
+    }
+    fn font(self, v: f64) -> TextStyle<'static> {
+        TextStyle::from(FontDesc::new(
+            FontFamily::Name(FONT),
+            (v * self.s).max(9.0),
+            FontStyle::Normal,
+        ))
+    }
+}
+
+fn draw<DB>(
+    root: &DrawingArea<DB, Shift>,
+    bitmap: bool,
+    data: &PlotData,
+    options: &PlotOptions,
+) -> DrawResult
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    let sc = Scale::new(options.width, options.height);
+    let pen = Pen { root, bitmap };
+    root.fill(&WHITE)?;
+    let title = match &options.title {
+        Some(t) => t.clone(),
+        None => default_title(data),
+    };
+    let body = root.titled(&title, sc.font(26.0))?;
+    let (w, _h) = body.dim_in_pixel();
+    let (left, right) = body.split_horizontally(w * 54 / 100);
+
+    let left = left.margin(0, sc.px(6.0), sc.px(8.0), sc.px(4.0));
+    let panels = left.split_evenly((3, 1));
+    let lim = &options.limits;
+    let series = [
+        ("Joint angles", "θ", "rad", &data.theta, position_lines(lim)),
+        (
+            "Joint velocities",
+            "ω",
+            "rad/s",
+            &data.omega,
+            symmetric_lines(&lim.velocity),
+        ),
+        (
+            "Joint accelerations",
+            "α",
+            "rad/s²",
+            &data.alpha,
+            symmetric_lines(&lim.acceleration),
+        ),
+    ];
+    for (i, (area, (name, sym, unit, values, lines))) in panels.iter().zip(series).enumerate() {
+        time_panel(
+            area,
+            sc,
+            &pen,
+            &TimePanel {
+                title: name,
+                symbol: sym,
+                unit,
+                t: &data.t,
+                values,
+                limits: lines,
+                x_desc: i == 2,
+            },
+        )?;
+    }
+
+    let (rw, rh) = right.dim_in_pixel();
+    let _ = rw;
+    let right = right.margin(0, sc.px(6.0), sc.px(4.0), sc.px(8.0));
+    let (top, bottom) = right.split_vertically(rh * 56 / 100);
+    let scene = Scene::new(data, options.arm.as_ref());
+    path_3d(&top, sc, &pen, &scene)?;
+    top_view(&bottom, sc, &pen, &scene)?;
+    Ok(())
+}
+
+fn default_title(data: &PlotData) -> String {
+    match (data.t.first(), data.t.last()) {
+        (Some(a), Some(_)) if data.len() == 1 => {
+            format!("scara3d trajectory: 1 sample, t = {} s", fmt_num(*a))
+        }
+        (Some(a), Some(b)) => format!(
+            "scara3d trajectory: {} samples, t = {} … {} s",
+            data.len(),
+            fmt_num(*a),
+            fmt_num(*b)
+        ),
+        _ => "scara3d trajectory: no samples".to_string(),
+    }
+}
+
+/// A number printed short: 4 significant digits, no trailing zeros.
+fn fmt_num(v: f64) -> String {
+    // Ticks computed as sums of steps land near zero as ±1e-17 and the like.
+    if v.abs() < 1e-10 {
+        return "0".to_string();
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..6).contains(&mag) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - mag).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Per joint, the horizontal lines to draw (rad).
+fn position_lines(lim: &PlotLimits) -> [Vec<f64>; 3] {
+    lim.position
+        .map(|p| p.map(|[lo, hi]| vec![lo, hi]).unwrap_or_default())
+}
+
+/// Per joint, ±limit.
+fn symmetric_lines(lim: &[Option<f64>; 3]) -> [Vec<f64>; 3] {
+    lim.map(|v| v.map(|v| vec![-v, v]).unwrap_or_default())
+}
+
+/// A range `[lo, hi]` of the given values, padded by 6 %, never empty: a constant
+/// series gets ±max(10 % of its value, `floor_half`).
+fn padded_range(values: impl Iterator<Item = f64>, floor_half: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-floor_half, floor_half);
+    }
+    let span = hi - lo;
+    let mid = 0.5 * (lo + hi);
+    if span <= 1e-9 * (1.0 + mid.abs()) {
+        let half = (0.1 * mid.abs()).max(floor_half);
+        return (mid - half, mid + half);
+    }
+    (lo - 0.06 * span, hi + 0.06 * span)
+}
+
+struct TimePanel<'a> {
+    title: &'a str,
+    symbol: &'a str,
+    unit: &'a str,
+    t: &'a [f64],
+    values: &'a [[f64; 3]],
+    limits: [Vec<f64>; 3],
+    x_desc: bool,
+}
+
+fn time_panel<DB>(
+    area: &DrawingArea<DB, Shift>,
+    sc: Scale,
+    pen: &Pen<'_, DB>,
+    p: &TimePanel<'_>,
+) -> DrawResult
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    let area = area.titled(p.title, sc.font(19.0))?;
+    let (w, _) = area.dim_in_pixel();
+    let legend_w = sc.px(92.0);
+    let (chart_area, legend_area) = area.split_horizontally(w.saturating_sub(legend_w));
+
+    let (t0, t1) = match (p.t.first(), p.t.last()) {
+        (Some(&a), Some(&b)) if b > a => (a, b),
+        (Some(&a), Some(_)) => (a - 0.5, a + 0.5),
+        _ => (0.0, 1.0),
+    };
+    let values = p
+        .values
+        .iter()
+        .flat_map(|v| v.iter().copied())
+        .chain(p.limits.iter().flatten().copied());
+    let (y0, y1) = padded_range(values, 1.0);
+
+    let mut chart = ChartBuilder::on(&chart_area)
+        .margin_top(sc.px(4.0))
+        .margin_right(sc.px(6.0))
+        .x_label_area_size(sc.px(if p.x_desc { 46.0 } else { 26.0 }))
+        .y_label_area_size(sc.px(86.0))
+        .build_cartesian_2d(t0..t1, y0..y1)?;
+    let y_desc = format!("{} [{}]", p.symbol, p.unit);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_labels(8)
+        .y_labels(6)
+        .label_style(sc.font(14.0))
+        .axis_desc_style(sc.font(16.0))
+        .light_line_style(BLACK.mix(0.04))
+        .bold_line_style(BLACK.mix(0.12))
+        .x_label_formatter(&|v| fmt_num(*v))
+        .y_label_formatter(&|v| fmt_num(*v))
+        .y_desc(y_desc);
+    if p.x_desc {
+        mesh.x_desc("t [s]");
+    }
+    mesh.draw()?;
+
+    if p.values.is_empty() {
+        draw_note(&chart_area, sc, "no samples")?;
+    }
+    let stroke = sc.px(2.0);
+    for j in 0..3 {
+        let color = JOINT_COLORS[j];
+        let line = thin(
+            p.t.iter()
+                .zip(p.values)
+                .map(|(&t, v)| chart.backend_coord(&(t, v[j]))),
+        );
+        pen.line(&line, &color, stroke)?;
+        if p.values.len() == 1 {
+            chart.draw_series(std::iter::once(Circle::new(
+                (p.t[0], p.values[0][j]),
+                sc.pxi(4.0),
+                color.filled(),
+            )))?;
+        }
+        for &y in &p.limits[j] {
+            chart.draw_series(DashedLineSeries::new(
+                [(t0, y), (t1, y)],
+                sc.pxi(10.0),
+                sc.pxi(6.0),
+                color.mix(0.85).stroke_width(stroke),
+            ))?;
+        }
+    }
+
+    // The legend, beside the chart so it never hides data.
+    let font = sc.font(16.0);
+    let x0 = sc.pxi(8.0);
+    let line_len = sc.pxi(26.0);
+    let mut y = sc.pxi(16.0);
+    let dy = sc.pxi(24.0);
+    for (j, color) in JOINT_COLORS.iter().enumerate() {
+        legend_area.draw(&PathElement::new(
+            [(x0, y), (x0 + line_len, y)],
+            color.stroke_width(sc.px(3.0)),
+        ))?;
+        legend_area.draw(&Text::new(
+            format!("{}{}", p.symbol, j + 1),
+            (x0 + line_len + sc.pxi(6.0), y - sc.pxi(8.0)),
+            font.clone(),
+        ))?;
+        y += dy;
+    }
+    if p.limits.iter().any(|l| !l.is_empty()) {
+        legend_area.draw(&DashedPathElement::new(
+            [(x0, y), (x0 + line_len, y)],
+            sc.pxi(6.0),
+            sc.pxi(4.0),
+            BLACK.mix(0.7).stroke_width(stroke),
+        ))?;
+        legend_area.draw(&Text::new(
+            "limit",
+            (x0 + line_len + sc.pxi(6.0), y - sc.pxi(8.0)),
+            font,
+        ))?;
+    }
+    Ok(())
+}
+
+fn draw_note<DB>(area: &DrawingArea<DB, Shift>, sc: Scale, text: &str) -> DrawResult
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    let (w, h) = area.dim_in_pixel();
+    let grey = BLACK.mix(0.5);
+    let style = sc
+        .font(20.0)
+        .color(&grey)
+        .pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        ));
+    area.draw(&Text::new(
+        text.to_string(),
+        ((w / 2) as i32, (h / 2) as i32),
+        style,
+    ))?;
+    Ok(())
+}
+
+/// What the two path views draw: the path, the arm poses and their instants.
+struct Scene<'a> {
+    path: &'a [[f64; 3]],
+    poses: Vec<(f64, ArmPose)>,
+    /// Largest distance between the arm's tool point and the path, m.
+    mismatch: f64,
+}
+
+impl<'a> Scene<'a> {
+    fn new(data: &'a PlotData, arm: Option<&ArmGeometry>) -> Scene<'a> {
+        let mut poses = Vec::new();
+        let mut mismatch: f64 = 0.0;
+        if let Some(arm) = arm
+            && !data.is_empty()
+        {
+            for (p, q) in data.position.iter().zip(&data.theta) {
+                let tool = arm.pose(*q).tool;
+                mismatch = mismatch.max(dist(tool, *p));
+            }
+            let (t0, t1) = (data.t[0], data.t[data.len() - 1]);
+            let n = ARM_INSTANTS.min(data.len());
+            let mut last_index = None;
+            for k in 0..n {
+                let target = if n == 1 {
+                    t0
+                } else {
+                    t0 + (t1 - t0) * k as f64 / (n - 1) as f64
+                };
+                let i = nearest_index(&data.t, target);
+                if last_index != Some(i) {
+                    poses.push((data.t[i], arm.pose(data.theta[i])));
+                    last_index = Some(i);
+                }
+            }
+        }
+        Scene {
+            path: &data.position,
+            poses,
+            mismatch,
+        }
+    }
+
+    /// Every point either view must show.
+    fn points(&self) -> impl Iterator<Item = [f64; 3]> + '_ {
+        self.path.iter().copied().chain(
+            self.poses
+                .iter()
+                .flat_map(|(_, p)| [p.base, p.elbow, p.wrist, p.tool]),
+        )
+    }
+
+    /// The instants of the drawn poses, light to dark, a few per line.
+    fn arm_instants_lines(&self) -> Vec<String> {
+        let times: Vec<String> = self.poses.iter().map(|(t, _)| fmt_num(*t)).collect();
+        let mut lines: Vec<String> = times.chunks(3).map(|c| c.join(", ")).collect();
+        lines.push("(light → dark)".to_string());
+        lines
+    }
+
+    /// Grey level of pose `k`: later poses darker.
+    /// Opaque (the bitmap pen overdraws a line several times).
+    fn pose_color(&self, k: usize) -> RGBColor {
+        let a = match self.poses.len() {
+            0 | 1 => 1.0,
+            n => 0.3 + 0.7 * k as f64 / (n - 1) as f64,
+        };
+        let blend = |c: u8| (255.0 * (1.0 - a) + f64::from(c) * a).round() as u8;
+        RGBColor(blend(ARM_COLOR.0), blend(ARM_COLOR.1), blend(ARM_COLOR.2))
+    }
+}
+
+/// The vertices of a polyline (pixels) that are at least [`THIN_PX`] from the
+/// previous kept one (always the first and the last): a line through thousands of
+/// sub-pixel segments draws slowly and no better.
+fn thin(points: impl Iterator<Item = (i32, i32)>) -> Vec<(i32, i32)> {
+    let mut out: Vec<(i32, i32)> = Vec::new();
+    let mut pending = None;
+    for px in points {
+        let keep = match out.last() {
+            None => true,
+            Some(last) => {
+                let dx = i64::from(px.0 - last.0);
+                let dy = i64::from(px.1 - last.1);
+                dx * dx + dy * dy >= THIN_PX * THIN_PX
+            }
+        };
+        if keep {
+            out.push(px);
+            pending = None;
+        } else {
+            pending = Some(px);
+        }
+    }
+    if let Some(px) = pending {
+        out.push(px);
+    }
+    out
+}
+
+/// Draws polylines given in absolute pixels on the root area.
+struct Pen<'r, DB: DrawingBackend> {
+    root: &'r DrawingArea<DB, Shift>,
+    /// Bitmap output: plotters fills lines wider than 1 px as polygons with
+    /// truncated vertices, which come out jagged; such a line is drawn instead as
+    /// width × width anti-aliased 1 px lines offset by whole pixels.
+    bitmap: bool,
+}
+
+impl<DB> Pen<'_, DB>
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    fn line<C: Color>(&self, px: &[(i32, i32)], color: &C, width: u32) -> DrawResult {
+        if px.len() < 2 {
+            return Ok(());
+        }
+        if !self.bitmap || width <= 1 {
+            self.root
+                .draw(&PathElement::new(px.to_vec(), color.stroke_width(width)))?;
+            return Ok(());
+        }
+        let w = width as i32;
+        let lo = -(w - 1) / 2;
+        let style = color.stroke_width(1);
+        for dx in lo..lo + w {
+            for dy in lo..lo + w {
+                let shifted: Vec<(i32, i32)> = px.iter().map(|p| (p.0 + dx, p.1 + dy)).collect();
+                self.root.draw(&PathElement::new(shifted, style))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Smallest distance between drawn polyline vertices, pixels.
+const THIN_PX: i64 = 2;
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// Index of the sample whose time is nearest `target` (`t` non-empty; any order).
+fn nearest_index(t: &[f64], target: f64) -> usize {
+    let mut best = 0;
+    for (i, &ti) in t.iter().enumerate() {
+        if (ti - target).abs() < (t[best] - target).abs() {
+            best = i;
+        }
+    }
+    best
+}
+
+fn path_3d<DB>(
+    area: &DrawingArea<DB, Shift>,
+    sc: Scale,
+    pen: &Pen<'_, DB>,
+    scene: &Scene<'_>,
+) -> DrawResult
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    let area = area.titled("Tool path in 3D (m)", sc.font(19.0))?;
+    let (legend_area, chart_area) = area.split_horizontally(sc.px(170.0));
+    // Equal scales: every axis spans the same length around the centre.
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in scene.points() {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let (mid, half) = if lo[0].is_finite() {
+        let span = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+        let half = if span > 1e-12 { 0.55 * span } else { 0.05 };
+        (
+            [
+                0.5 * (lo[0] + hi[0]),
+                0.5 * (lo[1] + hi[1]),
+                0.5 * (lo[2] + hi[2]),
+            ],
+            half,
+        )
+    } else {
+        ([0.0; 3], 0.5)
+    };
+    let range = |k: usize| (mid[k] - half)..(mid[k] + half);
+    // plotters' 3D y axis is vertical: chart (X, Y, Z) = world (x, z, y).
+    let mut chart = ChartBuilder::on(&chart_area)
+        .margin(sc.px(10.0))
+        .build_cartesian_3d(range(0), range(2), range(1))?;
+    chart.with_projection(|mut pb| {
+        pb.yaw = 0.6;
+        pb.pitch = 0.35;
+        pb.scale = 0.85;
+        pb.into_matrix()
+    });
+    chart
+        .configure_axes()
+        .label_style(sc.font(13.0))
+        .x_labels(5)
+        .y_labels(5)
+        .z_labels(5)
+        .x_formatter(&|v| fmt_num(*v))
+        .y_formatter(&|v| fmt_num(*v))
+        .z_formatter(&|v| fmt_num(*v))
+        .max_light_lines(2)
+        .light_grid_style(BLACK.mix(0.05))
+        .draw()?;
+    let w = |p: [f64; 3]| (p[0], p[2], p[1]);
+
+    // Axis names at the far end of each axis.
+    let name_style = sc.font(17.0).color(&BLACK);
+    let ends = [
+        ("x", [mid[0] + half * 1.08, mid[1] - half, mid[2] - half]),
+        ("y", [mid[0] + half, mid[1] + half * 1.08, mid[2] - half]),
+        ("z", [mid[0] - half, mid[1] - half, mid[2] + half * 1.08]),
+    ];
+    for (name, p) in ends {
+        chart.draw_series(std::iter::once(Text::new(name, w(p), name_style.clone())))?;
+    }
+
+    let stroke = sc.px(2.0);
+    let line = thin(
+        scene
+            .path
+            .iter()
+            .map(|p| chart.as_coord_spec().translate(&w(*p))),
+    );
+    pen.line(&line, &PATH_COLOR, stroke)?;
+    for (k, (_, pose)) in scene.poses.iter().enumerate() {
+        let color = scene.pose_color(k);
+        let arm = [pose.base, pose.elbow, pose.wrist, pose.tool]
+            .map(|p| chart.as_coord_spec().translate(&w(p)));
+        pen.line(&arm, &color, sc.px(3.0))?;
+        chart.draw_series(
+            [pose.elbow, pose.wrist]
+                .into_iter()
+                .map(|p| Circle::new(w(p), sc.pxi(3.5), color.filled())),
+        )?;
+    }
+    if let Some(first) = scene.poses.first() {
+        let b = first.1.base;
+        // The yaw axis: vertical through the base.
+        chart.draw_series(DashedLineSeries::new(
+            [
+                w([b[0], b[1], mid[2] - half]),
+                w([b[0], b[1], mid[2] + half]),
+            ],
+            sc.pxi(8.0),
+            sc.pxi(6.0),
+            ARM_COLOR.mix(0.6).stroke_width(sc.px(1.5)),
+        ))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            w(b),
+            sc.pxi(5.0),
+            ARM_COLOR.filled(),
+        )))?;
+    }
+    endpoint_markers_3d(&mut chart, sc, scene, w)?;
+
+    // Legend and notes in a column left of the chart.
+    let font = sc.font(15.0);
+    let x0 = sc.pxi(10.0);
+    let text_x = x0 + sc.pxi(30.0);
+    let mut y = sc.pxi(10.0);
+    let dy = sc.pxi(22.0);
+    let line_len = sc.pxi(24.0);
+    let mid_y = |y: i32| y + sc.pxi(8.0);
+    legend_area.draw(&PathElement::new(
+        [(x0, mid_y(y)), (x0 + line_len, mid_y(y))],
+        PATH_COLOR.stroke_width(sc.px(3.0)),
+    ))?;
+    legend_area.draw(&Text::new("path", (text_x, y), font.clone()))?;
+    y += dy;
+    let r = sc.pxi(5.0);
+    legend_area.draw(&Circle::new(
+        (x0 + line_len / 2, mid_y(y)),
+        r,
+        START_COLOR.filled(),
+    ))?;
+    legend_area.draw(&Text::new("start", (text_x, y), font.clone()))?;
+    y += dy;
+    let c = (x0 + line_len / 2, mid_y(y));
+    legend_area.draw(&Rectangle::new(
+        [(c.0 - r, c.1 - r), (c.0 + r, c.1 + r)],
+        END_COLOR.filled(),
+    ))?;
+    legend_area.draw(&Text::new("end", (text_x, y), font.clone()))?;
+    y += dy;
+    if !scene.poses.is_empty() {
+        legend_area.draw(&Circle::new(
+            (x0 + line_len / 2, mid_y(y)),
+            r,
+            ARM_COLOR.filled(),
+        ))?;
+        legend_area.draw(&Text::new("base", (text_x, y), font.clone()))?;
+        y += dy;
+        legend_area.draw(&PathElement::new(
+            [(x0, mid_y(y)), (x0 + line_len, mid_y(y))],
+            ARM_COLOR.stroke_width(sc.px(3.0)),
+        ))?;
+        legend_area.draw(&Text::new("arm at t [s]:", (text_x, y), font.clone()))?;
+        y += dy;
+        for line in scene.arm_instants_lines() {
+            legend_area.draw(&Text::new(line, (text_x, y), font.clone()))?;
+            y += dy;
+        }
+        if scene.mismatch > ARM_MISMATCH_TOLERANCE {
+            y += dy / 2;
+            let warn = font.color(&WARN_COLOR);
+            for line in [
+                "warning: the arm's".to_string(),
+                "tool point is up to".to_string(),
+                format!("{} mm off the path", fmt_num(scene.mismatch * 1e3)),
+                "(wrong arm?)".to_string(),
+            ] {
+                legend_area.draw(&Text::new(line, (x0, y), warn.clone()))?;
+                y += dy;
+            }
+        }
+    }
+    if scene.path.is_empty() {
+        draw_note(&chart_area, sc, "no samples")?;
+    }
+    Ok(())
+}
+
+fn endpoint_markers_3d<DB, CT, F>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    sc: Scale,
+    scene: &Scene<'_>,
+    w: F,
+) -> DrawResult
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+    CT: CoordTranslate<From = (f64, f64, f64)>,
+    F: Fn([f64; 3]) -> (f64, f64, f64),
+{
+    if let (Some(&a), Some(&b)) = (scene.path.first(), scene.path.last()) {
+        let r = sc.pxi(5.0);
+        chart.draw_series(std::iter::once(Circle::new(w(a), r, START_COLOR.filled())))?;
+        chart.draw_series(std::iter::once(
+            EmptyElement::at(w(b)) + Rectangle::new([(-r, -r), (r, r)], END_COLOR.filled()),
+        ))?;
+    }
+    Ok(())
+}
+
+fn top_view<DB>(
+    area: &DrawingArea<DB, Shift>,
+    sc: Scale,
+    pen: &Pen<'_, DB>,
+    scene: &Scene<'_>,
+) -> DrawResult
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    let area = area.titled("Top view, x–y (m)", sc.font(19.0))?;
+    let (w, h) = area.dim_in_pixel();
+    let margin = sc.px(8.0);
+    let x_label = sc.px(44.0);
+    let y_label = sc.px(70.0);
+    let pw = f64::from(w.saturating_sub(2 * margin + y_label).max(10));
+    let ph = f64::from(h.saturating_sub(2 * margin + x_label).max(10));
+    let (x0, x1) = padded_range(scene.points().map(|p| p[0]), 0.05);
+    let (y0, y1) = padded_range(scene.points().map(|p| p[1]), 0.05);
+    // Equal scales: metres per pixel the same on both axes.
+    let mpp = ((x1 - x0) / pw).max((y1 - y0) / ph);
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let (hx, hy) = (0.5 * mpp * pw, 0.5 * mpp * ph);
+    let mut chart = ChartBuilder::on(&area)
+        .margin(margin)
+        .x_label_area_size(x_label)
+        .y_label_area_size(y_label)
+        .build_cartesian_2d((cx - hx)..(cx + hx), (cy - hy)..(cy + hy))?;
+    chart
+        .configure_mesh()
+        .x_labels(7)
+        .y_labels(6)
+        .label_style(sc.font(14.0))
+        .axis_desc_style(sc.font(16.0))
+        .light_line_style(BLACK.mix(0.04))
+        .bold_line_style(BLACK.mix(0.12))
+        .x_label_formatter(&|v| fmt_num(*v))
+        .y_label_formatter(&|v| fmt_num(*v))
+        .x_desc("x [m]")
+        .y_desc("y [m]")
+        .draw()?;
+    let xy = |p: [f64; 3]| (p[0], p[1]);
+    let line = thin(scene.path.iter().map(|p| chart.backend_coord(&xy(*p))));
+    pen.line(&line, &PATH_COLOR, sc.px(2.0))?;
+    for (k, (_, pose)) in scene.poses.iter().enumerate() {
+        let color = scene.pose_color(k);
+        let arm =
+            [pose.base, pose.elbow, pose.wrist, pose.tool].map(|p| chart.backend_coord(&xy(p)));
+        pen.line(&arm, &color, sc.px(3.0))?;
+        chart.draw_series(
+            [pose.elbow, pose.wrist]
+                .into_iter()
+                .map(|p| Circle::new(xy(p), sc.pxi(3.5), color.filled())),
+        )?;
+    }
+    if let Some((_, pose)) = scene.poses.first() {
+        chart.draw_series(std::iter::once(Circle::new(
+            xy(pose.base),
+            sc.pxi(5.0),
+            ARM_COLOR.filled(),
+        )))?;
+    }
+    if let (Some(&a), Some(&b)) = (scene.path.first(), scene.path.last()) {
+        let r = sc.pxi(5.0);
+        chart.draw_series(std::iter::once(Circle::new(xy(a), r, START_COLOR.filled())))?;
+        chart.draw_series(std::iter::once(
+            EmptyElement::at(xy(b)) + Rectangle::new([(-r, -r), (r, r)], END_COLOR.filled()),
+        ))?;
+    }
+    if scene.path.is_empty() {
+        draw_note(&area, sc, "no samples")?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn padded_range_is_never_empty() {
+        let (a, b) = padded_range([2.0, 2.0].into_iter(), 1.0);
+        assert!(a < 2.0 && b > 2.0 && (b - a - 2.0).abs() < 1e-12);
+        let (a, b) = padded_range(std::iter::empty(), 1.0);
+        assert_eq!((a, b), (-1.0, 1.0));
+        let (a, b) = padded_range([0.0, 1.0].into_iter(), 1.0);
+        assert!(a < 0.0 && b > 1.0);
+    }
+
+    #[test]
+    fn fmt_num_is_short() {
+        assert_eq!(fmt_num(0.30000000000000004), "0.3");
+        assert_eq!(fmt_num(12.5), "12.5");
+        assert_eq!(fmt_num(-0.0125), "-0.0125");
+        assert_eq!(fmt_num(0.0), "0");
+        assert_eq!(fmt_num(-5.551e-17), "0");
+        assert_eq!(fmt_num(1234.0), "1234");
+    }
+
+    #[test]
+    fn nearest_index_picks_the_closest_time() {
+        let t = [0.0, 0.1, 0.2, 0.3];
+        assert_eq!(nearest_index(&t, 0.16), 2);
+        assert_eq!(nearest_index(&t, -5.0), 0);
+        assert_eq!(nearest_index(&t, 5.0), 3);
+    }
+
+    #[test]
+    fn format_follows_the_extension() {
+        assert_eq!(Format::of(Path::new("a.PNG")).unwrap(), Format::Png);
+        assert_eq!(Format::of(Path::new("a.svg")).unwrap(), Format::Svg);
+        let e = Format::of(Path::new("a.jpg")).unwrap_err().to_string();
+        assert!(
+            e.contains(".png") && e.contains(".svg") && e.contains("jpg"),
+            "{e}"
+        );
+        assert!(Format::of(Path::new("noext")).is_err());
+    }
+}
