@@ -1,1 +1,100 @@
-//! The arm options shared by `ik`, `fk` and `jacobian` (kinematics work in progress).
+//! The arm options shared by `ik`, `fk` and `jacobian`, and the output options.
+
+use crate::Failure;
+use scara3d::Vec3;
+use scara3d::kinematics::{Arm, Branch, Elbow, Reach, ToolOffset, arm_from_toml};
+use std::path::PathBuf;
+
+/// Which arm, and which IK branch.
+#[derive(Debug, clap::Args)]
+pub(crate) struct ArmArgs {
+    /// Read the arm from the [arm] table of this TOML file (a whole job file works).
+    #[arg(long, value_name = "FILE.toml", conflicts_with_all = ["l1", "l2", "base", "tool"])]
+    pub(crate) arm: Option<PathBuf>,
+    /// Length of link 1, m [default: 0.30].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub(crate) l1: Option<f64>,
+    /// Length of link 2, m [default: 0.25].
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub(crate) l2: Option<f64>,
+    /// Shoulder point (the yaw axis is vertical through it), m [default: 0 0 0].
+    #[arg(long, num_args = 3, value_names = ["X", "Y", "Z"], allow_negative_numbers = true)]
+    pub(crate) base: Option<Vec<f64>>,
+    /// Tool offset from the wrist: DR further out radially, DZ higher, m [default: 0 0].
+    #[arg(long, num_args = 2, value_names = ["DR", "DZ"], allow_negative_numbers = true)]
+    pub(crate) tool: Option<Vec<f64>>,
+    /// Elbow branch: up (theta2 - theta1 < 0) or down (theta2 - theta1 > 0)
+    /// [default: the file's, else up].
+    #[arg(long, value_name = "up|down")]
+    pub(crate) elbow: Option<Elbow>,
+    /// Reach branch: front (heading toward the tool) or back (leaning over the yaw
+    /// axis) [default: the file's, else front].
+    #[arg(long, value_name = "front|back")]
+    pub(crate) reach: Option<Reach>,
+}
+
+impl ArmArgs {
+    /// The validated arm and the branch these options describe.
+    pub(crate) fn resolve(&self) -> Result<(Arm, Branch), Failure> {
+        let (arm, mut branch) = match &self.arm {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| Failure::failed(format_args!("--arm {}: {e}", path.display())))?;
+                arm_from_toml(&text)
+                    .map_err(|e| Failure::failed(format_args!("{}: {e}", path.display())))?
+            }
+            None => {
+                let d = Arm::default();
+                let base = self.base.as_deref().unwrap_or(&[0.0, 0.0, 0.0]);
+                let tool = self.tool.as_deref().unwrap_or(&[0.0, 0.0]);
+                let arm = Arm {
+                    l1: self.l1.unwrap_or(d.l1),
+                    l2: self.l2.unwrap_or(d.l2),
+                    base: Vec3::new(base[0], base[1], base[2]),
+                    tool: ToolOffset {
+                        d_r: tool[0],
+                        d_z: tool[1],
+                    },
+                    limits: d.limits,
+                };
+                arm.validate().map_err(Failure::failed)?;
+                (arm, Branch::default())
+            }
+        };
+        if let Some(e) = self.elbow {
+            branch.elbow = e;
+        }
+        if let Some(r) = self.reach {
+            branch.reach = r;
+        }
+        Ok((arm, branch))
+    }
+}
+
+/// Output options.
+#[derive(Debug, clap::Args)]
+pub(crate) struct FormatArgs {
+    /// Angles in degrees (and joint rates in deg/s) instead of radians, in and out.
+    #[arg(long)]
+    pub(crate) deg: bool,
+    /// Print one JSON value instead of text.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+impl FormatArgs {
+    /// Radians from a user angle (degrees when `--deg`).
+    pub(crate) fn angle_in(&self, v: f64) -> f64 {
+        if self.deg { v.to_radians() } else { v }
+    }
+
+    /// A user angle (degrees when `--deg`) from radians.
+    pub(crate) fn angle_out(&self, v: f64) -> f64 {
+        if self.deg { v.to_degrees() } else { v }
+    }
+
+    /// The angle unit: `rad` or `deg`.
+    pub(crate) fn angle_unit(&self) -> &'static str {
+        if self.deg { "deg" } else { "rad" }
+    }
+}

@@ -1,22 +1,237 @@
-//! `ik`, `fk`, `jacobian` (kinematics work in progress).
+//! `ik`, `fk`, `jacobian`: parse, call the library, print.
+
 use crate::Failure;
+use crate::arm_args::{ArmArgs, FormatArgs};
+use scara3d::kinematics::{Num, check_finite3};
+use scara3d::{Joints, Mat3, Vec3};
+use serde_json::{Value, json};
 
 /// Arguments of `ik`.
 #[derive(Debug, clap::Args)]
-pub(crate) struct IkArgs {}
+pub(crate) struct IkArgs {
+    /// Tool point x, m.
+    #[arg(allow_negative_numbers = true)]
+    x: f64,
+    /// Tool point y, m.
+    #[arg(allow_negative_numbers = true)]
+    y: f64,
+    /// Tool point z, m.
+    #[arg(allow_negative_numbers = true)]
+    z: f64,
+    /// Every solution (up to four, each with its branch and whether it is within the
+    /// joint limits) instead of the one on --elbow/--reach.
+    #[arg(long)]
+    all: bool,
+    #[command(flatten)]
+    arm: ArmArgs,
+    #[command(flatten)]
+    fmt: FormatArgs,
+}
+
 /// Arguments of `fk`.
 #[derive(Debug, clap::Args)]
-pub(crate) struct FkArgs {}
-/// Arguments of `jacobian`.
-#[derive(Debug, clap::Args)]
-pub(crate) struct JacobianArgs {}
+pub(crate) struct FkArgs {
+    /// theta1: elevation of link 1 above the horizontal, rad (deg with --deg).
+    #[arg(allow_negative_numbers = true)]
+    t1: f64,
+    /// theta2: ABSOLUTE elevation of link 2 above the horizontal, rad (deg with --deg).
+    #[arg(allow_negative_numbers = true)]
+    t2: f64,
+    /// theta3: heading of the arm plane from +y toward +x, rad (deg with --deg).
+    #[arg(allow_negative_numbers = true)]
+    t3: f64,
+    #[command(flatten)]
+    arm: ArmArgs,
+    #[command(flatten)]
+    fmt: FormatArgs,
+}
 
-pub(crate) fn ik(_a: IkArgs) -> Result<(), Failure> {
-    Err(Failure::usage("ik: not built yet"))
+/// Arguments of `jacobian`. J, J⁻¹, J̇ and det J are always printed in SI units with
+/// radians (m/rad, rad/m, m/(rad s), m³/rad³); --deg only changes the input angles
+/// and --qdot (deg, deg/s). In --json, "J_inv" is null when the configuration is
+/// singular and "J_inv_error" says why.
+#[derive(Debug, clap::Args)]
+pub(crate) struct JacobianArgs {
+    /// theta1, rad (deg with --deg).
+    #[arg(allow_negative_numbers = true)]
+    t1: f64,
+    /// theta2 (absolute), rad (deg with --deg).
+    #[arg(allow_negative_numbers = true)]
+    t2: f64,
+    /// theta3, rad (deg with --deg).
+    #[arg(allow_negative_numbers = true)]
+    t3: f64,
+    /// Joint velocities for J̇, rad/s (deg/s with --deg) [default: 0 0 0].
+    #[arg(long, num_args = 3, value_names = ["A", "B", "C"], allow_negative_numbers = true)]
+    qdot: Option<Vec<f64>>,
+    #[command(flatten)]
+    arm: ArmArgs,
+    #[command(flatten)]
+    fmt: FormatArgs,
 }
-pub(crate) fn fk(_a: FkArgs) -> Result<(), Failure> {
-    Err(Failure::usage("fk: not built yet"))
+
+fn print_json(v: &Value) {
+    println!("{v}");
 }
-pub(crate) fn jacobian(_a: JacobianArgs) -> Result<(), Failure> {
-    Err(Failure::usage("jacobian: not built yet"))
+
+fn rows(m: &Mat3) -> Value {
+    json!([
+        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+        [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+    ])
+}
+
+fn print_matrix(title: &str, m: &Mat3) {
+    println!("{title}:");
+    for i in 0..3 {
+        println!(
+            "  [{:>14} {:>14} {:>14}]",
+            Num(m[(i, 0)]).to_string(),
+            Num(m[(i, 1)]).to_string(),
+            Num(m[(i, 2)]).to_string()
+        );
+    }
+}
+
+fn joints_in(fmt: &FormatArgs, t1: f64, t2: f64, t3: f64) -> Result<Joints, Failure> {
+    let q = Joints::new(fmt.angle_in(t1), fmt.angle_in(t2), fmt.angle_in(t3));
+    check_finite3(["theta1", "theta2", "theta3"], &q).map_err(Failure::failed)?;
+    Ok(q)
+}
+
+/// `scara3d ik X Y Z`: joint angles on the chosen branch, or every solution with --all.
+pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
+    let (arm, branch) = a.arm.resolve()?;
+    let p = Vec3::new(a.x, a.y, a.z);
+    let f = &a.fmt;
+    let u = f.angle_unit();
+    if !a.all {
+        let q = arm.inverse(&p, branch).map_err(Failure::failed)?;
+        if f.json {
+            print_json(&json!({
+                "theta1": f.angle_out(q.x),
+                "theta2": f.angle_out(q.y),
+                "theta3": f.angle_out(q.z),
+            }));
+        } else {
+            println!(
+                "theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}  ({branch})",
+                Num(f.angle_out(q.x)),
+                Num(f.angle_out(q.y)),
+                Num(f.angle_out(q.z)),
+            );
+        }
+        return Ok(());
+    }
+    let sols = arm.solutions(&p);
+    if sols.is_empty() {
+        // Reachable on no branch: report why on the requested one.
+        return Err(match arm.inverse(&p, branch) {
+            Err(e) => Failure::failed(e),
+            Ok(_) => Failure::failed("no inverse-kinematics solution"),
+        });
+    }
+    let mut list = Vec::with_capacity(sols.len());
+    for s in &sols {
+        let (q, limit_error) = match arm.limits.fit_position(&s.q) {
+            Ok(q) => (q, None),
+            Err(e) => (s.q, Some(e.to_string())),
+        };
+        if f.json {
+            list.push(json!({
+                "theta1": f.angle_out(q.x),
+                "theta2": f.angle_out(q.y),
+                "theta3": f.angle_out(q.z),
+                "elbow": s.branch.elbow.to_string(),
+                "reach": s.branch.reach.to_string(),
+                "within_limits": limit_error.is_none(),
+            }));
+        } else {
+            println!(
+                "{:<23} theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}{}",
+                format!("{}:", s.branch),
+                Num(f.angle_out(q.x)),
+                Num(f.angle_out(q.y)),
+                Num(f.angle_out(q.z)),
+                limit_error
+                    .map(|e| format!("  [outside limits: {e}]"))
+                    .unwrap_or_default(),
+            );
+        }
+    }
+    if f.json {
+        print_json(&Value::Array(list));
+    }
+    Ok(())
+}
+
+/// `scara3d fk T1 T2 T3`: the tool point. Angles outside the arm's position limits
+/// (after any 2π shift) are refused naming the joint.
+pub(crate) fn fk(a: FkArgs) -> Result<(), Failure> {
+    let (arm, _) = a.arm.resolve()?;
+    let q = joints_in(&a.fmt, a.t1, a.t2, a.t3)?;
+    arm.limits.fit_position(&q).map_err(Failure::failed)?;
+    let p = arm.try_forward(&q).map_err(Failure::failed)?;
+    if a.fmt.json {
+        print_json(&json!({"x": p.x, "y": p.y, "z": p.z}));
+    } else {
+        println!("x = {} m, y = {} m, z = {} m", Num(p.x), Num(p.y), Num(p.z));
+    }
+    Ok(())
+}
+
+/// `scara3d jacobian T1 T2 T3 [--qdot A B C]`: J, det J, J⁻¹ (or why it is undefined)
+/// and J̇.
+pub(crate) fn jacobian(a: JacobianArgs) -> Result<(), Failure> {
+    let (arm, _) = a.arm.resolve()?;
+    let f = &a.fmt;
+    let q = joints_in(f, a.t1, a.t2, a.t3)?;
+    let qd = match a.qdot.as_deref() {
+        Some(v) => Vec3::new(f.angle_in(v[0]), f.angle_in(v[1]), f.angle_in(v[2])),
+        None => Vec3::zeros(),
+    };
+    check_finite3(["qdot[0]", "qdot[1]", "qdot[2]"], &qd).map_err(Failure::failed)?;
+    let j = arm.jacobian(&q);
+    let det = arm.jacobian_det(&q);
+    let ji = arm.jacobian_inverse(&q);
+    let jd = arm.jacobian_dot(&q, &qd);
+    let s = arm.singularity(&q);
+    if f.json {
+        let (ji_v, ji_err) = match &ji {
+            Ok(m) => (rows(m), Value::Null),
+            Err(e) => (Value::Null, Value::String(e.to_string())),
+        };
+        print_json(&json!({
+            "J": rows(&j),
+            "J_inv": ji_v,
+            "J_inv_error": ji_err,
+            "J_dot": rows(&jd),
+            "det": det,
+            "qdot": [qd.x, qd.y, qd.z],
+            "singularity": {"radius": s.radius, "elbow": s.elbow},
+        }));
+    } else {
+        print_matrix("J (m/rad)", &j);
+        println!("det J = {} m^3/rad^3", Num(det));
+        println!(
+            "singularity measures: |r| = {} m, |sin(theta2 - theta1)| = {}",
+            Num(s.radius),
+            Num(s.elbow)
+        );
+        match &ji {
+            Ok(m) => print_matrix("J^-1 (rad/m)", m),
+            Err(e) => println!("J^-1: undefined: {e}"),
+        }
+        print_matrix(
+            &format!(
+                "J_dot (m/(rad s)) at qdot = [{}, {}, {}] rad/s",
+                Num(qd.x),
+                Num(qd.y),
+                Num(qd.z)
+            ),
+            &jd,
+        );
+    }
+    Ok(())
 }

@@ -18,13 +18,23 @@ impl fmt::Display for Num {
             return f.write_str("0");
         }
         let mag = v.abs();
+        let mut buf = [0u8; 48];
         if !(1e-4..1e9).contains(&mag) {
-            return write!(f, "{v:.6e}");
+            // 7 significant digits in scientific notation, mantissa zeros trimmed.
+            let mut w = SliceWriter {
+                buf: &mut buf,
+                len: 0,
+            };
+            fmt::write(&mut w, format_args!("{v:.6e}"))?;
+            let len = w.len;
+            let s = core::str::from_utf8(&buf[..len]).map_err(|_| fmt::Error)?;
+            let (mant, exp) = s.split_once('e').ok_or(fmt::Error)?;
+            let mant = mant.trim_end_matches('0').trim_end_matches('.');
+            return write!(f, "{mant}e{exp}");
         }
         // 9 significant digits in fixed notation.
         let int_digits = mag.log10().floor() as i32 + 1;
         let decimals = (9 - int_digits).clamp(0, 12) as usize;
-        let mut buf = [0u8; 48];
         let mut w = SliceWriter {
             buf: &mut buf,
             len: 0,
@@ -259,4 +269,20 @@ pub enum KinematicsError {
     /// The arm description could not be parsed (TOML syntax, unknown key, wrong type).
     #[error("{0}")]
     Spec(String),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Num;
+
+    #[test]
+    fn numbers_print_short() {
+        assert_eq!(Num(0.35000000000000003).to_string(), "0.35");
+        assert_eq!(Num(-0.0).to_string(), "0");
+        assert_eq!(Num(1e-6).to_string(), "1e-6");
+        assert_eq!(Num(-2.5e12).to_string(), "-2.5e12");
+        assert_eq!(Num(123.456789012).to_string(), "123.456789");
+        assert_eq!(Num(-1.0).to_string(), "-1");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+    }
 }

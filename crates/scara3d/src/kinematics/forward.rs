@@ -1,6 +1,7 @@
 //! Forward kinematics: joint angles → tool point.
 
 use super::arm::Arm;
+use super::error::KinematicsError;
 use crate::math::{Joints, Vec3};
 
 impl Arm {
@@ -23,6 +24,27 @@ impl Arm {
             self.base.z + self.l1 * s1 + self.l2 * s2 + self.tool.d_z,
         )
     }
+}
+
+impl Arm {
+    /// [`Arm::forward`] for untrusted input: errors with
+    /// [`KinematicsError::NonFinite`] (naming `theta1`…`theta3`) when an angle is NaN
+    /// or infinite, instead of returning NaN coordinates.
+    pub fn try_forward(&self, q: &Joints) -> Result<Vec3, KinematicsError> {
+        check_finite3(["theta1", "theta2", "theta3"], q)?;
+        Ok(self.forward(q))
+    }
+}
+
+/// Errors with [`KinematicsError::NonFinite`] naming `names[i]` for the first
+/// component of `v` that is NaN or infinite.
+pub fn check_finite3(names: [&'static str; 3], v: &Vec3) -> Result<(), KinematicsError> {
+    for (i, field) in names.into_iter().enumerate() {
+        if !v[i].is_finite() {
+            return Err(KinematicsError::NonFinite { field, value: v[i] });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

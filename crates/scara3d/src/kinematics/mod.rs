@@ -47,6 +47,7 @@ mod spec;
 
 pub use arm::{Arm, Branch, Elbow, Reach, Singularity, SingularityGuard, ToolOffset};
 pub use error::{KinematicsError, Num, Rate, Side, SingularityKind};
+pub use forward::check_finite3;
 pub use inverse::{IkSolution, IkSolutions, REACH_TOLERANCE};
 pub use limits::JointLimits;
 pub use spec::{ArmSpec, LimitsSpec, arm_from_toml};
