@@ -33,6 +33,19 @@ impl Default for ArmGeometry {
     }
 }
 
+impl From<&crate::kinematics::Arm> for ArmGeometry {
+    /// The link lengths, base and tool offset of an arm (its limits go to
+    /// [`PlotLimits`](super::PlotLimits)).
+    fn from(arm: &crate::kinematics::Arm) -> Self {
+        ArmGeometry {
+            l1: arm.l1,
+            l2: arm.l2,
+            base: [arm.base.x, arm.base.y, arm.base.z],
+            tool: [arm.tool.d_r, arm.tool.d_z],
+        }
+    }
+}
+
 /// The points of the arm at one set of joint angles, m, world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmPose {

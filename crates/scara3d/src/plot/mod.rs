@@ -33,7 +33,7 @@ mod render;
 
 pub use data::{DEFAULT_MAX_POINTS, PlotData, PlotDecimator};
 pub use geometry::{ArmGeometry, ArmPose};
-pub use render::render;
+pub use render::{PlotFormat, render};
 
 use std::path::PathBuf;
 
@@ -144,16 +144,16 @@ pub struct PlotLimits {
 }
 
 impl PlotLimits {
-    /// Checks every given limit: finite, `min < max`, maxima > 0.
+    /// Checks every given limit: finite, `min ≤ max`, maxima > 0.
     pub fn validate(&self) -> Result<(), PlotError> {
         for (j, p) in self.position.iter().enumerate() {
             if let Some([lo, hi]) = *p
-                && !(lo.is_finite() && hi.is_finite() && lo < hi)
+                && !(lo.is_finite() && hi.is_finite() && lo <= hi)
             {
                 return Err(option_error(
                     format!("limits.position[{j}]"),
                     format!("[{lo}, {hi}]"),
-                    "must be finite [min, max] with min < max (rad)",
+                    "must be finite [min, max] with min ≤ max (rad)",
                 ));
             }
         }
@@ -174,6 +174,17 @@ impl PlotLimits {
             }
         }
         Ok(())
+    }
+}
+
+impl From<&crate::kinematics::JointLimits> for PlotLimits {
+    /// The position, velocity and acceleration limits of an arm (jerk is not drawn).
+    fn from(l: &crate::kinematics::JointLimits) -> Self {
+        PlotLimits {
+            position: l.position,
+            velocity: l.velocity,
+            acceleration: l.acceleration,
+        }
     }
 }
 

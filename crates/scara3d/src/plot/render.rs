@@ -52,7 +52,7 @@ type DrawResult<T = ()> = Result<T, Box<dyn StdError>>;
 /// directory, renamed over `out` only when complete; on any error the temporary file
 /// is removed and an existing `out` is left untouched.
 pub fn render(data: &PlotData, options: &PlotOptions, out: &Path) -> Result<(), PlotError> {
-    let format = Format::of(out)?;
+    let format = PlotFormat::from_path(out)?;
     options.validate()?;
     data.validate()?;
     let reduced;
@@ -66,13 +66,13 @@ pub fn render(data: &PlotData, options: &PlotOptions, out: &Path) -> Result<(), 
     let temp = TempFile::create(out, format)?;
     let size = (options.width, options.height);
     let drawn = match format {
-        Format::Png => {
+        PlotFormat::Png => {
             // The backend is dropped at the end of this block, before the temporary
             // file is renamed or removed (its Drop may still write the file).
             let root = BitMapBackend::new(&temp.path, size).into_drawing_area();
             draw(&root, true, data, options).and_then(|()| Ok(root.present()?))
         }
-        Format::Svg => {
+        PlotFormat::Svg => {
             let mut text = String::new();
             let result = {
                 let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
@@ -90,21 +90,26 @@ pub fn render(data: &PlotData, options: &PlotOptions, out: &Path) -> Result<(), 
     }
 }
 
+/// The picture formats [`render`] writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Format {
+pub enum PlotFormat {
+    /// PNG, an RGB bitmap.
     Png,
+    /// SVG, vector graphics with text kept as text.
     Svg,
 }
 
-impl Format {
-    fn of(out: &Path) -> Result<Format, PlotError> {
+impl PlotFormat {
+    /// The format named by the extension of `out` (`.png` or `.svg`, any case), else
+    /// [`PlotError::Format`]. Lets a caller reject a bad name before long work.
+    pub fn from_path(out: &Path) -> Result<PlotFormat, PlotError> {
         let ext = out
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase())
             .unwrap_or_default();
         match ext.as_str() {
-            "png" => Ok(Format::Png),
-            "svg" => Ok(Format::Svg),
+            "png" => Ok(PlotFormat::Png),
+            "svg" => Ok(PlotFormat::Svg),
             _ => Err(PlotError::Format {
                 path: out.to_path_buf(),
                 extension: out
@@ -117,8 +122,8 @@ impl Format {
 
     fn extension(self) -> &'static str {
         match self {
-            Format::Png => "png",
-            Format::Svg => "svg",
+            PlotFormat::Png => "png",
+            PlotFormat::Svg => "svg",
         }
     }
 }
@@ -130,7 +135,7 @@ struct TempFile {
 }
 
 impl TempFile {
-    fn create(target: &Path, format: Format) -> Result<TempFile, PlotError> {
+    fn create(target: &Path, format: PlotFormat) -> Result<TempFile, PlotError> {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let io = |source| PlotError::Io {
             path: target.to_path_buf(),
@@ -965,13 +970,21 @@ mod tests {
 
     #[test]
     fn format_follows_the_extension() {
-        assert_eq!(Format::of(Path::new("a.PNG")).unwrap(), Format::Png);
-        assert_eq!(Format::of(Path::new("a.svg")).unwrap(), Format::Svg);
-        let e = Format::of(Path::new("a.jpg")).unwrap_err().to_string();
+        assert_eq!(
+            PlotFormat::from_path(Path::new("a.PNG")).unwrap(),
+            PlotFormat::Png
+        );
+        assert_eq!(
+            PlotFormat::from_path(Path::new("a.svg")).unwrap(),
+            PlotFormat::Svg
+        );
+        let e = PlotFormat::from_path(Path::new("a.jpg"))
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains(".png") && e.contains(".svg") && e.contains("jpg"),
             "{e}"
         );
-        assert!(Format::of(Path::new("noext")).is_err());
+        assert!(PlotFormat::from_path(Path::new("noext")).is_err());
     }
 }
