@@ -497,7 +497,7 @@ impl Parser<'_> {
             }
             Tok::End => Err(self.err(
                 c.col,
-                format!("missing ')' to close the '(' at column {open_col}"),
+                format!("the '(' at column {open_col} is never closed: missing ')'"),
             )),
             Tok::Comma => Err(self.err(
                 c.col,
@@ -543,7 +543,9 @@ impl Parser<'_> {
                     Tok::End => {
                         return Err(self.err(
                             c.col,
-                            format!("missing ')' to close the call of {fname} at column {col}"),
+                            format!(
+                                "the call of {fname} at column {col} is never closed: missing ')'"
+                            ),
                         ));
                     }
                     _ => return Err(self.unexpected_after_operand(&c)),

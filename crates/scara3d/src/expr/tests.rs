@@ -412,7 +412,7 @@ fn syntax_errors_have_columns() {
         (
             "(t + 1",
             7,
-            "missing ')' to close the '(' at column 1 at column 7",
+            "the '(' at column 1 is never closed: missing ')' at column 7",
         ),
         ("2t", 2, "unexpected 't': an operator is missing before it"),
         ("t # 2", 3, "unexpected character '#' at column 3"),
@@ -429,7 +429,7 @@ fn syntax_errors_have_columns() {
         (
             "sin(t",
             6,
-            "missing ')' to close the call of sin at column 1",
+            "the call of sin at column 1 is never closed: missing ')' at column 6",
         ),
         ("1, 2", 2, "unexpected ','"),
         ("(1, 2)", 3, "unexpected ','"),
