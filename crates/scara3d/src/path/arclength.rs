@@ -21,6 +21,11 @@
 //!   leaves it or the speed vanishes. It stops when |s(u) − s| ≤ 1e-12 · L (+ a
 //!   rounding floor), typically after 1–2 Newton steps from the warm start.
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
+)]
+
 use super::curve::{Continuity, Curve, CurvePoint};
 use super::error::PathError;
 use super::quadrature::{gk15, k15};
@@ -90,7 +95,7 @@ impl Path {
     /// derivative is NaN/∞ somewhere the table samples (with the parameter and the
     /// curve's own diagnosis); [`PathError::ZeroLength`] when L < 1e-12 m.
     pub fn new(curve: Box<dyn Curve>, tolerance: f64) -> Result<Path, PathError> {
-        if !(tolerance >= TOL_RANGE.0 && tolerance <= TOL_RANGE.1) {
+        if !(TOL_RANGE.0..=TOL_RANGE.1).contains(&tolerance) {
             return Err(PathError::BadTolerance {
                 field: "tolerance".into(),
                 value: tolerance,

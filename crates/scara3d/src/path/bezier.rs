@@ -1,5 +1,10 @@
 //! Bézier curve of any degree, with optional extrapolation past u = 1.
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
+)]
+
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_finite, check_point};
 use crate::math::Vec3;

@@ -143,6 +143,10 @@ impl Curve for BezierSpline {
 }
 
 #[cfg(test)]
+#[allow(
+    clippy::needless_range_loop,
+    reason = "knot loops compare pieces i-1 and i"
+)]
 mod tests {
     use super::*;
     use crate::path::CubicSpline;
@@ -177,8 +181,8 @@ mod tests {
         end: EndCondition,
     ) {
         let n = t.len() - 1;
-        for i in 0..=n {
-            assert!((c.eval(t[i]).p - pts[i]).norm() < 1e-12, "waypoint {i}");
+        for (i, (ti, pi)) in t.iter().zip(pts).enumerate() {
+            assert!((c.eval(*ti).p - pi).norm() < 1e-12, "waypoint {i}");
         }
         for i in 1..n {
             let (l, r) = (left(i - 1, t[i]), left(i, t[i]));

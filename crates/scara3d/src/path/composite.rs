@@ -1,5 +1,10 @@
 //! A sequence of curves joined end to start.
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
+)]
+
 use super::curve::{Continuity, Curve, CurvePoint};
 use super::error::{PathError, fmt_point};
 use crate::math::{Vec3, is_finite3};

@@ -1,5 +1,10 @@
 //! The error type of the path module.
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
+)]
+
 /// Everything that can go wrong while building a path or its arc-length table.
 ///
 /// Messages name the job-file field (e.g. `path.points[3]`), the offending value and

@@ -9,6 +9,10 @@
 
 /// Kronrod abscissae on [−1, 1], largest first; the odd indices (1, 3, 5, 7) are the
 /// 7-point Gauss abscissae, index 7 is the centre.
+#[allow(
+    clippy::excessive_precision,
+    reason = "the published digits, kept for traceability"
+)]
 const XGK: [f64; 8] = [
     0.991_455_371_120_812_639_206_854_697_526_329,
     0.949_107_912_342_758_524_526_189_684_047_851,
@@ -21,6 +25,10 @@ const XGK: [f64; 8] = [
 ];
 
 /// Kronrod weights for `XGK`.
+#[allow(
+    clippy::excessive_precision,
+    reason = "the published digits, kept for traceability"
+)]
 const WGK: [f64; 8] = [
     0.022_935_322_010_529_224_963_732_008_058_970,
     0.063_092_092_629_978_553_290_700_663_189_204,
@@ -33,6 +41,10 @@ const WGK: [f64; 8] = [
 ];
 
 /// Gauss weights for `XGK[1]`, `XGK[3]`, `XGK[5]` and the centre `XGK[7]`.
+#[allow(
+    clippy::excessive_precision,
+    reason = "the published digits, kept for traceability"
+)]
 const WG: [f64; 4] = [
     0.129_484_966_168_869_693_270_611_432_679_082,
     0.279_705_391_489_276_667_901_467_771_423_780,

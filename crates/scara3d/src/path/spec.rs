@@ -35,6 +35,11 @@
 //! type = "composite"               # [[path.segments]] tables, each a path of any type
 //! ```
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
+)]
+
 use serde::Deserialize;
 
 use super::arc::Arc;
@@ -215,7 +220,7 @@ impl PathSpec {
     /// Any [`PathError`], naming the field as `path.<key>`.
     pub fn build_curve(&self) -> Result<Box<dyn Curve>, PathError> {
         if let Some(t) = self.tolerance
-            && !(t >= 1e-14 && t <= 0.1)
+            && !(1e-14..=0.1).contains(&t)
         {
             return Err(PathError::BadTolerance {
                 field: "path.tolerance".into(),

@@ -1,5 +1,10 @@
 //! C2 spline of spherical coordinates about a centre (paper 5.4 (b)).
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
+)]
+
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_point, fmt_point};
 use super::spline::{EndCondition, Knots, MomentSpline, check_end, knot_vector};
@@ -211,6 +216,10 @@ impl Curve for SphericalSpline {
 }
 
 #[cfg(test)]
+#[allow(
+    clippy::needless_range_loop,
+    reason = "knot loops compare pieces i-1 and i"
+)]
 mod tests {
     use super::*;
 

@@ -1,6 +1,11 @@
 //! C2 cubic interpolating spline through waypoints (paper 5.4 (a)), and the knot and
 //! end-condition options shared by the three splines.
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
+)]
+
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_point, fmt_point};
 use crate::math::Vec3;
