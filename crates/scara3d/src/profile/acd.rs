@@ -85,9 +85,7 @@ pub(crate) struct Half {
     t_h: f64,
     /// Peak speed, m/s.
     vp: f64,
-    /// Duration 2 t_r + t_h, s.
-    dur: f64,
-    /// Distance v_p dur / 2, m.
+    /// Distance v_p (2 t_r + t_h) / 2, m.
     dist: f64,
     /// Distance at the end of the ramp up, m.
     s_r: f64,
@@ -140,7 +138,7 @@ impl Half {
             t_r,
             t_h,
             vp,
-            dur,
+
             dist: 0.5 * vp * dur,
             s_r: 0.0,
             v_r: 0.0,
@@ -192,33 +190,6 @@ impl Half {
         }
     }
 
-    /// [s, v, a, j] in `phase` (0 ramp up, 1 hold, 2 ramp down) at `tau` ∈ [0, dur].
-    fn eval(&self, phase: u8, tau: f64) -> [f64; 4] {
-        match phase {
-            0 => self.ramp(tau),
-            1 => {
-                let dt = (tau - self.t_r).clamp(0.0, self.t_h);
-                let a = self.peak_a;
-                [
-                    self.s_r + self.v_r * dt + 0.5 * a * dt * dt,
-                    (self.v_r + a * dt).min(self.vp),
-                    a,
-                    0.0,
-                ]
-            }
-            _ => {
-                let sigma = (self.dur - tau).clamp(0.0, self.t_r);
-                let r = self.ramp(sigma);
-                [
-                    self.dist - self.vp * sigma + r[0],
-                    self.vp - r[1],
-                    r[2],
-                    -r[3],
-                ]
-            }
-        }
-    }
-
     /// Largest |jerk| of the half, m/s³.
     fn peak_jerk(&self) -> f64 {
         if self.vp.is_nan() || self.vp <= 0.0 {
@@ -233,20 +204,47 @@ impl Half {
     }
 }
 
+/// The shape of one phase, in time order.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum Shape {
+    /// |s̈| rises from 0 to A along the ramp.
+    #[default]
+    Rise,
+    /// |s̈| held at A.
+    Hold,
+    /// |s̈| falls from A to 0 along the mirrored ramp.
+    Fall,
+    /// s̈ = 0 at the peak speed.
+    Cruise,
+}
+
+/// One phase: its start time and start state, so that every phase is its start
+/// value plus an increment that is exactly 0 at the start (continuity at switches
+/// holds exactly in floating point, and s never steps back there).
+#[derive(Clone, Copy, Debug, Default)]
+struct Phase {
+    /// Start time, s.
+    start: f64,
+    /// Duration, s.
+    len: f64,
+    /// s at the start, m.
+    s0: f64,
+    /// ṡ at the start, m/s.
+    v0: f64,
+    shape: Shape,
+    /// false: acceleration half (s̈ ≥ 0); true: deceleration half (s̈ ≤ 0).
+    dec: bool,
+}
+
 /// An accelerate–cruise–decelerate profile stored as up to 7 phases.
 #[derive(Clone, Debug)]
 pub(crate) struct Acd {
     length: f64,
     acc: Half,
     dec: Half,
-    /// Cruise duration, s.
-    t_c: f64,
     duration: f64,
-    /// Start times (s) of the non-empty phases, increasing.
-    starts: [f64; 7],
-    /// Phase ids of the non-empty phases: 0–2 acceleration half, 3 cruise, 4–6 the
-    /// deceleration half in time order.
-    ids: [u8; 7],
+    /// The non-empty phases in time order.
+    phases: [Phase; 7],
     n: usize,
     switches: [f64; 8],
     n_switches: usize,
@@ -260,10 +258,8 @@ impl Acd {
             length,
             acc: Half::default(),
             dec: Half::default(),
-            t_c: 0.0,
             duration: 0.0,
-            starts: [0.0; 7],
-            ids: [0; 7],
+            phases: [Phase::default(); 7],
             n: 0,
             switches: [0.0; 8],
             n_switches: 1,
@@ -279,40 +275,79 @@ impl Acd {
             let vp = peak_speed(length, ramp, a_max, d_max).min(v_max);
             (Half::new(ramp, a_max, vp), Half::new(ramp, d_max, vp), 0.0)
         };
-        let duration = acc.dur + t_c + dec.dur;
-        let mut starts = [
-            0.0,
-            acc.t_r,
-            acc.t_r + acc.t_h,
-            acc.dur,
-            duration - dec.dur,
-            duration - dec.t_r - dec.t_h,
-            duration - dec.t_r,
-        ];
-        let lengths = [acc.t_r, acc.t_h, acc.t_r, t_c, dec.t_r, dec.t_h, dec.t_r];
-        for i in 1..7 {
-            starts[i] = starts[i].max(starts[i - 1]).min(duration);
-        }
-        for (i, (&start, &len)) in starts.iter().zip(lengths.iter()).enumerate() {
-            if len > 0.0 {
-                acd.starts[acd.n] = start;
-                acd.ids[acd.n] = i as u8;
-                acd.n += 1;
-                if start > acd.switches[acd.n_switches - 1] {
-                    acd.switches[acd.n_switches] = start;
-                    acd.n_switches += 1;
-                }
-            }
-        }
-        if duration > acd.switches[acd.n_switches - 1] {
-            acd.switches[acd.n_switches] = duration;
-            acd.n_switches += 1;
-        }
         acd.acc = acc;
         acd.dec = dec;
-        acd.t_c = t_c;
-        acd.duration = duration;
+        let plan = [
+            (acc.t_r, Shape::Rise, false),
+            (acc.t_h, Shape::Hold, false),
+            (acc.t_r, Shape::Fall, false),
+            (t_c, Shape::Cruise, false),
+            (dec.t_r, Shape::Rise, true),
+            (dec.t_h, Shape::Hold, true),
+            (dec.t_r, Shape::Fall, true),
+        ];
+        let (mut t, mut s0, mut v0) = (0.0, 0.0, 0.0);
+        for (len, shape, dec) in plan {
+            if len > 0.0 {
+                let phase = Phase {
+                    start: t,
+                    len,
+                    s0,
+                    v0,
+                    shape,
+                    dec,
+                };
+                let end = acd.eval_phase(&phase, len);
+                acd.phases[acd.n] = phase;
+                acd.n += 1;
+                if t > acd.switches[acd.n_switches - 1] {
+                    acd.switches[acd.n_switches] = t;
+                    acd.n_switches += 1;
+                }
+                t += len;
+                s0 = end[0];
+                v0 = end[1];
+            }
+        }
+        acd.duration = t;
+        if t > acd.switches[acd.n_switches - 1] {
+            acd.switches[acd.n_switches] = t;
+            acd.n_switches += 1;
+        }
         acd
+    }
+
+    /// [s, v, a, j] in `phase` at the local time `u` ∈ [0, len] (clamped).
+    fn eval_phase(&self, phase: &Phase, u: f64) -> [f64; 4] {
+        let u = u.clamp(0.0, phase.len);
+        let (half, g) = if phase.dec {
+            (&self.dec, -1.0)
+        } else {
+            (&self.acc, 1.0)
+        };
+        let (s0, v0) = (phase.s0, phase.v0);
+        match phase.shape {
+            Shape::Rise => {
+                let r = half.ramp(u);
+                [s0 + v0 * u + g * r[0], v0 + g * r[1], g * r[2], g * r[3]]
+            }
+            Shape::Hold => {
+                let a = g * half.peak_a;
+                [s0 + v0 * u + 0.5 * a * u * u, v0 + a * u, a, 0.0]
+            }
+            Shape::Fall => {
+                // a(u) = g R_a(t_r − u): ṡ = v0 + g (R_v(t_r) − R_v(t_r − u)),
+                // s = s0 + v0 u + g (R_v(t_r) u − (R_s(t_r) − R_s(t_r − u))).
+                let r = half.ramp(phase.len - u);
+                [
+                    s0 + v0 * u + g * (half.v_r * u - (half.s_r - r[0])),
+                    v0 + g * (half.v_r - r[1]),
+                    g * r[2],
+                    -g * r[3],
+                ]
+            }
+            Shape::Cruise => [s0 + v0 * u, v0, 0.0, 0.0],
+        }
     }
 
     pub(crate) fn length(&self) -> f64 {
@@ -339,27 +374,16 @@ impl Acd {
         }
         let mut k = 0;
         for i in (0..self.n).rev() {
-            if self.starts[i] <= t {
+            if self.phases[i].start <= t {
                 k = i;
                 break;
             }
         }
-        let id = self.ids[k];
-        let [s, v, a, j] = match id {
-            0..=2 => self.acc.eval(id, t),
-            3 => {
-                let dt = (t - self.acc.dur).clamp(0.0, self.t_c);
-                [self.acc.dist + self.acc.vp * dt, self.acc.vp, 0.0, 0.0]
-            }
-            _ => {
-                let sigma = (self.duration - t).clamp(0.0, self.dec.dur);
-                let r = self.dec.eval(6 - id, sigma);
-                [self.length - r[0], r[1], -r[2], r[3]]
-            }
-        };
+        let phase = &self.phases[k];
+        let [s, v, a, j] = self.eval_phase(phase, t - phase.start);
         ProfileSample {
             s: s.clamp(0.0, self.length),
-            v,
+            v: v.clamp(0.0, self.acc.vp),
             a,
             j,
         }
@@ -435,8 +459,9 @@ mod tests {
     }
 
     #[test]
-    fn half_distance_is_the_integral_of_its_speed() {
-        // Independent check of D = v_p t_acc / 2: midpoint quadrature of v over the half.
+    fn half_distance_matches_the_integrated_phases() {
+        // D = v_p t_acc / 2 (closed form) against s at the end of the acceleration half,
+        // which the phases accumulate from their own ramp/hold formulas.
         for ramp in [
             Ramp::Step,
             Ramp::Linear { j: 3.0 },
@@ -445,31 +470,20 @@ mod tests {
         ] {
             for vp in [0.1, 0.5, 4.0] {
                 let h = Half::new(ramp, 1.3, vp);
-                let n = 20_000;
-                let dt = h.dur / n as f64;
-                let mut integral = 0.0;
-                for i in 0..n {
-                    let tau = (i as f64 + 0.5) * dt;
-                    let phase = if tau < h.t_r {
-                        0
-                    } else if tau < h.t_r + h.t_h {
-                        1
-                    } else {
-                        2
-                    };
-                    integral += h.eval(phase, tau)[1] * dt;
+                let acd = Acd::new(3.0 * h.dist, vp, ramp, 1.3, 1.3);
+                let e = acd.eval(2.0 * h.t_r + h.t_h);
+                assert!((e.s - h.dist).abs() < 1e-14 * h.dist, "{ramp:?} vp={vp}");
+                assert!((e.v - vp).abs() < 1e-14 * vp, "{ramp:?} vp={vp}");
+                if matches!(ramp, Ramp::Linear { .. } | Ramp::Sine { .. }) {
+                    let (d, slope) = Half::dist_slope(ramp, 1.3, vp);
+                    assert!((d - h.dist).abs() < 1e-12 * h.dist);
+                    // slope against a central difference of the closed form.
+                    let dv = 1e-6 * vp;
+                    let fd = (Half::dist_slope(ramp, 1.3, vp + dv).0
+                        - Half::dist_slope(ramp, 1.3, vp - dv).0)
+                        / (2.0 * dv);
+                    assert!((fd - slope).abs() < 1e-6 * slope);
                 }
-                assert!(
-                    (integral - h.dist).abs() < 1e-8 * h.dist,
-                    "{ramp:?} vp={vp}: {integral} vs {}",
-                    h.dist
-                );
-                let (d, _) = if matches!(ramp, Ramp::Linear { .. } | Ramp::Sine { .. }) {
-                    Half::dist_slope(ramp, 1.3, vp)
-                } else {
-                    (h.dist, 0.0)
-                };
-                assert!((d - h.dist).abs() < 1e-12 * h.dist);
             }
         }
     }
