@@ -63,7 +63,8 @@ pub struct Path {
 }
 
 /// Warm-start state for sequential [`Path::locate`] calls: the last interval, the
-/// last parameter, its arc length and speed. Cheap to copy; one per sampling loop.
+/// last parameter, its arc length, the speed v = |C'| and its first two derivatives
+/// (for a third-order Taylor predictor of u(s)). Cheap to copy; one per sampling loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArcCursor {
     /// Index of the table interval of the last result.
@@ -72,8 +73,39 @@ pub struct ArcCursor {
     u: f64,
     /// s(u) at the last parameter, m.
     s: f64,
-    /// |C'(u)| at the last parameter, m per unit of u.
+    /// v = |C'(u)| at the last parameter, m per unit of u.
     speed: f64,
+    /// v' = dv/du = C'·C''/v at the last parameter.
+    dspeed: f64,
+    /// v'' = (|C''|² + C'·C''' − v'²)/v at the last parameter.
+    ddspeed: f64,
+}
+
+impl ArcCursor {
+    /// The cursor after a result at parameter u with arc length s and point `p`.
+    fn at(k: usize, u: f64, s: f64, p: &CurvePoint) -> ArcCursor {
+        let speed = p.d1.norm();
+        if !(speed > 0.0) {
+            return ArcCursor {
+                k,
+                u,
+                s,
+                speed: 0.0,
+                dspeed: 0.0,
+                ddspeed: 0.0,
+            };
+        }
+        let dspeed = p.d1.dot(&p.d2) / speed;
+        let ddspeed = (p.d2.norm_squared() + p.d1.dot(&p.d3) - dspeed * dspeed) / speed;
+        ArcCursor {
+            k,
+            u,
+            s,
+            speed,
+            dspeed,
+            ddspeed,
+        }
+    }
 }
 
 /// The result of [`Path::locate`]: the parameter u(s) and the curve point there.
@@ -312,12 +344,7 @@ impl Path {
     #[must_use]
     pub fn cursor(&self) -> ArcCursor {
         let u0 = self.u[0];
-        ArcCursor {
-            k: 0,
-            u: u0,
-            s: 0.0,
-            speed: self.curve.tangent(u0).norm(),
-        }
+        ArcCursor::at(0, u0, 0.0, &self.curve.eval(u0))
     }
 
     /// The interval index k with s_k ≤ s ≤ s_{k+1}, starting from the cursor's.
@@ -374,11 +401,17 @@ impl Path {
             u = hi;
             s_u = s_hi;
         } else {
-            let warm = cursor.k == k && cursor.speed > 0.0 && cursor.u > lo && cursor.u < hi;
-            u = if warm {
-                cursor.u + (s - cursor.s) / cursor.speed
+            // Third-order Taylor predictor of u(s) from the cursor: du/ds = 1/v,
+            // d²u/ds² = −v'/v³, d³u/ds³ = (3v'² − v v'')/v⁵; falls back to linear
+            // interpolation in the interval.
+            let (v, v1, v2) = (cursor.speed, cursor.dspeed, cursor.ddspeed);
+            let ds = s - cursor.s;
+            u = if v > 0.0 {
+                let w = ds / v;
+                cursor.u
+                    + w * (1.0 + w * (-0.5 * v1 / v + w * (3.0 * v1 * v1 - v * v2) / (6.0 * v * v)))
             } else {
-                lo + (s - s_lo) / (s_hi - s_lo) * (hi - lo)
+                f64::NAN
             };
             if !(u > lo && u < hi) {
                 u = lo + (s - s_lo) / (s_hi - s_lo) * (hi - lo);
@@ -408,12 +441,7 @@ impl Path {
             }
         }
         let point = self.curve.eval(u);
-        *cursor = ArcCursor {
-            k,
-            u,
-            s: s_u,
-            speed: point.d1.norm(),
-        };
+        *cursor = ArcCursor::at(k, u, s_u, &point);
         Located { u, point }
     }
 

@@ -1,0 +1,168 @@
+//! Integration tests of the path layer: every example path through the arc-length
+//! inversion, checked against independent invariants.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use proptest::prelude::*;
+use scara3d::Vec3;
+use scara3d::path::{Bezier, Curve, CurvePoint, Line, Path, PathSpec};
+
+#[derive(serde::Deserialize)]
+struct Job {
+    path: PathSpec,
+}
+
+fn example_paths() -> Vec<(String, PathSpec)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().and_then(|e| e.to_str()) == Some("toml") {
+            let job: Job = toml::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+            out.push((
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                job.path,
+            ));
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+/// Counts evaluations of C' (the cost unit of arc length and its inverse).
+#[derive(Debug)]
+struct Counting {
+    inner: Box<dyn Curve>,
+    n: Arc<AtomicUsize>,
+}
+
+impl Curve for Counting {
+    fn domain(&self) -> (f64, f64) {
+        self.inner.domain()
+    }
+    fn eval(&self, u: f64) -> CurvePoint {
+        self.n.fetch_add(1, Ordering::Relaxed);
+        self.inner.eval(u)
+    }
+    fn tangent(&self, u: f64) -> Vec3 {
+        self.n.fetch_add(1, Ordering::Relaxed);
+        self.inner.tangent(u)
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        self.inner.breakpoints()
+    }
+    fn kind(&self) -> &'static str {
+        self.inner.kind()
+    }
+}
+
+#[test]
+fn sequential_locate_equals_cold_and_is_o1_on_every_example() {
+    for (name, spec) in example_paths() {
+        let n_evals = Arc::new(AtomicUsize::new(0));
+        let counting = Counting {
+            inner: spec.build_curve().unwrap(),
+            n: Arc::clone(&n_evals),
+        };
+        let path = Path::new(Box::new(counting), 1e-10).unwrap();
+        let counter = || n_evals.load(Ordering::Relaxed);
+        let l = path.length();
+        let n = 4000;
+        let mut cursor = path.cursor();
+        let mut evals = 0usize;
+        let mut us = Vec::with_capacity(n + 1);
+        for i in 0..=n {
+            let s = l * i as f64 / n as f64;
+            let before = counter();
+            let r = path.locate(s, &mut cursor);
+            evals += counter() - before;
+            assert!((path.s_at(r.u) - s).abs() <= 2e-12 * l, "{name}: s = {s}");
+            us.push(r.u);
+        }
+        let per_sample = evals as f64 / (n + 1) as f64;
+        eprintln!(
+            "{name}: {} table intervals, {per_sample:.1} evaluations of C' per sequential sample",
+            path.table_len()
+        );
+        assert!(
+            per_sample < 40.0,
+            "{name}: {per_sample} evaluations per sample"
+        );
+        for (i, &u) in us.iter().enumerate().step_by(37) {
+            let s = l * i as f64 / n as f64;
+            let cold = path.u_at(s);
+            let speed = path.eval(u).d1.norm();
+            assert!(
+                (cold - u).abs() * speed <= 4e-12 * l,
+                "{name}: s = {s}: {u} vs {cold}"
+            );
+        }
+        // u increases with s.
+        assert!(us.windows(2).all(|w| w[1] >= w[0]), "{name}");
+    }
+}
+
+#[test]
+fn speed_times_du_ds_is_one_on_every_example() {
+    for (name, spec) in example_paths() {
+        let path = spec.build().unwrap();
+        let l = path.length();
+        let h = 1e-6 * l;
+        for k in 1..50 {
+            let s = l * f64::from(k) / 50.0;
+            let u = path.u_at(s);
+            if path
+                .curve()
+                .breakpoints()
+                .iter()
+                .any(|&b| (path.s_at(b) - s).abs() < 2.0 * h)
+            {
+                continue;
+            }
+            let duds = (path.u_at(s + h) - path.u_at(s - h)) / (2.0 * h);
+            let v = path.eval(u).d1.norm() * duds;
+            assert!((v - 1.0).abs() < 1e-5, "{name}: s = {s}: |C'| du/ds = {v}");
+        }
+    }
+}
+
+#[test]
+fn line_length_at_every_tolerance() {
+    let a = Vec3::new(0.1, -0.2, 0.3);
+    let b = Vec3::new(-0.4, 0.25, 0.05);
+    for e in 4..=12 {
+        let tol = 10f64.powi(-e);
+        let p = Path::new(Box::new(Line::new(a, b).unwrap()), tol).unwrap();
+        assert!((p.length() - (b - a).norm()).abs() <= tol * (b - a).norm() + 1e-16);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// u(s(u)) = u on random Bézier curves of degree 1..6, possibly extrapolated.
+    #[test]
+    fn bezier_round_trip(
+        pts in prop::collection::vec((-0.3f64..0.3, -0.3f64..0.3, -0.3f64..0.3), 2..8),
+        u_end in 1.0f64..1.3,
+        fracs in prop::collection::vec(0.0f64..1.0, 10),
+    ) {
+        let pts: Vec<Vec3> = pts.into_iter().map(|(x, y, z)| Vec3::new(x, y, z)).collect();
+        let Ok(path) = Path::new(Box::new(Bezier::new(pts, u_end).unwrap()), 1e-10) else {
+            return Ok(()); // a degenerate (zero-length) draw
+        };
+        prop_assume!(path.length() > 1e-6);
+        for f in fracs {
+            let u = f * u_end;
+            let s = path.s_at(u);
+            let back = path.u_at(s);
+            // Where the speed vanishes u(s) is flat; compare in s, and in u where it is not.
+            prop_assert!((path.s_at(back) - s).abs() <= 2e-12 * path.length());
+            let speed = path.eval(u).d1.norm();
+            if speed > 1e-3 {
+                prop_assert!((back - u).abs() < 1e-9, "u = {u}, back = {back}");
+            }
+        }
+    }
+}
