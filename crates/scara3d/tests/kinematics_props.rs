@@ -124,6 +124,7 @@ proptest! {
         // solutions(): the same set, each through FK back to p.
         let sols = arm.solutions(&p);
         prop_assert_eq!(sols.len(), reachable);
+        prop_assert_eq!(sols.into_iter().count(), reachable);
         prop_assert!(sols.get(own).is_some());
         for IkSolution { branch, q: qs } in sols.iter().copied() {
             prop_assert!((fk_ref(&arm, &qs) - p).norm() < 1e-12, "{branch}");

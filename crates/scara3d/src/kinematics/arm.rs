@@ -126,6 +126,10 @@ impl Arm {
 }
 
 /// Elbow branch: the sign of θ2 − θ1 (the angle of link 2 relative to link 1).
+///
+/// The name follows the front reach, where "up" puts the elbow above the line from
+/// the shoulder to the wrist. On the back reach the arm plane faces the other way, so
+/// the same sign (`Up`, θ2 − θ1 < 0) puts the elbow below that line in the world.
 #[derive(
     Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
 )]

@@ -59,6 +59,14 @@ impl IkSolutions {
     }
 }
 
+impl IntoIterator for IkSolutions {
+    type Item = IkSolution;
+    type IntoIter = std::iter::Take<std::array::IntoIter<IkSolution, 4>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.items.into_iter().take(self.len)
+    }
+}
+
 impl<'a> IntoIterator for &'a IkSolutions {
     type Item = &'a IkSolution;
     type IntoIter = std::slice::Iter<'a, IkSolution>;

@@ -27,6 +27,13 @@
 //!
 //! No function in this module allocates on the heap, except error messages.
 //!
+//! Input checking: the fallible functions ([`Arm::inverse`], [`Arm::inverse_state`],
+//! [`Arm::jacobian_inverse`], [`Arm::try_forward`], [`Arm::validate`]) refuse NaN and
+//! ±∞ with [`KinematicsError::NonFinite`] or a validation error. The infallible pure
+//! maps ([`Arm::forward`], [`Arm::jacobian`], [`Arm::jacobian_det`],
+//! [`Arm::jacobian_dot`], [`Arm::singularity`]) are the unchecked fast paths: finite
+//! in, finite out; check untrusted input first with [`check_finite3`].
+//!
 //! ```
 //! use scara3d::kinematics::{Arm, Branch};
 //! use scara3d::Vec3;
