@@ -89,15 +89,26 @@ fn sequential_locate_equals_cold_and_is_o1_on_every_example() {
             per_sample < 40.0,
             "{name}: {per_sample} evaluations per sample"
         );
+        let mut cold_evals = 0usize;
+        let mut colds = 0usize;
         for (i, &u) in us.iter().enumerate().step_by(37) {
             let s = l * i as f64 / n as f64;
+            let before = counter();
             let cold = path.u_at(s);
+            cold_evals += counter() - before;
+            colds += 1;
             let speed = path.eval(u).d1.norm();
             assert!(
                 (cold - u).abs() * speed <= 4e-12 * l,
                 "{name}: s = {s}: {u} vs {cold}"
             );
         }
+        let per_cold = cold_evals as f64 / colds as f64;
+        eprintln!("{name}: {per_cold:.1} evaluations per cold locate");
+        assert!(
+            per_cold < 100.0,
+            "{name}: {per_cold} evaluations per cold locate"
+        );
         // u increases with s.
         assert!(us.windows(2).all(|w| w[1] >= w[0]), "{name}");
     }

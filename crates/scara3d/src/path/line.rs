@@ -65,3 +65,30 @@ impl Curve for Line {
         "line"
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_against_central_differences_and_errors() {
+        let l = Line::new(Vec3::new(0.1, 0.2, 0.3), Vec3::new(-0.2, 0.4, 0.0)).unwrap();
+        let h = 1e-6;
+        for k in 1..10 {
+            let u = f64::from(k) / 10.0;
+            let (m, e, p) = (l.eval(u - h), l.eval(u), l.eval(u + h));
+            assert!(((p.p - m.p) / (2.0 * h) - e.d1).norm() < 1e-9);
+            assert!(((p.d1 - m.d1) / (2.0 * h) - e.d2).norm() < 1e-9);
+            assert_eq!(e.d3, Vec3::zeros());
+            assert_eq!(l.position(u), e.p);
+            assert_eq!(l.tangent(u), e.d1);
+        }
+        assert!((l.eval(1.0).p - l.to).norm() < 1e-16);
+        assert!(matches!(
+            Line::new(Vec3::x(), Vec3::x()),
+            Err(PathError::ZeroLength { .. })
+        ));
+        let e = Line::new(Vec3::new(f64::NAN, 0.0, 0.0), Vec3::x()).unwrap_err();
+        assert!(e.to_string().starts_with("from = [NaN"), "{e}");
+    }
+}
