@@ -685,3 +685,82 @@ fn sweep_cam_laws() {
         }
     }
 }
+
+/// The S-curve against Ruckig (rsruckig, the pure-Rust port), an independent
+/// time-optimal jerk-limited solver: same duration and same s(t), ṡ(t), s̈(t).
+#[test]
+fn s_curve_matches_ruckig() {
+    use rsruckig::prelude::*;
+    let mut rng = SplitMix(0x5EED_0005);
+    let mut otg = Ruckig::<1, ThrowErrorHandler>::new(None, 0.001);
+    let mut traj = Trajectory::<1>::new(None);
+    let mut worst = 0.0f64;
+    let mut skipped = 0;
+    for i in 0..20_000 {
+        let l = rng.log_uniform(1e-6, 1e3);
+        let (v, a, j) = (
+            rng.log_uniform(1e-3, 1e4),
+            rng.log_uniform(1e-3, 1e4),
+            rng.log_uniform(1e-3, 1e4),
+        );
+        let d = if i % 2 == 0 {
+            a
+        } else {
+            rng.log_uniform(1e-3, 1e4)
+        };
+        let ours = SCurve::new(l, v, a, d, j).unwrap();
+        let mut input = InputParameter::<1>::new(None);
+        input.target_position[0] = l;
+        input.max_velocity[0] = v;
+        input.max_acceleration[0] = a;
+        input.min_acceleration = Some(daov_stack![-d]);
+        input.max_jerk[0] = j;
+        // Ruckig itself gives up on a few extreme ratios (e.g. a/d ~ 1e5): skip those.
+        if otg.calculate(&input, &mut traj).is_err() {
+            skipped += 1;
+            continue;
+        }
+        let t_ref = traj.get_duration();
+        let what = format!("L={l} v={v} a={a} d={d} j={j}");
+        let rel = (ours.duration() - t_ref).abs() / t_ref;
+        worst = worst.max(rel);
+        assert!(
+            rel < 1e-9,
+            "{what}: T = {} vs Ruckig {t_ref}",
+            ours.duration()
+        );
+        for k in 1..10 {
+            let t = t_ref * k as f64 / 10.0;
+            let (mut p, mut vel, mut acc) = (daov_stack![0.0], daov_stack![0.0], daov_stack![0.0]);
+            traj.at_time(
+                t,
+                &mut Some(&mut p),
+                &mut Some(&mut vel),
+                &mut Some(&mut acc),
+                &mut None,
+                &mut None,
+            );
+            let e = ours.eval(t);
+            assert!(
+                (e.s - p[0]).abs() < 1e-8 * l,
+                "{what} t={t}: s {} vs {}",
+                e.s,
+                p[0]
+            );
+            assert!(
+                (e.v - vel[0]).abs() < 1e-7 * v,
+                "{what} t={t}: v {} vs {}",
+                e.v,
+                vel[0]
+            );
+            assert!(
+                (e.a - acc[0]).abs() < 1e-6 * a.max(d),
+                "{what} t={t}: a {} vs {}",
+                e.a,
+                acc[0]
+            );
+        }
+    }
+    eprintln!("worst relative duration difference {worst}, {skipped} skipped");
+    assert!(skipped < 200, "Ruckig failed on {skipped} of 20000 cases");
+}
