@@ -1,25 +1,6 @@
 //! Arc length s(u) and its inverse u(s): the [`Path`] type.
 //!
-//! # Method
-//! - The domain is split at the curve's [`Curve::breakpoints`] into smooth pieces.
-//! - Each piece is cut into 8 equal intervals and integrated with G7–K15 to get a
-//!   first length estimate L₀; then every interval [a, b] is bisected until its
-//!   error estimate |K15 − G7| is at most `tolerance · L₀ · (b − a)/(u1 − u0) / 2`.
-//!   The accepted intervals form the table (u_k, s_k) with s_k the cumulative K15
-//!   values, so the length satisfies |L − L_exact| ≤ Σ|K15 − G7| ≤ tolerance · L / 2
-//!   up to rounding (the bound is pessimistic: it is the error of the 7-point rule;
-//!   K15's own error is orders of magnitude smaller on a smooth integrand). The bound
-//!   actually reached is [`Path::error_bound`].
-//! - s(u) between two nodes is s_k + K15 on [u_k, u]: a subinterval of an accepted
-//!   interval, on which K15 is at least as accurate (its error scales like the width
-//!   to the 23rd power times a derivative of |C'|), so no more data per interval is
-//!   stored and s(u) stays continuous (it equals s_{k+1} at u_{k+1}). 15 evaluations
-//!   of |C'|, no allocation.
-//! - u(s): the interval is found from the cursor (O(1) when s moves forward in small
-//!   steps, else a binary search); then safeguarded Newton on f(u) = s(u) − s with
-//!   f' = |C'(u)|, keeping a bracket [lo, hi] and bisecting whenever a Newton step
-//!   leaves it or the speed vanishes. It stops when |s(u) − s| ≤ 1e-12 · L (+ a
-//!   rounding floor), typically after 1–2 Newton steps from the warm start.
+//! The method and its error bound are documented on [`Path`].
 
 #![allow(
     clippy::neg_cmp_op_on_partial_ord,
@@ -51,6 +32,34 @@ const MAX_DEPTH: u32 = 50;
 /// A curve with its arc-length table: length, s(u) and the inverse u(s).
 ///
 /// The arc length is s(u) = ∫_{u0}^{u} |C'(v)| dv, in m.
+///
+/// # Method (G7–K15 nodes and weights: QUADPACK `qk15`, Piessens et al. 1983)
+/// - The domain is split at the curve's [`Curve::breakpoints`] into smooth pieces.
+/// - Each piece is cut into 8 equal intervals and integrated with G7–K15 to get a
+///   first length estimate L₀; then every interval [a, b] is bisected until its
+///   error estimate |K15 − G7| is at most `tolerance · L₀ · (b − a)/(u1 − u0) / 2`.
+///   The accepted intervals form the table (u_k, s_k) with s_k the cumulative K15
+///   values, so the length satisfies |L − L_exact| ≤ Σ|K15 − G7| ≤ tolerance · L / 2
+///   up to rounding (the bound is pessimistic: it is the error of the 7-point rule;
+///   K15's own error is orders of magnitude smaller on a smooth integrand). The bound
+///   actually reached is [`Path::error_bound`].
+/// - s(u) between two nodes is s_k + K15 on [u_k, u]: a subinterval of an accepted
+///   interval, on which K15 is at least as accurate (its error scales like the width
+///   to the 23rd power times a derivative of |C'|), so no more data per interval is
+///   stored and s(u) stays continuous (it equals s_{k+1} at u_{k+1}). 15 evaluations
+///   of |C'|, no allocation.
+/// - u(s): the interval is found from the cursor (O(1) when s moves forward in small
+///   steps, else a binary search). The start is the cursor's third-order Taylor
+///   predictor of u(s) (from v = |C'|, v' and v'' at the previous sample) when it
+///   falls inside the interval, else linear interpolation of the table. Then
+///   safeguarded Newton on f(u) = s(u) − s with f' = |C'(u)|, keeping a bracket
+///   [lo, hi] and bisecting whenever a Newton step leaves it or the speed vanishes.
+///   It stops when |s(u) − s| ≤ 1e-12 · L (+ a rounding floor). Measured on the
+///   examples at 4000 samples per path: about 16 evaluations of C' per sequential
+///   sample (the predictor is already within tolerance: one K15 to verify it), about
+///   50 per cold call (two Newton steps).
+/// - The integrand |C'| is smooth inside a piece; at a cusp (|C'| = 0 with a kink)
+///   the bisection concentrates intervals there and the Newton safeguard bisects.
 #[derive(Debug)]
 pub struct Path {
     curve: Box<dyn Curve>,
