@@ -761,6 +761,7 @@ fn s_curve_matches_ruckig() {
             );
         }
     }
-    eprintln!("worst relative duration difference {worst}, {skipped} skipped");
+    // measured: worst 6.8e-16 relative, 3 of 20,000 skipped.
+    assert!(worst < 1e-12, "worst relative duration difference {worst}");
     assert!(skipped < 200, "Ruckig failed on {skipped} of 20000 cases");
 }
