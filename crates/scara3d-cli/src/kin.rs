@@ -51,6 +51,9 @@ pub(crate) struct FkArgs {
 /// and --qdot (deg, deg/s). In --json, "J_inv" is null when the configuration is
 /// singular and "J_inv_error" says why.
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Output is in SI units with radians whatever --deg says: J in m/rad, J^-1 in rad/m, J_dot in m/(rad s), det J in m^3/rad^3 (--deg only changes the input angles and --qdot). --json prints {\"J\", \"J_inv\", \"J_inv_error\", \"J_dot\", \"det\", \"qdot\", \"singularity\"}: 3x3 matrices as row-major nested arrays; J_inv is null at a singular configuration and J_inv_error says why; without --qdot, J_dot is the zero matrix (at rest)."
+)]
 pub(crate) struct JacobianArgs {
     /// theta1, rad (deg with --deg).
     #[arg(allow_negative_numbers = true)]
@@ -149,7 +152,7 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
             }));
         } else {
             println!(
-                "{:<23} theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}{}",
+                "{:<25} theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}{}",
                 format!("{}:", s.branch),
                 Num(f.angle_out(q.x)),
                 Num(f.angle_out(q.y)),
