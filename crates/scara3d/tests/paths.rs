@@ -177,3 +177,66 @@ proptest! {
         }
     }
 }
+
+fn spec(text: &str) -> PathSpec {
+    toml::from_str::<Job>(text).unwrap().path
+}
+
+#[test]
+fn formula_paths_closed_form_lengths_at_every_tolerance() {
+    // Parabola (t, a t², 0) on [0, X]: X sqrt(1+4a²X²)/2 + asinh(2aX)/(4a).
+    let (a, x) = (1.5f64, 1.2f64);
+    let parabola = 0.5 * x * (1.0 + 4.0 * a * a * x * x).sqrt() + (2.0 * a * x).asinh() / (4.0 * a);
+    // Circle of latitude: ρ = 0.2, θ = 0.5, φ = t on [0, 5]: 0.2 cos(0.5) · 5.
+    let latitude = 0.2 * 0.5f64.cos() * 5.0;
+    // Loxodrome-free check: a spherical "line" ρ = t, φ = 1, θ = -0.3 on [0.1, 0.4]: 0.3.
+    for e in 4..=12 {
+        let tol = 10f64.powi(-e);
+        let cases = [
+            (
+                format!(
+                    "[path]\ntype = \"parametric\"\nx = \"t\"\ny = \"{a}*t^2\"\nz = \"0\"\nt = [0, {x}]\ntolerance = {tol:e}\n"
+                ),
+                parabola,
+            ),
+            (
+                format!(
+                    "[path]\ntype = \"spherical\"\ncenter = [0.1, 0, 0]\nrho = \"0.2\"\nphi = \"t\"\ntheta = \"0.5\"\nt = [0, 5]\ntolerance = {tol:e}\n"
+                ),
+                latitude,
+            ),
+            (
+                format!(
+                    "[path]\ntype = \"spherical\"\ncenter = [0, 0, 0]\nrho = \"t\"\nphi = \"1\"\ntheta = \"-0.3\"\nt = [0.1, 0.4]\ntolerance = {tol:e}\n"
+                ),
+                0.3,
+            ),
+        ];
+        for (text, exact) in cases {
+            let p = spec(&text).build().unwrap();
+            let err = (p.length() - exact).abs();
+            assert!(
+                err <= tol * exact + 1e-15,
+                "tol {tol:e}: {text}: error {err:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn s_is_continuous_and_increasing_across_breakpoints() {
+    for (name, spec) in example_paths() {
+        let p = spec.build().unwrap();
+        for b in p.curve().breakpoints() {
+            let (l, m, r) = (p.s_at(b - 1e-9), p.s_at(b), p.s_at(b + 1e-9));
+            assert!(l <= m && m <= r, "{name} at {b}");
+            // One-sided speeds (a composite's parameter speed may jump at a joint).
+            let (vl, vr) = (p.eval(b - 1e-9).d1.norm(), p.eval(b + 1e-9).d1.norm());
+            assert!(
+                r - l <= 1e-9 * (vl + vr) * 1.01 + 1e-15,
+                "{name} at {b}: jump {}",
+                r - l
+            );
+        }
+    }
+}
