@@ -1,16 +1,294 @@
-//! `plan`, `check` (planner work in progress).
+//! `plan` and `check`: load a job, plan it, check every sample, write and summarise.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use scara3d::io::{Format, Job, TrajectoryWriter, same_file};
+use scara3d::plan::{self, PlanError, RunOptions, Summary, Trajectory};
+
 use crate::Failure;
+
+/// Options shared by `plan` and `check`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct CommonArgs {
+    /// The job file (TOML with [arm], [path], [profile], [output]).
+    job: PathBuf,
+    /// Sampling rate, Hz (default: [output] rate, else 1000).
+    #[arg(long, value_name = "HZ")]
+    rate: Option<f64>,
+    /// Slow the profile uniformly until every joint limit holds (as
+    /// `fit_joint_limits = true` in [profile]).
+    #[arg(long)]
+    fit: bool,
+    /// Allow more samples than the default limit of 20 million.
+    #[arg(long, value_name = "N")]
+    max_samples: Option<u64>,
+}
 
 /// Arguments of `plan`.
 #[derive(Debug, clap::Args)]
-pub(crate) struct PlanArgs {}
+pub(crate) struct PlanArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Output file: .csv, .json or .npy (default: the job's name with .csv, in the
+    /// current directory).
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+    /// Also draw the trajectory to this .png or .svg.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Write the output even when a limit is broken (the summary lists them).
+    #[arg(long)]
+    allow_violations: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
 /// Arguments of `check`.
 #[derive(Debug, clap::Args)]
-pub(crate) struct CheckArgs {}
-
-pub(crate) fn plan(_a: PlanArgs) -> Result<(), Failure> {
-    Err(Failure::usage("plan: not built yet"))
+pub(crate) struct CheckArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
 }
-pub(crate) fn check(_a: CheckArgs) -> Result<(), Failure> {
-    Err(Failure::usage("check: not built yet"))
+
+/// Loads the job, applies the command-line overrides and fits when asked.
+fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
+    let job =
+        Job::load(&a.job).map_err(|e| Failure::failed(format!("{}: {e}", a.job.display())))?;
+    let (traj, mut options) = job
+        .into_trajectory()
+        .map_err(|e| Failure::failed(format!("{}: {e}", a.job.display())))?;
+    if let Some(rate) = a.rate {
+        if !(rate.is_finite() && rate > 0.0 && rate <= 1e7) {
+            return Err(Failure::usage(format!(
+                "--rate {rate} is invalid: it must be a finite number of Hz in (0, 1e7]"
+            )));
+        }
+        options.rate = rate;
+    }
+    if let Some(n) = a.max_samples {
+        if n == 0 {
+            return Err(Failure::usage(
+                "--max-samples 0 is invalid: it must be at least 1",
+            ));
+        }
+        options.max_samples = n;
+    }
+    options.fit_joint_limits |= a.fit;
+    let fitted = options.fit_joint_limits;
+    let (traj, _passes) = plan::fit(traj, &options).map_err(Failure::failed)?;
+    Ok((traj, options, fitted))
+}
+
+/// A progress bar on stderr that appears only when stderr is a terminal and the run
+/// has already taken more than a second.
+struct Progress {
+    bar: Option<ProgressBar>,
+    start: Instant,
+}
+
+impl Progress {
+    fn new() -> Progress {
+        Progress {
+            bar: None,
+            start: Instant::now(),
+        }
+    }
+
+    fn update(&mut self, done: u64, total: u64) {
+        if self.bar.is_none() {
+            if !std::io::stderr().is_terminal() || self.start.elapsed() < Duration::from_secs(1) {
+                return;
+            }
+            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+            if let Ok(style) = ProgressStyle::with_template(
+                "{spinner} sampling [{bar:40}] {pos}/{len} samples ({eta} left)",
+            ) {
+                bar.set_style(style.progress_chars("=> "));
+            }
+            self.bar = Some(bar);
+        }
+        if let Some(bar) = &self.bar {
+            bar.set_position(done);
+        }
+    }
+
+    fn finish(self) {
+        if let Some(bar) = self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+fn violations_failure(summary: &Summary, wrote: Option<&Path>) -> Failure {
+    let first = summary
+        .violations
+        .first()
+        .map(|v| v.to_string())
+        .unwrap_or_default();
+    let tail = match wrote {
+        Some(p) => format!("{} written anyway (--allow-violations)", p.display()),
+        None => "nothing written; use --fit to slow down to the limits, or --allow-violations to write anyway".into(),
+    };
+    Failure::failed(format!(
+        "{} limit violation(s): {first}; {tail}",
+        summary.violations.len()
+    ))
+}
+
+/// `scara3d plan`.
+pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
+    let out = match &a.output {
+        Some(p) => p.clone(),
+        None => {
+            let stem = a.common.job.file_stem().unwrap_or_default();
+            PathBuf::from(stem).with_extension("csv")
+        }
+    };
+    if same_file(&out, &a.common.job) {
+        return Err(Failure::usage(format!(
+            "refusing to write the trajectory over the job file {}",
+            a.common.job.display()
+        )));
+    }
+    let format = Format::from_path(&out).map_err(Failure::usage)?;
+    if let Some(p) = &a.plot {
+        check_plot_extension(p)?;
+    }
+    let (traj, options, fitted) = prepare(&a.common)?;
+    let count = traj.sample_count(options.rate).map_err(Failure::failed)?;
+    plan::guard_count(&traj, &options).map_err(Failure::failed)?;
+    let mut writer = TrajectoryWriter::create(&out, format, count).map_err(Failure::failed)?;
+    let mut plot = PlotCollector::new(a.plot.is_some());
+    let mut progress = Progress::new();
+    let outcome = plan::run(
+        &traj,
+        &options,
+        &mut |s| {
+            plot.push(s)?;
+            writer.write(s).map_err(PlanError::from)
+        },
+        &mut |d, t| progress.update(d, t),
+    );
+    progress.finish();
+    let outcome = outcome.map_err(Failure::failed)?;
+    let summary = Summary::new(&traj, &outcome, options.rate, fitted);
+    if !summary.violations.is_empty() && !a.allow_violations {
+        drop(writer);
+        print_summary(&summary, a.json, None);
+        return Err(violations_failure(&summary, None));
+    }
+    let json = summary.to_json();
+    writer
+        .finish((format == Format::Json).then_some(json.as_str()))
+        .map_err(Failure::failed)?;
+    if let Some(p) = &a.plot {
+        let title = format!(
+            "{} — {} path, {} profile",
+            a.common.job.display(),
+            traj.path().kind(),
+            traj.profile().kind()
+        );
+        plot.render(&traj, title, p)?;
+    }
+    print_summary(&summary, a.json, Some(&out));
+    if !summary.violations.is_empty() {
+        return Err(violations_failure(&summary, Some(&out)));
+    }
+    Ok(())
+}
+
+/// `scara3d check`.
+pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
+    let (traj, options, fitted) = prepare(&a.common)?;
+    let mut progress = Progress::new();
+    let outcome = plan::run(&traj, &options, &mut |_| Ok(()), &mut |d, t| {
+        progress.update(d, t)
+    });
+    progress.finish();
+    let outcome = outcome.map_err(Failure::failed)?;
+    let summary = Summary::new(&traj, &outcome, options.rate, fitted);
+    print_summary(&summary, a.json, None);
+    if !summary.violations.is_empty() {
+        return Err(Failure::failed(format!(
+            "{} limit violation(s): {}",
+            summary.violations.len(),
+            summary.violations[0]
+        )));
+    }
+    Ok(())
+}
+
+fn print_summary(summary: &Summary, json: bool, wrote: Option<&Path>) {
+    if json {
+        println!("{}", summary.to_json());
+    } else {
+        if let Some(p) = wrote {
+            println!("wrote       {}", p.display());
+        }
+        println!("{summary}");
+    }
+}
+
+fn check_plot_extension(p: &Path) -> Result<(), Failure> {
+    let ext = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png") | Some("svg") => Ok(()),
+        _ => Err(Failure::usage(format!(
+            "--plot {}: the file name must end in .png or .svg",
+            p.display()
+        ))),
+    }
+}
+
+/// Collects a bounded, extreme-preserving selection of the samples for the plot.
+struct PlotCollector {
+    data: Option<scara3d::plot::PlotDecimator>,
+}
+
+impl PlotCollector {
+    fn new(enabled: bool) -> PlotCollector {
+        PlotCollector {
+            data: enabled.then(scara3d::plot::PlotDecimator::new),
+        }
+    }
+
+    fn push(&mut self, s: &scara3d::plan::Sample) -> Result<(), PlanError> {
+        if let Some(d) = &mut self.data {
+            let j = &s.joints;
+            d.push(s.t, s.cart.p.into(), j.q.into(), j.qd.into(), j.qdd.into())
+                .map_err(|e| PlanError::Output(e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    fn render(self, traj: &Trajectory, title: String, out: &Path) -> Result<(), Failure> {
+        let Some(data) = self.data else { return Ok(()) };
+        let arm = traj.arm();
+        let options = scara3d::plot::PlotOptions {
+            limits: scara3d::plot::PlotLimits {
+                position: arm.limits.position,
+                velocity: arm.limits.velocity,
+                acceleration: arm.limits.acceleration,
+            },
+            arm: Some(scara3d::plot::ArmGeometry {
+                l1: arm.l1,
+                l2: arm.l2,
+                base: arm.base.into(),
+                tool: [arm.tool.d_r, arm.tool.d_z],
+            }),
+            title: Some(title),
+            ..Default::default()
+        };
+        scara3d::plot::render(&data.finish(), &options, out).map_err(Failure::failed)
+    }
 }

@@ -2,9 +2,11 @@
 //! samples to a file written atomically.
 
 mod atomic;
+mod job;
 mod writers;
 
 pub use atomic::{AtomicFile, same_file};
+pub use job::{ChecksSpec, Job, JobError, JobSpec, MAX_JOB_BYTES, OutputSpec};
 pub use writers::{Format, TrajectoryWriter};
 
 use std::path::PathBuf;

@@ -119,12 +119,10 @@ impl TrajectoryWriter {
             }
         }
         let target = self.file.target().to_path_buf();
-        self.file
-            .write_all(&self.line)
-            .map_err(|e| IoError::Io {
-                path: target,
-                source: e,
-            })?;
+        self.file.write_all(&self.line).map_err(|e| IoError::Io {
+            path: target,
+            source: e,
+        })?;
         self.written += 1;
         Ok(())
     }
@@ -304,14 +302,23 @@ mod tests {
         let mut w = TrajectoryWriter::create(&path, Format::Csv, 2).unwrap();
         w.write(&sample(0)).unwrap();
         let e = w.finish(None).unwrap_err();
-        assert!(matches!(e, IoError::CountMismatch { announced: 2, written: 1 }));
+        assert!(matches!(
+            e,
+            IoError::CountMismatch {
+                announced: 2,
+                written: 1
+            }
+        ));
         assert!(!path.exists());
     }
 
     #[test]
     fn format_from_extension() {
         assert_eq!(Format::from_path(Path::new("a.CSV")).unwrap(), Format::Csv);
-        assert_eq!(Format::from_path(Path::new("x/a.npy")).unwrap(), Format::Npy);
+        assert_eq!(
+            Format::from_path(Path::new("x/a.npy")).unwrap(),
+            Format::Npy
+        );
         let e = Format::from_path(Path::new("a.txt")).unwrap_err();
         assert!(e.to_string().contains(".csv, .json or .npy"));
     }

@@ -117,4 +117,7 @@ pub enum PlanError {
     /// Writing the output failed.
     #[error(transparent)]
     Io(#[from] IoError),
+    /// A consumer of the samples (other than a file writer) refused one.
+    #[error("{0}")]
+    Output(String),
 }

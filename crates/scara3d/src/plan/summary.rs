@@ -169,7 +169,8 @@ impl std::fmt::Display for Summary {
         )?;
         writeln!(
             f,
-            "joint       peak |omega| rad/s     peak |alpha| rad/s²     peak |jerk| rad/s³     range rad"
+            "joint       {:<24}  {:<24}  {:<24}  range rad",
+            "peak |omega| rad/s", "peak |alpha| rad/s²", "peak |jerk| rad/s³"
         )?;
         for i in 0..3 {
             let cell = |j: &JointSummary| match (j.limit, j.margin) {
@@ -178,7 +179,7 @@ impl std::fmt::Display for Summary {
             };
             writeln!(
                 f,
-                "theta{}      {:<24}{:<24}{:<23}[{:.4}, {:.4}]",
+                "theta{}      {:<24}  {:<24}  {:<24}  [{:.4}, {:.4}]",
                 i + 1,
                 cell(&self.omega[i]),
                 cell(&self.alpha[i]),

@@ -1,0 +1,235 @@
+//! End-to-end tests of `scara3d plan` and `scara3d check` on the bundled examples.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_scara3d"))
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("scara3d-cli-plan-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn one_line_error(o: &Output, code: i32) -> String {
+    assert_eq!(o.status.code(), Some(code), "stderr: {}", stderr(o));
+    let e = stderr(o);
+    assert!(e.starts_with("error: "), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "one line expected: {e}");
+    e
+}
+
+const HEADER: &str =
+    "t,s,x,y,z,vx,vy,vz,ax,ay,az,theta1,theta2,theta3,omega1,omega2,omega3,alpha1,alpha2,alpha3";
+
+#[test]
+fn plan_writes_the_csv_contract_and_a_summary() {
+    let d = tmp("csv");
+    let out = d.join("helix.csv");
+    let job = examples().join("03-helix.toml");
+    let o = run(&[
+        "plan",
+        job.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "200",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    for word in ["length", "duration", "samples", "FK(q)", "violations  none"] {
+        assert!(stdout.contains(word), "summary lacks {word}: {stdout}");
+    }
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().starts_with(HEADER));
+    let mut rows = 0;
+    for line in lines {
+        let fields: Vec<f64> = line.split(',').map(|f| f.parse::<f64>().unwrap()).collect();
+        assert_eq!(fields.len(), 27);
+        assert!(fields.iter().all(|v| v.is_finite()));
+        rows += 1;
+    }
+    assert!(rows > 500, "{rows}");
+}
+
+#[test]
+fn check_json_has_the_documented_keys() {
+    let job = examples().join("03-helix.toml");
+    let o = run(&["check", job.to_str().unwrap(), "--json", "--rate", "100"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "length",
+        "duration",
+        "samples",
+        "max_position_error",
+        "singularity_margin",
+        "violations",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}: {v}");
+    }
+    for k in ["peak_omega", "peak_alpha"] {
+        assert_eq!(v[k].as_array().unwrap().len(), 3, "{k}");
+    }
+    assert!(v.get("fit_scale").is_none());
+    assert!(v["max_position_error"].as_f64().unwrap() < 1e-9);
+    let o = run(&[
+        "check",
+        examples().join("11-fit-limits.toml").to_str().unwrap(),
+        "--json",
+        "--rate",
+        "100",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let scale = v["fit_scale"].as_f64().unwrap();
+    assert!(scale > 0.0 && scale < 1.0, "{scale}");
+}
+
+#[test]
+fn plan_json_and_npy_outputs() {
+    let d = tmp("formats");
+    let job = examples().join("01-line.toml");
+    let json = d.join("a.json");
+    let o = run(&[
+        "plan",
+        job.to_str().unwrap(),
+        "-o",
+        json.to_str().unwrap(),
+        "--rate",
+        "100",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["columns"][0], "t");
+    let n = v["samples"].as_array().unwrap().len() as u64;
+    assert_eq!(v["summary"]["samples"].as_u64().unwrap(), n);
+    let npy = d.join("a.npy");
+    let o = run(&[
+        "plan",
+        job.to_str().unwrap(),
+        "-o",
+        npy.to_str().unwrap(),
+        "--rate",
+        "100",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&npy).unwrap();
+    assert_eq!(&bytes[..6], b"\x93NUMPY");
+    let hlen = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    assert_eq!((bytes.len() - 10 - hlen) as u64, n * 27 * 8);
+}
+
+#[test]
+fn failures_exit_nonzero_with_one_line_and_leave_files_alone() {
+    let d = tmp("fail");
+    // Unknown output extension: usage error.
+    let job = examples().join("01-line.toml");
+    let o = run(&[
+        "plan",
+        job.to_str().unwrap(),
+        "-o",
+        d.join("a.txt").to_str().unwrap(),
+    ]);
+    let e = one_line_error(&o, 2);
+    assert!(e.contains(".csv"), "{e}");
+    // Writing over the job file is refused and the job is untouched.
+    let copy = d.join("job.toml");
+    std::fs::copy(&job, &copy).unwrap();
+    let before = std::fs::read(&copy).unwrap();
+    let o = run(&["plan", copy.to_str().unwrap(), "-o", copy.to_str().unwrap()]);
+    let e = one_line_error(&o, 2);
+    assert!(e.contains("job file"), "{e}");
+    assert_eq!(std::fs::read(&copy).unwrap(), before);
+    // A bad job: exit 1, the reason names the key.
+    let bad = d.join("bad.toml");
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(&job)
+            .unwrap()
+            .replace("v_max", "v_mx"),
+    )
+    .unwrap();
+    let good = d.join("good.csv");
+    std::fs::write(&good, "precious").unwrap();
+    let o = run(&["plan", bad.to_str().unwrap(), "-o", good.to_str().unwrap()]);
+    let e = one_line_error(&o, 1);
+    assert!(e.contains("v_mx"), "{e}");
+    assert_eq!(std::fs::read_to_string(&good).unwrap(), "precious");
+    // Missing job file.
+    let o = run(&["check", d.join("nope.toml").to_str().unwrap()]);
+    one_line_error(&o, 1);
+}
+
+#[test]
+fn a_broken_limit_writes_nothing_unless_allowed() {
+    let d = tmp("limits");
+    let job = std::fs::read_to_string(examples().join("11-fit-limits.toml"))
+        .unwrap()
+        .replace("fit_joint_limits = true", "fit_joint_limits = false");
+    let path = d.join("fast.toml");
+    std::fs::write(&path, job).unwrap();
+    let out = d.join("fast.csv");
+    let o = run(&[
+        "plan",
+        path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "100",
+    ]);
+    let e = one_line_error(&o, 1);
+    assert!(e.contains("violation") && e.contains("t = "), "{e}");
+    assert!(!out.exists());
+    let o = run(&[
+        "plan",
+        path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "100",
+        "--fit",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.exists());
+    let o = run(&["check", path.to_str().unwrap(), "--rate", "100"]);
+    one_line_error(&o, 1);
+}
+
+#[test]
+fn plan_with_plot_writes_a_png() {
+    let d = tmp("plot");
+    let out = d.join("h.csv");
+    let png = d.join("h.png");
+    let job = examples().join("03-helix.toml");
+    let o = run(&[
+        "plan",
+        job.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "100",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+}

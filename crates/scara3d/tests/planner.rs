@@ -1,0 +1,337 @@
+//! End-to-end tests of the planner against independent references: the FK
+//! invariant, finite differences of the sampled trajectory itself, closed forms
+//! (v²/R on a circle), and the contract of every bundled example.
+
+use scara3d::io::Job;
+use scara3d::plan::{self, RunOptions, Sample, Trajectory, ViolationKind};
+
+fn trajectory(text: &str) -> (Trajectory, RunOptions) {
+    Job::from_toml(text)
+        .unwrap_or_else(|e| panic!("job: {e}"))
+        .into_trajectory()
+        .unwrap_or_else(|e| panic!("trajectory: {e}"))
+}
+
+const ARM: &str = "[arm]\nl1 = 0.30\nl2 = 0.25\n";
+
+fn helix_job(extra_arm: &str, profile: &str) -> String {
+    format!(
+        "{ARM}{extra_arm}\n[path]\ntype = \"helix\"\ncenter = [0.0, 0.35, 0.05]\nradius = 0.08\npitch = 0.03\nturns = 2.0\nstart_angle = 0.0\n\n[profile]\n{profile}\n"
+    )
+}
+
+const SCURVE: &str = "type = \"s-curve\"\nv_max = 0.25\na_max = 1.0\nj_max = 10.0";
+
+fn all_samples(traj: &Trajectory, rate: f64) -> Vec<Sample> {
+    traj.samples(rate)
+        .unwrap()
+        .map(|s| s.unwrap_or_else(|e| panic!("{e}")))
+        .collect()
+}
+
+#[test]
+fn fk_of_every_sample_is_on_the_path() {
+    let (traj, _) = trajectory(&helix_job("", SCURVE));
+    let arm = traj.arm().clone();
+    let mut n = 0;
+    for s in all_samples(&traj, 200.0) {
+        let p = arm.forward(&s.joints.q);
+        let c = traj.path().curve().position(s.u);
+        assert!(
+            (p - c).norm() < 1e-9,
+            "t = {}: |FK(q) - C(u)| = {}",
+            s.t,
+            (p - c).norm()
+        );
+        assert!((s.cart.p - c).norm() < 1e-12);
+        n += 1;
+    }
+    assert!(n > 100);
+}
+
+/// q̇, q̈, q⃛ and ṗ, p̈, p⃛ against central differences of the sampled trajectory
+/// (random access at t ± h): independent of the chain-rule formulas.
+#[test]
+fn derivatives_match_finite_differences_of_the_trajectory() {
+    let (traj, _) = trajectory(&helix_job("", SCURVE));
+    let t_end = traj.duration();
+    let h = 1e-4;
+    for k in 1..40 {
+        let t = t_end * k as f64 / 40.0 + 1.234e-3;
+        let [m, c, p] = [t - h, t, t + h].map(|t| traj.sample(t).unwrap());
+        let fd = |a: f64, b: f64| (b - a) / (2.0 * h);
+        for i in 0..3 {
+            let checks = [
+                ("qd", c.joints.qd[i], fd(m.joints.q[i], p.joints.q[i])),
+                ("qdd", c.joints.qdd[i], fd(m.joints.qd[i], p.joints.qd[i])),
+                ("v", c.cart.v[i], fd(m.cart.p[i], p.cart.p[i])),
+                ("a", c.cart.a[i], fd(m.cart.v[i], p.cart.v[i])),
+            ];
+            for (name, exact, approx) in checks {
+                let tol = 1e-5 * (1.0 + exact.abs());
+                assert!(
+                    (exact - approx).abs() < tol,
+                    "{name}[{i}] at t = {t}: exact {exact}, finite difference {approx}"
+                );
+            }
+        }
+        // Jerks: away from the S-curve's switch instants the jerk is smooth.
+        let sw = traj.profile().switch_times();
+        if sw.iter().all(|&ts| (ts - t).abs() > 10.0 * h) {
+            for i in 0..3 {
+                let approx = fd(m.joints.qdd[i], p.joints.qdd[i]);
+                let exact = c.joints.qddd[i];
+                assert!(
+                    (exact - approx).abs() < 1e-4 * (1.0 + exact.abs()),
+                    "qddd[{i}] at t = {t}: exact {exact}, finite difference {approx}"
+                );
+                let approx = fd(m.cart.a[i], p.cart.a[i]);
+                let exact = c.cart.j[i];
+                assert!((exact - approx).abs() < 1e-4 * (1.0 + exact.abs()));
+            }
+        }
+    }
+}
+
+#[test]
+fn speed_along_the_path_is_the_profiles() {
+    let (traj, _) = trajectory(&helix_job("", SCURVE));
+    for s in all_samples(&traj, 100.0) {
+        let sdot = traj.profile().eval(s.t).v;
+        assert!((s.cart.v.norm() - sdot).abs() < 1e-9, "t = {}", s.t);
+        let s_prof = traj.profile().eval(s.t).s;
+        assert!((traj.path().s_at(s.u) - s_prof).abs() < 1e-9);
+    }
+}
+
+/// The paper's eq. 20 scales C'' by the path acceleration a(t), which is zero at
+/// cruise: it predicts no acceleration on a circle at constant speed. The true
+/// acceleration is centripetal, v²/R.
+#[test]
+fn circle_at_constant_speed_has_centripetal_acceleration_v2_over_r_not_eq20() {
+    let r = 0.1;
+    let v = 0.2;
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"arc\"\ncenter = [0.0, 0.35, 0.1]\nnormal = [0.0, 0.0, 1.0]\nstart = [0.1, 0.35, 0.1]\nangle = 6.0\n\n[profile]\ntype = \"trapezoidal\"\nv_max = {v}\na_max = 2.0\n"
+    );
+    let (traj, _) = trajectory(&text);
+    let mut cruise = 0;
+    for s in all_samples(&traj, 500.0) {
+        let ps = traj.profile().eval(s.t);
+        if (ps.v - v).abs() < 1e-12 && ps.a == 0.0 {
+            cruise += 1;
+            let a = s.cart.a.norm();
+            assert!(
+                (a - v * v / r).abs() < 1e-9,
+                "|a| = {a}, v²/R = {}",
+                v * v / r
+            );
+        }
+    }
+    assert!(
+        cruise > 100,
+        "the profile must cruise for this test to mean anything"
+    );
+}
+
+#[test]
+fn theta3_stays_continuous_through_plus_minus_pi() {
+    // Behind the arm: the heading passes atan2(0, -0.3) = π.
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"line\"\nfrom = [0.2, -0.3, 0.1]\nto = [-0.2, -0.3, 0.1]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n"
+    );
+    let (traj, _) = trajectory(&text);
+    let samples = all_samples(&traj, 500.0);
+    let first = samples.first().unwrap().joints.q.z;
+    let last = samples.last().unwrap().joints.q.z;
+    let expect_first = 0.2f64.atan2(-0.3);
+    assert!((first - expect_first).abs() < 1e-9);
+    // Continuous: it ends beyond π rather than jumping to −π.
+    let expect_last = (-0.2f64).atan2(-0.3) + std::f64::consts::TAU;
+    assert!((last - expect_last).abs() < 1e-9, "last θ3 = {last}");
+    for w in samples.windows(2) {
+        assert!((w[1].joints.q.z - w[0].joints.q.z).abs() < 0.01);
+    }
+}
+
+#[test]
+fn a_helix_beyond_reach_is_rejected_with_its_place() {
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"helix\"\ncenter = [0.0, 0.35, 0.05]\nradius = 0.30\npitch = 0.03\nturns = 1.0\nstart_angle = 0.0\n\n[profile]\n{SCURVE}\n"
+    );
+    let err = Job::from_toml(&text)
+        .unwrap()
+        .into_trajectory()
+        .unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.contains("s = ") && msg.contains("p = ("), "{msg}");
+    assert!(
+        msg.to_lowercase().contains("reach") || msg.contains("workspace"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn joint_limit_violation_is_reported_and_fitting_cures_it() {
+    // The helix at these speeds peaks near 0.68, 0.61, 0.92 rad/s, 2.6-2.8 rad/s² and
+    // 25-33 rad/s³ per joint: every limit below is broken.
+    let limits = "[arm.limits]\nomega = [0.5, 0.5, 0.6]\nalpha = [2.0, 2.0, 2.0]\njerk = [20.0, 20.0, 20.0]\n";
+    let (traj, mut opts) = trajectory(&helix_job(limits, SCURVE));
+    let limit = traj.limits().clone();
+    let out = plan::run(&traj, &opts, &mut |_| Ok(()), &mut |_, _| {}).unwrap();
+    let v = &out.report.violations;
+    assert!(!v.is_empty(), "the fast profile must break a limit");
+    assert!(
+        v.iter()
+            .any(|v| v.kind == ViolationKind::Velocity && v.joint.is_some())
+    );
+    let first = v[0];
+    assert!(first.worst_value.abs() > first.limit);
+
+    opts.fit_joint_limits = true;
+    let (slow, passes) = plan::fit(traj, &opts).unwrap();
+    assert!(passes >= 1);
+    assert!(slow.time_scale() < 1.0);
+    let out = plan::run(&slow, &opts, &mut |_| Ok(()), &mut |_, _| {}).unwrap();
+    assert!(
+        out.report.violations.is_empty(),
+        "{:?}",
+        out.report.violations
+    );
+    // Independently of the checker: every sample within every limit.
+    for s in all_samples(&slow, opts.rate) {
+        for i in 0..3 {
+            assert!(s.joints.qd[i].abs() <= limit.velocity[i].unwrap());
+            assert!(s.joints.qdd[i].abs() <= limit.acceleration[i].unwrap());
+            assert!(s.joints.qddd[i].abs() <= limit.jerk[i].unwrap());
+        }
+    }
+    // And fitting is tight: some limit is nearly reached (within 2%).
+    let r = &out.report;
+    let tight = (0..3).any(|i| {
+        r.peak_omega[i] > 0.98 * limit.velocity[i].unwrap()
+            || r.peak_alpha[i] > 0.98 * limit.acceleration[i].unwrap()
+            || r.peak_jerk[i] > 0.98 * limit.jerk[i].unwrap()
+    });
+    assert!(tight, "fitting should slow down no more than needed: {r:?}");
+}
+
+#[test]
+fn time_scaling_scales_joint_derivatives_by_powers_of_lambda() {
+    let (traj, _) = trajectory(&helix_job("", SCURVE));
+    let t0 = 1.3;
+    let a = traj.sample(t0).unwrap();
+    let lambda = 0.6;
+    let slow = traj.with_time_scale(lambda).unwrap();
+    let b = slow.sample(t0 / lambda).unwrap();
+    assert!((a.joints.q - b.joints.q).norm() < 1e-12);
+    assert!((a.joints.qd * lambda - b.joints.qd).norm() < 1e-10);
+    assert!((a.joints.qdd * lambda.powi(2) - b.joints.qdd).norm() < 1e-9);
+    assert!((a.joints.qddd * lambda.powi(3) - b.joints.qddd).norm() < 1e-8);
+}
+
+#[test]
+fn sequential_and_random_access_agree() {
+    let (traj, _) = trajectory(&helix_job("", SCURVE));
+    for s in all_samples(&traj, 50.0) {
+        let r = traj.sample(s.t).unwrap();
+        assert!((r.joints.q - s.joints.q).norm() < 1e-12, "t = {}", s.t);
+        assert!((r.u - s.u).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn samples_start_and_end_at_rest_on_the_path_ends() {
+    let (traj, _) = trajectory(&helix_job("", SCURVE));
+    let samples = all_samples(&traj, 1000.0);
+    let (first, last) = (samples[0], *samples.last().unwrap());
+    assert_eq!(first.t, 0.0);
+    assert!(last.t >= traj.duration() && last.t < traj.duration() + 1e-3);
+    assert_eq!(first.s, 0.0);
+    assert!((last.s - traj.length()).abs() < 1e-12);
+    for s in [first, last] {
+        assert!(s.cart.v.norm() < 1e-12 && s.joints.qd.norm() < 1e-12);
+    }
+    assert_eq!(samples.len() as u64, traj.sample_count(1000.0).unwrap());
+}
+
+#[test]
+fn absurd_sample_counts_are_refused_before_any_work() {
+    let (traj, mut opts) = trajectory(&helix_job("", SCURVE));
+    opts.rate = 1e7;
+    opts.max_samples = 1000;
+    let mut called = false;
+    let err = plan::run(
+        &traj,
+        &opts,
+        &mut |_| {
+            called = true;
+            Ok(())
+        },
+        &mut |_, _| {},
+    )
+    .unwrap_err();
+    assert!(!called);
+    assert!(
+        err.to_string().contains("more than the limit of 1000"),
+        "{err}"
+    );
+}
+
+#[test]
+fn every_bundled_example_plans_cleanly() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut seen = 0;
+    let mut paths = std::collections::BTreeSet::new();
+    let mut profiles = std::collections::BTreeSet::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let job = Job::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        let (traj, mut opts) = job
+            .into_trajectory()
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        opts.rate = opts.rate.min(200.0);
+        let (traj, _) = plan::fit(traj, &opts).unwrap();
+        let out = plan::run(&traj, &opts, &mut |_| Ok(()), &mut |_, _| {})
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        assert!(
+            out.report.violations.is_empty(),
+            "{}: {:?}",
+            p.display(),
+            out.report.violations
+        );
+        assert!(out.report.max_position_error < 1e-9, "{}", p.display());
+        assert!(out.report.max_speed_error < 1e-8, "{}", p.display());
+        paths.insert(traj.path().kind());
+        profiles.insert(traj.profile().kind());
+        seen += 1;
+    }
+    assert!(seen >= 11);
+    for k in [
+        "line",
+        "arc",
+        "helix",
+        "parametric",
+        "spherical",
+        "bezier",
+        "spline",
+        "spherical-spline",
+        "bezier-spline",
+        "composite",
+    ] {
+        assert!(paths.contains(k), "no example of path type {k}");
+    }
+    for k in [
+        "trapezoidal",
+        "modified-trapezoidal",
+        "s-curve",
+        "polynomial-345",
+        "polynomial-4567",
+        "cycloidal",
+    ] {
+        assert!(profiles.contains(k), "no example of profile type {k}");
+    }
+}
