@@ -100,7 +100,7 @@ pub enum ExprError {
         name: String,
     },
     /// Evaluation produced a non-finite number (value or derivative).
-    #[error("{message} at {var} = {at}")]
+    #[error("{message} at {var} = {}", super::Num(*at))]
     Eval {
         /// The operation that failed and its argument, e.g.
         /// "sqrt of a negative number (-0.25)".

@@ -206,12 +206,28 @@ impl Formula {
     }
 }
 
+/// A number in a message: plain decimals for ordinary magnitudes, scientific notation
+/// (`1e300`) for very large or small ones.
+#[derive(Clone, Copy)]
+pub(crate) struct Num(pub(crate) f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
 /// Says in words why `op` applied to `a` (and `b`) gave the non-finite `r`.
 fn explain(op: Op, a: Jet3, b: Option<Jet3>, r: Jet3) -> String {
-    let x = a.v;
-    let y = b.map_or(f64::NAN, |b| b.v);
+    let (xv, yv) = (a.v, b.map_or(f64::NAN, |b| b.v));
+    let (x, y) = (Num(xv), Num(yv));
     let deriv_only = r.v.is_finite();
-    let overflow = |what: &str| {
+    let overflow = |what: String| {
         if deriv_only {
             format!("a derivative of {what} overflowed")
         } else {
@@ -220,65 +236,67 @@ fn explain(op: Op, a: Jet3, b: Option<Jet3>, r: Jet3) -> String {
     };
     match op {
         Op::Const(_) | Op::Var => "a constant is not finite".to_string(),
-        Op::Neg => overflow("a negation"),
-        Op::Add => overflow(&format!("the sum {x} + {y}")),
-        Op::Sub => overflow(&format!("the difference {x} - {y}")),
-        Op::Mul => overflow(&format!("the product {x} * {y}")),
-        Op::Div => {
-            if y == 0.0 {
-                "division by zero".to_string()
-            } else {
-                overflow(&format!("the quotient {x} / {y}"))
-            }
+        Op::Neg => overflow("a negation".to_string()),
+        Op::AddC(c) => overflow(format!("the sum {x} + {}", Num(c))),
+        Op::SubC(c) => overflow(format!("the difference {x} - {}", Num(c))),
+        Op::CSub(c) => overflow(format!("the difference {} - {x}", Num(c))),
+        Op::MulC(c) => overflow(format!("the product {x} * {}", Num(c))),
+        Op::DivC(c) if c == 0.0 => "division by zero".to_string(),
+        Op::DivC(c) => overflow(format!("the quotient {x} / {}", Num(c))),
+        Op::CDiv(_) if xv == 0.0 => "division by zero".to_string(),
+        Op::CDiv(c) => overflow(format!("the quotient {} / {x}", Num(c))),
+        Op::Add => overflow(format!("the sum {x} + {y}")),
+        Op::Sub => overflow(format!("the difference {x} - {y}")),
+        Op::Mul => overflow(format!("the product {x} * {y}")),
+        Op::Div if yv == 0.0 => "division by zero".to_string(),
+        Op::Div => overflow(format!("the quotient {x} / {y}")),
+        Op::PowI(n) if n < 0 && xv == 0.0 => {
+            format!("division by zero (0 raised to the power {n})")
         }
-        Op::PowI(n) => {
-            if n < 0 && x == 0.0 {
-                format!("division by zero (0 raised to the power {n})")
-            } else {
-                overflow(&format!("{x}^{n}"))
-            }
+        Op::PowI(n) => overflow(format!("{x}^{n}")),
+        Op::PowF(p) if xv < 0.0 => {
+            format!(
+                "a non-integer power ({}) of a negative number ({x})",
+                Num(p)
+            )
         }
-        Op::PowF(p) => {
-            if x < 0.0 {
-                format!("a non-integer power ({p}) of a negative number ({x})")
-            } else if x == 0.0 {
-                format!("the power {p} of 0: a derivative is infinite there")
-            } else {
-                overflow(&format!("{x}^{p}"))
-            }
+        Op::PowF(p) if xv == 0.0 => {
+            format!("the power {} of 0: a derivative is infinite there", Num(p))
         }
-        Op::F1(f) => explain_f1(f, x, deriv_only),
+        Op::PowF(p) => overflow(format!("{x}^{}", Num(p))),
+        Op::F1(f) => explain_f1(f, xv, deriv_only),
         Op::F2(f) => match f {
-            Func2::Atan2 if x == 0.0 && y == 0.0 => "atan2(0, 0) is undefined".to_string(),
-            Func2::Hypot if x == 0.0 && y == 0.0 => {
+            Func2::Atan2 if xv == 0.0 && yv == 0.0 => "atan2(0, 0) is undefined".to_string(),
+            Func2::Hypot if xv == 0.0 && yv == 0.0 => {
                 "hypot(0, 0): its derivative is undefined".to_string()
             }
-            Func2::Pow if x <= 0.0 => {
+            Func2::Pow if xv <= 0.0 => {
                 format!("a power with a variable exponent needs a positive base (the base is {x})")
             }
-            _ => overflow(&format!("{}({x}, {y})", f.name())),
+            _ => overflow(format!("{}({x}, {y})", f.name())),
         },
     }
 }
 
-fn explain_f1(f: Func1, x: f64, deriv_only: bool) -> String {
+fn explain_f1(f: Func1, xv: f64, deriv_only: bool) -> String {
     let name = f.name();
+    let x = Num(xv);
     let infinite_derivative =
         |at: &str| format!("{name} at {at}: its derivative is infinite there");
     match f {
-        Func1::Sqrt if x < 0.0 => format!("sqrt of a negative number ({x})"),
-        Func1::Sqrt | Func1::Cbrt if x == 0.0 => infinite_derivative("0"),
-        Func1::Ln | Func1::Log10 | Func1::Log2 if x <= 0.0 => {
+        Func1::Sqrt if xv < 0.0 => format!("sqrt of a negative number ({x})"),
+        Func1::Sqrt | Func1::Cbrt if xv == 0.0 => infinite_derivative("0"),
+        Func1::Ln | Func1::Log10 | Func1::Log2 if xv <= 0.0 => {
             format!("{name} of a non-positive number ({x})")
         }
-        Func1::Asin | Func1::Acos if x.abs() > 1.0 => {
+        Func1::Asin | Func1::Acos if xv.abs() > 1.0 => {
             format!("{name} of a number outside [-1, 1] ({x})")
         }
-        Func1::Asin | Func1::Acos if x.abs() == 1.0 => infinite_derivative(&x.to_string()),
-        Func1::Acosh if x < 1.0 => format!("acosh of a number below 1 ({x})"),
-        Func1::Acosh if x == 1.0 => infinite_derivative("1"),
-        Func1::Atanh if x.abs() > 1.0 => format!("atanh of a number outside (-1, 1) ({x})"),
-        Func1::Atanh if x.abs() == 1.0 => format!("atanh of {x} is infinite"),
+        Func1::Asin | Func1::Acos if xv.abs() == 1.0 => infinite_derivative(&x.to_string()),
+        Func1::Acosh if xv < 1.0 => format!("acosh of a number below 1 ({x})"),
+        Func1::Acosh if xv == 1.0 => infinite_derivative("1"),
+        Func1::Atanh if xv.abs() > 1.0 => format!("atanh of a number outside (-1, 1) ({x})"),
+        Func1::Atanh if xv.abs() == 1.0 => format!("atanh of {x} is infinite"),
         Func1::Tan => format!("tan near a pole (argument {x})"),
         _ if deriv_only => format!("a derivative of {name}({x}) overflowed"),
         _ => format!("{name}({x}) overflowed"),

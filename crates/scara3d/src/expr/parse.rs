@@ -354,14 +354,54 @@ impl Parser<'_> {
         }
     }
 
-    /// Applies a binary op to `a` then `b`, folding constants when finite.
+    /// Applies a binary op to `a` then `b`, folding constants when finite, and fusing
+    /// one constant operand of an arithmetic op into the instruction (`t*2` becomes
+    /// one `MulC(2)`).
     fn apply_binary(&mut self, a: Sub, b: Sub, op: Op) -> Sub {
-        if let (Some(x), Some(y)) = (a.konst, b.konst) {
-            let r = x.binary(y, op);
-            if r.is_finite() {
-                self.ops.truncate(a.start);
-                return self.push_const(r);
+        match (a.konst, b.konst) {
+            (Some(x), Some(y)) => {
+                let r = x.binary(y, op);
+                if r.is_finite() {
+                    self.ops.truncate(a.start);
+                    return self.push_const(r);
+                }
             }
+            (None, Some(c)) => {
+                let fused = match op {
+                    Op::Add => Some(Op::AddC(c)),
+                    Op::Sub => Some(Op::SubC(c)),
+                    Op::Mul => Some(Op::MulC(c)),
+                    Op::Div => Some(Op::DivC(c)),
+                    _ => None,
+                };
+                if let Some(f) = fused {
+                    self.ops.truncate(b.start);
+                    self.ops.push(f);
+                    return Sub {
+                        start: a.start,
+                        konst: None,
+                    };
+                }
+            }
+            (Some(c), None) => {
+                let fused = match op {
+                    Op::Add => Some(Op::AddC(c)),
+                    Op::Sub => Some(Op::CSub(c)),
+                    Op::Mul => Some(Op::MulC(c)),
+                    Op::Div => Some(Op::CDiv(c)),
+                    _ => None,
+                };
+                if let Some(f) = fused {
+                    // The constant is the single instruction at a.start.
+                    self.ops.remove(a.start);
+                    self.ops.push(f);
+                    return Sub {
+                        start: a.start,
+                        konst: None,
+                    };
+                }
+            }
+            (None, None) => {}
         }
         self.ops.push(op);
         Sub {

@@ -124,6 +124,18 @@ pub(crate) enum Op {
     Var,
     /// Negate the top.
     Neg,
+    /// top + c.
+    AddC(f64),
+    /// top - c.
+    SubC(f64),
+    /// c - top.
+    CSub(f64),
+    /// top * c.
+    MulC(f64),
+    /// top / c.
+    DivC(f64),
+    /// c / top.
+    CDiv(f64),
     /// Pop b, pop a, push a + b.
     Add,
     /// Pop b, pop a, push a - b.
@@ -149,6 +161,7 @@ impl Op {
             Op::Const(_) | Op::Var => 1,
             Op::Add | Op::Sub | Op::Mul | Op::Div | Op::F2(_) => -1,
             Op::Neg | Op::PowI(_) | Op::PowF(_) | Op::F1(_) => 0,
+            Op::AddC(_) | Op::SubC(_) | Op::CSub(_) | Op::MulC(_) | Op::DivC(_) | Op::CDiv(_) => 0,
         }
     }
 
@@ -187,6 +200,12 @@ impl Scalar for f64 {
         let u = self;
         match op {
             Op::Neg => -u,
+            Op::AddC(c) => u + c,
+            Op::SubC(c) => u - c,
+            Op::CSub(c) => c - u,
+            Op::MulC(c) => u * c,
+            Op::DivC(c) => u / c,
+            Op::CDiv(c) => c / u,
             Op::PowI(n) => powi_f64(u, n),
             Op::PowF(p) => u.powf(p),
             Op::F1(f) => match f {
@@ -290,6 +309,22 @@ impl Scalar for Jet3 {
         let u = self;
         match op {
             Op::Neg => -u,
+            Op::AddC(c) => Jet3 { v: u.v + c, ..u },
+            Op::SubC(c) => Jet3 { v: u.v - c, ..u },
+            Op::CSub(c) => Jet3 {
+                v: c - u.v,
+                d1: -u.d1,
+                d2: -u.d2,
+                d3: -u.d3,
+            },
+            Op::MulC(c) => u.scale(c),
+            Op::DivC(c) => Jet3 {
+                v: u.v / c,
+                d1: u.d1 / c,
+                d2: u.d2 / c,
+                d3: u.d3 / c,
+            },
+            Op::CDiv(c) => Jet3::constant(c) / u,
             Op::PowI(n) => u.powi(n),
             Op::PowF(p) => u.powf(p),
             Op::F1(f) => match f {
@@ -353,21 +388,67 @@ pub(crate) fn step<S: Scalar>(st: &mut [S], sp: &mut usize, op: Op, t: f64) {
             let b = st[*sp];
             st[*sp - 1] = st[*sp - 1].binary(b, op);
         }
-        Op::Neg | Op::PowI(_) | Op::PowF(_) | Op::F1(_) => {
+        Op::Neg
+        | Op::AddC(_)
+        | Op::SubC(_)
+        | Op::CSub(_)
+        | Op::MulC(_)
+        | Op::DivC(_)
+        | Op::CDiv(_)
+        | Op::PowI(_)
+        | Op::PowF(_)
+        | Op::F1(_) => {
             st[*sp - 1] = st[*sp - 1].unary(op);
         }
     }
 }
 
 /// Runs `ops` on a stack of `N` slots (the caller guarantees the tape needs ≤ N).
+///
+/// The top of the stack is kept in a local (`top`), the array holds the values below
+/// it: unary instructions then never touch memory. Same arithmetic as [`step`], so
+/// the results are bit-identical.
 #[inline]
 pub(crate) fn run<S: Scalar, const N: usize>(ops: &[Op], t: f64) -> S {
     let mut st = [S::ZERO; N];
+    // `sp` counts the values below `top`; `top` is valid once something was pushed.
     let mut sp = 0usize;
+    let mut top = S::ZERO;
+    let mut first = true;
     for &op in ops {
-        step(&mut st, &mut sp, op, t);
+        match op {
+            Op::Const(_) | Op::Var => {
+                if first {
+                    first = false;
+                } else {
+                    st[sp] = top;
+                    sp += 1;
+                }
+                top = if let Op::Const(c) = op {
+                    S::constant(c)
+                } else {
+                    S::variable(t)
+                };
+            }
+            Op::Add | Op::Sub | Op::Mul | Op::Div | Op::F2(_) => {
+                sp -= 1;
+                top = st[sp].binary(top, op);
+            }
+            Op::Neg
+            | Op::AddC(_)
+            | Op::SubC(_)
+            | Op::CSub(_)
+            | Op::MulC(_)
+            | Op::DivC(_)
+            | Op::CDiv(_)
+            | Op::PowI(_)
+            | Op::PowF(_)
+            | Op::F1(_) => {
+                top = top.unary(op);
+            }
+        }
     }
-    st[0]
+    top
 }
 
 /// The largest stack height the tape reaches.

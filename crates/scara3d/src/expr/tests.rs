@@ -533,6 +533,12 @@ fn check_names_the_failing_operation() {
             "sqrt of a negative number (-0.25) at t = 0.75",
         ),
         ("1/t", 0.0, "division by zero at t = 0"),
+        ("t/0", 1.0, "division by zero at t = 1"),
+        (
+            "2 - t*1e300*1e300",
+            1.0,
+            "the product 1e300 * 1e300 overflowed at t = 1",
+        ),
         ("ln(t)", 0.0, "ln of a non-positive number (0) at t = 0"),
         (
             "log10(t - 2)",
@@ -570,6 +576,13 @@ fn check_names_the_failing_operation() {
             "a power with a variable exponent needs a positive base (the base is -1)",
         ),
         ("exp(t)", 1000.0, "exp(1000) overflowed at t = 1000"),
+        ("exp(t)", 1e20, "exp(1e20) overflowed at t = 1e20"),
+        ("t^-1", 1e-320, "1e-320^-1 overflowed at t = 1e-320"),
+        (
+            "1/t",
+            1e-320,
+            "the quotient 1 / 1e-320 overflowed at t = 1e-320",
+        ),
         ("atan2(t, t)", 0.0, "atan2(0, 0) is undefined at t = 0"),
         (
             "acosh(t)",
