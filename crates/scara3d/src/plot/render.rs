@@ -212,13 +212,21 @@ struct Scale {
 }
 
 impl Scale {
+    /// Sizes shrink and grow slower than the image (exponent 0.7), so text stays
+    /// legible in small pictures and does not balloon in large ones.
     fn new(width: u32, height: u32) -> Scale {
         let s = (f64::from(width) / 1600.0).min(f64::from(height) / 1000.0);
-        Scale { s: s.max(0.4) }
+        Scale {
+            s: s.max(0.25).powf(0.7),
+        }
     }
     /// `v` pixels at the reference size 1600 × 1000, at least 1.
     fn px(self, v: f64) -> u32 {
         (v * self.s).round().max(1.0) as u32
+    }
+    /// A line width: `v` pixels at the reference size, at least 2.
+    fn line(self, v: f64) -> u32 {
+        self.px(v).max(2)
     }
     fn pxi(self, v: f64) -> i32 {
         self.px(v) as i32
@@ -427,7 +435,7 @@ where
     if p.values.is_empty() {
         draw_note(&chart_area, sc, "no samples")?;
     }
-    let stroke = sc.px(2.0);
+    let stroke = sc.line(2.0);
     for j in 0..3 {
         let color = JOINT_COLORS[j];
         let line = thin(
@@ -448,7 +456,7 @@ where
                 [(t0, y), (t1, y)],
                 sc.pxi(10.0),
                 sc.pxi(6.0),
-                color.mix(0.85).stroke_width(stroke),
+                color.mix(0.85).stroke_width(sc.px(1.5)),
             ))?;
         }
     }
@@ -733,7 +741,7 @@ where
         chart.draw_series(std::iter::once(Text::new(name, w(p), name_style.clone())))?;
     }
 
-    let stroke = sc.px(2.0);
+    let stroke = sc.line(2.0);
     let line = thin(
         scene
             .path
@@ -745,7 +753,7 @@ where
         let color = scene.pose_color(k);
         let arm = [pose.base, pose.elbow, pose.wrist, pose.tool]
             .map(|p| chart.as_coord_spec().translate(&w(p)));
-        pen.line(&arm, &color, sc.px(3.0))?;
+        pen.line(&arm, &color, sc.line(3.0))?;
         chart.draw_series(
             [pose.elbow, pose.wrist]
                 .into_iter()
@@ -904,12 +912,12 @@ where
         .draw()?;
     let xy = |p: [f64; 3]| (p[0], p[1]);
     let line = thin(scene.path.iter().map(|p| chart.backend_coord(&xy(*p))));
-    pen.line(&line, &PATH_COLOR, sc.px(2.0))?;
+    pen.line(&line, &PATH_COLOR, sc.line(2.0))?;
     for (k, (_, pose)) in scene.poses.iter().enumerate() {
         let color = scene.pose_color(k);
         let arm =
             [pose.base, pose.elbow, pose.wrist, pose.tool].map(|p| chart.backend_coord(&xy(p)));
-        pen.line(&arm, &color, sc.px(3.0))?;
+        pen.line(&arm, &color, sc.line(3.0))?;
         chart.draw_series(
             [pose.elbow, pose.wrist]
                 .into_iter()
