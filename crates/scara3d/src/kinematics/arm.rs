@@ -272,6 +272,19 @@ impl Default for SingularityGuard {
 }
 
 impl SingularityGuard {
+    /// Checks that both thresholds are finite and ≥ 0.
+    pub fn validate(&self) -> Result<(), KinematicsError> {
+        for (field, value) in [
+            ("min_radius", self.min_radius),
+            ("min_elbow", self.min_elbow),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(KinematicsError::InvalidGuard { field, value });
+            }
+        }
+        Ok(())
+    }
+
     /// Errors with the nearer-than-allowed singularity (radius checked first); the
     /// comparison is `measure < threshold`, so NaN measures are refused too.
     pub fn check(&self, s: &Singularity) -> Result<(), KinematicsError> {

@@ -168,6 +168,14 @@ pub enum KinematicsError {
         /// Upper bound, rad.
         max: f64,
     },
+    /// A [`super::SingularityGuard`] threshold that is negative or not finite.
+    #[error("singularity guard {field} = {value} is invalid: need a finite threshold >= 0", value = Num(*value))]
+    InvalidGuard {
+        /// `min_radius` (m) or `min_elbow`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// An input value is NaN or infinite.
     #[error("{field} = {value} is not a finite number; give a finite value")]
     NonFinite {

@@ -222,6 +222,17 @@ mod tests {
     }
 
     #[test]
+    fn guard_validate_names_the_field() {
+        assert!(SingularityGuard::default().validate().is_ok());
+        let g = SingularityGuard {
+            min_radius: 1e-6,
+            min_elbow: -1.0,
+        };
+        let e = g.validate().unwrap_err();
+        assert!(e.to_string().contains("min_elbow = -1"), "{e}");
+    }
+
+    #[test]
     fn singular_configurations_are_refused_not_infinite() {
         let arm = Arm::default();
         // Stretched: θ1 = θ2.
