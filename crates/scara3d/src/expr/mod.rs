@@ -241,7 +241,7 @@ fn explain(op: Op, a: Jet3, b: Option<Jet3>, r: Jet3) -> String {
         Op::SubC(c) => overflow(format!("the difference {x} - {}", Num(c))),
         Op::CSub(c) => overflow(format!("the difference {} - {x}", Num(c))),
         Op::MulC(c) => overflow(format!("the product {x} * {}", Num(c))),
-        Op::DivC(c) if c == 0.0 => "division by zero".to_string(),
+        Op::DivC(0.0) => "division by zero".to_string(),
         Op::DivC(c) => overflow(format!("the quotient {x} / {}", Num(c))),
         Op::CDiv(_) if xv == 0.0 => "division by zero".to_string(),
         Op::CDiv(c) => overflow(format!("the quotient {} / {x}", Num(c))),
