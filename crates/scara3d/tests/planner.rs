@@ -177,7 +177,7 @@ fn joint_limit_violation_is_reported_and_fitting_cures_it() {
     // 25-33 rad/s³ per joint: every limit below is broken.
     let limits = "[arm.limits]\nomega = [0.5, 0.5, 0.6]\nalpha = [2.0, 2.0, 2.0]\njerk = [20.0, 20.0, 20.0]\n";
     let (traj, mut opts) = trajectory(&helix_job(limits, SCURVE));
-    let limit = traj.limits().clone();
+    let limit = *traj.limits();
     let out = plan::run(&traj, &opts, &mut |_| Ok(()), &mut |_, _| {}).unwrap();
     let v = &out.report.violations;
     assert!(!v.is_empty(), "the fast profile must break a limit");

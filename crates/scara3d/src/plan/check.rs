@@ -250,7 +250,7 @@ impl Checker {
         };
         Checker {
             arm: arm.clone(),
-            limits: arm.limits.clone(),
+            limits: arm.limits,
             thresholds,
             report: Report {
                 samples: 0,

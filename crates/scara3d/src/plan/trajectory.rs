@@ -304,7 +304,8 @@ impl Sampler<'_> {
             });
         }
         let g = c.d1.norm();
-        if !(g > MIN_PARAMETER_SPEED * tr.path.length().max(1e-300)) {
+        // g is finite here (checked above), so `<=` also catches nothing else.
+        if g <= MIN_PARAMETER_SPEED * tr.path.length().max(1e-300) {
             if v == 0.0 && a == 0.0 && j == 0.0 {
                 // At rest on a stationary point of the parametrisation: nothing moves.
                 return rest_sample(tr, t, ps.s, loc.u, c.p, place);
