@@ -67,7 +67,6 @@ impl Default for ArmSpec {
 /// is an error. Unknown keys are rejected.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)] // each field is documented by the table above
 pub struct LimitsSpec {
     /// θ1 range, rad.
     #[serde(default, skip_serializing_if = "Option::is_none")]
