@@ -1,6 +1,11 @@
 //! Integration tests of the path layer: every example path through the arc-length
 //! inversion, checked against independent invariants.
 
+#![allow(
+    clippy::print_stderr,
+    reason = "prints the measured evaluation counts (run with --nocapture)"
+)]
+
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
