@@ -1,39 +1,4 @@
-//! The job file's `[path]` table.
-//!
-//! One flat table with a `type` key; each type takes its own keys (below, with units).
-//! Unknown keys are rejected by the TOML reader with the key, its line and column;
-//! keys that exist but belong to another type are rejected with the list of keys the
-//! type takes. Angles are radians; a key ending in `_deg` gives the same angle in
-//! degrees (giving both is an error). Every table also takes an optional
-//! `tolerance` (relative arc-length tolerance, default 1e-10) at the top level.
-//!
-//! ```toml
-//! [path]
-//! type = "line"                    # from = [x, y, z], to = [x, y, z]   (m)
-//!
-//! type = "arc"                     # through = [p0, p1, p2]: from p0 via p1 to p2
-//! type = "arc"                     # center, normal, start (m), angle (rad) or angle_deg:
-//!                                  # positive = counter-clockwise about normal
-//!
-//! type = "helix"                   # center (axis point at the start height, m), radius (m),
-//!                                  # pitch (m per turn), turns, start_angle (rad, default 0)
-//!                                  # or start_angle_deg, axis (default [0, 0, 1])
-//!
-//! type = "parametric"              # x, y, z = "formula in t" (m), t = [t0, t1]
-//! type = "spherical"               # center (m), rho (m), phi, theta (rad) = "formula in t",
-//!                                  # t = [t0, t1]; x = cx + ρ cos θ cos φ, y = cy + ρ cos θ sin φ,
-//!                                  # z = cz + ρ sin θ (θ = elevation)
-//!
-//! type = "bezier"                  # points = [p0, …, pn] (n ≥ 1), u_end (default 1; > 1 extrapolates)
-//!
-//! type = "spline"                  # points (≥ 2), knots = "uniform" | "chord" (default) |
-//! type = "bezier-spline"           # "centripetal", end = "natural" (default) | "clamped"
-//!                                  # with start_tangent, end_tangent (dC/du, u over the
-//!                                  # total chord length: a unit vector ≈ unit speed)
-//! type = "spherical-spline"        # center, points, knots, end (+ tangents) as above
-//!
-//! type = "composite"               # [[path.segments]] tables, each a path of any type
-//! ```
+//! The job file's `[path]` table: [`PathSpec`].
 
 #![allow(
     clippy::neg_cmp_op_on_partial_ord,
@@ -59,6 +24,41 @@ use crate::math::Vec3;
 
 /// The `[path]` table as written (before validation). Every key but `type` is
 /// optional here; [`PathSpec::build`] checks which keys the type needs and allows.
+///
+/// One flat table with a `type` key; each type takes its own keys (below, with units).
+/// Unknown keys are rejected by the TOML reader with the key, its line and column;
+/// keys that exist but belong to another type are rejected with the list of keys the
+/// type takes. Angles are radians; a key ending in `_deg` gives the same angle in
+/// degrees (giving both is an error). Every table also takes an optional
+/// `tolerance` (relative arc-length tolerance, default 1e-10) at the top level.
+///
+/// ```toml
+/// [path]
+/// type = "line"                    # from = [x, y, z], to = [x, y, z]   (m)
+///
+/// type = "arc"                     # through = [p0, p1, p2]: from p0 via p1 to p2
+/// type = "arc"                     # center, normal, start (m), angle (rad) or angle_deg:
+///                                  # positive = counter-clockwise about normal
+///
+/// type = "helix"                   # center (axis point at the start height, m), radius (m),
+///                                  # pitch (m per turn), turns, start_angle (rad, default 0)
+///                                  # or start_angle_deg, axis (default [0, 0, 1])
+///
+/// type = "parametric"              # x, y, z = "formula in t" (m), t = [t0, t1]
+/// type = "spherical"               # center (m), rho (m), phi, theta (rad) = "formula in t",
+///                                  # t = [t0, t1]; x = cx + ρ cos θ cos φ, y = cy + ρ cos θ sin φ,
+///                                  # z = cz + ρ sin θ (θ = elevation)
+///
+/// type = "bezier"                  # points = [p0, …, pn] (n ≥ 1), u_end (default 1; > 1 extrapolates)
+///
+/// type = "spline"                  # points (≥ 2), knots = "uniform" | "chord" (default) |
+/// type = "bezier-spline"           # "centripetal", end = "natural" (default) | "clamped"
+///                                  # with start_tangent, end_tangent (dC/du, u over the
+///                                  # total chord length: a unit vector ≈ unit speed)
+/// type = "spherical-spline"        # center, points, knots, end (+ tangents) as above
+///
+/// type = "composite"               # [[path.segments]] tables, each a path of any type
+/// ```
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PathSpec {
