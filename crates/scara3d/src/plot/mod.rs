@@ -189,7 +189,7 @@ impl From<&crate::kinematics::JointLimits> for PlotLimits {
 }
 
 /// Smallest accepted image side, pixels.
-pub const MIN_SIDE: u32 = 400;
+pub const MIN_SIDE: u32 = 600;
 /// Largest accepted image side, pixels.
 pub const MAX_SIDE: u32 = 8192;
 

@@ -26,6 +26,7 @@ const JOINT_COLORS: [RGBColor; 3] = [
     RGBColor(0, 158, 115),
 ];
 const PATH_COLOR: RGBColor = RGBColor(40, 40, 140);
+const SHADOW_COLOR: RGBColor = RGBColor(160, 160, 200);
 const ARM_COLOR: RGBColor = RGBColor(60, 60, 60);
 const START_COLOR: RGBColor = RGBColor(0, 150, 60);
 const END_COLOR: RGBColor = RGBColor(200, 20, 20);
@@ -258,11 +259,23 @@ where
         None => default_title(data),
     };
     let body = root.titled(&title, sc.font(26.0))?;
-    let (w, _h) = body.dim_in_pixel();
-    let (left, right) = body.split_horizontally(w * 54 / 100);
-
-    let left = left.margin(0, sc.px(6.0), sc.px(8.0), sc.px(4.0));
-    let panels = left.split_evenly((3, 1));
+    let (w, h) = body.dim_in_pixel();
+    // Landscape: joint panels on the left, the path views on the right. Portrait:
+    // the path views side by side on top, the joint panels below.
+    let (joints, views) = if h < w * 9 / 10 {
+        let (left, right) = body.split_horizontally(w * 54 / 100);
+        (
+            left.margin(0, sc.px(6.0), sc.px(8.0), sc.px(4.0)),
+            right.margin(0, sc.px(6.0), sc.px(4.0), sc.px(8.0)),
+        )
+    } else {
+        let (top, bottom) = body.split_vertically(h * 40 / 100);
+        (
+            bottom.margin(sc.px(4.0), sc.px(6.0), sc.px(8.0), sc.px(8.0)),
+            top.margin(0, sc.px(4.0), sc.px(4.0), sc.px(8.0)),
+        )
+    };
+    let panels = joints.split_evenly((3, 1));
     let lim = &options.limits;
     let series = [
         ("Joint angles", "θ", "rad", &data.theta, position_lines(lim)),
@@ -298,13 +311,15 @@ where
         )?;
     }
 
-    let (rw, rh) = right.dim_in_pixel();
-    let _ = rw;
-    let right = right.margin(0, sc.px(6.0), sc.px(4.0), sc.px(8.0));
-    let (top, bottom) = right.split_vertically(rh * 56 / 100);
+    let (vw, vh) = views.dim_in_pixel();
+    let (view_3d, view_top) = if vh >= vw {
+        views.split_vertically(vh * 56 / 100)
+    } else {
+        views.split_horizontally(vw * 55 / 100)
+    };
     let scene = Scene::new(data, options.arm.as_ref());
-    path_3d(&top, sc, &pen, &scene)?;
-    top_view(&bottom, sc, &pen, &scene)?;
+    path_3d(&view_3d, sc, &pen, &scene)?;
+    top_view(&view_top, sc, &pen, &scene)?;
     Ok(())
 }
 
@@ -340,6 +355,12 @@ fn fmt_num(v: f64) -> String {
     } else {
         s
     }
+}
+
+/// How many tick labels fit along `length` pixels at one per `spacing` pixels,
+/// between 2 and `max`.
+fn tick_count(length: u32, spacing: u32, max: usize) -> usize {
+    ((length / spacing.max(1)) as usize).clamp(2, max)
 }
 
 /// Per joint, the horizontal lines to draw (rad).
@@ -393,6 +414,7 @@ where
     DB: DrawingBackend,
     DB::ErrorType: 'static,
 {
+    let area = area.margin(sc.px(6.0), 0, 0, 0);
     let area = area.titled(p.title, sc.font(19.0))?;
     let (w, _) = area.dim_in_pixel();
     let legend_w = sc.px(92.0);
@@ -417,9 +439,10 @@ where
         .y_label_area_size(sc.px(86.0))
         .build_cartesian_2d(t0..t1, y0..y1)?;
     let y_desc = format!("{} [{}]", p.symbol, p.unit);
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
     let mut mesh = chart.configure_mesh();
-    mesh.x_labels(8)
-        .y_labels(6)
+    mesh.x_labels(tick_count(pw, sc.px(100.0), 10))
+        .y_labels(tick_count(ph, sc.px(45.0), 8))
         .label_style(sc.font(14.0))
         .axis_desc_style(sc.font(16.0))
         .light_line_style(BLACK.mix(0.04))
@@ -742,6 +765,15 @@ where
     }
 
     let stroke = sc.line(2.0);
+    // The path's shadow on the floor of the box, for depth.
+    let floor = mid[2] - half;
+    let shadow = thin(
+        scene
+            .path
+            .iter()
+            .map(|p| chart.as_coord_spec().translate(&w([p[0], p[1], floor]))),
+    );
+    pen.line(&shadow, &SHADOW_COLOR, 1)?;
     let line = thin(
         scene
             .path
@@ -899,8 +931,8 @@ where
         .build_cartesian_2d((cx - hx)..(cx + hx), (cy - hy)..(cy + hy))?;
     chart
         .configure_mesh()
-        .x_labels(7)
-        .y_labels(6)
+        .x_labels(tick_count(pw as u32, sc.px(90.0), 8))
+        .y_labels(tick_count(ph as u32, sc.px(45.0), 8))
         .label_style(sc.font(14.0))
         .axis_desc_style(sc.font(16.0))
         .light_line_style(BLACK.mix(0.04))
