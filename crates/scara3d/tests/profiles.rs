@@ -602,6 +602,22 @@ fn sweep_modified_trapezoidal() {
             &mut times,
             &format!("modified-trapezoidal L={l} {lim:?}"),
         );
+        if l > 0.0 {
+            // the limits the law is built on are reached: a_max and d_max with the
+            // classic proportions, j_max with jerk-limited ramps, v_max with a cruise.
+            let pk = p.peaks();
+            if jerk {
+                assert!(
+                    (pk.j - lim.j).abs() <= 1e-12 * lim.j,
+                    "L={l} {lim:?}: {pk:?}"
+                );
+            } else {
+                assert_eq!((pk.a, pk.d), (lim.a, lim.d), "L={l} {lim:?}");
+            }
+            if p.switch_times().len() == 8 {
+                assert_eq!(pk.v, lim.v);
+            }
+        }
     }
 }
 
@@ -626,6 +642,14 @@ fn sweep_s_curve() {
             );
             if p.switch_times().len() == 8 {
                 assert_eq!(pk.v, lim.v);
+            }
+            // a_max is reached exactly when the peak speed allows a full jerk ramp.
+            let v_star = lim.a * lim.a / lim.j;
+            if pk.v > v_star * (1.0 + 1e-12) {
+                assert_eq!(pk.a, lim.a, "L={l} {lim:?}: {pk:?}");
+            } else if pk.v < v_star * (1.0 - 1e-12) {
+                assert!(pk.a < lim.a, "L={l} {lim:?}: {pk:?}");
+                assert!((pk.a * pk.a - pk.v * lim.j).abs() < 1e-12 * pk.v * lim.j);
             }
         }
     }
@@ -665,6 +689,14 @@ fn sweep_cam_laws() {
                 check_invariants(p.as_ref(), &lim, &mut times, &what);
                 if let (Some(t), true) = (duration, l > 0.0) {
                     assert_eq!(p.duration(), t, "{what}");
+                } else if l > 0.0 {
+                    // fastest duration: the binding limit is reached exactly.
+                    let pk = p.peaks();
+                    let ratio = (pk.v / lim.v)
+                        .max(pk.a / lim.a)
+                        .max(pk.d / lim.d)
+                        .max(pk.j / lim.j);
+                    assert!((ratio - 1.0).abs() < 1e-12, "{what}: {pk:?}");
                 }
             }
             Err(ProfileError::DurationTooShort {

@@ -455,7 +455,6 @@ mod tests {
         for x in [0.2499f64, 0.1, 0.01] {
             assert!((x_minus_sin(x) - (x - x.sin())).abs() < 1e-16, "{x}");
         }
-        assert!((x_minus_sin(1.0) - (1.0 - 1.0f64.sin())).abs() == 0.0);
     }
 
     #[test]

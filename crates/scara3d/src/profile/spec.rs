@@ -168,6 +168,26 @@ enum Usage {
 /// The `[profile]` table of a job file (see the module documentation for the keys
 /// each type needs). Unknown keys are rejected by the deserializer, with their line
 /// and column; keys a type does not use are rejected by [`ProfileSpec::validate`].
+///
+/// ```
+/// use scara3d::profile::{Profile, ProfileSpec};
+/// let spec: ProfileSpec = toml::from_str(
+///     "type = \"trapezoidal\"\nv_max = 0.5  # m/s\na_max = 1.0  # m/s²\n",
+/// )
+/// .unwrap();
+/// let law = spec.build(1.0).unwrap(); // over L = 1 m
+/// assert!((law.duration() - 2.5).abs() < 1e-15); // 0.5 s + 1.5 s + 0.5 s
+/// let mid = law.eval(1.25);
+/// assert!((mid.s - 0.5).abs() < 1e-15 && mid.v == 0.5);
+///
+/// let bad: ProfileSpec = toml::from_str(
+///     "type = \"trapezoidal\"\nv_max = 0.5\na_max = 1.0\nj_max = 10.0\n",
+/// )
+/// .unwrap();
+/// assert!(bad.build(1.0).unwrap_err().to_string().starts_with(
+///     "profile.j_max is not used by type \"trapezoidal\"; use \"s-curve\""
+/// ));
+/// ```
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProfileSpec {
