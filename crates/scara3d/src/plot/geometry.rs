@@ -191,6 +191,28 @@ mod tests {
         assert!(norm(sub(got, expect)) < 1e-15);
     }
 
+    /// The tool point equals the kinematics module's forward kinematics (written
+    /// separately) for an arm converted with `From<&Arm>`.
+    #[test]
+    fn tool_matches_kinematics_forward() {
+        let arm = crate::kinematics::Arm {
+            l1: 0.32,
+            l2: 0.21,
+            base: crate::Vec3::new(0.05, -0.1, 0.2),
+            tool: crate::kinematics::ToolOffset {
+                d_r: 0.03,
+                d_z: -0.04,
+            },
+            ..crate::kinematics::Arm::default()
+        };
+        let g = ArmGeometry::from(&arm);
+        for q in [[0.4, -0.3, 1.1], [1.3, 0.9, -2.9], [-0.7, -1.4, 0.0]] {
+            let want = arm.forward(&crate::Vec3::new(q[0], q[1], q[2]));
+            let got = g.pose(q).tool;
+            assert!(norm(sub(got, [want.x, want.y, want.z])) < 1e-15, "{q:?}");
+        }
+    }
+
     #[test]
     fn validate_rejects_bad_lengths() {
         let bad = ArmGeometry {

@@ -46,7 +46,7 @@ type DrawResult<T = ()> = Result<T, Box<dyn StdError>>;
 /// (rad/s²) against time (s), each with the three joints, a legend and the given
 /// limits as dashed lines; the tool path in 3D and seen from above (x–y, equal
 /// scales), with the start and end marked and, when `options.arm` is given, the arm
-/// (base → elbow → wrist → tool) at [`ARM_INSTANTS`] evenly spaced instants. More
+/// (base → elbow → wrist → tool) at 5 evenly spaced instants. More
 /// than [`DEFAULT_MAX_POINTS`] samples are first decimated (extremes kept).
 ///
 /// The file is written atomically: the image goes to a temporary file in the same
