@@ -797,3 +797,87 @@ fn s_curve_matches_ruckig() {
     assert!(worst < 1e-12, "worst relative duration difference {worst}");
     assert!(skipped < 200, "Ruckig failed on {skipped} of 20000 cases");
 }
+
+/// Valid but extreme inputs (1e-300 … 1e300): every law is either built and then
+/// never yields a NaN, an infinity or a broken limit, or refused with
+/// `NotRepresentable` — never a panic or a NaN.
+#[test]
+fn extreme_inputs_are_built_or_refused_cleanly() {
+    let mut rng = SplitMix(0x5EED_0006);
+    let mut times = Vec::with_capacity(64);
+    let (mut built, mut refused) = (0, 0);
+    for i in 0..20_000 {
+        let l = rng.log_uniform(1e-300, 1e300);
+        let lim = Limits {
+            v: rng.log_uniform(1e-300, 1e300),
+            a: rng.log_uniform(1e-300, 1e300),
+            d: rng.log_uniform(1e-300, 1e300),
+            j: rng.log_uniform(1e-300, 1e300),
+        };
+        let duration = rng.log_uniform(1e-300, 1e300);
+        let cam = CamLimits {
+            v_max: Some(lim.v),
+            a_max: Some(lim.a),
+            d_max: Some(lim.d),
+            j_max: Some(lim.j),
+        };
+        let inf_j = Limits {
+            j: f64::INFINITY,
+            ..lim
+        };
+        let no_limits = Limits {
+            v: f64::INFINITY,
+            a: f64::INFINITY,
+            d: f64::INFINITY,
+            j: f64::INFINITY,
+        };
+        let (p, lim): (Result<Box<dyn Profile>, ProfileError>, Limits) = match i % 7 {
+            0 => (
+                Trapezoidal::new(l, lim.v, lim.a, lim.d).map(|p| Box::new(p) as _),
+                inf_j,
+            ),
+            1 => (
+                ModifiedTrapezoidal::new(l, lim.v, lim.a, lim.d, None).map(|p| Box::new(p) as _),
+                inf_j,
+            ),
+            2 => (
+                ModifiedTrapezoidal::new(l, lim.v, lim.a, lim.d, Some(lim.j))
+                    .map(|p| Box::new(p) as _),
+                lim,
+            ),
+            3 => (
+                SCurve::new(l, lim.v, lim.a, lim.d, lim.j).map(|p| Box::new(p) as _),
+                lim,
+            ),
+            4 => (
+                Polynomial::new(PolynomialOrder::P345, l, None, &cam).map(|p| Box::new(p) as _),
+                lim,
+            ),
+            5 => (
+                Polynomial::new(
+                    PolynomialOrder::P4567,
+                    l,
+                    Some(duration),
+                    &CamLimits::default(),
+                )
+                .map(|p| Box::new(p) as _),
+                no_limits,
+            ),
+            _ => (Cycloidal::new(l, None, &cam).map(|p| Box::new(p) as _), lim),
+        };
+        let what = format!("law {} L={l:e} {lim:?} T={duration:e}", i % 7);
+        match p {
+            Ok(p) => {
+                built += 1;
+                sweep_times(&mut rng, p.duration(), &mut times);
+                check_invariants(p.as_ref(), &lim, &mut times, &what);
+            }
+            Err(ProfileError::NotRepresentable { .. }) => refused += 1,
+            Err(e) => panic!("{what}: {e}"),
+        }
+    }
+    assert!(
+        built > 10_000 && refused > 100,
+        "built {built}, refused {refused}"
+    );
+}

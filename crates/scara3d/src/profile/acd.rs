@@ -32,6 +32,7 @@
 //! different limits a ≠ d is reached, by Newton's method on that convex, increasing
 //! function started from the right end of its bracket (monotone convergence).
 
+use super::error::ProfileError;
 use super::traits::{ProfilePeaks, ProfileSample};
 use std::f64::consts::PI;
 
@@ -248,6 +249,10 @@ pub(crate) struct Acd {
     n: usize,
     switches: [f64; 8],
     n_switches: usize,
+    /// s at T by the last phase's formula, m (≈ L; checked by [`Acd::checked`]).
+    s_end: f64,
+    /// The limits asked for: v_max (m/s), a_max, d_max (m/s²), j_max (m/s³, ∞ if none).
+    limits: [f64; 4],
 }
 
 impl Acd {
@@ -263,6 +268,16 @@ impl Acd {
             n: 0,
             switches: [0.0; 8],
             n_switches: 1,
+            s_end: 0.0,
+            limits: [
+                v_max,
+                a_max,
+                d_max,
+                match ramp {
+                    Ramp::Linear { j } | Ramp::Sine { j } => j,
+                    Ramp::Step | Ramp::SineFraction { .. } => f64::INFINITY,
+                },
+            ],
         };
         if length <= 0.0 {
             return acd;
@@ -310,6 +325,7 @@ impl Acd {
             }
         }
         acd.duration = t;
+        acd.s_end = s0;
         if t > acd.switches[acd.n_switches - 1] {
             acd.switches[acd.n_switches] = t;
             acd.n_switches += 1;
@@ -348,6 +364,52 @@ impl Acd {
             }
             Shape::Cruise => [s0 + v0 * u, v0, 0.0, 0.0],
         }
+    }
+
+    /// `self` when its duration, phase states and peaks are finite (the jerk of a
+    /// step ramp is ∞ by definition); otherwise the error naming what overflows.
+    pub(crate) fn checked(self) -> Result<Acd, ProfileError> {
+        let fail = |quantity, value| ProfileError::NotRepresentable {
+            length: self.length,
+            quantity,
+            value,
+        };
+        if !self.duration.is_finite() || (self.length > 0.0 && self.duration <= 0.0) {
+            return Err(fail("duration (s)", self.duration));
+        }
+        let end_error = (self.s_end - self.length).abs();
+        if self.length > 0.0 && (end_error.is_nan() || end_error > 1e-10 * self.length) {
+            return Err(fail("end position by its phases (m)", self.s_end));
+        }
+        let pk = self.peaks();
+        if !pk.v.is_finite() {
+            return Err(fail("peak speed (m/s)", pk.v));
+        }
+        if !(pk.a.is_finite() && pk.d.is_finite()) {
+            return Err(fail("peak acceleration (m/s²)", pk.a.max(pk.d)));
+        }
+        if pk.j.is_nan() || (pk.j.is_infinite() && !self.acc.step) {
+            return Err(fail("peak jerk (m/s³)", pk.j));
+        }
+        // Rounding at extreme magnitudes (e.g. a ramp time in subnormal range) must
+        // not let a peak exceed its limit.
+        let [v, a, d, j] = self.limits;
+        let over = |peak: f64, limit: f64| peak > limit * (1.0 + 1e-12);
+        if over(pk.v, v) {
+            return Err(fail("peak speed (m/s)", pk.v));
+        }
+        if over(pk.a, a) || over(pk.d, d) {
+            return Err(fail("peak acceleration (m/s²)", pk.a.max(pk.d)));
+        }
+        if !self.acc.step && over(pk.j, j) {
+            return Err(fail("peak jerk (m/s³)", pk.j));
+        }
+        for ph in &self.phases[..self.n] {
+            if !(ph.s0.is_finite() && ph.v0.is_finite() && ph.start.is_finite()) {
+                return Err(fail("phase state", f64::NAN));
+            }
+        }
+        Ok(self)
     }
 
     pub(crate) fn length(&self) -> f64 {
@@ -404,11 +466,12 @@ impl Acd {
 fn peak_speed(length: f64, ramp: Ramp, a: f64, d: f64) -> f64 {
     let (kappa, mu) = ramp.kappa_mu();
     match ramp {
-        Ramp::Step => (2.0 * length * a * d / (a + d)).sqrt(),
+        // √(2L) √(a d/(a + d)), factored so that extreme magnitudes do not underflow.
+        Ramp::Step => (2.0 * length).sqrt() * (d / (1.0 + d / a)).sqrt(),
         Ramp::SineFraction { fraction } => {
             let g = 2.0 * kappa * fraction + 1.0 - 2.0 * fraction;
             let (ae, de) = (a * g, d * g);
-            (2.0 * length * ae * de / (ae + de)).sqrt()
+            (2.0 * length).sqrt() * (de / (1.0 + de / ae)).sqrt()
         }
         Ramp::Linear { j } | Ramp::Sine { j } => {
             let c = (mu / (2.0 * kappa * j)).sqrt();

@@ -145,25 +145,26 @@ impl Cam {
         }
         // Shortest duration each limit allows: peak = C L / T^k ≤ limit.
         let [cv, ca, cj] = law.coefficients();
+        // Factored roots: no intermediate under/overflow at extreme magnitudes.
         let candidates: [(&'static str, Option<f64>, &'static str, f64); 4] = [
             ("v_max", v, "m/s", v.map_or(0.0, |v| cv * length / v)),
             (
                 "a_max",
                 a,
                 "m/s²",
-                a.map_or(0.0, |a| (ca * length / a).sqrt()),
+                a.map_or(0.0, |a| ca.sqrt() * length.sqrt() / a.sqrt()),
             ),
             (
                 "d_max",
                 d,
                 "m/s²",
-                d.map_or(0.0, |d| (ca * length / d).sqrt()),
+                d.map_or(0.0, |d| ca.sqrt() * length.sqrt() / d.sqrt()),
             ),
             (
                 "j_max",
                 j,
                 "m/s³",
-                j.map_or(0.0, |j| (cj * length / j).cbrt()),
+                j.map_or(0.0, |j| cj.cbrt() * length.cbrt() / j.cbrt()),
             ),
         ];
         let mut shortest = 0.0;
@@ -191,12 +192,42 @@ impl Cam {
         } else {
             shortest
         };
-        Ok(Cam {
+        let cam = Cam {
             law,
             length,
             duration,
             switches: [0.0, duration],
-        })
+        };
+        let pk = cam.peaks();
+        let fail = |quantity, value| ProfileError::NotRepresentable {
+            length,
+            quantity,
+            value,
+        };
+        if !duration.is_finite() || (length > 0.0 && duration <= 0.0) {
+            return Err(fail("duration (s)", duration));
+        }
+        for (quantity, value) in [
+            ("peak speed (m/s)", pk.v),
+            ("peak acceleration (m/s²)", pk.a),
+            ("peak jerk (m/s³)", pk.j),
+        ] {
+            if !value.is_finite() {
+                return Err(fail(quantity, value));
+            }
+        }
+        // Rounding at extreme magnitudes must not let a peak exceed its limit.
+        for (quantity, peak, limit) in [
+            ("peak speed (m/s)", pk.v, v),
+            ("peak acceleration (m/s²)", pk.a, a),
+            ("peak deceleration (m/s²)", pk.d, d),
+            ("peak jerk (m/s³)", pk.j, j),
+        ] {
+            if limit.is_some_and(|limit| peak > limit * (1.0 + 1e-10)) {
+                return Err(fail(quantity, peak));
+            }
+        }
+        Ok(cam)
     }
 
     pub(crate) fn length(&self) -> f64 {

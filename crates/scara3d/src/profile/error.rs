@@ -50,6 +50,20 @@ pub enum ProfileError {
         /// The name given.
         name: String,
     },
+    /// Limits so far apart that the motion is not representable in `f64` (e.g. a
+    /// duration or a peak that would overflow).
+    #[error(
+        "the motion over L = {length} m is not representable: its {quantity} would be \
+         {value}; bring the limits (and the duration) closer to the length's scale"
+    )]
+    NotRepresentable {
+        /// The length, m.
+        length: f64,
+        /// What overflows, e.g. `"duration (s)"` or `"peak jerk (m/s³)"`.
+        quantity: &'static str,
+        /// The value it would take.
+        value: f64,
+    },
     /// A given duration shorter than a given limit allows.
     #[error(
         "profile.duration = {duration} s is too short for type \"{kind}\": \

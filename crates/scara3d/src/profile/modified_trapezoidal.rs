@@ -50,7 +50,9 @@ impl ModifiedTrapezoidal {
     /// `None` keeps the classic proportions (ramps of a quarter of each half).
     ///
     /// # Errors
-    /// [`ProfileError::InvalidLength`] or [`ProfileError::InvalidLimit`] naming the field.
+    /// [`ProfileError::InvalidLength`] or [`ProfileError::InvalidLimit`] naming the field;
+    /// [`ProfileError::NotRepresentable`] for limits so extreme that the duration or a
+    /// peak would overflow `f64`.
     pub fn new(
         length: f64,
         v_max: f64,
@@ -71,7 +73,7 @@ impl ModifiedTrapezoidal {
             },
         };
         Ok(Self {
-            acd: Acd::new(length, v_max, ramp, a_max, d_max),
+            acd: Acd::new(length, v_max, ramp, a_max, d_max).checked()?,
         })
     }
 }

@@ -40,7 +40,8 @@ impl Polynomial {
     /// # Errors
     /// [`ProfileError::InvalidLength`], [`ProfileError::InvalidLimit`] naming the field,
     /// [`ProfileError::MissingKey`] without a duration and a needed limit, and
-    /// [`ProfileError::DurationTooShort`] (saying the shortest duration allowed).
+    /// [`ProfileError::DurationTooShort`] (saying the shortest duration allowed), and
+    /// [`ProfileError::NotRepresentable`] when the duration or a peak would overflow.
     pub fn new(
         order: PolynomialOrder,
         length: f64,

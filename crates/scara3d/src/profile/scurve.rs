@@ -36,7 +36,9 @@ impl SCurve {
     /// each finite and > 0.
     ///
     /// # Errors
-    /// [`ProfileError::InvalidLength`] or [`ProfileError::InvalidLimit`] naming the field.
+    /// [`ProfileError::InvalidLength`] or [`ProfileError::InvalidLimit`] naming the field;
+    /// [`ProfileError::NotRepresentable`] for limits so extreme that the duration or a
+    /// peak would overflow `f64`.
     pub fn new(
         length: f64,
         v_max: f64,
@@ -50,7 +52,7 @@ impl SCurve {
         let d_max = check_positive("d_max", d_max, "m/s²")?;
         let j_max = check_positive("j_max", j_max, "m/s³")?;
         Ok(Self {
-            acd: Acd::new(length, v_max, Ramp::Linear { j: j_max }, a_max, d_max),
+            acd: Acd::new(length, v_max, Ramp::Linear { j: j_max }, a_max, d_max).checked()?,
         })
     }
 }

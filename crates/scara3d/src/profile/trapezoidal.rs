@@ -27,14 +27,16 @@ impl Trapezoidal {
     /// finite and > 0.
     ///
     /// # Errors
-    /// [`ProfileError::InvalidLength`] or [`ProfileError::InvalidLimit`] naming the field.
+    /// [`ProfileError::InvalidLength`] or [`ProfileError::InvalidLimit`] naming the field;
+    /// [`ProfileError::NotRepresentable`] for limits so extreme that the duration or a
+    /// peak would overflow `f64`.
     pub fn new(length: f64, v_max: f64, a_max: f64, d_max: f64) -> Result<Self, ProfileError> {
         let length = check_length(length)?;
         let v_max = check_positive("v_max", v_max, "m/s")?;
         let a_max = check_positive("a_max", a_max, "m/s²")?;
         let d_max = check_positive("d_max", d_max, "m/s²")?;
         Ok(Self {
-            acd: Acd::new(length, v_max, Ramp::Step, a_max, d_max),
+            acd: Acd::new(length, v_max, Ramp::Step, a_max, d_max).checked()?,
         })
     }
 }
