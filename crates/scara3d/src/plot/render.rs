@@ -425,11 +425,12 @@ where
         (Some(&a), Some(_)) => (a - 0.5, a + 0.5),
         _ => (0.0, 1.0),
     };
+    let (shown, off_scale) = split_limits(p.values, &p.limits);
     let values = p
         .values
         .iter()
         .flat_map(|v| v.iter().copied())
-        .chain(p.limits.iter().flatten().copied());
+        .chain(shown.iter().flatten().copied());
     let (y0, y1) = padded_range(values, 1.0);
 
     let mut chart = ChartBuilder::on(&chart_area)
@@ -474,7 +475,7 @@ where
                 color.filled(),
             )))?;
         }
-        for &y in &p.limits[j] {
+        for &y in &shown[j] {
             chart.draw_series(DashedLineSeries::new(
                 [(t0, y), (t1, y)],
                 sc.pxi(10.0),
@@ -502,7 +503,7 @@ where
         ))?;
         y += dy;
     }
-    if p.limits.iter().any(|l| !l.is_empty()) {
+    if shown.iter().any(|l| !l.is_empty()) {
         legend_area.draw(&DashedPathElement::new(
             [(x0, y), (x0 + line_len, y)],
             sc.pxi(6.0),
@@ -512,10 +513,78 @@ where
         legend_area.draw(&Text::new(
             "limit",
             (x0 + line_len + sc.pxi(6.0), y - sc.pxi(8.0)),
-            font,
+            font.clone(),
         ))?;
+        y += dy;
+    }
+    // Limits far outside the data would squash it; they are listed instead.
+    let off_lines: Vec<(usize, String)> = off_scale
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| !v.is_empty())
+        .map(|(j, v)| (j, format!("{}{} {}", p.symbol, j + 1, limit_text(v))))
+        .collect();
+    if !off_lines.is_empty() {
+        let small = sc.font(13.0);
+        legend_area.draw(&Text::new(
+            "limits off",
+            (x0, y - sc.pxi(8.0)),
+            small.clone(),
+        ))?;
+        y += sc.pxi(17.0);
+        legend_area.draw(&Text::new("scale:", (x0, y - sc.pxi(8.0)), small.clone()))?;
+        y += sc.pxi(19.0);
+        for (j, line) in off_lines {
+            legend_area.draw(&Text::new(
+                line,
+                (x0, y - sc.pxi(8.0)),
+                small.color(&JOINT_COLORS[j]),
+            ))?;
+            y += sc.pxi(17.0);
+        }
     }
     Ok(())
+}
+
+/// Splits the joints' limit lines into those drawn and those of joints with a limit
+/// so far from the data (more than [`OFF_SCALE`] data half-spans from its middle)
+/// that including it would squash the data. With no data or constant data every
+/// limit is drawn.
+fn split_limits(values: &[[f64; 3]], limits: &[Vec<f64>; 3]) -> ([Vec<f64>; 3], [Vec<f64>; 3]) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.iter().flatten() {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
+    let mid = 0.5 * (lo + hi);
+    let half = 0.5 * (hi - lo);
+    let mut shown: [Vec<f64>; 3] = Default::default();
+    let mut off: [Vec<f64>; 3] = Default::default();
+    for j in 0..3 {
+        // A joint's limits go together, so a pair is never half drawn.
+        let far = limits[j].iter().any(|v| (v - mid).abs() > OFF_SCALE * half);
+        if half.is_finite() && half > 0.0 && far {
+            off[j].clone_from(&limits[j]);
+        } else {
+            shown[j].clone_from(&limits[j]);
+        }
+    }
+    (shown, off)
+}
+
+/// A limit line is drawn when within this many data half-spans of the data's middle.
+const OFF_SCALE: f64 = 4.0;
+
+/// `±v` for a symmetric pair, else the values joined by `/`.
+fn limit_text(values: &[f64]) -> String {
+    match values {
+        [a, b] if *a == -*b => format!("±{}", fmt_num(a.abs())),
+        _ => values
+            .iter()
+            .map(|v| fmt_num(*v))
+            .collect::<Vec<_>>()
+            .join("/"),
+    }
 }
 
 fn draw_note<DB>(area: &DrawingArea<DB, Shift>, sc: Scale, text: &str) -> DrawResult
@@ -988,6 +1057,22 @@ mod tests {
         assert_eq!((a, b), (-1.0, 1.0));
         let (a, b) = padded_range([0.0, 1.0].into_iter(), 1.0);
         assert!(a < 0.0 && b > 1.0);
+    }
+
+    #[test]
+    fn far_limits_are_listed_not_drawn() {
+        let values = [[-1.0, 0.5, 2.0], [0.0, 1.0, -2.0]];
+        // Data in [-2, 2]: middle 0, half-span 2, so lines up to 8 away are drawn.
+        let limits = [vec![-3.0, 3.0], vec![-40.0, 40.0], vec![-1.0, 8.5]];
+        let (shown, off) = split_limits(&values, &limits);
+        assert_eq!(shown, [vec![-3.0, 3.0], vec![], vec![]]);
+        assert_eq!(off, [vec![], vec![-40.0, 40.0], vec![-1.0, 8.5]]);
+        assert_eq!(limit_text(&off[1]), "±40");
+        assert_eq!(limit_text(&[-2.5, 1.0]), "-2.5/1");
+        // Constant data: every limit is drawn.
+        let (shown, off) = split_limits(&[[0.0; 3]], &limits);
+        assert_eq!(shown, limits);
+        assert!(off.iter().all(Vec::is_empty));
     }
 
     #[test]
