@@ -534,11 +534,16 @@ fn bad_limits_name_the_field() {
 
 const SWEEP: usize = 100_000;
 
-/// Random sample times: a handful uniform over [0, T] plus the switch points.
+/// Sample times (the switch points are added by `check_invariants`): a handful
+/// uniform over [0, T], and for one parameter set in 50 a grid of 2,000 points (a
+/// fine grid for the monotonicity of s).
 fn sweep_times(rng: &mut SplitMix, big_t: f64, times: &mut Vec<f64>) {
     times.clear();
     for _ in 0..12 {
         times.push(big_t * rng.uniform());
+    }
+    if rng.next_u64() % 50 == 0 {
+        times.extend((0..=2000).map(|i| big_t * i as f64 / 2000.0));
     }
 }
 
