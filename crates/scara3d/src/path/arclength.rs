@@ -29,6 +29,10 @@ const INITIAL_SPLIT: usize = 8;
 /// Bisection depth limit below the initial split (2⁻⁵⁰ of a piece).
 const MAX_DEPTH: u32 = 50;
 
+/// Most table intervals (about 20 MB of table); a curve that needs more (a formula
+/// oscillating millions of times) is refused with [`PathError::NoConvergence`].
+pub const MAX_TABLE_INTERVALS: usize = 1_000_000;
+
 /// A curve with its arc-length table: length, s(u) and the inverse u(s).
 ///
 /// The arc length is s(u) = ∫_{u0}^{u} |C'(v)| dv, in m.
@@ -134,7 +138,9 @@ impl Path {
     /// [`PathError::BadTolerance`] outside [1e-14, 0.1]; [`PathError::BadDomain`] for an
     /// empty, reversed or non-finite domain; [`PathError::NonFinite`] when C or a
     /// derivative is NaN/∞ somewhere the table samples (with the parameter and the
-    /// curve's own diagnosis); [`PathError::ZeroLength`] when L < 1e-12 m.
+    /// curve's own diagnosis); [`PathError::ZeroLength`] when L < 1e-12 m;
+    /// [`PathError::NoConvergence`] when the tolerance cannot be met within
+    /// [`MAX_TABLE_INTERVALS`] intervals.
     pub fn new(curve: Box<dyn Curve>, tolerance: f64) -> Result<Path, PathError> {
         if !(TOL_RANGE.0..=TOL_RANGE.1).contains(&tolerance) {
             return Err(PathError::BadTolerance {
@@ -209,6 +215,15 @@ impl Path {
             stack.push((a, b, 0));
         }
         while let Some((a, b, depth)) = stack.pop() {
+            if us.len() + stack.len() > MAX_TABLE_INTERVALS {
+                return Err(PathError::NoConvergence {
+                    kind: kind.into(),
+                    tolerance,
+                    detail: format!(
+                        "more than {MAX_TABLE_INTERVALS} intervals would be needed (still refining near u = {a})"
+                    ),
+                });
+            }
             let r = gk15(&mut speed, a, b);
             if !r.finite {
                 return Err(non_finite(c, r.bad_x));
@@ -240,6 +255,16 @@ impl Path {
             return Err(PathError::ZeroLength {
                 kind: kind.into(),
                 length,
+            });
+        }
+        if !(err <= tolerance * length) {
+            return Err(PathError::NoConvergence {
+                kind: kind.into(),
+                tolerance,
+                detail: format!(
+                    "the error estimate {err:e} m exceeds tolerance · length = {:e} m (the speed |C'| is not integrable to this accuracy)",
+                    tolerance * length
+                ),
             });
         }
         Ok(Path {
@@ -645,6 +670,35 @@ mod tests {
             let u = p.u_at(s);
             assert!((u * u * u + 1.0 - s).abs() < 1e-11, "s={s} u={u}");
         }
+    }
+
+    /// C(u) = (u, a sin(ωu), 0): too many oscillations for the table.
+    #[derive(Debug)]
+    struct Wiggle;
+    impl Curve for Wiggle {
+        fn domain(&self) -> (f64, f64) {
+            (0.0, 1.0)
+        }
+        fn eval(&self, u: f64) -> CurvePoint {
+            let (a, w) = (1e-8, 1e8);
+            let (s, c) = (w * u).sin_cos();
+            CurvePoint {
+                p: Vec3::new(u, a * s, 0.0),
+                d1: Vec3::new(1.0, a * w * c, 0.0),
+                d2: Vec3::new(0.0, -a * w * w * s, 0.0),
+                d3: Vec3::new(0.0, -a * w * w * w * c, 0.0),
+            }
+        }
+        fn kind(&self) -> &'static str {
+            "test-wiggle"
+        }
+    }
+
+    #[test]
+    fn refuses_a_curve_it_cannot_resolve() {
+        let e = Path::new(Box::new(Wiggle), 1e-10).unwrap_err();
+        assert!(matches!(e, PathError::NoConvergence { .. }), "{e}");
+        assert!(e.to_string().contains("loosen path.tolerance"), "{e}");
     }
 
     #[test]

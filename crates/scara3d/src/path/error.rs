@@ -122,6 +122,18 @@ pub enum PathError {
         /// The given value.
         value: f64,
     },
+    /// The arc length could not be computed to the requested tolerance.
+    #[error(
+        "the arc length of the {kind} path does not converge to the relative tolerance {tolerance:e}: {detail}; loosen path.tolerance or smooth the path"
+    )]
+    NoConvergence {
+        /// The path type.
+        kind: String,
+        /// The requested relative tolerance.
+        tolerance: f64,
+        /// What went wrong.
+        detail: String,
+    },
     /// Consecutive segments of a composite do not meet.
     #[error(
         "{field}: segment {joint} ends at {end} but segment {next} starts at {start}, a gap of {gap:e} m (at most 1e-9 m allowed)"
@@ -225,7 +237,9 @@ impl PathError {
                 field: p(field),
                 message,
             },
-            e @ (PathError::ZeroLength { .. } | PathError::NonFinite { .. }) => e,
+            e @ (PathError::ZeroLength { .. }
+            | PathError::NonFinite { .. }
+            | PathError::NoConvergence { .. }) => e,
         }
     }
 

@@ -20,7 +20,9 @@ mod spherical_spline;
 mod spline;
 
 pub use arc::Arc;
-pub use arclength::{ArcCursor, DEFAULT_TOLERANCE, INVERSION_TOL, Located, Path};
+pub use arclength::{
+    ArcCursor, DEFAULT_TOLERANCE, INVERSION_TOL, Located, MAX_TABLE_INTERVALS, Path,
+};
 pub use bezier::{Bezier, MAX_BEZIER_DEGREE};
 pub use bezier_spline::BezierSpline;
 pub use composite::{CURVATURE_TOL_ABS, CURVATURE_TOL_REL, Composite, Joint, MAX_GAP, TANGENT_TOL};
