@@ -31,6 +31,16 @@
 //! v_p² (1/a + 1/d)/2 + v_p (1−κ) μ (a + d)/j − L = 0), or, when exactly one of two
 //! different limits a ≠ d is reached, by Newton's method on that convex, increasing
 //! function started from the right end of its bracket (monotone convergence).
+//! `SineFraction` (the classic modified trapezoid, ramps of a fixed fraction of the
+//! half) behaves like a constant acceleration a_eff = a_max (2κρ + 1 − 2ρ) for the
+//! ramp fraction ρ, so v_p = √(2L a_eff d_eff / (a_eff + d_eff)) without cruise.
+//!
+//! Storage and evaluation: up to 7 non-empty phases in time order, each with its start
+//! time and its start state (s₀, ṡ₀) accumulated from the previous phase's closed form
+//! at its end. A sample is s₀ + an increment that is exactly 0 at the phase start, so
+//! s, ṡ (and s̈ for the ramped laws) are continuous at the switches in floating point
+//! and s never steps back there. The local time is clamped to the phase, and s to
+//! [0, L], ṡ to [0, v_p], so rounding can never push a sample past a limit.
 
 use super::error::ProfileError;
 use super::traits::{ProfilePeaks, ProfileSample};
@@ -139,7 +149,6 @@ impl Half {
             t_r,
             t_h,
             vp,
-
             dist: 0.5 * vp * dur,
             s_r: 0.0,
             v_r: 0.0,
