@@ -234,6 +234,17 @@ mod tests {
         // Same for the reversed order (sweep > π case when p1 is the far side).
         let b = Arc::through(p0, p2, p1).unwrap();
         assert!((b.eval(b.sweep).p - p1).norm() < 1e-14);
+        let v = (p2 - b.center) / b.radius;
+        let mut u2 = v.dot(&b.e2).atan2(v.dot(&b.e1));
+        if u2 < 0.0 {
+            u2 += TAU;
+        }
+        assert!(u2 > 0.0 && u2 < b.sweep && (b.eval(u2).p - p2).norm() < 1e-14);
+        assert!(
+            b.sweep > std::f64::consts::PI,
+            "the long way round: {}",
+            b.sweep
+        );
         fd_check(&a);
     }
 
