@@ -170,8 +170,7 @@ impl Composite {
     }
 
     /// The segment index j and its own parameter for composite parameter u.
-    #[must_use]
-    pub fn local(&self, u: f64) -> (usize, f64) {
+    fn local(&self, u: f64) -> (usize, f64) {
         let n = self.segments.len();
         let j = self
             .offsets
