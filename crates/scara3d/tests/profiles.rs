@@ -542,7 +542,7 @@ fn sweep_times(rng: &mut SplitMix, big_t: f64, times: &mut Vec<f64>) {
     for _ in 0..12 {
         times.push(big_t * rng.uniform());
     }
-    if rng.next_u64() % 50 == 0 {
+    if rng.next_u64().is_multiple_of(50) {
         times.extend((0..=2000).map(|i| big_t * i as f64 / 2000.0));
     }
 }
