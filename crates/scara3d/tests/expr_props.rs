@@ -144,7 +144,7 @@ fn tree() -> impl Strategy<Value = E> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
 
     #[test]
     fn jets_match_finite_differences(e in tree(), t in -1.5f64..1.5) {
@@ -159,15 +159,21 @@ proptest! {
         prop_assert!((j.v - direct).abs() <= 1e-12 * (1.0 + direct.abs()), "{src}: {} vs {direct}", j.v);
         prop_assert_eq!(f.value(t).to_bits(), j.v.to_bits());
 
-        // f' and f'' against central differences of the value.
-        let h1 = 1e-4;
-        let fd1 = (f.value(t + h1) - f.value(t - h1)) / (2.0 * h1);
+        // f' and f'' against central differences of the value, f''' against central
+        // differences of the analytic f''; each Richardson-extrapolated from steps h and
+        // h/2 ((4 D(h/2) - D(h)) / 3, truncation error O(h^4)) so that the reference
+        // stays accurate where the higher derivatives are large.
+        let v = |x: f64| f.value(x);
+        let d2 = |x: f64| f.eval(x).d2;
+        let c1 = |h: f64| (v(t + h) - v(t - h)) / (2.0 * h);
+        let c2 = |h: f64| (v(t + h) - 2.0 * v(t) + v(t - h)) / (h * h);
+        let c3 = |h: f64| (d2(t + h) - d2(t - h)) / (2.0 * h);
+        let rich = |d: &dyn Fn(f64) -> f64, h: f64| (4.0 * d(h / 2.0) - d(h)) / 3.0;
+        let fd1 = rich(&c1, 2e-4);
         prop_assert!((j.d1 - fd1).abs() <= 1e-6 * scale, "{src} at {t}: d1 {} vs FD {fd1}", j.d1);
-        let h2 = 1e-3;
-        let fd2 = (f.value(t + h2) - 2.0 * f.value(t) + f.value(t - h2)) / (h2 * h2);
+        let fd2 = rich(&c2, 2e-3);
         prop_assert!((j.d2 - fd2).abs() <= 1e-5 * scale, "{src} at {t}: d2 {} vs FD {fd2}", j.d2);
-        // f''' against central differences of the analytic f''.
-        let fd3 = (f.eval(t + h1).d2 - f.eval(t - h1).d2) / (2.0 * h1);
+        let fd3 = rich(&c3, 2e-4);
         prop_assert!((j.d3 - fd3).abs() <= 1e-5 * scale, "{src} at {t}: d3 {} vs FD {fd3}", j.d3);
 
         // A finite evaluation passes the step-by-step check with the same numbers.
@@ -210,12 +216,24 @@ proptest! {
     }
 }
 
+/// 400 cases per property unless `PROPTEST_CASES` asks for more (long runs).
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(400)
+}
+
 /// Parses `s` and, when it parses, evaluates it; checks the invariants of both.
 fn exercise(s: &str, t: f64) -> Result<(), TestCaseError> {
     match Formula::parse(s, "t") {
         Ok(f) => {
             let j = f.eval(t);
-            prop_assert_eq!(f.value(t).to_bits(), j.v.to_bits());
+            let (a, b) = (f.value(t), j.v);
+            prop_assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "{s}: {a} vs {b}"
+            );
             match f.check(t) {
                 Ok(c) => {
                     prop_assert!(c.is_finite());

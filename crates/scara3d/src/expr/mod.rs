@@ -71,7 +71,7 @@ pub fn function_names() -> Vec<&'static str> {
 /// A compiled formula f(t) in one variable.
 ///
 /// Evaluate with [`Formula::eval`] (value and three exact derivatives),
-/// [`Formula::value`] (value only, bit-identical to `eval(t).v`) or
+/// [`Formula::value`] (value only, bit-identical to `eval(t).v`, or both NaN) or
 /// [`Formula::check`] (slow, explains a non-finite result). `Send + Sync`; evaluation
 /// takes `&self` and never allocates.
 #[derive(Clone, Debug)]
@@ -151,7 +151,7 @@ impl Formula {
         self.run::<Jet3>(t)
     }
 
-    /// f(t) only: bit-identical to `self.eval(t).v`, cheaper. Never allocates.
+    /// f(t) only: bit-identical to `self.eval(t).v` (or both NaN), cheaper. Never allocates.
     #[must_use]
     pub fn value(&self, t: f64) -> f64 {
         self.run::<f64>(t)

@@ -1,7 +1,7 @@
 //! The compiled form of a formula: a flat postfix instruction list run by a stack
 //! machine over a fixed-size array on the Rust stack (no allocation per evaluation),
 //! generic over the number type (plain `f64` for values, [`Jet3`] for derivatives) so
-//! that both give bit-identical values.
+//! that both give bit-identical values (NaN for NaN, whatever its sign bit).
 
 use super::jet::Jet3;
 
