@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use scara3d::io::{Format, Job, TrajectoryWriter, same_file};
-use scara3d::plan::{self, PlanError, RunOptions, Summary, Trajectory};
+use scara3d::plan::{self, PlanError, RunOptions, Sample, Summary, Trajectory};
 
 use crate::Failure;
 
@@ -25,6 +25,10 @@ pub(crate) struct CommonArgs {
     /// Allow more samples than the default limit of 20 million.
     #[arg(long, value_name = "N")]
     max_samples: Option<u64>,
+    /// Worker threads for sampling, checking and writing (default: one per core).
+    /// The output is the same for any number.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
 }
 
 /// Arguments of `plan`.
@@ -79,6 +83,14 @@ fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
             ));
         }
         options.max_samples = n;
+    }
+    if let Some(n) = a.threads {
+        if n == 0 || n > 1024 {
+            return Err(Failure::usage(format!(
+                "--threads {n} is invalid: it must be between 1 and 1024"
+            )));
+        }
+        options.threads = n;
     }
     options.fit_joint_limits |= a.fit;
     let fitted = options.fit_joint_limits;
@@ -167,12 +179,19 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     let mut writer = TrajectoryWriter::create(&out, format, count).map_err(Failure::failed)?;
     let mut plot = PlotCollector::new(a.plot.is_some());
     let mut progress = Progress::new();
+    let encode =
+        move |first: u64, samples: &[Sample], out: &mut Vec<u8>| format.encode(first, samples, out);
     let outcome = plan::run(
         &traj,
         &options,
-        &mut |s| {
-            plot.push(s)?;
-            writer.write(s).map_err(PlanError::from)
+        Some(&encode),
+        &mut |samples, bytes| {
+            for s in samples {
+                plot.push(s)?;
+            }
+            writer
+                .write_encoded(bytes, samples.len() as u64)
+                .map_err(PlanError::from)
         },
         &mut |d, t| progress.update(d, t),
     );
@@ -208,7 +227,7 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
 pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
     let (traj, options, fitted) = prepare(&a.common)?;
     let mut progress = Progress::new();
-    let outcome = plan::run(&traj, &options, &mut |_| Ok(()), &mut |d, t| {
+    let outcome = plan::run(&traj, &options, None, &mut |_, _| Ok(()), &mut |d, t| {
         progress.update(d, t)
     });
     progress.finish();
@@ -262,7 +281,7 @@ impl PlotCollector {
         }
     }
 
-    fn push(&mut self, s: &scara3d::plan::Sample) -> Result<(), PlanError> {
+    fn push(&mut self, s: &Sample) -> Result<(), PlanError> {
         if let Some(d) = &mut self.data {
             let j = &s.joints;
             d.push(s.t, s.cart.p.into(), j.q.into(), j.qd.into(), j.qdd.into())

@@ -178,7 +178,7 @@ fn joint_limit_violation_is_reported_and_fitting_cures_it() {
     let limits = "[arm.limits]\nomega = [0.5, 0.5, 0.6]\nalpha = [2.0, 2.0, 2.0]\njerk = [20.0, 20.0, 20.0]\n";
     let (traj, mut opts) = trajectory(&helix_job(limits, SCURVE));
     let limit = *traj.limits();
-    let out = plan::run(&traj, &opts, &mut |_| Ok(()), &mut |_, _| {}).unwrap();
+    let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
     let v = &out.report.violations;
     assert!(!v.is_empty(), "the fast profile must break a limit");
     assert!(
@@ -192,7 +192,7 @@ fn joint_limit_violation_is_reported_and_fitting_cures_it() {
     let (slow, passes) = plan::fit(traj, &opts).unwrap();
     assert!(passes >= 1);
     assert!(slow.time_scale() < 1.0);
-    let out = plan::run(&slow, &opts, &mut |_| Ok(()), &mut |_, _| {}).unwrap();
+    let out = plan::run(&slow, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
     assert!(
         out.report.violations.is_empty(),
         "{:?}",
@@ -264,7 +264,8 @@ fn absurd_sample_counts_are_refused_before_any_work() {
     let err = plan::run(
         &traj,
         &opts,
-        &mut |_| {
+        None,
+        &mut |_, _| {
             called = true;
             Ok(())
         },
@@ -295,7 +296,7 @@ fn every_bundled_example_plans_cleanly() {
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         opts.rate = opts.rate.min(200.0);
         let (traj, _) = plan::fit(traj, &opts).unwrap();
-        let out = plan::run(&traj, &opts, &mut |_| Ok(()), &mut |_, _| {})
+        let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         assert!(
             out.report.violations.is_empty(),
@@ -334,4 +335,55 @@ fn every_bundled_example_plans_cleanly() {
     ] {
         assert!(profiles.contains(k), "no example of profile type {k}");
     }
+}
+
+/// Chunks are cut at fixed sample indices, so the encoded output is the same bit
+/// for bit whatever the number of threads.
+#[test]
+fn output_is_identical_for_any_number_of_threads() {
+    let (traj, mut opts) = trajectory(&helix_job("", SCURVE));
+    opts.rate = 3000.0;
+    let format = scara3d::io::Format::Csv;
+    let encode =
+        move |first: u64, samples: &[Sample], out: &mut Vec<u8>| format.encode(first, samples, out);
+    let mut outputs = Vec::new();
+    for threads in [1, 2, 3] {
+        opts.threads = threads;
+        let mut bytes = Vec::new();
+        let mut count = 0;
+        let out = plan::run(
+            &traj,
+            &opts,
+            Some(&encode),
+            &mut |samples, b| {
+                count += samples.len() as u64;
+                bytes.extend_from_slice(b);
+                Ok(())
+            },
+            &mut |_, _| {},
+        )
+        .unwrap();
+        assert_eq!(count, out.samples);
+        outputs.push((bytes, out.report));
+    }
+    assert!(outputs[0].0.len() > 1_000_000);
+    for o in &outputs[1..] {
+        assert!(o.0 == outputs[0].0, "bytes differ between thread counts");
+        assert_eq!(o.1, outputs[0].1);
+    }
+    // And the chunked encoding equals one sequential pass, sample by sample.
+    let mut seq = Vec::new();
+    for (i, s) in traj.samples(opts.rate).unwrap().enumerate() {
+        format.encode(i as u64, &[s.unwrap()], &mut seq).unwrap();
+    }
+    let a = String::from_utf8(outputs[0].0.clone()).unwrap();
+    let b = String::from_utf8(seq).unwrap();
+    for (la, lb) in a.lines().zip(b.lines()) {
+        let fa: Vec<f64> = la.split(',').map(|x| x.parse().unwrap()).collect();
+        let fb: Vec<f64> = lb.split(',').map(|x| x.parse().unwrap()).collect();
+        for (x, y) in fa.iter().zip(&fb) {
+            assert!((x - y).abs() <= 1e-9 * (1.0 + y.abs()), "{la}\n{lb}");
+        }
+    }
+    assert_eq!(a.lines().count(), b.lines().count());
 }

@@ -40,6 +40,52 @@ impl Format {
     }
 }
 
+impl Format {
+    /// Appends the encoding of `samples` to `out`; `first` is the index of the first
+    /// of them in the whole trajectory (JSON separates rows with commas). Pure, so
+    /// chunks can be encoded on several threads and written in order. Refuses
+    /// non-finite values, naming the column and the time.
+    pub fn encode(self, first: u64, samples: &[Sample], out: &mut Vec<u8>) -> Result<(), IoError> {
+        let mut buf = ryu::Buffer::new();
+        for (k, sample) in samples.iter().enumerate() {
+            let row = sample.row();
+            for (i, v) in row.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(IoError::NonFinite {
+                        column: COLUMNS[i],
+                        value: *v,
+                        t: sample.t,
+                    });
+                }
+            }
+            match self {
+                Format::Csv | Format::Json => {
+                    let json = self == Format::Json;
+                    if json {
+                        if first + k as u64 > 0 {
+                            out.push(b',');
+                        }
+                        out.push(b'[');
+                    }
+                    for (i, v) in row.iter().enumerate() {
+                        if i > 0 {
+                            out.push(b',');
+                        }
+                        push_float(out, &mut buf, *v);
+                    }
+                    out.push(if json { b']' } else { b'\n' });
+                }
+                Format::Npy => {
+                    for v in row {
+                        out.extend_from_slice(&v.to_le_bytes());
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Writes samples to a file atomically: nothing appears at the target until
 /// [`TrajectoryWriter::finish`] succeeds.
 #[derive(Debug)]
@@ -83,48 +129,32 @@ impl TrajectoryWriter {
     /// Appends one sample. Refuses non-finite values (the output is then dropped by
     /// the caller's error path, never half-written).
     pub fn write(&mut self, sample: &Sample) -> Result<(), IoError> {
-        let row = sample.row();
-        for (i, v) in row.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(IoError::NonFinite {
-                    column: COLUMNS[i],
-                    value: *v,
-                    t: sample.t,
-                });
-            }
-        }
-        self.line.clear();
-        match self.format {
-            Format::Csv | Format::Json => {
-                let json = self.format == Format::Json;
-                if json {
-                    if self.written > 0 {
-                        self.line.push(b',');
-                    }
-                    self.line.push(b'[');
-                }
-                let mut buf = ryu::Buffer::new();
-                for (i, v) in row.iter().enumerate() {
-                    if i > 0 {
-                        self.line.push(b',');
-                    }
-                    push_float(&mut self.line, &mut buf, *v);
-                }
-                self.line.push(if json { b']' } else { b'\n' });
-            }
-            Format::Npy => {
-                for v in row {
-                    self.line.extend_from_slice(&v.to_le_bytes());
-                }
-            }
-        }
+        let mut line = std::mem::take(&mut self.line);
+        line.clear();
+        let r = self
+            .format
+            .encode(self.written, std::slice::from_ref(sample), &mut line)
+            .and_then(|()| self.write_encoded(&line, 1));
+        self.line = line;
+        r
+    }
+
+    /// Appends bytes made by [`Format::encode`] for the next `samples` samples (the
+    /// first of them must have been encoded with index [`TrajectoryWriter::written`]).
+    pub fn write_encoded(&mut self, bytes: &[u8], samples: u64) -> Result<(), IoError> {
         let target = self.file.target().to_path_buf();
-        self.file.write_all(&self.line).map_err(|e| IoError::Io {
+        self.file.write_all(bytes).map_err(|e| IoError::Io {
             path: target,
             source: e,
         })?;
-        self.written += 1;
+        self.written += samples;
         Ok(())
+    }
+
+    /// The format being written.
+    #[must_use]
+    pub fn format(&self) -> Format {
+        self.format
     }
 
     /// Samples written so far.

@@ -394,18 +394,59 @@ impl Checker {
         }
         let v = &mut self.report.violations[idx];
         v.samples += 1;
-        let worst_excess = match kind {
-            ViolationKind::Position => (v.worst_value - v.limit).abs(),
-            ViolationKind::NearYawAxis | ViolationKind::NearStretchedOrFolded => {
-                v.limit - v.worst_value
-            }
-            _ => v.worst_value.abs() - v.limit,
-        };
-        if excess > worst_excess {
+        if excess > excess_of(v) {
             v.worst = place;
             v.worst_value = value;
             // A position limit can be crossed on either side: keep the bound crossed.
             v.limit = limit;
+        }
+    }
+
+    /// Folds in the checks of the samples that come right after this checker's (a
+    /// later chunk of the same motion), as if one checker had seen them all in order:
+    /// ties keep the earlier place.
+    pub fn merge(&mut self, later: Checker) {
+        let o = later.report;
+        if o.samples == 0 {
+            return;
+        }
+        let r = &mut self.report;
+        r.samples += o.samples;
+        r.last_t = o.last_t;
+        for i in 0..3 {
+            r.peak_omega[i] = r.peak_omega[i].max(o.peak_omega[i]);
+            r.peak_alpha[i] = r.peak_alpha[i].max(o.peak_alpha[i]);
+            r.peak_jerk[i] = r.peak_jerk[i].max(o.peak_jerk[i]);
+            r.theta_range[i][0] = r.theta_range[i][0].min(o.theta_range[i][0]);
+            r.theta_range[i][1] = r.theta_range[i][1].max(o.theta_range[i][1]);
+        }
+        r.peak_speed = r.peak_speed.max(o.peak_speed);
+        r.peak_acceleration = r.peak_acceleration.max(o.peak_acceleration);
+        r.max_position_error = r.max_position_error.max(o.max_position_error);
+        r.max_speed_error = r.max_speed_error.max(o.max_speed_error);
+        if o.singularity.radius < r.singularity.radius {
+            r.singularity.radius = o.singularity.radius;
+            r.singularity.radius_at = o.singularity.radius_at;
+        }
+        if o.singularity.elbow < r.singularity.elbow {
+            r.singularity.elbow = o.singularity.elbow;
+            r.singularity.elbow_at = o.singularity.elbow_at;
+        }
+        for ov in o.violations {
+            let slot = slot_of(ov.kind, ov.joint);
+            let idx = self.slots[slot];
+            if idx == usize::MAX {
+                self.slots[slot] = self.report.violations.len();
+                self.report.violations.push(ov);
+                continue;
+            }
+            let v = &mut self.report.violations[idx];
+            v.samples += ov.samples;
+            if excess_of(&ov) > excess_of(v) {
+                v.worst = ov.worst;
+                v.worst_value = ov.worst_value;
+                v.limit = ov.limit;
+            }
         }
     }
 
@@ -419,6 +460,32 @@ impl Checker {
     #[must_use]
     pub fn finish(self) -> Report {
         self.report
+    }
+}
+
+/// How far past its limit a violation's worst value is (larger is worse).
+fn excess_of(v: &Violation) -> f64 {
+    match v.kind {
+        ViolationKind::Position => (v.worst_value - v.limit).abs(),
+        ViolationKind::NearYawAxis | ViolationKind::NearStretchedOrFolded => {
+            v.limit - v.worst_value
+        }
+        _ => v.worst_value.abs() - v.limit,
+    }
+}
+
+/// The slot of a (kind, joint) pair in [`Checker::slots`]: the index used by
+/// `observe` (position 0–2, velocity 3–5, acceleration 6–8, jerk 9–11, yaw axis 12,
+/// stretched or folded 13).
+fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
+    let j = usize::from(joint.unwrap_or(1).clamp(1, 3)) - 1;
+    match kind {
+        ViolationKind::Position => j,
+        ViolationKind::Velocity => 3 + j,
+        ViolationKind::Acceleration => 6 + j,
+        ViolationKind::Jerk => 9 + j,
+        ViolationKind::NearYawAxis => 12,
+        ViolationKind::NearStretchedOrFolded => 13,
     }
 }
 
@@ -537,6 +604,38 @@ mod tests {
         assert!(r.singularity.elbow < 2e-3);
         assert_eq!(r.singularity.elbow_at.t, 0.5);
         assert_eq!(r.violations[0].kind, ViolationKind::NearStretchedOrFolded);
+    }
+
+    /// Checking samples in two chunks and merging equals checking them in one go.
+    #[test]
+    fn merging_chunks_equals_one_pass() {
+        let arm = limited_arm();
+        let th = SingularityThresholds::default();
+        let samples: Vec<Sample> = (0..40)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                let q = Vec3::new(0.3 + 0.02 * t, -0.4, 1.3 * (t - 2.0).sin());
+                let qd = Vec3::new(1.4 * (3.0 * t).sin(), 0.2, 2.5 * (t * 1.7).cos());
+                sample_at(&arm, t, q, qd)
+            })
+            .collect();
+        let mut whole = Checker::new(&arm, th);
+        for s in &samples {
+            whole.observe(s, 0.0);
+        }
+        for cut in [1, 7, 20, 39] {
+            let mut a = Checker::new(&arm, th);
+            let mut b = Checker::new(&arm, th);
+            for s in &samples[..cut] {
+                a.observe(s, 0.0);
+            }
+            for s in &samples[cut..] {
+                b.observe(s, 0.0);
+            }
+            a.merge(b);
+            assert_eq!(a.report(), whole.report(), "cut at {cut}");
+        }
+        assert!(whole.report().violations.len() >= 3);
     }
 
     /// Slowing by λ scales velocity by λ, acceleration by λ², jerk by λ³: the factor

@@ -14,7 +14,9 @@ mod trajectory;
 pub use check::{
     Checker, Place, Report, SingularityMargin, SingularityThresholds, Violation, ViolationKind,
 };
-pub use run::{DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Outcome, RunOptions, fit, guard_count, run};
+pub use run::{
+    DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, Outcome, RunOptions, fit, guard_count, run,
+};
 pub use sample::{COLUMNS, Sample};
 pub use summary::{JointSummary, Summary};
 pub use trajectory::{Sampler, Samples, Trajectory};

@@ -2,6 +2,7 @@
 //! streams every sample to a sink while checking it.
 
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
+use crate::io::IoError;
 
 /// Default sampling rate, Hz.
 pub const DEFAULT_RATE: f64 = 1000.0;
@@ -25,6 +26,10 @@ pub struct RunOptions {
     pub fit_joint_limits: bool,
     /// Nearness to a singularity that the checks report.
     pub thresholds: SingularityThresholds,
+    /// Worker threads for sampling, checking and encoding; 0 = one per available
+    /// core. The output does not depend on it: chunks are cut at fixed sample
+    /// indices and handed on in time order.
+    pub threads: usize,
 }
 
 impl Default for RunOptions {
@@ -34,6 +39,7 @@ impl Default for RunOptions {
             max_samples: DEFAULT_MAX_SAMPLES,
             fit_joint_limits: false,
             thresholds: SingularityThresholds::default(),
+            threads: 0,
         }
     }
 }
@@ -99,7 +105,13 @@ pub fn fit(
     }
     loop {
         guard_count(&trajectory, options)?;
-        let report = check_pass(&trajectory, options, &mut |_| Ok(()), &mut |_, _| {})?;
+        let report = check_pass(
+            &trajectory,
+            options,
+            None,
+            &mut |_, _| Ok(()),
+            &mut |_, _| {},
+        )?;
         passes += 1;
         let f = report.fit_factor(trajectory.limits());
         if f >= 1.0 {
@@ -118,18 +130,27 @@ pub fn fit(
     }
 }
 
-/// Samples `trajectory` at `options.rate`, checks every sample and hands it to
-/// `sink` in time order; `progress(done, total)` is called now and then. Refuses,
-/// before any work, a run of more than `options.max_samples` samples.
+/// Turns a chunk of samples into output bytes: `(index of the first sample, the
+/// samples, the buffer to append to)`. Called from worker threads.
+pub type Encoder<'a> = &'a (dyn Fn(u64, &[Sample], &mut Vec<u8>) -> Result<(), IoError> + Sync);
+
+/// Samples `trajectory` at `options.rate`, checks every sample, and hands the
+/// samples to `sink` in time order, chunk by chunk, with their encoding by
+/// `encoder` (empty bytes without one). Sampling, checking and encoding run on
+/// `options.threads` worker threads; `sink` and `progress(done, total)` run on the
+/// calling thread. Refuses, before any work, a run of more than
+/// `options.max_samples` samples. Memory stays bounded by a few chunks per thread,
+/// however long the motion.
 pub fn run(
     trajectory: &Trajectory,
     options: &RunOptions,
-    sink: &mut dyn FnMut(&Sample) -> Result<(), PlanError>,
+    encoder: Option<Encoder<'_>>,
+    sink: &mut dyn FnMut(&[Sample], &[u8]) -> Result<(), PlanError>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Outcome, PlanError> {
     options.validate()?;
     guard_count(trajectory, options)?;
-    let report = check_pass(trajectory, options, sink, progress)?;
+    let report = check_pass(trajectory, options, encoder, sink, progress)?;
     Ok(Outcome {
         length: trajectory.length(),
         duration: trajectory.duration(),
@@ -154,26 +175,96 @@ pub fn guard_count(trajectory: &Trajectory, options: &RunOptions) -> Result<(), 
     Ok(())
 }
 
-/// One pass over every sample: check each and hand it to `sink`.
+/// Samples per chunk of work. Fixed, so that chunk boundaries (where sampling
+/// starts from a cold arc-length cursor) and hence every output bit do not depend
+/// on the number of threads.
+const CHUNK: u64 = 4096;
+
+/// What one chunk produced.
+struct ChunkOut {
+    samples: Vec<Sample>,
+    bytes: Vec<u8>,
+    checker: Checker,
+}
+
+fn process_chunk(
+    trajectory: &Trajectory,
+    options: &RunOptions,
+    encoder: Option<Encoder<'_>>,
+    first: u64,
+    end: u64,
+) -> Result<ChunkOut, PlanError> {
+    let mut checker = Checker::new(trajectory.arm(), options.thresholds);
+    let mut sampler = trajectory.sampler();
+    let lambda = trajectory.time_scale();
+    let mut samples = Vec::with_capacity((end - first) as usize);
+    for i in first..end {
+        let t = i as f64 / options.rate;
+        let sample = sampler.at(t)?;
+        let speed = lambda * trajectory.profile().eval(lambda * t).v;
+        checker.observe(&sample, speed);
+        samples.push(sample);
+    }
+    let mut bytes = Vec::new();
+    if let Some(encode) = encoder {
+        encode(first, &samples, &mut bytes)?;
+    }
+    Ok(ChunkOut {
+        samples,
+        bytes,
+        checker,
+    })
+}
+
+/// The number of worker threads `threads` asks for (0 = one per available core).
+fn resolve_threads(threads: usize) -> usize {
+    if threads > 0 {
+        threads
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
+}
+
+/// One pass over every sample: sample, check and encode chunks in parallel, then
+/// merge the checks and hand the chunks to `sink` in time order.
 fn check_pass(
     trajectory: &Trajectory,
     options: &RunOptions,
-    sink: &mut dyn FnMut(&Sample) -> Result<(), PlanError>,
+    encoder: Option<Encoder<'_>>,
+    sink: &mut dyn FnMut(&[Sample], &[u8]) -> Result<(), PlanError>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Report, PlanError> {
+    use rayon::prelude::*;
+    let total = trajectory.sample_count(options.rate)?;
+    let threads = resolve_threads(options.threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| PlanError::Output(format!("cannot start {threads} worker threads: {e}")))?;
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
-    let samples = trajectory.samples(options.rate)?;
-    let total = samples.count_total();
-    let lambda = trajectory.time_scale();
-    for (i, sample) in samples.enumerate() {
-        let sample = sample?;
-        let speed = lambda * trajectory.profile().eval(lambda * sample.t).v;
-        checker.observe(&sample, speed);
-        sink(&sample)?;
-        if i % 8192 == 0 {
-            progress(i as u64, total);
+    // Two chunks per thread in flight keeps every core busy while bounding memory.
+    let batch = CHUNK * 2 * threads as u64;
+    let mut start = 0;
+    progress(0, total);
+    while start < total {
+        let end = (start + batch).min(total);
+        let bounds: Vec<(u64, u64)> = (start..end)
+            .step_by(CHUNK as usize)
+            .map(|a| (a, (a + CHUNK).min(end)))
+            .collect();
+        let outs: Vec<Result<ChunkOut, PlanError>> = pool.install(|| {
+            bounds
+                .par_iter()
+                .map(|&(a, b)| process_chunk(trajectory, options, encoder, a, b))
+                .collect()
+        });
+        for out in outs {
+            let out = out?;
+            checker.merge(out.checker);
+            sink(&out.samples, &out.bytes)?;
         }
+        progress(end, total);
+        start = end;
     }
-    progress(total, total);
     Ok(checker.finish())
 }
