@@ -226,7 +226,8 @@ fn resolve_threads(threads: usize) -> usize {
 }
 
 /// One pass over every sample: sample, check and encode chunks in parallel, then
-/// merge the checks and hand the chunks to `sink` in time order.
+/// merge the checks and hand the chunks to `sink` in time order. The calling thread
+/// delivers batch k (to `sink`, e.g. a file) while the pool computes batch k + 1.
 fn check_pass(
     trajectory: &Trajectory,
     options: &RunOptions,
@@ -235,6 +236,7 @@ fn check_pass(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Report, PlanError> {
     use rayon::prelude::*;
+    type Batch = Vec<Result<ChunkOut, PlanError>>;
     let total = trajectory.sample_count(options.rate)?;
     let threads = resolve_threads(options.threads);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -242,29 +244,54 @@ fn check_pass(
         .build()
         .map_err(|e| PlanError::Output(format!("cannot start {threads} worker threads: {e}")))?;
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
-    // Two chunks per thread in flight keeps every core busy while bounding memory.
+    // Two chunks per thread per batch keeps every core busy while bounding memory.
     let batch = CHUNK * 2 * threads as u64;
-    let mut start = 0;
-    progress(0, total);
-    while start < total {
+    let compute = |start: u64| -> Batch {
         let end = (start + batch).min(total);
         let bounds: Vec<(u64, u64)> = (start..end)
             .step_by(CHUNK as usize)
             .map(|a| (a, (a + CHUNK).min(end)))
             .collect();
-        let outs: Vec<Result<ChunkOut, PlanError>> = pool.install(|| {
-            bounds
-                .par_iter()
-                .map(|&(a, b)| process_chunk(trajectory, options, encoder, a, b))
-                .collect()
+        bounds
+            .par_iter()
+            .map(|&(a, b)| process_chunk(trajectory, options, encoder, a, b))
+            .collect()
+    };
+    progress(0, total);
+    let mut current: Option<(Batch, u64)> = None;
+    let mut start = 0;
+    loop {
+        let mut next: Option<(Batch, u64)> = None;
+        let mut delivered: Result<(), PlanError> = Ok(());
+        pool.in_place_scope(|scope| {
+            if start < total {
+                let slot = &mut next;
+                let compute = &compute;
+                let first = start;
+                scope.spawn(move |_| {
+                    *slot = Some((compute(first), (first + batch).min(total)));
+                });
+            }
+            if let Some((outs, end)) = current.take() {
+                delivered = (|| -> Result<(), PlanError> {
+                    for out in outs {
+                        let out = out?;
+                        checker.merge(out.checker);
+                        sink(&out.samples, &out.bytes)?;
+                    }
+                    progress(end, total);
+                    Ok(())
+                })();
+            }
         });
-        for out in outs {
-            let out = out?;
-            checker.merge(out.checker);
-            sink(&out.samples, &out.bytes)?;
+        delivered?;
+        match next {
+            Some((outs, end)) => {
+                current = Some((outs, end));
+                start = end;
+            }
+            None => break,
         }
-        progress(end, total);
-        start = end;
     }
     Ok(checker.finish())
 }
