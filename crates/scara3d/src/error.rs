@@ -1,15 +1,57 @@
 //! The crate-wide error: one variant per domain, each wrapping that domain's enum.
 
-/// Any error scara3d reports. Each domain has its own enum; this one wraps them so a
-/// caller (the CLI) can handle every failure in one place.
+/// Any error scara3d reports. Each domain has its own enum (with the field, the
+/// value and what would be valid in its message); this one wraps them so that a
+/// caller can use `?` across domains and handle every failure in one place.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// An I/O failure, with the file it concerns.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file concerned.
-        path: std::path::PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
+    /// The arm model, kinematics or the `[arm]` table.
+    #[error(transparent)]
+    Kinematics(#[from] crate::kinematics::KinematicsError),
+    /// A user formula.
+    #[error(transparent)]
+    Expr(#[from] crate::expr::ExprError),
+    /// A path or the `[path]` table.
+    #[error(transparent)]
+    Path(#[from] crate::path::PathError),
+    /// A motion profile or the `[profile]` table.
+    #[error(transparent)]
+    Profile(#[from] crate::profile::ProfileError),
+    /// Planning and checking a trajectory.
+    #[error(transparent)]
+    Plan(#[from] crate::plan::PlanError),
+    /// Reading a job file.
+    #[error(transparent)]
+    Job(#[from] crate::io::JobError),
+    /// Writing an output file.
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+    /// Drawing a plot.
+    #[cfg(feature = "plot")]
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each domain's error converts with `?` and keeps its message.
+    #[test]
+    fn domain_errors_convert_and_keep_their_message() {
+        fn arm() -> Result<(), Error> {
+            crate::kinematics::Arm::new(-1.0, 0.25)?;
+            Ok(())
+        }
+        fn job() -> Result<(), Error> {
+            crate::io::Job::from_toml("[arm]\nl1 = 0.3\n")?;
+            Ok(())
+        }
+        let e = arm().unwrap_err();
+        assert!(matches!(e, Error::Kinematics(_)));
+        assert!(e.to_string().contains("l1"), "{e}");
+        let e = job().unwrap_err();
+        assert!(matches!(e, Error::Job(_)));
+        assert!(e.to_string().contains("l2"), "{e}");
+    }
 }
