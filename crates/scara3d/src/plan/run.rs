@@ -196,13 +196,10 @@ fn process_chunk(
 ) -> Result<ChunkOut, PlanError> {
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
     let mut sampler = trajectory.sampler();
-    let lambda = trajectory.time_scale();
     let mut samples = Vec::with_capacity((end - first) as usize);
     for i in first..end {
-        let t = i as f64 / options.rate;
-        let sample = sampler.at(t)?;
-        let speed = lambda * trajectory.profile().eval(lambda * t).v;
-        checker.observe(&sample, speed);
+        let sample = sampler.at(i as f64 / options.rate)?;
+        checker.observe(&sample, sample.sd);
         samples.push(sample);
     }
     let mut bytes = Vec::new();

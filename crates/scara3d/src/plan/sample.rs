@@ -10,6 +10,8 @@ pub struct Sample {
     pub t: f64,
     /// Distance travelled along the path, m.
     pub s: f64,
+    /// Speed along the path ṡ (the profile's, after time scaling), m/s.
+    pub sd: f64,
     /// Curve parameter u(s) (the path's own parameter: t of a parametric path,
     /// u of a Bézier, …).
     pub u: f64,

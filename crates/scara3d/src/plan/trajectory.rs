@@ -334,6 +334,7 @@ impl Sampler<'_> {
         Ok(Sample {
             t,
             s: ps.s,
+            sd: v,
             u: loc.u,
             cart,
             joints,
@@ -364,6 +365,7 @@ fn rest_sample(
     Ok(Sample {
         t,
         s,
+        sd: 0.0,
         u,
         cart,
         joints,
