@@ -649,3 +649,37 @@ fn wide_formulas_use_the_big_stacks() {
     assert!(fm.stack > 128, "stack {}", fm.stack);
     assert!(fm.eval(0.3).is_finite());
 }
+
+#[test]
+fn every_listed_function_parses_with_its_arity() {
+    let names = function_names();
+    assert_eq!(names.len(), 25);
+    for name in names {
+        let one = Formula::parse(&format!("{name}(0.5*t)"), "t");
+        let two = Formula::parse(&format!("{name}(0.5*t, 0.25)"), "t");
+        // Exactly one of the two arities is accepted, and the other is a count error.
+        match (one, two) {
+            (
+                Ok(f),
+                Err(ExprError::WrongArgCount {
+                    expected: 1,
+                    found: 2,
+                    ..
+                }),
+            )
+            | (
+                Err(ExprError::WrongArgCount {
+                    expected: 2,
+                    found: 1,
+                    ..
+                }),
+                Ok(f),
+            ) => {
+                // 0.5 at t = 1 is inside every domain but acosh's ([1, ∞)).
+                let t = if name == "acosh" { 4.0 } else { 1.0 };
+                assert!(f.eval(t).is_finite(), "{name}");
+            }
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+}
