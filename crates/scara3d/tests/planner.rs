@@ -387,3 +387,47 @@ fn output_is_identical_for_any_number_of_threads() {
     }
     assert_eq!(a.lines().count(), b.lines().count());
 }
+
+fn line_job(to: &str) -> String {
+    format!(
+        "{ARM}\n[path]\ntype = \"line\"\nfrom = [0.1, 0.3, 0.3]\nto = {to}\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n"
+    )
+}
+
+#[test]
+fn a_path_through_the_yaw_axis_is_refused_with_its_place() {
+    let err = Job::from_toml(&line_job("[-0.1, -0.3, 0.3]"))
+        .unwrap()
+        .into_trajectory()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("yaw axis") && err.contains("s = 0.316"),
+        "{err}"
+    );
+}
+
+#[test]
+fn passing_near_the_yaw_axis_is_a_reported_violation_never_a_nan() {
+    let (traj, mut opts) = trajectory(&line_job("[-0.1, -0.29, 0.3]"));
+    opts.rate = 100.0;
+    let out = plan::run(
+        &traj,
+        &opts,
+        None,
+        &mut |samples, _| {
+            assert!(
+                samples
+                    .iter()
+                    .all(|s| s.row().iter().all(|v| v.is_finite()))
+            );
+            Ok(())
+        },
+        &mut |_, _| {},
+    )
+    .unwrap();
+    let v = &out.report.violations;
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert_eq!(v[0].kind, ViolationKind::NearYawAxis);
+    assert!(v[0].worst_value < 0.005 && v[0].worst.t > 1.6 && v[0].worst.t < 1.7);
+}

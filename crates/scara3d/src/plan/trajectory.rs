@@ -1,6 +1,6 @@
 //! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
 
-use crate::kinematics::{Arm, Branch, JointLimits, SingularityGuard};
+use crate::kinematics::{Arm, Branch, JointLimits, REACH_TOLERANCE, Reach, SingularityGuard};
 use crate::math::{CartesianState, Vec3};
 use crate::path::{ArcCursor, Path};
 use crate::profile::Profile;
@@ -14,7 +14,7 @@ use super::{Place, PlanError, Sample};
 const MAX_HEADING_STEP: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Nodes of the θ3 reference table: first try, and the most it may grow to.
-const HEADING_NODES_MIN: usize = 1025;
+const HEADING_NODES_MIN: usize = 257;
 const HEADING_NODES_MAX: usize = 1 << 20;
 
 /// Below this |C'(u)| (m per unit of u, relative to the path length) the path
@@ -33,8 +33,11 @@ pub struct Trajectory {
     guard: SingularityGuard,
     /// Time scale λ ∈ (0, 1]: this trajectory runs the profile as s(λ t).
     scale: f64,
-    /// θ3 reference at uniformly spaced s, unwrapped and shifted by the chosen 2π turn.
+    /// θ3 reference at uniformly spaced curve parameters u over the domain, unwrapped
+    /// and shifted by the chosen 2π turn.
     heading: Vec<f64>,
+    /// The curve's domain (u0, u1).
+    domain: (f64, f64),
 }
 
 impl Trajectory {
@@ -57,6 +60,7 @@ impl Trajectory {
             });
         }
         let heading = heading_table(&arm, branch, &path)?;
+        let domain = path.domain();
         Ok(Trajectory {
             arm,
             branch,
@@ -65,6 +69,7 @@ impl Trajectory {
             guard,
             scale: 1.0,
             heading,
+            domain,
         })
     }
 
@@ -165,58 +170,58 @@ impl Trajectory {
         })
     }
 
-    /// θ3 reference at arc length s (linear interpolation in the heading table).
+    /// θ3 reference at curve parameter u (linear interpolation in the heading table).
     #[inline]
-    fn heading_at(&self, s: f64) -> f64 {
+    fn heading_at(&self, u: f64) -> f64 {
         let n = self.heading.len() - 1;
-        let l = self.path.length();
-        if l <= 0.0 {
-            return self.heading[0];
-        }
-        let x = (s / l).clamp(0.0, 1.0) * n as f64;
+        let (u0, u1) = self.domain;
+        let x = ((u - u0) / (u1 - u0)).clamp(0.0, 1.0) * n as f64;
         let i = (x as usize).min(n - 1);
         let f = x - i as f64;
         self.heading[i] + f * (self.heading[i + 1] - self.heading[i])
     }
 }
 
-/// Builds the θ3 reference: headings at uniformly spaced s, unwrapped, refined until
-/// no step exceeds [`MAX_HEADING_STEP`], shifted by the 2π turn that fits the θ3 limit.
+/// Builds the θ3 reference: the heading of the chosen reach at uniformly spaced u
+/// (no arc-length inversion needed: the sampler knows u), unwrapped, refined until
+/// no step exceeds [`MAX_HEADING_STEP`], shifted by the 2π turn that fits the θ3
+/// limit. Every node is also tested for reach (a few flops, no trigonometry), so
+/// that a path that leaves the workspace is refused before any sampling, with the
+/// first place where it does.
 fn heading_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<f64>, PlanError> {
-    // Reachability and heading only: limits are checked per sample, not here.
-    let free = Arm {
-        limits: JointLimits::default(),
-        ..arm.clone()
-    };
-    let l = path.length();
+    let (u0, u1) = path.domain();
+    let curve = path.curve();
+    let back = branch.reach == Reach::Back;
+    let (outer, inner) = (arm.l1 + arm.l2, (arm.l1 - arm.l2).abs());
+    let tol = REACH_TOLERANCE;
     let mut nodes = HEADING_NODES_MIN;
     loop {
         let mut table = Vec::with_capacity(nodes);
-        let mut cursor = path.cursor();
         let mut prev = 0.0;
         let mut worst_step = (0.0f64, 0.0f64);
         for k in 0..nodes {
-            let s = if nodes > 1 {
-                l * k as f64 / (nodes - 1) as f64
-            } else {
-                0.0
-            };
-            let loc = path.locate(s, &mut cursor);
-            let q = free
-                .inverse(&loc.point.p, branch)
-                .map_err(|e| PlanError::Kinematics {
-                    place: Place::new(f64::NAN, s, loc.u, &loc.point.p),
-                    source: e,
-                })?;
-            let h = if k == 0 {
-                q.z
-            } else {
-                let h = unwrap_near(q.z, prev);
+            let u = u0 + (u1 - u0) * k as f64 / (nodes - 1) as f64;
+            let p = curve.position(u);
+            let (dx, dy) = (p.x - arm.base.x, p.y - arm.base.y);
+            let dz = p.z - arm.base.z - arm.tool.d_z;
+            let rho = dx.hypot(dy);
+            let w = if back { -rho } else { rho } - arm.tool.d_r;
+            let d2 = w * w + dz * dz;
+            if !(d2 <= (outer + tol) * (outer + tol) && d2 >= (inner - tol).max(0.0).powi(2))
+                && let Some(e) = unreachable_at(arm, branch, path, u, &p)
+            {
+                return Err(e);
+            }
+            let mut h = dx.atan2(dy);
+            if back {
+                h += std::f64::consts::PI;
+            }
+            if k > 0 {
+                h = unwrap_near(h, prev);
                 if (h - prev).abs() > worst_step.0 {
-                    worst_step = ((h - prev).abs(), s);
+                    worst_step = ((h - prev).abs(), u);
                 }
-                h
-            };
+            }
             table.push(h);
             prev = h;
         }
@@ -226,15 +231,28 @@ fn heading_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<f64>, Pla
         }
         if nodes >= HEADING_NODES_MAX {
             return Err(PlanError::HeadingJump {
-                s: worst_step.1,
+                s: path.s_at(worst_step.1),
                 jump: worst_step.0,
             });
         }
-        nodes = (nodes - 1) * 4 + 1;
-        if nodes > HEADING_NODES_MAX {
-            nodes = HEADING_NODES_MAX;
-        }
+        nodes = ((nodes - 1) * 4 + 1).min(HEADING_NODES_MAX);
     }
+}
+
+/// The error for a point of the path outside the reach of `branch`: the full IK's
+/// own message (how far outside, which side), at the place; `None` when the full IK
+/// accepts the point after all (within rounding of the boundary).
+fn unreachable_at(arm: &Arm, branch: Branch, path: &Path, u: f64, p: &Vec3) -> Option<PlanError> {
+    let free = Arm {
+        limits: JointLimits::default(),
+        ..arm.clone()
+    };
+    free.inverse(p, branch)
+        .err()
+        .map(|source| PlanError::Kinematics {
+            place: Place::new(f64::NAN, path.s_at(u), u, p),
+            source,
+        })
 }
 
 /// `angle` shifted by the multiple of 2π that brings it nearest to `near`.
@@ -323,7 +341,7 @@ impl Sampler<'_> {
             a: c.d2 * (ud * ud) + c.d1 * udd,
             j: c.d3 * (ud * ud * ud) + c.d2 * (3.0 * ud * udd) + c.d1 * uddd,
         };
-        let near = tr.heading_at(ps.s);
+        let near = tr.heading_at(loc.u);
         let joints = tr
             .arm
             .inverse_state(&cart, tr.branch, near, &tr.guard)
@@ -357,7 +375,7 @@ fn rest_sample(
     };
     let joints = tr
         .arm
-        .inverse_state(&cart, tr.branch, tr.heading_at(s), &tr.guard)
+        .inverse_state(&cart, tr.branch, tr.heading_at(u), &tr.guard)
         .map_err(|e| PlanError::Kinematics {
             place: place(),
             source: e,
