@@ -431,3 +431,60 @@ fn passing_near_the_yaw_axis_is_a_reported_violation_never_a_nan() {
     assert_eq!(v[0].kind, ViolationKind::NearYawAxis);
     assert!(v[0].worst_value < 0.005 && v[0].worst.t > 1.6 && v[0].worst.t < 1.7);
 }
+
+/// Every joint angle is continuous (no 2π jumps between samples), on the front and
+/// the back reach; checked on the samples themselves, independently of the checker.
+fn assert_continuous(text: &str) -> Vec<Sample> {
+    let (traj, _) = trajectory(text);
+    let samples = all_samples(&traj, 100.0);
+    for w in samples.windows(2) {
+        for i in 0..3 {
+            let step = (w[1].joints.q[i] - w[0].joints.q[i]).abs();
+            // At most |ω|·Δt plus a little curvature: far below any 2π jump.
+            let bound = w[0].joints.qd[i].abs().max(w[1].joints.qd[i].abs()) * 0.01 * 1.5 + 1e-6;
+            assert!(
+                step <= bound,
+                "theta{} steps by {step} at t = {}",
+                i + 1,
+                w[1].t
+            );
+        }
+    }
+    samples
+}
+
+#[test]
+fn theta2_stays_continuous_through_plus_minus_pi_front_reach() {
+    // Found by review: θ2 went 3.14078 → −3.14041 between two samples.
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"line\"\nfrom = [0.0, 0.03, -0.08]\nto = [0.0, 0.03, -0.16]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.05\na_max = 0.5\n"
+    );
+    let s = assert_continuous(&text);
+    let max = s.iter().map(|s| s.joints.q.y).fold(f64::MIN, f64::max);
+    assert!(
+        max > std::f64::consts::PI,
+        "the motion must cross θ2 = π: max {max}"
+    );
+}
+
+#[test]
+fn theta2_stays_continuous_on_the_back_reach_and_fits_a_shifted_limit() {
+    let path = "[path]\ntype = \"line\"\nfrom = [0.0, -0.35, 0.10]\nto = [0.0, -0.35, -0.40]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+    let text = format!("{ARM}elbow = \"up\"\nreach = \"back\"\n\n{path}");
+    assert_continuous(&text);
+    // With θ2 limited to [0, 6.2] the continuous branch fits after a 2π turn: no
+    // violation (the review found a false one).
+    let text = format!(
+        "{ARM}elbow = \"up\"\nreach = \"back\"\n[arm.limits]\ntheta2 = [0.0, 6.2]\n\n{path}"
+    );
+    let (traj, mut opts) = trajectory(&text);
+    opts.rate = 100.0;
+    let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
+    assert!(
+        out.report.violations.is_empty(),
+        "{:?}",
+        out.report.violations
+    );
+    let [lo, hi] = out.report.theta_range[1];
+    assert!(lo >= 0.0 && hi <= 6.2, "θ2 in [{lo}, {hi}]");
+}

@@ -1,17 +1,17 @@
 //! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
 
-use crate::kinematics::{Arm, Branch, JointLimits, REACH_TOLERANCE, Reach, SingularityGuard};
-use crate::math::{CartesianState, Vec3};
+use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, SingularityGuard};
+use crate::math::{CartesianState, JointState, Vec3};
 use crate::path::{ArcCursor, Path};
 use crate::profile::Profile;
 
 use super::{Place, PlanError, Sample};
 
-/// Largest heading change allowed between neighbouring nodes of the θ3 reference
+/// Largest joint-angle change allowed between neighbouring nodes of the reference
 /// table, rad. Beyond it the table is refined; it bounds how far the interpolated
 /// reference can be from the true heading (a quarter of it), far below the π that
 /// would make the unwrapping pick the wrong turn.
-const MAX_HEADING_STEP: f64 = std::f64::consts::FRAC_PI_4;
+const MAX_ANGLE_STEP: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Nodes of the θ3 reference table: first try, and the most it may grow to.
 const HEADING_NODES_MIN: usize = 257;
@@ -33,9 +33,12 @@ pub struct Trajectory {
     guard: SingularityGuard,
     /// Time scale λ ∈ (0, 1]: this trajectory runs the profile as s(λ t).
     scale: f64,
-    /// θ3 reference at uniformly spaced curve parameters u over the domain, unwrapped
-    /// and shifted by the chosen 2π turn.
-    heading: Vec<f64>,
+    /// Joint-angle references [θ1, θ2, θ3] at uniformly spaced curve parameters u
+    /// over the domain, each unwrapped along the path and shifted by the 2π turn that
+    /// fits its limit: IK returns angles in (−π, π], and every sampled angle is moved
+    /// by the multiple of 2π that brings it nearest its reference, so no joint ever
+    /// jumps by 2π between samples.
+    reference: Vec<[f64; 3]>,
     /// The curve's domain (u0, u1).
     domain: (f64, f64),
 }
@@ -59,7 +62,7 @@ impl Trajectory {
                 profile: lp,
             });
         }
-        let heading = heading_table(&arm, branch, &path)?;
+        let reference = reference_table(&arm, branch, &path)?;
         let domain = path.domain();
         Ok(Trajectory {
             arm,
@@ -68,7 +71,7 @@ impl Trajectory {
             profile,
             guard,
             scale: 1.0,
-            heading,
+            reference,
             domain,
         })
     }
@@ -170,63 +173,78 @@ impl Trajectory {
         })
     }
 
-    /// θ3 reference at curve parameter u (linear interpolation in the heading table).
+    /// Joint-angle references at curve parameter u (linear interpolation).
     #[inline]
-    fn heading_at(&self, u: f64) -> f64 {
-        let n = self.heading.len() - 1;
+    fn reference_at(&self, u: f64) -> [f64; 3] {
+        let n = self.reference.len() - 1;
         let (u0, u1) = self.domain;
         let x = ((u - u0) / (u1 - u0)).clamp(0.0, 1.0) * n as f64;
         let i = (x as usize).min(n - 1);
         let f = x - i as f64;
-        self.heading[i] + f * (self.heading[i + 1] - self.heading[i])
+        let (a, b) = (self.reference[i], self.reference[i + 1]);
+        [
+            a[0] + f * (b[0] - a[0]),
+            a[1] + f * (b[1] - a[1]),
+            a[2] + f * (b[2] - a[2]),
+        ]
+    }
+
+    /// IK of `cart` on the kept branch, every angle unwrapped to its reference at u.
+    #[inline]
+    fn joints_at(&self, cart: &CartesianState, u: f64) -> Result<JointState, KinematicsError> {
+        let r = self.reference_at(u);
+        let mut js = self
+            .arm
+            .inverse_state(cart, self.branch, r[2], &self.guard)?;
+        js.q.x = unwrap_near(js.q.x, r[0]);
+        js.q.y = unwrap_near(js.q.y, r[1]);
+        Ok(js)
     }
 }
 
-/// Builds the θ3 reference: the heading of the chosen reach at uniformly spaced u
-/// (no arc-length inversion needed: the sampler knows u), unwrapped, refined until
-/// no step exceeds [`MAX_HEADING_STEP`], shifted by the 2π turn that fits the θ3
-/// limit. Every node is also tested for reach (a few flops, no trigonometry), so
-/// that a path that leaves the workspace is refused before any sampling, with the
-/// first place where it does.
-fn heading_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<f64>, PlanError> {
+/// Builds the joint-angle references: IK on `branch` at uniformly spaced u (no
+/// arc-length inversion needed: the sampler knows u), each angle unwrapped along the
+/// path, refined until no step exceeds [`MAX_ANGLE_STEP`], then each joint shifted
+/// by the 2π turn that fits its position limit. This also proves every node
+/// reachable, so a path that leaves the workspace is refused before any sampling,
+/// with the first place where it does.
+fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3]>, PlanError> {
+    // Reach and angles only: the limits are checked per sample, not here.
+    let free = Arm {
+        limits: JointLimits::default(),
+        ..arm.clone()
+    };
     let (u0, u1) = path.domain();
     let curve = path.curve();
-    let back = branch.reach == Reach::Back;
-    let (outer, inner) = (arm.l1 + arm.l2, (arm.l1 - arm.l2).abs());
-    let tol = REACH_TOLERANCE;
     let mut nodes = HEADING_NODES_MIN;
     loop {
-        let mut table = Vec::with_capacity(nodes);
-        let mut prev = 0.0;
+        let mut table: Vec<[f64; 3]> = Vec::with_capacity(nodes);
         let mut worst_step = (0.0f64, 0.0f64);
         for k in 0..nodes {
             let u = u0 + (u1 - u0) * k as f64 / (nodes - 1) as f64;
             let p = curve.position(u);
-            let (dx, dy) = (p.x - arm.base.x, p.y - arm.base.y);
-            let dz = p.z - arm.base.z - arm.tool.d_z;
-            let rho = dx.hypot(dy);
-            let w = if back { -rho } else { rho } - arm.tool.d_r;
-            let d2 = w * w + dz * dz;
-            if !(d2 <= (outer + tol) * (outer + tol) && d2 >= (inner - tol).max(0.0).powi(2))
-                && let Some(e) = unreachable_at(arm, branch, path, u, &p)
-            {
-                return Err(e);
-            }
-            let mut h = dx.atan2(dy);
-            if back {
-                h += std::f64::consts::PI;
-            }
-            if k > 0 {
-                h = unwrap_near(h, prev);
-                if (h - prev).abs() > worst_step.0 {
-                    worst_step = ((h - prev).abs(), u);
+            let q = free
+                .inverse(&p, branch)
+                .map_err(|source| PlanError::Kinematics {
+                    place: Place::new(f64::NAN, path.s_at(u), u, &p),
+                    source,
+                })?;
+            let mut q = [q.x, q.y, q.z];
+            if let Some(prev) = table.last() {
+                for i in 0..3 {
+                    q[i] = unwrap_near(q[i], prev[i]);
+                    let step = (q[i] - prev[i]).abs();
+                    if step > worst_step.0 {
+                        worst_step = (step, u);
+                    }
                 }
             }
-            table.push(h);
-            prev = h;
+            table.push(q);
         }
-        if worst_step.0 <= MAX_HEADING_STEP {
-            shift_into_limits(&mut table, arm.limits.position[2]);
+        if worst_step.0 <= MAX_ANGLE_STEP {
+            for i in 0..3 {
+                shift_into_limits(&mut table, i, arm.limits.position[i]);
+            }
             return Ok(table);
         }
         if nodes >= HEADING_NODES_MAX {
@@ -239,22 +257,6 @@ fn heading_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<f64>, Pla
     }
 }
 
-/// The error for a point of the path outside the reach of `branch`: the full IK's
-/// own message (how far outside, which side), at the place; `None` when the full IK
-/// accepts the point after all (within rounding of the boundary).
-fn unreachable_at(arm: &Arm, branch: Branch, path: &Path, u: f64, p: &Vec3) -> Option<PlanError> {
-    let free = Arm {
-        limits: JointLimits::default(),
-        ..arm.clone()
-    };
-    free.inverse(p, branch)
-        .err()
-        .map(|source| PlanError::Kinematics {
-            place: Place::new(f64::NAN, path.s_at(u), u, p),
-            source,
-        })
-}
-
 /// `angle` shifted by the multiple of 2π that brings it nearest to `near`.
 #[inline]
 pub(crate) fn unwrap_near(angle: f64, near: f64) -> f64 {
@@ -262,20 +264,20 @@ pub(crate) fn unwrap_near(angle: f64, near: f64) -> f64 {
     angle + ((near - angle) / tau).round() * tau
 }
 
-/// Shifts the whole heading table by the 2π turn (nearest to none) that puts its range
-/// inside `limit`, when one exists; otherwise leaves it (the per-sample check then
-/// reports the violation).
-fn shift_into_limits(table: &mut [f64], limit: Option<[f64; 2]>) {
+/// Shifts joint `i` of the whole reference table by the 2π turn (nearest to none)
+/// that puts its range inside `limit`, when one exists; otherwise leaves it (the
+/// per-sample check then reports the violation).
+fn shift_into_limits(table: &mut [[f64; 3]], i: usize, limit: Option<[f64; 2]>) {
     let Some([lo, hi]) = limit else { return };
-    let min = table.iter().copied().fold(f64::INFINITY, f64::min);
-    let max = table.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = table.iter().map(|q| q[i]).fold(f64::INFINITY, f64::min);
+    let max = table.iter().map(|q| q[i]).fold(f64::NEG_INFINITY, f64::max);
     let tau = std::f64::consts::TAU;
     let fits = |k: f64| min + k * tau >= lo - 1e-12 && max + k * tau <= hi + 1e-12;
     for k in [0.0, 1.0, -1.0, 2.0, -2.0, 3.0, -3.0] {
         if fits(k) {
             if k != 0.0 {
-                for h in table.iter_mut() {
-                    *h += k * tau;
+                for q in table.iter_mut() {
+                    q[i] += k * tau;
                 }
             }
             return;
@@ -341,10 +343,8 @@ impl Sampler<'_> {
             a: c.d2 * (ud * ud) + c.d1 * udd,
             j: c.d3 * (ud * ud * ud) + c.d2 * (3.0 * ud * udd) + c.d1 * uddd,
         };
-        let near = tr.heading_at(loc.u);
         let joints = tr
-            .arm
-            .inverse_state(&cart, tr.branch, near, &tr.guard)
+            .joints_at(&cart, loc.u)
             .map_err(|e| PlanError::Kinematics {
                 place: place(),
                 source: e,
@@ -373,13 +373,10 @@ fn rest_sample(
         p,
         ..CartesianState::default()
     };
-    let joints = tr
-        .arm
-        .inverse_state(&cart, tr.branch, tr.heading_at(u), &tr.guard)
-        .map_err(|e| PlanError::Kinematics {
-            place: place(),
-            source: e,
-        })?;
+    let joints = tr.joints_at(&cart, u).map_err(|e| PlanError::Kinematics {
+        place: place(),
+        source: e,
+    })?;
     Ok(Sample {
         t,
         s,
