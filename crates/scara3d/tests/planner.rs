@@ -488,3 +488,84 @@ fn theta2_stays_continuous_on_the_back_reach_and_fits_a_shifted_limit() {
     let [lo, hi] = out.report.theta_range[1];
     assert!(lo >= 0.0 && hi <= 6.2, "θ2 in [{lo}, {hi}]");
 }
+
+fn violations_of(text: &str) -> Vec<scara3d::plan::Violation> {
+    let (traj, mut opts) = trajectory(text);
+    opts.rate = 100.0;
+    plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+        .unwrap()
+        .report
+        .violations
+}
+
+const CORNER_PATH: &str = "[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0.20, 0.20, 0.10]\nto = [0.20, 0.35, 0.10]\n[[path.segments]]\ntype = \"line\"\nfrom = [0.20, 0.35, 0.10]\nto = [0.05, 0.35, 0.10]\n";
+
+/// Found by review: a 90° corner crossed at speed was "violations none", though the
+/// tool velocity steps there (infinite acceleration).
+#[test]
+fn a_corner_crossed_at_speed_is_an_infinite_acceleration_violation() {
+    let text = format!(
+        "{ARM}\n{CORNER_PATH}\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n"
+    );
+    let v = violations_of(&text);
+    assert!(!v.is_empty());
+    for v in &v {
+        assert_eq!(v.kind, ViolationKind::VelocityJump, "{v}");
+        // At the corner: s = 0.15 m.
+        assert!((v.worst.s - 0.15).abs() < 1e-6, "{v}");
+    }
+}
+
+/// A C1 joint (line into a tangent arc) steps the curvature: infinite joint jerk,
+/// reported where a jerk limit is set and only then.
+#[test]
+fn a_curvature_step_breaks_a_jerk_limit_only_where_one_is_set() {
+    let example = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/10-composite.toml"),
+    )
+    .unwrap();
+    assert!(violations_of(&example).is_empty());
+    let limited = example.replace(
+        "l2 = 0.25\n",
+        "l2 = 0.25\n[arm.limits]\njerk = [100.0, 100.0, 100.0]\n",
+    );
+    let v = violations_of(&limited);
+    assert!(!v.is_empty());
+    assert!(
+        v.iter().all(|v| v.kind == ViolationKind::AccelerationJump),
+        "{v:?}"
+    );
+}
+
+/// A trapezoidal profile steps the path acceleration at its switch times: infinite
+/// joint jerk wherever a jerk limit is set.
+#[test]
+fn a_trapezoidal_profile_breaks_any_joint_jerk_limit() {
+    let example = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/01-line.toml"),
+    )
+    .unwrap();
+    let limited = example.replace(
+        "reach = \"front\"\n",
+        "reach = \"front\"\n[arm.limits]\njerk = [50.0, 50.0, 50.0]\n",
+    );
+    let v = violations_of(&limited);
+    assert!(!v.is_empty());
+    assert!(
+        v.iter().all(|v| v.kind == ViolationKind::AccelerationJump),
+        "{v:?}"
+    );
+    // The same motion with an S-curve has finite jerk: it can be fitted.
+    let smooth = limited.replace(
+        "type = \"trapezoidal\"",
+        "type = \"s-curve\"\nj_max = 5.0\nfit_joint_limits = true",
+    );
+    let (traj, opts) = trajectory(&smooth);
+    let (traj, _) = plan::fit(traj, &opts).unwrap();
+    let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
+    assert!(
+        out.report.violations.is_empty(),
+        "{:?}",
+        out.report.violations
+    );
+}

@@ -66,6 +66,13 @@ pub enum ViolationKind {
     NearYawAxis,
     /// The arm nearer stretched or folded than the threshold (|sin(θ2 − θ1)|).
     NearStretchedOrFolded,
+    /// A joint velocity jumps at an instant (rad/s): the joint acceleration is
+    /// infinite there (a corner of the path, crossed at speed). No motor can follow.
+    VelocityJump,
+    /// A joint acceleration jumps at an instant (rad/s²) on a joint with a jerk
+    /// limit: the joint jerk is infinite there (a curvature step of the path, or a
+    /// profile whose acceleration steps, such as trapezoidal).
+    AccelerationJump,
     /// A joint angle changes by more than π between consecutive samples (rad): a
     /// jump no motor can follow. The planner unwraps every angle, so this is a
     /// backstop that should never fire.
@@ -91,6 +98,8 @@ impl ViolationKind {
             ViolationKind::NearYawAxis => "m",
             ViolationKind::NearStretchedOrFolded => "",
             ViolationKind::Jump => "rad",
+            ViolationKind::VelocityJump => "rad/s",
+            ViolationKind::AccelerationJump => "rad/s²",
         }
     }
 }
@@ -128,6 +137,16 @@ impl std::fmt::Display for Violation {
             (ViolationKind::NearYawAxis, _) => write!(
                 f,
                 "tool {:.6} m from the yaw axis, nearer than the threshold {} m",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::VelocityJump, Some(j)) => write!(
+                f,
+                "omega{j} jumps by {:.6} rad/s at an instant (infinite joint acceleration): the path has a corner there; add a blend or stop at the corner",
+                self.worst_value
+            )?,
+            (ViolationKind::AccelerationJump, Some(j)) => write!(
+                f,
+                "alpha{j} jumps by {:.6} rad/s² at an instant (infinite joint jerk, limit {} rad/s³): a curvature step of the path or an acceleration step of the profile; use a C2 path and a jerk-limited profile (s-curve, modified-trapezoidal)",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::Jump, Some(j)) => write!(
@@ -249,7 +268,7 @@ pub struct Checker {
     first_q: Option<(Vec3, Place)>,
     last_q: Option<Vec3>,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
-    slots: [usize; 17],
+    slots: [usize; 23],
 }
 
 impl Checker {
@@ -285,9 +304,66 @@ impl Checker {
                 max_speed_error: 0.0,
                 violations: Vec::new(),
             },
-            slots: [usize::MAX; 17],
+            slots: [usize::MAX; 23],
             first_q: None,
             last_q: None,
+        }
+    }
+
+    /// Checks the two one-sided states `before` and `after` an instant where the
+    /// motion may change abruptly (see `Trajectory::critical_times`): both against
+    /// every limit, and for steps in the joint velocities (always reported: infinite
+    /// acceleration) and accelerations (reported on joints with a jerk limit:
+    /// infinite jerk). A step counts when it exceeds 100 times the smooth change
+    /// across the window (its width times the next derivative on both sides), plus
+    /// 1e-6 of the values on its two sides, plus 1e-12. Does not count as samples.
+    pub fn observe_instant(&mut self, before: &Sample, after: &Sample) {
+        let (samples, last_t) = (self.report.samples, self.report.last_t);
+        let (first_q, last_q) = (self.first_q, self.last_q);
+        for s in [before, after] {
+            // Limits and peaks only: the jump check is for consecutive samples.
+            self.last_q = None;
+            self.observe(s, s.sd);
+        }
+        self.report.samples = samples;
+        self.report.last_t = last_t;
+        self.first_q = first_q;
+        self.last_q = last_q;
+        let (a, b) = (&before.joints, &after.joints);
+        // The smooth change over the window is about its width times the next
+        // derivative; a step is anything well beyond that and beyond rounding.
+        let width = (after.t - before.t).abs();
+        for i in 0..3 {
+            let joint = Some(i as u8 + 1);
+            let dv = (b.qd[i] - a.qd[i]).abs();
+            let smooth = 100.0 * width * (a.qdd[i].abs() + b.qdd[i].abs());
+            if dv > smooth + 1e-6 * (a.qd[i].abs() + b.qd[i].abs()) + 1e-12 {
+                let limit = self.limits.acceleration[i].unwrap_or(f64::INFINITY);
+                self.record(
+                    17 + i,
+                    ViolationKind::VelocityJump,
+                    joint,
+                    limit,
+                    dv,
+                    dv,
+                    Place::of(after),
+                );
+            }
+            if let Some(jmax) = self.limits.jerk[i] {
+                let da = (b.qdd[i] - a.qdd[i]).abs();
+                let smooth = 100.0 * width * (a.qddd[i].abs() + b.qddd[i].abs());
+                if da > smooth + 1e-6 * (a.qdd[i].abs() + b.qdd[i].abs()) + 1e-12 {
+                    self.record(
+                        20 + i,
+                        ViolationKind::AccelerationJump,
+                        joint,
+                        jmax,
+                        da,
+                        da,
+                        Place::of(after),
+                    );
+                }
+            }
         }
     }
 
@@ -542,6 +618,7 @@ fn excess_of(v: &Violation) -> f64 {
         ViolationKind::NearYawAxis | ViolationKind::NearStretchedOrFolded => {
             v.limit - v.worst_value
         }
+        ViolationKind::VelocityJump | ViolationKind::AccelerationJump => v.worst_value,
         _ => v.worst_value.abs() - v.limit,
     }
 }
@@ -559,6 +636,8 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
         ViolationKind::NearYawAxis => 12,
         ViolationKind::NearStretchedOrFolded => 13,
         ViolationKind::Jump => 14 + j,
+        ViolationKind::VelocityJump => 17 + j,
+        ViolationKind::AccelerationJump => 20 + j,
     }
 }
 

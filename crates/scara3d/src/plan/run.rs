@@ -290,5 +290,13 @@ fn check_pass(
             None => break,
         }
     }
+    // Both sides of every instant where the motion may change abruptly: a corner
+    // or a curvature step of the path, an acceleration step of the profile.
+    let delta = 1e-9 * trajectory.duration().max(1e-3);
+    for t in trajectory.critical_times() {
+        let before = trajectory.sample(t - delta)?;
+        let after = trajectory.sample(t + delta)?;
+        checker.observe_instant(&before, &after);
+    }
     Ok(checker.finish())
 }

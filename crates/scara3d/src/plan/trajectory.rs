@@ -173,6 +173,46 @@ impl Trajectory {
         })
     }
 
+    /// The instants (s, increasing) where the motion may change abruptly: the
+    /// profile's switch times (where s̈ may step, e.g. trapezoidal) and the times at
+    /// which the tool crosses a breakpoint of the path (a corner or a curvature step
+    /// of a composite). The checks sample both sides of each.
+    #[must_use]
+    pub fn critical_times(&self) -> Vec<f64> {
+        let lambda = self.scale;
+        let mut times: Vec<f64> = self
+            .profile
+            .switch_times()
+            .iter()
+            .map(|&t| t / lambda)
+            .collect();
+        let (t_end, length) = (self.profile.duration(), self.path.length());
+        for u in self.path.curve().breakpoints() {
+            let s = self.path.s_at(u);
+            if !(s > 0.0 && s < length) {
+                continue;
+            }
+            // The profile's s(t) is non-decreasing: bisect for the first t with s(t) ≥ s.
+            let (mut lo, mut hi) = (0.0, t_end);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if self.profile.eval(mid).s < s {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            times.push(hi / lambda);
+        }
+        times.retain(|t| t.is_finite());
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        times
+    }
+
     /// Joint-angle references at curve parameter u (linear interpolation).
     #[inline]
     fn reference_at(&self, u: f64) -> [f64; 3] {
