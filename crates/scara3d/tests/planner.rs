@@ -569,3 +569,36 @@ fn a_trapezoidal_profile_breaks_any_joint_jerk_limit() {
         out.report.violations
     );
 }
+
+/// Found by review: a Bézier whose first two control points coincide (C'(0) = 0, a
+/// standard smooth start) could not be planned at all. At rest the tool leaves along
+/// C''(0) ∝ P2 − P0 with acceleration s̈(0).
+#[test]
+fn a_bezier_with_a_repeated_first_control_point_plans() {
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"bezier\"\npoints = [[0.20, 0.20, 0.05], [0.20, 0.20, 0.05], [0.10, 0.45, 0.15], [-0.05, 0.40, 0.20]]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n"
+    );
+    let (traj, _) = trajectory(&text);
+    let s0 = traj.sample(0.0).unwrap();
+    let dir = scara3d::Vec3::new(-0.10, 0.25, 0.10).normalize();
+    assert!((s0.cart.a - dir * 1.0).norm() < 1e-9, "{:?}", s0.cart.a);
+    assert_eq!(s0.cart.v.norm(), 0.0);
+    // Just after the start, the exact derivatives agree with finite differences.
+    let h = 1e-5;
+    for t in [1e-3, 1e-2, 0.05] {
+        let [m, c, p] = [t - h, t, t + h].map(|t| traj.sample(t).unwrap());
+        for i in 0..3 {
+            let fd = (p.cart.p[i] - m.cart.p[i]) / (2.0 * h);
+            assert!((c.cart.v[i] - fd).abs() < 1e-6, "v at t = {t}");
+            let fd = (p.joints.q[i] - m.joints.q[i]) / (2.0 * h);
+            assert!(
+                (c.joints.qd[i] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                "qd at t = {t}"
+            );
+        }
+    }
+    let (traj, mut opts) = trajectory(&text);
+    opts.rate = 200.0;
+    let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
+    assert!(out.report.violations.is_empty() && out.report.max_position_error < 1e-9);
+}

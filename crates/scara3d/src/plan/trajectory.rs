@@ -366,11 +366,26 @@ impl Sampler<'_> {
         let g = c.d1.norm();
         // g is finite here (checked above), so `<=` also catches nothing else.
         if g <= MIN_PARAMETER_SPEED * tr.path.length().max(1e-300) {
-            if v == 0.0 && a == 0.0 && j == 0.0 {
-                // At rest on a stationary point of the parametrisation: nothing moves.
-                return rest_sample(tr, t, ps.s, loc.u, c.p, place);
-            }
-            return Err(PlanError::StationaryParameter { place: place() });
+            // A stationary point of the parametrisation (e.g. a Bézier whose first two
+            // control points coincide). The tool moves along the unit tangent T, the
+            // direction of the first non-zero derivative: ṗ = ṡ T, p̈ = s̈ T + ṡ² κ N,
+            // p⃛ = s⃛ T + O(ṡ s̈ κ, ṡ³); near rest (ṡ ≤ 1e-6 of the peak speed) the
+            // terms in ṡ² and beyond are below rounding and T-only states are exact
+            // to that order. Moving through such a point at speed is refused.
+            let dir = [c.d2, c.d3]
+                .into_iter()
+                .find(|d| d.norm() > 0.0)
+                .map(|d| d.normalize());
+            let slow = v.abs() <= 1e-6 * lambda * tr.profile.peaks().v;
+            return match dir {
+                Some(dir) if slow => {
+                    at_rest(tr, t, ps.s, loc.u, c.p, [dir * v, dir * a, dir * j], place)
+                }
+                None if v == 0.0 && a == 0.0 && j == 0.0 => {
+                    at_rest(tr, t, ps.s, loc.u, c.p, [Vec3::zeros(); 3], place)
+                }
+                _ => Err(PlanError::StationaryParameter { place: place() }),
+            };
         }
         let g1 = c.d1.dot(&c.d2) / g;
         let g2 = (c.d2.norm_squared() + c.d1.dot(&c.d3)) / g - g1 * g1 / g;
@@ -400,19 +415,19 @@ impl Sampler<'_> {
     }
 }
 
-/// The sample of a motionless instant at p (all derivatives zero).
-fn rest_sample(
+/// The sample of an instant (nearly) at rest at p, with the given velocity,
+/// acceleration and jerk `[v, a, j]`.
+fn at_rest(
     tr: &Trajectory,
     t: f64,
     s: f64,
     u: f64,
     p: Vec3,
+    [v, a, j]: [Vec3; 3],
     place: impl Fn() -> Place,
 ) -> Result<Sample, PlanError> {
-    let cart = CartesianState {
-        p,
-        ..CartesianState::default()
-    };
+    let sd = v.norm();
+    let cart = CartesianState { p, v, a, j };
     let joints = tr.joints_at(&cart, u).map_err(|e| PlanError::Kinematics {
         place: place(),
         source: e,
@@ -420,7 +435,7 @@ fn rest_sample(
     Ok(Sample {
         t,
         s,
-        sd: 0.0,
+        sd,
         u,
         cart,
         joints,
