@@ -189,6 +189,7 @@ fn joint_limit_violation_is_reported_and_fitting_cures_it() {
     assert!(first.worst_value.abs() > first.limit);
 
     opts.fit_joint_limits = true;
+    opts.rate = 50.0;
     let (slow, passes) = plan::fit(traj, &opts).unwrap();
     assert!(passes >= 1);
     assert!(slow.time_scale() < 1.0);
@@ -198,10 +199,18 @@ fn joint_limit_violation_is_reported_and_fitting_cures_it() {
         "{:?}",
         out.report.violations
     );
-    // Independently of the checker: every sample within every limit.
-    for s in all_samples(&slow, opts.rate) {
+    // Independently of the checker: every sample within every limit, also at a
+    // much denser rate than the one fitted at, with offset instants (the review
+    // found up to 0.14% excess between samples at a coarse rate).
+    for s in all_samples(&slow, opts.rate)
+        .into_iter()
+        .chain((0..30_000).map(|k| {
+            slow.sample(1.3e-5 + k as f64 * slow.duration() / 30_000.0)
+                .unwrap()
+        }))
+    {
         for i in 0..3 {
-            assert!(s.joints.qd[i].abs() <= limit.velocity[i].unwrap());
+            assert!(s.joints.qd[i].abs() <= limit.velocity[i].unwrap(), "{} > {} at t = {}", s.joints.qd[i].abs(), limit.velocity[i].unwrap(), s.t);
             assert!(s.joints.qdd[i].abs() <= limit.acceleration[i].unwrap());
             assert!(s.joints.qddd[i].abs() <= limit.jerk[i].unwrap());
         }

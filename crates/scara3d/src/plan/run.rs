@@ -11,6 +11,15 @@ pub const DEFAULT_RATE: f64 = 1000.0;
 /// more must be asked for explicitly with [`RunOptions::max_samples`].
 pub const DEFAULT_MAX_SAMPLES: u64 = 20_000_000;
 
+/// Fewest instants a fitting pass samples over the motion, so that peaks between
+/// coarse output samples are found too (the excess between samples then falls as
+/// the square of the spacing: about 1e-7 of the limit, within [`FIT_MARGIN`]).
+const FIT_SAMPLES: f64 = 20_000.0;
+
+/// How far below the limits (relative) fitting aims, to cover peaks between the
+/// instants of its grid.
+const FIT_MARGIN: f64 = 1e-5;
+
 /// Most passes the fitting may take before it gives up.
 const MAX_FIT_PASSES: u32 = 12;
 
@@ -85,7 +94,8 @@ pub struct Outcome {
 }
 
 /// Slows `trajectory` uniformly until every joint velocity, acceleration and jerk
-/// holds its limit at every sample at `options.rate` (when
+/// holds its limit at every sample at `options.rate`, and on a grid of at least
+/// 20,000 instants over the motion (when
 /// `options.fit_joint_limits`; otherwise returns it unchanged with 0 passes).
 ///
 /// Slowing by λ scales joint velocities by λ, accelerations by λ² and jerks by λ³
@@ -123,9 +133,10 @@ pub fn fit(
                 scale: trajectory.time_scale(),
             });
         }
-        // A sliver below the exact factor, so that sampling the slower motion at
-        // slightly different instants does not land just above the limit again.
-        let scale = trajectory.time_scale() * f * (1.0 - 1e-9);
+        // A sliver (1e-5) below the exact factor: the grid misses peaks between its
+        // instants by about 1e-7 of the limit (the square of the spacing), and the
+        // slower motion is sampled at other instants.
+        let scale = trajectory.time_scale() * f * (1.0 - FIT_MARGIN);
         trajectory = trajectory.with_time_scale(scale)?;
     }
 }
