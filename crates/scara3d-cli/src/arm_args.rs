@@ -11,11 +11,11 @@ pub(crate) struct ArmArgs {
     /// Read the arm from the [arm] table of this TOML file (a whole job file works).
     #[arg(long, value_name = "FILE.toml", conflicts_with_all = ["l1", "l2", "base", "tool"])]
     pub(crate) arm: Option<PathBuf>,
-    /// Length of link 1, m [default: 0.30].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    /// Length of link 1, m (give --l2 too) [default: 0.30].
+    #[arg(long, value_name = "M", allow_negative_numbers = true, requires = "l2")]
     pub(crate) l1: Option<f64>,
-    /// Length of link 2, m [default: 0.25].
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    /// Length of link 2, m (give --l1 too) [default: 0.25].
+    #[arg(long, value_name = "M", allow_negative_numbers = true, requires = "l1")]
     pub(crate) l2: Option<f64>,
     /// Shoulder point (the yaw axis is vertical through it), m [default: 0 0 0].
     #[arg(long, num_args = 3, value_names = ["X", "Y", "Z"], allow_negative_numbers = true)]
