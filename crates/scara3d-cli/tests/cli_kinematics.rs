@@ -324,7 +324,7 @@ fn error_paths_exit_non_zero_with_one_line() {
     // One link length alone would silently default the other: a usage error.
     let out = run(&["fk", "0", "0", "0", "--l1", "0.4"]);
     assert_eq!(out.status.code(), Some(2));
-    let e = fails(&["fk", "0", "0", "0", "--l2", "0"], 1);
+    let e = fails(&["fk", "0", "0", "0", "--l1", "0.3", "--l2", "0"], 1);
     assert!(e.contains("arm.l2 = 0"), "{e}");
     let missing = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("no_such_arm.toml");
     let e = fails(
