@@ -182,15 +182,18 @@ proptest! {
         };
         let qt = |t: f64| js.q + js.qd * t + js.qdd * (t * t / 2.0) + js.qddd * (t * t * t / 6.0);
         let p = |t: f64| fk_ref(&arm, &qt(t));
-        let h = 1e-3;
-        let v = (p(h) - p(-h)) / (2.0 * h);
-        let a = (p(h) - p(0.0) * 2.0 + p(-h)) / (h * h);
-        let jk = (p(2.0 * h) - p(h) * 2.0 + p(-h) * 2.0 - p(-2.0 * h)) / (2.0 * h * h * h);
+        // Central differences (error ∝ h²), Richardson-extrapolated to O(h⁴): tight
+        // enough to catch a wrong coefficient in the third-order term.
+        let fd_v = |h: f64| (p(h) - p(-h)) / (2.0 * h);
+        let fd_a = |h: f64| (p(h) - p(0.0) * 2.0 + p(-h)) / (h * h);
+        let fd_j = |h: f64| (p(2.0 * h) - p(h) * 2.0 + p(-h) * 2.0 - p(-2.0 * h)) / (2.0 * h * h * h);
+        let rich = |f: &dyn Fn(f64) -> Vec3, h: f64| (f(h / 2.0) * 4.0 - f(h)) / 3.0;
+        let (v, a, jk) = (rich(&fd_v, 2e-4), rich(&fd_a, 2e-3), rich(&fd_j, 4e-3));
         let c = arm.forward_state(&js);
         prop_assert!((c.p - p(0.0)).norm() < 1e-14);
-        prop_assert!((c.v - v).norm() < 1e-4, "v {:?} vs {:?}", c.v, v);
-        prop_assert!((c.a - a).norm() < 1e-4, "a {:?} vs {:?}", c.a, a);
-        prop_assert!((c.j - jk).norm() < 2e-2, "j {:?} vs {:?}", c.j, jk);
+        prop_assert!((c.v - v).norm() < 1e-9, "v {:?} vs {:?}", c.v, v);
+        prop_assert!((c.a - a).norm() < 1e-7, "a {:?} vs {:?}", c.a, a);
+        prop_assert!((c.j - jk).norm() < 1e-5, "j {:?} vs {:?}", c.j, jk);
     }
 
     /// inverse_state against finite differences of IK along a cubic Cartesian path
