@@ -25,7 +25,10 @@ const MIN_POLE: f64 = 1e-9;
 /// x = cx + ρ cos θ cos φ, y = cy + ρ cos θ sin φ, z = cz + ρ sin θ,
 /// with C', C'', C''' by the chain rule (exact, third order). Continuity C2.
 ///
-/// Clamped end tangents are Cartesian dC/du; they are converted to (ρ', φ', θ') by
+/// End conditions apply to the spherical coordinates, not to the Cartesian curve:
+/// "natural" means ρ'' = φ'' = θ'' = 0 at the ends, so the Cartesian C'' there is in
+/// general not zero (it holds the centripetal terms of the motion about c). Clamped
+/// end tangents are Cartesian dC/du; they are converted to (ρ', φ', θ') by
 /// ρ' = C'·e_ρ, φ' = C'·e_φ / (ρ cos θ), θ' = C'·e_θ / ρ.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SphericalSpline {
