@@ -1,0 +1,103 @@
+//! Benchmarks of the whole per-sample pipeline and of planning (issue 6).
+//!
+//! - `pipeline_sample/*`: one `Sampler::at(t)` (profile → u(s) → C, C', C'', C''' →
+//!   p, ṗ, p̈, p⃛ → IK with θ3 unwrapped → q̇, q̈, q⃛), with t increasing at 1 kHz and
+//!   the sampler restarted at the end of the motion: a line (examples/01-line.toml),
+//!   the helix (examples/03-helix.toml), and the 5-waypoint spline of
+//!   examples/07-spline.toml with a trapezoidal profile (the issue's comparison) and
+//!   with the example's own S-curve.
+//! - `planning/*`: for the spline job with the trapezoidal profile, parsing the TOML,
+//!   building the job (spline, arc-length table, profile), joining it into a
+//!   trajectory (the θ3 reference table), and all three in one.
+//!
+//! Run: `cargo bench -p scara3d --bench pipeline`.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use scara3d::io::{Job, JobSpec};
+use scara3d::plan::Trajectory;
+use std::hint::black_box;
+use std::time::Duration;
+
+const LINE: &str = include_str!("../../../examples/01-line.toml");
+const HELIX: &str = include_str!("../../../examples/03-helix.toml");
+const SPLINE_SCURVE: &str = include_str!("../../../examples/07-spline.toml");
+
+/// examples/07-spline.toml with the trapezoidal profile of the issue's comparison.
+fn spline_trapezoidal() -> String {
+    let head = SPLINE_SCURVE
+        .split("[profile]")
+        .next()
+        .expect("the example has a [profile] table");
+    format!("{head}[profile]\ntype = \"trapezoidal\"\nv_max = 0.30\na_max = 1.5\n")
+}
+
+fn trajectory(toml: &str) -> Trajectory {
+    Job::from_toml(toml)
+        .expect("job parses")
+        .into_trajectory()
+        .expect("trajectory plans")
+        .0
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(30)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_millis(2000))
+}
+
+fn pipeline(c: &mut Criterion) {
+    let spline = spline_trapezoidal();
+    let jobs: [(&str, &str); 4] = [
+        ("line-trapezoidal", LINE),
+        ("helix-scurve", HELIX),
+        ("spline-trapezoidal", &spline),
+        ("spline-scurve", SPLINE_SCURVE),
+    ];
+    let mut g = c.benchmark_group("pipeline_sample");
+    for (name, toml) in jobs {
+        let traj = trajectory(toml);
+        let n = traj.sample_count(1000.0).expect("sample count");
+        let mut k = 0u64;
+        let mut sampler = traj.sampler();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                k += 1;
+                if k >= n {
+                    k = 0;
+                    sampler = traj.sampler();
+                }
+                let t = k as f64 / 1000.0;
+                black_box(sampler.at(black_box(t)).expect("sample"))
+            });
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("planning");
+    g.bench_function("spline-trapezoidal/parse_toml", |b| {
+        b.iter(|| black_box(JobSpec::from_toml(black_box(&spline)).expect("parses")));
+    });
+    let spec = JobSpec::from_toml(&spline).expect("parses");
+    g.bench_function("spline-trapezoidal/build_job", |b| {
+        b.iter(|| black_box(spec.build().expect("builds")));
+    });
+    g.bench_function("spline-trapezoidal/into_trajectory", |b| {
+        b.iter_batched(
+            || spec.build().expect("builds"),
+            |job| black_box(job.into_trajectory().expect("plans")),
+            BatchSize::SmallInput,
+        );
+    });
+    g.bench_function("spline-trapezoidal/whole", |b| {
+        b.iter(|| black_box(trajectory(black_box(&spline))));
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = pipeline
+}
+criterion_main!(benches);
