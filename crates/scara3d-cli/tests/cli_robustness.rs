@@ -1,0 +1,443 @@
+//! Robustness of the `scara3d` binary (issue 7): exit codes, one-line errors, absurd
+//! sample counts refused before any work, output files that are never truncated or
+//! replaced by a failed plan, the job file never overwritten, and mutated job files
+//! that never make the binary panic or write a non-finite number.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_scara3d"))
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn example(prefix: &str) -> PathBuf {
+    std::fs::read_dir(examples())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| {
+            p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with(prefix))
+        })
+        .unwrap_or_else(|| panic!("no example {prefix}*"))
+}
+
+fn example_text(prefix: &str) -> String {
+    std::fs::read_to_string(example(prefix)).unwrap()
+}
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("scara3d-cli-robust-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().unwrap()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Asserts the exit code and that stderr is exactly one line starting `error: `;
+/// returns that line.
+fn one_line_error(o: &Output, code: i32) -> String {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "stderr: {e}");
+    assert!(e.starts_with("error: "), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "one line expected: {e}");
+    assert!(e.len() > "error: ".len() + 5, "{e}");
+    e
+}
+
+/// The names in a directory, sorted.
+fn entries(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn exit_codes_success_failure_usage() {
+    let d = tmp("codes");
+    let out = d.join("ok.csv");
+    let o = run(&["plan", s(&example("01-")), "-o", s(&out), "--rate", "50"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        o.stderr.is_empty(),
+        "success prints nothing on stderr: {}",
+        stderr(&o)
+    );
+    // Usage errors: 2 (clap's own, and the binary's checks of argument values).
+    for args in [
+        vec!["plan"],
+        vec!["plan", s(&example("01-")), "--bogus"],
+        vec!["plan", s(&example("01-")), "--rate", "abc"],
+        vec!["frobnicate"],
+        vec!["ik", "0.1", "0.2"],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).starts_with("error: "),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    for args in [
+        vec!["plan", s(&example("01-")), "--rate", "nan", "-o", s(&out)],
+        vec!["plan", s(&example("01-")), "--rate=-5", "-o", s(&out)],
+        vec!["plan", s(&example("01-")), "--rate", "1e9", "-o", s(&out)],
+        vec![
+            "plan",
+            s(&example("01-")),
+            "--max-samples",
+            "0",
+            "-o",
+            s(&out),
+        ],
+        vec!["plan", s(&example("01-")), "-o", s(&d.join("out.txt"))],
+        vec!["check", s(&example("01-")), "--rate", "inf"],
+    ] {
+        let e = one_line_error(&run(&args), 2);
+        assert!(!e.contains("NaN") || e.contains("--rate NaN"), "{e}");
+    }
+    // Planning and validation failures: 1, one line.
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, example_text("01-").replace("l1 = 0.30", "l1 = -0.30")).unwrap();
+    let e = one_line_error(&run(&["check", s(&bad)]), 1);
+    assert!(e.contains("arm.l1 = -0.3"), "{e}");
+    let far = d.join("far.toml");
+    std::fs::write(
+        &far,
+        example_text("01-").replace("to = [-0.10, 0.35, 0.20]", "to = [2, 2, 2]"),
+    )
+    .unwrap();
+    let e = one_line_error(&run(&["check", s(&far)]), 1);
+    assert!(e.contains("reach"), "{e}");
+    let e = one_line_error(&run(&["check", s(&d.join("missing.toml"))]), 1);
+    assert!(e.contains("missing.toml"), "{e}");
+    let e = one_line_error(&run(&["ik", "nan", "0", "0"]), 1);
+    assert!(e.contains("NaN"), "{e}");
+    one_line_error(&run(&["fk", "0", "0", "inf"]), 1);
+}
+
+#[test]
+fn unknown_key_in_a_job_is_one_line_with_line_and_column() {
+    let d = tmp("typo");
+    let job = d.join("typo.toml");
+    let text = example_text("01-").replacen("v_max", "v_mx", 1);
+    let line = text.lines().position(|l| l.starts_with("v_mx")).unwrap() + 1;
+    std::fs::write(&job, text).unwrap();
+    let e = one_line_error(&run(&["check", s(&job)]), 1);
+    assert!(
+        e.contains("v_mx") && e.contains(&format!("line {line}, column 1")),
+        "{e}"
+    );
+}
+
+#[test]
+fn absurd_sample_counts_are_refused_before_any_work_unless_raised() {
+    let d = tmp("count");
+    let out = d.join("out.csv");
+    // 1e7 Hz over a 2.35 s line: 23.5 million samples, over the default limit.
+    let e = one_line_error(
+        &run(&["plan", s(&example("01-")), "--rate", "1e7", "-o", s(&out)]),
+        1,
+    );
+    assert!(e.contains("samples") && e.contains("--max-samples"), "{e}");
+    assert!(entries(&d).is_empty(), "{:?}", entries(&d));
+    // A slow motion (v_max 1e-6 m/s: about 5 days) at the default rate: refused.
+    let slow = d.join("slow.toml");
+    std::fs::write(
+        &slow,
+        example_text("01-").replace("v_max = 0.20", "v_max = 1e-6"),
+    )
+    .unwrap();
+    let e = one_line_error(&run(&["check", s(&slow)]), 1);
+    assert!(e.contains("20000000"), "the limit is named: {e}");
+    // The job's own limit is obeyed, and --max-samples raises it.
+    let capped = d.join("capped.toml");
+    std::fs::write(
+        &capped,
+        example_text("01-").replace("rate = 1000", "rate = 100\nmax_samples = 50"),
+    )
+    .unwrap();
+    let e = one_line_error(&run(&["plan", s(&capped), "-o", s(&out)]), 1);
+    assert!(e.contains("limit of 50"), "{e}");
+    assert!(!out.exists());
+    let o = run(&["plan", s(&capped), "-o", s(&out), "--max-samples", "1000"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
+    assert!(rows > 50 && rows < 1000, "{rows}");
+}
+
+#[test]
+fn failed_plans_never_touch_the_target_nor_leave_temp_files() {
+    let d = tmp("atomic");
+    let out = d.join("out.csv");
+    let good = "a good file from an earlier run\n";
+    // Limits broken: every sample is written to the temporary file, then the plan
+    // fails at the end (no --allow-violations).
+    let job = d.join("violating.toml");
+    std::fs::write(
+        &job,
+        example_text("11-").replace("fit_joint_limits = true", "fit_joint_limits = false"),
+    )
+    .unwrap();
+    for ext in ["csv", "json", "npy"] {
+        let out = d.join(format!("out.{ext}"));
+        std::fs::write(&out, good).unwrap();
+        let e = one_line_error(&run(&["plan", s(&job), "-o", s(&out), "--rate", "200"]), 1);
+        assert!(
+            e.contains("violation") && e.contains("nothing written"),
+            "{e}"
+        );
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), good, "{ext}");
+    }
+    // An invalid job: nothing written.
+    let bad = d.join("bad.toml");
+    std::fs::write(
+        &bad,
+        example_text("01-").replace("a_max = 1.0", "a_max = nan"),
+    )
+    .unwrap();
+    std::fs::write(&out, good).unwrap();
+    let e = one_line_error(&run(&["plan", s(&bad), "-o", s(&out)]), 1);
+    assert!(e.contains("a_max"), "{e}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), good);
+    // Too many samples: refused before the file is opened.
+    let e = one_line_error(
+        &run(&["plan", s(&example("01-")), "-o", s(&out), "--rate", "1e7"]),
+        1,
+    );
+    assert!(e.contains("samples"), "{e}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), good);
+    // Only the jobs and the untouched targets remain: no temporary file.
+    assert_eq!(
+        entries(&d),
+        [
+            "bad.toml",
+            "out.csv",
+            "out.json",
+            "out.npy",
+            "violating.toml"
+        ]
+    );
+    // A target whose directory does not exist: an error naming it, nothing created.
+    let nowhere = d.join("no/such/dir/out.csv");
+    let e = one_line_error(&run(&["plan", s(&example("01-")), "-o", s(&nowhere)]), 1);
+    assert!(e.contains("no/such/dir/out.csv"), "{e}");
+    assert!(!d.join("no").exists());
+    // A target that is a directory.
+    let dir_target = d.join("adir.csv");
+    std::fs::create_dir(&dir_target).unwrap();
+    let e = one_line_error(&run(&["plan", s(&example("01-")), "-o", s(&dir_target)]), 1);
+    assert!(e.contains("adir.csv"), "{e}");
+    assert!(dir_target.is_dir() && entries(&dir_target).is_empty());
+}
+
+#[test]
+fn killed_plan_leaves_the_target_untouched() {
+    let d = tmp("kill");
+    let out = d.join("out.csv");
+    let good = "a good file from an earlier run\n";
+    std::fs::write(&out, good).unwrap();
+    // A long plan: the helix at 2 MHz (about 15 million samples).
+    let mut child = bin()
+        .args([
+            "plan",
+            s(&example("03-")),
+            "-o",
+            s(&out),
+            "--rate",
+            "2e6",
+            "--threads",
+            "1",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until the temporary file exists and has data, then kill the process.
+    let temp_written = || {
+        std::fs::read_dir(&d).unwrap().any(|e| {
+            let e = e.unwrap();
+            e.file_name().to_string_lossy().ends_with(".tmp")
+                && e.metadata().is_ok_and(|m| m.len() > 0)
+        })
+    };
+    let mut waited = 0;
+    while !temp_written() && waited < 600 {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        waited += 1;
+    }
+    let _ = child.kill();
+    let status = child.wait().unwrap();
+    assert!(
+        !status.success(),
+        "the plan finished before it could be killed"
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), good);
+}
+
+#[test]
+fn refuses_to_write_over_the_job_file() {
+    let d = tmp("self");
+    let job = d.join("job.toml");
+    let text = example_text("01-");
+    std::fs::write(&job, &text).unwrap();
+    let link = d.join("link.csv");
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&job, &link).unwrap();
+    let sub = d.join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let dotted = sub.join("..").join("job.toml");
+    let mut targets = vec![job.clone(), dotted];
+    if link.exists() {
+        targets.push(link);
+    }
+    for target in targets {
+        let e = one_line_error(&run(&["plan", s(&job), "-o", s(&target)]), 2);
+        assert!(e.contains("job file"), "{e}");
+        assert_eq!(std::fs::read_to_string(&job).unwrap(), text);
+    }
+    // The default output name is the job's stem with .csv, never the job itself.
+    let o = bin()
+        .current_dir(&d)
+        .args(["plan", "job.toml", "--rate", "20"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&job).unwrap(), text);
+    assert!(d.join("job.csv").exists());
+}
+
+// ---------------------------------------------------------------------------------
+// Mutated jobs through the binary.
+
+const NASTY: &[&str] = &[
+    "nan",
+    "inf",
+    "-inf",
+    "0",
+    "-1",
+    "1e308",
+    "-1e308",
+    "1e-308",
+    "9223372036854775807",
+    "\"0.3\"",
+    "[]",
+    "true",
+];
+
+/// Replaces the value of the `n`-th `key = value` line of `text` with `value`.
+fn replace_value(text: &str, n: usize, value: &str) -> Option<(String, String)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let assigns: Vec<usize> = (0..lines.len())
+        .filter(|&i| {
+            let l = lines[i].trim_start();
+            !l.starts_with('#') && !l.starts_with('[') && l.contains(" = ")
+        })
+        .collect();
+    let i = *assigns.get(n % assigns.len().max(1))?;
+    let (key, rest) = lines[i].split_once(" = ")?;
+    // Keep multi-line arrays well-formed: only single-line values are replaced.
+    if rest.trim_start().starts_with('[') && !rest.contains(']') {
+        return None;
+    }
+    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    out[i] = format!("{key} = {value}");
+    Some((out.join("\n") + "\n", key.trim().to_string()))
+}
+
+/// A fixed-seed xorshift64* generator: the sweep below is the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// A nasty value in a key of an example, 48 times over (seeded): exit 0 or 1 (never
+/// a panic's 101 or a signal), a one-line `error:` on failure and no file left, and
+/// a CSV with only finite numbers on success.
+#[test]
+fn mutated_jobs_exit_cleanly_and_write_only_finite_numbers() {
+    let mut names: Vec<PathBuf> = std::fs::read_dir(examples())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    names.sort();
+    let mut rng = Rng(0x5ca7_a3d0_0c11_0007);
+    let d = tmp("sweep");
+    let (mut ok, mut failed) = (0, 0);
+    for case in 0..48 {
+        let text = std::fs::read_to_string(&names[rng.below(names.len())]).unwrap();
+        let value = NASTY[rng.below(NASTY.len())];
+        let Some((mutated, key)) = replace_value(&text, rng.below(1000), value) else {
+            continue;
+        };
+        let job = d.join(format!("job{case}.toml"));
+        std::fs::write(&job, &mutated).unwrap();
+        let out = d.join(format!("out{case}.csv"));
+        let o = run(&[
+            "plan",
+            s(&job),
+            "-o",
+            s(&out),
+            "--rate",
+            "20",
+            "--max-samples",
+            "5000",
+        ]);
+        match o.status.code() {
+            Some(0) => {
+                ok += 1;
+                let csv = std::fs::read_to_string(&out).unwrap();
+                for line in csv.lines().skip(1) {
+                    for f in line.split(',') {
+                        let x: f64 = f.parse().unwrap();
+                        assert!(x.is_finite(), "{f} in {line}\njob:\n{mutated}");
+                    }
+                }
+                std::fs::remove_file(&out).unwrap();
+            }
+            Some(1) => {
+                failed += 1;
+                let e = one_line_error(&o, 1);
+                assert!(!out.exists(), "failed plan left {}", out.display());
+                if value == "nan" {
+                    assert!(e.contains(&key), "NaN in `{key}` but: {e}\n{mutated}");
+                }
+            }
+            other => panic!("exit {other:?}: {}\njob:\n{mutated}", stderr(&o)),
+        }
+        std::fs::remove_file(&job).unwrap();
+        assert!(entries(&d).is_empty(), "left behind: {:?}", entries(&d));
+    }
+    assert!(ok > 0 && failed > 0, "{ok} planned, {failed} refused");
+}
