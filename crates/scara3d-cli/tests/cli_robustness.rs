@@ -441,3 +441,65 @@ fn mutated_jobs_exit_cleanly_and_write_only_finite_numbers() {
     }
     assert!(ok > 0 && failed > 0, "{ok} planned, {failed} refused");
 }
+
+// ---------------------------------------------------------------------------------
+// Bugs found here, kept as regressions.
+
+/// A plot that cannot be written is refused before the trajectory replaces a good
+/// file (it used to write the CSV, then fail with exit 1 on the plot).
+#[test]
+#[ignore = "bug: --plot into a missing directory fails only after the CSV replaced the target (planning.rs)"]
+fn unwritable_plot_fails_before_the_trajectory_is_written() {
+    let d = tmp("plot");
+    let out = d.join("out.csv");
+    let good = "a good file from an earlier run\n";
+    std::fs::write(&out, good).unwrap();
+    let plot = d.join("no/such/dir/p.png");
+    let e = one_line_error(
+        &run(&[
+            "plan",
+            s(&example("01-")),
+            "-o",
+            s(&out),
+            "--rate",
+            "20",
+            "--plot",
+            s(&plot),
+        ]),
+        1,
+    );
+    assert!(e.contains("p.png"), "{e}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), good);
+    assert_eq!(entries(&d), ["out.csv"]);
+}
+
+/// A motion of ~1e300 s: refused, naming the real limit, in a readable line.
+#[test]
+#[ignore = "bug: the sample-count refusal names the limit 18446744073709551615 and prints a 300-digit duration (plan)"]
+fn endless_motion_is_refused_with_the_real_limit() {
+    let d = tmp("endless");
+    let job = d.join("endless.toml");
+    std::fs::write(
+        &job,
+        example_text("01-").replace("v_max = 0.20", "v_max = 1e-300"),
+    )
+    .unwrap();
+    for cmd in ["check", "plan"] {
+        let e = one_line_error(
+            &run(&[cmd, s(&job), "-o", s(&d.join("o.csv"))][..if cmd == "check" { 2 } else { 4 }]),
+            1,
+        );
+        assert!(e.contains("20000000"), "{cmd}: {e}");
+        assert!(e.len() < 400, "{cmd}: {} characters: {e}", e.len());
+    }
+}
+
+/// A missing job file is named once.
+#[test]
+#[ignore = "bug: the job path is printed twice (\"nope.toml: nope.toml: No such file\") (planning.rs)"]
+fn missing_job_file_is_named_once() {
+    let d = tmp("nojob");
+    let job = d.join("nope.toml");
+    let e = one_line_error(&run(&["check", s(&job)]), 1);
+    assert_eq!(e.matches("nope.toml").count(), 1, "{e}");
+}
