@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use scara3d::io::{Format, Job, TrajectoryWriter, same_file};
+use scara3d::io::{Format, Job, JobError, TrajectoryWriter, same_file};
 use scara3d::plan::{self, PlanError, RunOptions, Sample, Summary, Trajectory};
 
 use crate::Failure;
@@ -63,8 +63,11 @@ pub(crate) struct CheckArgs {
 
 /// Loads the job, applies the command-line overrides and fits when asked.
 fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
-    let job =
-        Job::load(&a.job).map_err(|e| Failure::failed(format!("{}: {e}", a.job.display())))?;
+    // Read errors already name the file.
+    let job = Job::load(&a.job).map_err(|e| match e {
+        JobError::Read { .. } | JobError::TooLarge { .. } => Failure::failed(e),
+        _ => Failure::failed(format!("{}: {e}", a.job.display())),
+    })?;
     let (traj, mut options) = job
         .into_trajectory()
         .map_err(|e| Failure::failed(format!("{}: {e}", a.job.display())))?;
@@ -172,7 +175,9 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     let format = Format::from_path(&out).map_err(Failure::usage)?;
     if let Some(p) = &a.plot {
         check_plot_extension(p)?;
+        check_parent_dir(p, "--plot")?;
     }
+    check_parent_dir(&out, "-o")?;
     let (traj, options, fitted) = prepare(&a.common)?;
     let count = traj.sample_count(options.rate).map_err(Failure::failed)?;
     plan::guard_count(&traj, &options).map_err(Failure::failed)?;
@@ -203,10 +208,8 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
         print_summary(&summary, a.json, None);
         return Err(violations_failure(&summary, None));
     }
-    let json = summary.to_json();
-    writer
-        .finish((format == Format::Json).then_some(json.as_str()))
-        .map_err(Failure::failed)?;
+    // The plot first: if it fails, the trajectory is not written either (and an
+    // earlier file at the target stays as it was).
     if let Some(p) = &a.plot {
         let title = format!(
             "{} — {} path, {} profile",
@@ -216,6 +219,10 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
         );
         plot.render(&traj, title, p)?;
     }
+    let json = summary.to_json();
+    writer
+        .finish((format == Format::Json).then_some(json.as_str()))
+        .map_err(Failure::failed)?;
     print_summary(&summary, a.json, Some(&out));
     if !summary.violations.is_empty() {
         return Err(violations_failure(&summary, Some(&out)));
@@ -252,6 +259,18 @@ fn print_summary(summary: &Summary, json: bool, wrote: Option<&Path>) {
             println!("wrote       {}", p.display());
         }
         println!("{summary}");
+    }
+}
+
+/// Fails early, before any planning, when the folder of an output does not exist.
+fn check_parent_dir(p: &Path, option: &str) -> Result<(), Failure> {
+    match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => Err(Failure::failed(format!(
+            "{option} {}: the folder {} does not exist",
+            p.display(),
+            d.display()
+        ))),
+        _ => Ok(()),
     }
 }
 

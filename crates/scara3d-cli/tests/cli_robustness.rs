@@ -448,7 +448,7 @@ fn mutated_jobs_exit_cleanly_and_write_only_finite_numbers() {
 /// A plot that cannot be written is refused before the trajectory replaces a good
 /// file (it used to write the CSV, then fail with exit 1 on the plot).
 #[test]
-#[ignore = "bug: --plot into a missing directory fails only after the CSV replaced the target (planning.rs)"]
+
 fn unwritable_plot_fails_before_the_trajectory_is_written() {
     let d = tmp("plot");
     let out = d.join("out.csv");
@@ -475,7 +475,7 @@ fn unwritable_plot_fails_before_the_trajectory_is_written() {
 
 /// A motion of ~1e300 s: refused, naming the real limit, in a readable line.
 #[test]
-#[ignore = "bug: the sample-count refusal names the limit 18446744073709551615 and prints a 300-digit duration (plan)"]
+
 fn endless_motion_is_refused_with_the_real_limit() {
     let d = tmp("endless");
     let job = d.join("endless.toml");
@@ -496,7 +496,7 @@ fn endless_motion_is_refused_with_the_real_limit() {
 
 /// A missing job file is named once.
 #[test]
-#[ignore = "bug: the job path is printed twice (\"nope.toml: nope.toml: No such file\") (planning.rs)"]
+
 fn missing_job_file_is_named_once() {
     let d = tmp("nojob");
     let job = d.join("nope.toml");

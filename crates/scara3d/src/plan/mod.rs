@@ -24,6 +24,18 @@ pub use trajectory::{Sampler, Samples, Trajectory};
 use crate::io::IoError;
 use crate::kinematics::KinematicsError;
 
+/// A number in a short form for messages: plain up to a million, scientific beyond
+/// (a 1e300-second motion must not print 300 digits).
+fn short(x: f64) -> String {
+    if x.is_finite() && x.abs() < 1e6 {
+        let s = format!("{x:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 /// Failures of planning.
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {
@@ -94,7 +106,9 @@ pub enum PlanError {
     },
     /// The run would produce more samples than allowed.
     #[error(
-        "the plan would produce {samples:.0} samples ({duration:.3} s at {rate} Hz), more than the limit of {limit}; lower the rate or raise the limit (output.max_samples or --max-samples)"
+        "the plan would produce {} samples ({} s at {rate} Hz), more than the limit of {limit}; lower the rate or raise the limit (output.max_samples or --max-samples)",
+        short(*samples),
+        short(*duration)
     )]
     TooManySamples {
         /// Samples the run would produce.

@@ -145,21 +145,18 @@ impl Trajectory {
     }
 
     /// The number of samples at `rate` Hz: times i/rate for i = 0, 1, … up to the
-    /// first at or after the duration (the last one is the rest state at the end).
+    /// first at or after the duration (the last one is the rest state at the end);
+    /// `u64::MAX` when it would not fit.
     pub fn sample_count(&self, rate: f64) -> Result<u64, PlanError> {
         if !(rate.is_finite() && rate > 0.0) {
             return Err(PlanError::InvalidRate { value: rate });
         }
         let steps = (self.duration() * rate * (1.0 - 1e-12)).ceil();
-        if !(steps.is_finite() && steps < 1e15) {
-            return Err(PlanError::TooManySamples {
-                samples: f64::INFINITY,
-                limit: u64::MAX,
-                rate,
-                duration: self.duration(),
-            });
+        // Saturates: a count beyond u64 is refused by any sample limit anyway.
+        if !(steps.is_finite() && steps < u64::MAX as f64) {
+            return Ok(u64::MAX);
         }
-        Ok(steps as u64 + 1)
+        Ok((steps as u64).saturating_add(1))
     }
 
     /// The samples at `rate` Hz, as a stream (constant memory).
