@@ -210,7 +210,13 @@ fn joint_limit_violation_is_reported_and_fitting_cures_it() {
         }))
     {
         for i in 0..3 {
-            assert!(s.joints.qd[i].abs() <= limit.velocity[i].unwrap(), "{} > {} at t = {}", s.joints.qd[i].abs(), limit.velocity[i].unwrap(), s.t);
+            assert!(
+                s.joints.qd[i].abs() <= limit.velocity[i].unwrap(),
+                "{} > {} at t = {}",
+                s.joints.qd[i].abs(),
+                limit.velocity[i].unwrap(),
+                s.t
+            );
             assert!(s.joints.qdd[i].abs() <= limit.acceleration[i].unwrap());
             assert!(s.joints.qddd[i].abs() <= limit.jerk[i].unwrap());
         }
@@ -610,4 +616,26 @@ fn a_bezier_with_a_repeated_first_control_point_plans() {
     opts.rate = 200.0;
     let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
     assert!(out.report.violations.is_empty() && out.report.max_position_error < 1e-9);
+}
+
+/// Found by the robustness tests: x = 0.05 t^1e6 rises 5 cm in the last 1e-5 of the
+/// domain, finer than any arc-length table resolves, and the tool jumped 5 cm
+/// between two samples with "violations none". The chord between consecutive
+/// samples can never exceed the arc length they advance: that catches it.
+#[test]
+fn a_spike_finer_than_the_arc_length_table_is_reported_not_followed() {
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"parametric\"\nx = \"0.05*t^1000000\"\ny = \"0.35 + 0.05*t\"\nz = \"0.1\"\nt = [0.0, 1.0]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n"
+    );
+    match Job::from_toml(&text).unwrap().into_trajectory() {
+        // Refusing the path outright is fine too.
+        Err(_) => {}
+        Ok(_) => {
+            let v = violations_of(&text);
+            assert!(
+                v.iter().any(|v| v.kind == ViolationKind::ChordExceedsArc),
+                "{v:?}"
+            );
+        }
+    }
 }

@@ -73,6 +73,10 @@ pub enum ViolationKind {
     /// limit: the joint jerk is infinite there (a curvature step of the path, or a
     /// profile whose acceleration steps, such as trapezoidal).
     AccelerationJump,
+    /// The tool moves farther between consecutive samples (the chord, m) than the
+    /// arc length advances: the path has a feature finer than its arc-length table
+    /// (a jump or a spike in a formula), so the tool would jump.
+    ChordExceedsArc,
     /// A joint angle changes by more than π between consecutive samples (rad): a
     /// jump no motor can follow. The planner unwraps every angle, so this is a
     /// backstop that should never fire.
@@ -98,6 +102,7 @@ impl ViolationKind {
             ViolationKind::NearYawAxis => "m",
             ViolationKind::NearStretchedOrFolded => "",
             ViolationKind::Jump => "rad",
+            ViolationKind::ChordExceedsArc => "m",
             ViolationKind::VelocityJump => "rad/s",
             ViolationKind::AccelerationJump => "rad/s²",
         }
@@ -147,6 +152,11 @@ impl std::fmt::Display for Violation {
             (ViolationKind::AccelerationJump, Some(j)) => write!(
                 f,
                 "alpha{j} jumps by {:.6} rad/s² at an instant (infinite joint jerk, limit {} rad/s³): a curvature step of the path or an acceleration step of the profile; use a C2 path and a jerk-limited profile (s-curve, modified-trapezoidal)",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::ChordExceedsArc, _) => write!(
+                f,
+                "the tool moves {:.6} m between consecutive samples while the arc length advances {:.3e} m: the path has a feature finer than its arc-length table (a jump or spike in a formula?)",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::Jump, Some(j)) => write!(
@@ -256,6 +266,27 @@ pub struct Report {
     pub violations: Vec<Violation>,
 }
 
+/// What the checks between consecutive samples need of a sample.
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    /// Joint angles, rad.
+    q: Vec3,
+    /// Tool position, m.
+    p: Vec3,
+    /// Arc length, m.
+    s: f64,
+}
+
+impl Edge {
+    fn of(sample: &Sample) -> Edge {
+        Edge {
+            q: sample.joints.q,
+            p: sample.cart.p,
+            s: sample.s,
+        }
+    }
+}
+
 /// Accumulates a [`Report`] sample by sample, in constant memory.
 #[derive(Debug)]
 pub struct Checker {
@@ -265,10 +296,10 @@ pub struct Checker {
     report: Report,
     // The angles and place of the first and of the latest sample seen, for the
     // jump check (also across chunks, in `merge`).
-    first_q: Option<(Vec3, Place)>,
-    last_q: Option<Vec3>,
+    first_q: Option<(Edge, Place)>,
+    last_q: Option<Edge>,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
-    slots: [usize; 23],
+    slots: [usize; 24],
 }
 
 impl Checker {
@@ -304,7 +335,7 @@ impl Checker {
                 max_speed_error: 0.0,
                 violations: Vec::new(),
             },
-            slots: [usize::MAX; 23],
+            slots: [usize::MAX; 24],
             first_q: None,
             last_q: None,
         }
@@ -320,6 +351,8 @@ impl Checker {
     pub fn observe_instant(&mut self, before: &Sample, after: &Sample) {
         let (samples, last_t) = (self.report.samples, self.report.last_t);
         let (first_q, last_q) = (self.first_q, self.last_q);
+        // The two sides are 2δ apart in time: no step check between them and the
+        // neighbouring samples.
         for s in [before, after] {
             // Limits and peaks only: the jump check is for consecutive samples.
             self.last_q = None;
@@ -454,12 +487,13 @@ impl Checker {
                 }
             }
         }
+        let edge = Edge::of(sample);
         if let Some(last) = self.last_q {
-            self.check_jump(&last, &js.q, &Place::of(sample));
+            self.check_step(&last, &edge, &Place::of(sample));
         } else {
-            self.first_q = Some((js.q, Place::of(sample)));
+            self.first_q = Some((edge, Place::of(sample)));
         }
-        self.last_q = Some(js.q);
+        self.last_q = Some(edge);
         if sing.radius < self.thresholds.radius {
             let th = self.thresholds.radius;
             self.record(
@@ -486,11 +520,14 @@ impl Checker {
         }
     }
 
-    /// Reports every joint whose angle moves by more than π from `before` to `after`.
-    fn check_jump(&mut self, before: &Vec3, after: &Vec3, place: &Place) {
+    /// The checks between consecutive samples: no joint angle moves by more than π,
+    /// and the tool moves no farther (the chord) than the arc length advances (a
+    /// feature of the path finer than its arc-length table, such as a spike in a
+    /// formula, would make the tool jump between samples).
+    fn check_step(&mut self, before: &Edge, after: &Edge, place: &Place) {
         let pi = std::f64::consts::PI;
         for i in 0..3 {
-            let step = (after[i] - before[i]).abs();
+            let step = (after.q[i] - before.q[i]).abs();
             if step > pi {
                 let joint = Some(i as u8 + 1);
                 self.record(
@@ -503,6 +540,20 @@ impl Checker {
                     *place,
                 );
             }
+        }
+        let chord = (after.p - before.p).norm();
+        let arc = (after.s - before.s).abs();
+        let allowed = arc * (1.0 + 1e-6) + 1e-9 * (self.arm.l1 + self.arm.l2);
+        if chord > allowed {
+            self.record(
+                23,
+                ViolationKind::ChordExceedsArc,
+                None,
+                arc,
+                chord,
+                chord - arc,
+                *place,
+            );
         }
     }
 
@@ -551,7 +602,7 @@ impl Checker {
             return;
         }
         if let (Some(last), Some((first, place))) = (self.last_q, later.first_q) {
-            self.check_jump(&last, &first, &place);
+            self.check_step(&last, &first, &place);
         }
         if self.first_q.is_none() {
             self.first_q = later.first_q;
@@ -619,6 +670,7 @@ fn excess_of(v: &Violation) -> f64 {
             v.limit - v.worst_value
         }
         ViolationKind::VelocityJump | ViolationKind::AccelerationJump => v.worst_value,
+        ViolationKind::ChordExceedsArc => v.worst_value - v.limit,
         _ => v.worst_value.abs() - v.limit,
     }
 }
@@ -638,6 +690,7 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
         ViolationKind::Jump => 14 + j,
         ViolationKind::VelocityJump => 17 + j,
         ViolationKind::AccelerationJump => 20 + j,
+        ViolationKind::ChordExceedsArc => 23,
     }
 }
 
@@ -812,6 +865,32 @@ mod tests {
         let mut c = Checker::new(&arm, th);
         c.observe(&sample_at(&arm, 0.0, q(3.1), Vec3::zeros()), 0.0);
         c.observe(&sample_at(&arm, 0.1, q(3.2), Vec3::zeros()), 0.0);
+        assert!(c.finish().violations.is_empty());
+    }
+
+    /// The tool may not move farther between two samples than the arc length says.
+    #[test]
+    fn a_chord_longer_than_the_arc_is_reported() {
+        let arm = Arm::default();
+        let th = SingularityThresholds::default();
+        let q = Vec3::new(0.3, -0.4, 0.1);
+        let mut a = sample_at(&arm, 0.0, q, Vec3::zeros());
+        let mut b = sample_at(&arm, 0.1, q + Vec3::new(0.0, 0.0, 0.2), Vec3::zeros());
+        let chord = (b.cart.p - a.cart.p).norm();
+        a.s = 1.0;
+        b.s = 1.0 + 0.5 * chord;
+        let mut c = Checker::new(&arm, th);
+        c.observe(&a, 0.0);
+        c.observe(&b, 0.0);
+        let v = c.finish().violations;
+        assert_eq!(v.len(), 1);
+        assert_eq!(v[0].kind, ViolationKind::ChordExceedsArc);
+        assert!((v[0].worst_value - chord).abs() < 1e-15);
+        // An arc at least as long as the chord is fine.
+        b.s = 1.0 + chord;
+        let mut c = Checker::new(&arm, th);
+        c.observe(&a, 0.0);
+        c.observe(&b, 0.0);
         assert!(c.finish().violations.is_empty());
     }
 
