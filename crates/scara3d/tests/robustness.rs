@@ -104,10 +104,10 @@ fn exercise(text: &str) -> Stage {
         None,
         &mut |chunk, _| {
             for s in chunk {
-                if bad.is_none() {
-                    if let Some((i, v)) = s.row().iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                        bad = Some(format!("column {} = {v} at t = {}", plan::COLUMNS[i], s.t));
-                    }
+                if bad.is_none()
+                    && let Some((i, v)) = s.row().iter().enumerate().find(|(_, v)| !v.is_finite())
+                {
+                    bad = Some(format!("column {} = {v} at t = {}", plan::COLUMNS[i], s.t));
                 }
                 // Chord <= arc: the tool cannot move farther between two samples than
                 // the path length travelled (else the plan hides a jump).
@@ -510,9 +510,7 @@ fn mutate(doc: &toml::Table, at: &[Seg], kind: u8, val: usize) -> Option<(toml::
         }
         // A number scaled by a large or small factor (stays finite).
         _ => {
-            let Some(x) = cur.as_float_lossy() else {
-                return None;
-            };
+            let x = cur.as_float_lossy()?;
             let f = [1e3, 1e-3, -1.0, 1e6, 1e-6, 1.0 + 1e-12][val % 6];
             *get_mut(&mut d, at) = toml::Value::Float(x * f);
             Expect::Anything
@@ -573,13 +571,13 @@ fn check_expectation(text: &str, exp: &Expect, stage: &Stage) {
             );
         }
         Expect::MissingNames(key) => {
-            if let Some(e) = stage.error() {
-                if e.contains("missing") {
-                    assert!(
-                        e.contains(key.as_str()),
-                        "`{key}` deleted, but the error names another key: {e}\njob:\n{text}"
-                    );
-                }
+            if let Some(e) = stage.error()
+                && e.contains("missing")
+            {
+                assert!(
+                    e.contains(key.as_str()),
+                    "`{key}` deleted, but the error names another key: {e}\njob:\n{text}"
+                );
             }
         }
     }
@@ -1103,5 +1101,64 @@ fn fuzz_formula_min_max_tie_of_signed_zeros() {
         let (v, j) = (f.value(t), f.eval(t));
         assert!(v == j.v, "t = {t}: value {v}, eval {}", j.v);
         assert_eq!(f.check(t).unwrap().v, j.v);
+    }
+}
+
+/// A rate so low that 1/rate overflows: the second sample was at t = inf.
+#[test]
+#[ignore = "bug: output.rate = 5e-324 yields a sample at t = inf (plan)"]
+fn denormal_rate_never_yields_an_infinite_time() {
+    let line = examples()
+        .iter()
+        .find(|(n, _)| n.starts_with("01-"))
+        .map(|(_, t)| t.clone())
+        .unwrap();
+    for rate in ["5e-324", "1e-310", "1e-300"] {
+        let text = line.replace("rate = 1000", &format!("rate = {rate}"));
+        let (traj, options) = JobSpec::from_toml(&text)
+            .unwrap()
+            .build()
+            .unwrap()
+            .into_trajectory()
+            .unwrap();
+        let r = plan::run(
+            &traj,
+            &options,
+            None,
+            &mut |chunk, _| {
+                assert!(chunk.iter().all(|s| s.row().iter().all(|v| v.is_finite())));
+                Ok(())
+            },
+            &mut |_, _| {},
+        );
+        if let Err(e) = r {
+            assert!(e.to_string().contains("rate"), "{e}");
+        }
+    }
+}
+
+/// A helix start angle of 1e16 rad (or i64::MAX) lost all precision: the tool
+/// jumped 13 cm between two samples of a smooth helix, with "violations none".
+#[test]
+#[ignore = "bug: a huge helix start_angle makes the planned tool jump (path/helix.rs)"]
+fn huge_helix_start_angle_plans_a_smooth_motion() {
+    let helix = examples()
+        .iter()
+        .find(|(n, _)| n.starts_with("03-"))
+        .map(|(_, t)| t.clone())
+        .unwrap();
+    for angle in [
+        "1e16",
+        "9223372036854775807",
+        "-9007199254740992",
+        "6.2831853071795864e12",
+    ] {
+        let text = helix.replace("start_angle = 0.0", &format!("start_angle = {angle}"));
+        match exercise_timed(text) {
+            Stage::Planned(n) => assert!(n > 1),
+            // Reaching a joint limit at another start angle is a clean outcome.
+            Stage::Run(e) | Stage::Trajectory(e) => assert!(!e.is_empty()),
+            other => panic!("start_angle = {angle}: {other:?}"),
+        }
     }
 }
