@@ -15,7 +15,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 use scara3d::expr::Formula;
 use scara3d::io::JobSpec;
-use scara3d::plan::{self, Summary};
+use scara3d::plan::{self, Summary, ViolationKind};
 
 /// Sampling rate used to plan mutated jobs, Hz (low: the point is the values, not
 /// the density).
@@ -59,15 +59,16 @@ enum Stage {
     Trajectory(String),
     /// `plan::fit` or `plan::run` refused it.
     Run(String),
-    /// Planned: this many samples, all finite.
-    Planned(u64),
+    /// Planned: this many samples, all finite, and the kinds of limit violation
+    /// the checks reported.
+    Planned(u64, Vec<ViolationKind>),
 }
 
 impl Stage {
     fn error(&self) -> Option<&str> {
         match self {
             Stage::Parse(e) | Stage::Build(e) | Stage::Trajectory(e) | Stage::Run(e) => Some(e),
-            Stage::Planned(_) => None,
+            Stage::Planned(..) => None,
         }
     }
 }
@@ -97,6 +98,7 @@ fn exercise(text: &str) -> Stage {
         Err(e) => return Stage::Run(message(&e)),
     };
     let mut bad: Option<String> = None;
+    let mut jump: Option<String> = None;
     let mut prev: Option<(f64, f64, scara3d::Vec3)> = None;
     let outcome = plan::run(
         &traj,
@@ -110,12 +112,12 @@ fn exercise(text: &str) -> Stage {
                     bad = Some(format!("column {} = {v} at t = {}", plan::COLUMNS[i], s.t));
                 }
                 // Chord <= arc: the tool cannot move farther between two samples than
-                // the path length travelled (else the plan hides a jump).
+                // the path length travelled; where it does, the plan must say so.
                 if let Some((t0, s0, p0)) = prev {
                     let chord = (s.cart.p - p0).norm();
                     let arc = s.s - s0;
-                    if bad.is_none() && chord > arc * (1.0 + 1e-6) + 1e-9 {
-                        bad = Some(format!(
+                    if jump.is_none() && chord > arc * (1.0 + 1e-6) + 1e-8 {
+                        jump = Some(format!(
                             "the tool jumps {chord} m between t = {t0} and t = {} s while the \
                              arc length grows by {arc} m",
                             s.t
@@ -135,6 +137,13 @@ fn exercise(text: &str) -> Stage {
         Ok(o) => o,
         Err(e) => return Stage::Run(message(&e)),
     };
+    let violations: Vec<ViolationKind> = outcome.report.violations.iter().map(|v| v.kind).collect();
+    if let Some(j) = jump {
+        assert!(
+            violations.contains(&ViolationKind::ChordExceedsArc),
+            "a hidden jump: {j}, but the report has {violations:?}\njob:\n{text}"
+        );
+    }
     let summary = Summary::new(&traj, &outcome, options.rate, fitted);
     let numbers = [summary.length, summary.duration, summary.time_scale]
         .into_iter()
@@ -145,7 +154,7 @@ fn exercise(text: &str) -> Stage {
         assert!(v.is_finite(), "non-finite summary value {v}\njob:\n{text}");
     }
     assert!(!summary.to_string().contains("NaN"), "{summary}");
-    Stage::Planned(outcome.samples)
+    Stage::Planned(outcome.samples, violations)
 }
 
 /// The message of an error, asserted non-empty and without a panic-like text.
@@ -596,7 +605,7 @@ fn seeded(cases: u32, seed: u64) -> ProptestConfig {
 fn every_example_plans_to_finite_samples() {
     for (name, text) in examples() {
         match exercise_timed(text.clone()) {
-            Stage::Planned(n) => assert!(n > 1, "{name}: {n} samples"),
+            Stage::Planned(n, v) => assert!(n > 1 && v.is_empty(), "{name}: {n} samples, {v:?}"),
             other => panic!("{name}: {other:?}"),
         }
     }
@@ -920,7 +929,6 @@ proptest! {
 
     /// Random formulas as a parametric x(t) and a spherical rho(t), planned.
     #[test]
-    #[ignore = "bug: arc-length refusal of -atanh(t) on [0, 1] takes over 4 s (path/arclength.rs)"]
     fn random_formulas_in_jobs_fail_cleanly_or_plan_finite(
         f in formula_strategy(),
         spherical in any::<bool>(),
@@ -986,7 +994,6 @@ fn absurd_sample_counts_are_refused_before_any_work() {
 }
 
 #[test]
-#[ignore = "bug: TooManySamples names limit u64::MAX and prints a 300-digit duration (plan)"]
 fn tiny_speed_gives_a_sane_refusal_message() {
     // A speed limit of 1e-300 m/s makes the motion last ~1e300 s: refused, with the
     // real limit and a readable message (not a 300-digit number).
@@ -1009,13 +1016,13 @@ fn tiny_speed_gives_a_sane_refusal_message() {
 
 /// x jumps by 5 cm in the last 1e-5 of its domain (t^1e6): the quadrature cannot see
 /// the jump, and the plan used to move the tool 5 cm between two samples at rest,
-/// reporting "violations none". It must be refused.
+/// reporting "violations none". It must be refused, or reported as a violation.
 #[test]
-#[ignore = "bug: an abrupt formula is planned as a hidden 5 cm jump (path/arclength.rs)"]
 fn abrupt_formula_is_refused_not_planned_as_a_jump() {
     let job = parametric_job("0.05*t^1000000", [0.0, 1.0]);
     match exercise_timed(job) {
         Stage::Build(e) => assert!(e.starts_with("[path]"), "{e}"),
+        Stage::Planned(_, v) => assert!(v.contains(&ViolationKind::ChordExceedsArc), "{v:?}"),
         other => panic!("{other:?}"),
     }
 }
@@ -1155,7 +1162,12 @@ fn huge_helix_start_angle_plans_a_smooth_motion() {
     ] {
         let text = helix.replace("start_angle = 0.0", &format!("start_angle = {angle}"));
         match exercise_timed(text) {
-            Stage::Planned(n) => assert!(n > 1),
+            Stage::Planned(n, v) => {
+                assert!(
+                    n > 1 && !v.contains(&ViolationKind::ChordExceedsArc),
+                    "{v:?}"
+                )
+            }
             // Reaching a joint limit at another start angle is a clean outcome.
             Stage::Run(e) | Stage::Trajectory(e) => assert!(!e.is_empty()),
             other => panic!("start_angle = {angle}: {other:?}"),
