@@ -72,9 +72,9 @@ fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
         .into_trajectory()
         .map_err(|e| Failure::failed(format!("{}: {e}", a.job.display())))?;
     if let Some(rate) = a.rate {
-        if !(rate.is_finite() && rate > 0.0 && rate <= 1e7) {
+        if !(rate >= plan::MIN_RATE && rate <= plan::MAX_RATE) {
             return Err(Failure::usage(format!(
-                "--rate {rate} is invalid: it must be a finite number of Hz in (0, 1e7]"
+                "--rate {rate:e} is invalid: it must be a number of Hz in [1e-6, 1e7]"
             )));
         }
         options.rate = rate;

@@ -46,3 +46,16 @@ pub struct JointState {
 pub fn is_finite3(v: &Vec3) -> bool {
     v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
 }
+
+/// A number in a short form for messages: plain when moderate, scientific when very
+/// large or small (a 1e300-second motion or a 5e-324 Hz rate must not print
+/// hundreds of digits).
+pub(crate) fn short(x: f64) -> String {
+    if x == 0.0 || (x.is_finite() && x.abs() >= 1e-4 && x.abs() < 1e6) {
+        let s = format!("{x:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{x:.3e}")
+    }
+}

@@ -1113,7 +1113,6 @@ fn fuzz_formula_min_max_tie_of_signed_zeros() {
 
 /// A rate so low that 1/rate overflows: the second sample was at t = inf.
 #[test]
-#[ignore = "bug: output.rate = 5e-324 yields a sample at t = inf (plan)"]
 fn denormal_rate_never_yields_an_infinite_time() {
     let line = examples()
         .iter()
@@ -1122,12 +1121,16 @@ fn denormal_rate_never_yields_an_infinite_time() {
         .unwrap();
     for rate in ["5e-324", "1e-310", "1e-300"] {
         let text = line.replace("rate = 1000", &format!("rate = {rate}"));
-        let (traj, options) = JobSpec::from_toml(&text)
-            .unwrap()
-            .build()
-            .unwrap()
-            .into_trajectory()
-            .unwrap();
+        // Refused when the job is loaded (naming the rate), or planned finitely.
+        let job = match JobSpec::from_toml(&text).unwrap().build() {
+            Err(e) => {
+                let e = e.to_string();
+                assert!(e.contains("output.rate") && e.len() < 200, "{e}");
+                continue;
+            }
+            Ok(job) => job,
+        };
+        let (traj, options) = job.into_trajectory().unwrap();
         let r = plan::run(
             &traj,
             &options,

@@ -154,11 +154,11 @@ impl JobSpec {
             ..RunOptions::default()
         };
         if let Some(rate) = self.output.rate {
-            if !(rate.is_finite() && rate > 0.0 && rate <= 1e7) {
+            if !(rate >= crate::plan::MIN_RATE && rate <= crate::plan::MAX_RATE) {
                 return Err(JobError::Field {
                     field: "output.rate",
-                    value: rate.to_string(),
-                    valid: "a finite number of Hz in (0, 1e7]",
+                    value: crate::math::short(rate),
+                    valid: "a number of Hz in [1e-6, 1e7]",
                 });
             }
             options.rate = rate;

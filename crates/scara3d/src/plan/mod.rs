@@ -15,7 +15,8 @@ pub use check::{
     Checker, Place, Report, SingularityMargin, SingularityThresholds, Violation, ViolationKind,
 };
 pub use run::{
-    DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, Outcome, RunOptions, fit, guard_count, run,
+    DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome, RunOptions, fit,
+    guard_count, run,
 };
 pub use sample::{COLUMNS, Sample};
 pub use summary::{JointSummary, Summary};
@@ -23,18 +24,7 @@ pub use trajectory::{Sampler, Samples, Trajectory};
 
 use crate::io::IoError;
 use crate::kinematics::KinematicsError;
-
-/// A number in a short form for messages: plain up to a million, scientific beyond
-/// (a 1e300-second motion must not print 300 digits).
-fn short(x: f64) -> String {
-    if x.is_finite() && x.abs() < 1e6 {
-        let s = format!("{x:.3}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        format!("{x:.3e}")
-    }
-}
+use crate::math::short;
 
 /// Failures of planning.
 #[derive(Debug, thiserror::Error)]
@@ -89,7 +79,7 @@ pub enum PlanError {
         value: f64,
     },
     /// A sampling rate that is not a finite positive number.
-    #[error("output.rate = {value} Hz is invalid: it must be a finite number > 0")]
+    #[error("output.rate = {} Hz is invalid: it must be a number of Hz in [1e-6, 1e7]", short(*value))]
     InvalidRate {
         /// The value, Hz.
         value: f64,

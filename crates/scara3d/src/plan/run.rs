@@ -7,6 +7,13 @@ use crate::io::IoError;
 /// Default sampling rate, Hz.
 pub const DEFAULT_RATE: f64 = 1000.0;
 
+/// Lowest sampling rate accepted, Hz (one sample per 11.6 days); below it the time
+/// of the second sample, 1/rate, can overflow to infinity.
+pub const MIN_RATE: f64 = 1e-6;
+
+/// Highest sampling rate accepted, Hz.
+pub const MAX_RATE: f64 = 1e7;
+
 /// Default largest number of samples one run may produce (about 5.5 hours at 1 kHz);
 /// more must be asked for explicitly with [`RunOptions::max_samples`].
 pub const DEFAULT_MAX_SAMPLES: u64 = 20_000_000;
@@ -54,9 +61,10 @@ impl Default for RunOptions {
 }
 
 impl RunOptions {
-    /// Checks the options: rate finite and positive, thresholds non-negative.
+    /// Checks the options: rate in [[`MIN_RATE`], [`MAX_RATE`]] Hz, thresholds
+    /// non-negative.
     pub fn validate(&self) -> Result<(), PlanError> {
-        if !(self.rate.is_finite() && self.rate > 0.0) {
+        if !(self.rate >= MIN_RATE && self.rate <= MAX_RATE) {
             return Err(PlanError::InvalidRate { value: self.rate });
         }
         for (field, v) in [
