@@ -560,11 +560,8 @@ fn check_expectation(text: &str, exp: &Expect, stage: &Stage) {
             let e = stage
                 .error()
                 .unwrap_or_else(|| panic!("expected an error naming {key}, got {stage:?}\n{text}"));
-            // TODO-FREE NOTE: `_deg` keys are reported under their radian twin until
-            // kinematics/spec.rs names them as written (see deg_limits_are_named_as_written).
-            let twin = key.trim_end_matches("_deg");
             assert!(
-                e.contains(key.as_str()) || e.contains(twin),
+                e.contains(key.as_str()),
                 "error does not name `{key}`: {e}\njob:\n{text}"
             );
         }
@@ -1029,7 +1026,6 @@ fn abrupt_formula_is_refused_not_planned_as_a_jump() {
 
 /// rho = t^1e6 moves the tool 1 m at the very end: it is not "zero length".
 #[test]
-#[ignore = "bug: an abrupt spherical radius is reported as a zero-length path (path/arclength.rs)"]
 fn abrupt_spherical_radius_is_not_called_zero_length() {
     match exercise_timed(spherical_job("t^1000000")) {
         Stage::Build(e) => assert!(!e.contains("zero length"), "{e}"),
@@ -1040,7 +1036,6 @@ fn abrupt_spherical_radius_is_not_called_zero_length() {
 /// Inputs whose arc length cannot be tabulated are refused within the deadline
 /// (they used to take 5 to 12 s each). The first is a fuzzer find (timeout).
 #[test]
-#[ignore = "bug: arc-length refusals take 5-12 s (path/arclength.rs MAX_TABLE_INTERVALS)"]
 fn untabulatable_paths_are_refused_quickly() {
     let fuzz_timeout = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\n\
         x = \"0.10*sin(2*t)\"\ny = \"0.35 + 0.05*cos(3*t)\"\nz = \"0.10 + 0.05*sin(t)\"\n\
@@ -1068,7 +1063,6 @@ fn untabulatable_paths_are_refused_quickly() {
 
 /// A limit given in degrees is reported under the key the user wrote, in degrees.
 #[test]
-#[ignore = "bug: theta1_deg errors name arm.limits.theta1 with radian values (kinematics/spec.rs)"]
 fn deg_limits_are_named_as_written() {
     let helix = examples()
         .iter()
@@ -1150,7 +1144,6 @@ fn denormal_rate_never_yields_an_infinite_time() {
 /// A helix start angle of 1e16 rad (or i64::MAX) lost all precision: the tool
 /// jumped 13 cm between two samples of a smooth helix, with "violations none".
 #[test]
-#[ignore = "bug: a huge helix start_angle makes the planned tool jump (path/helix.rs)"]
 fn huge_helix_start_angle_plans_a_smooth_motion() {
     let helix = examples()
         .iter()

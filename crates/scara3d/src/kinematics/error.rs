@@ -156,16 +156,17 @@ pub enum KinematicsError {
     },
     /// A position-limit range with min > max (or a non-finite bound).
     #[error(
-        "arm.{field} = [{min}, {max}] rad is invalid: need finite min <= max",
+        "arm.{field} = [{min}, {max}] {unit} is invalid: need finite min <= max",
         min = Num(*min),
-        max = Num(*max)
+        max = Num(*max),
+        unit = if field.ends_with("_deg") { "deg" } else { "rad" }
     )]
     InvalidRange {
-        /// The field, e.g. `limits.theta2`.
+        /// The field, e.g. `limits.theta2` (rad) or `limits.theta2_deg` (degrees).
         field: &'static str,
-        /// Lower bound, rad.
+        /// Lower bound, rad (degrees for a `_deg` field).
         min: f64,
-        /// Upper bound, rad.
+        /// Upper bound, rad (degrees for a `_deg` field).
         max: f64,
     },
     /// A [`super::SingularityGuard`] threshold that is negative or not finite.

@@ -106,6 +106,25 @@ pub struct LimitsSpec {
     pub jerk_deg: Option<[f64; 3]>,
 }
 
+/// The `_deg` rate keys per rate (omega, alpha, jerk) and joint, for messages.
+const DEG_RATE_FIELDS: [[&str; 3]; 3] = [
+    [
+        "limits.omega_deg[0]",
+        "limits.omega_deg[1]",
+        "limits.omega_deg[2]",
+    ],
+    [
+        "limits.alpha_deg[0]",
+        "limits.alpha_deg[1]",
+        "limits.alpha_deg[2]",
+    ],
+    [
+        "limits.jerk_deg[0]",
+        "limits.jerk_deg[1]",
+        "limits.jerk_deg[2]",
+    ],
+];
+
 fn pick<const N: usize>(
     key: &'static str,
     rad: Option<[f64; N]>,
@@ -122,6 +141,37 @@ fn pick<const N: usize>(
 impl LimitsSpec {
     /// The limits in SI units (degrees converted to radians), validated.
     pub fn build(&self) -> Result<JointLimits, KinematicsError> {
+        // Values given in degrees are checked as written, so that a message names the
+        // key the user wrote and shows the degrees, not their conversion to radians.
+        for (field, deg) in [
+            ("limits.theta1_deg", self.theta1_deg),
+            ("limits.theta2_deg", self.theta2_deg),
+            ("limits.theta3_deg", self.theta3_deg),
+        ] {
+            if let Some([lo, hi]) = deg
+                && !(lo.is_finite() && hi.is_finite() && lo <= hi)
+            {
+                return Err(KinematicsError::InvalidRange {
+                    field,
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
+        for (k, deg) in [self.omega_deg, self.alpha_deg, self.jerk_deg]
+            .into_iter()
+            .enumerate()
+        {
+            for (i, v) in deg.into_iter().flatten().enumerate() {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(KinematicsError::InvalidArm {
+                        field: DEG_RATE_FIELDS[k][i],
+                        value: v,
+                        reason: "need a finite limit > 0 (deg/s, deg/s^2 or deg/s^3)",
+                    });
+                }
+            }
+        }
         let pos = [
             pick("theta1", self.theta1, self.theta1_deg)?,
             pick("theta2", self.theta2, self.theta2_deg)?,

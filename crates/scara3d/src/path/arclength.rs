@@ -29,9 +29,11 @@ const INITIAL_SPLIT: usize = 8;
 /// Bisection depth limit below the initial split (2⁻⁵⁰ of a piece).
 const MAX_DEPTH: u32 = 50;
 
-/// Most table intervals (about 20 MB of table); a curve that needs more (a formula
-/// oscillating millions of times) is refused with [`PathError::NoConvergence`].
-pub const MAX_TABLE_INTERVALS: usize = 1_000_000;
+/// Most table intervals (about 2 MB of table); a curve that needs more (a formula
+/// oscillating tens of thousands of times, or a pole) is refused with
+/// [`PathError::NoConvergence`]. It also bounds the time a refusal takes (under a
+/// second in a release build; 1e6 intervals took 5 to 12 s).
+pub const MAX_TABLE_INTERVALS: usize = 1 << 17;
 
 /// A curve with its arc-length table: length, s(u) and the inverse u(s).
 ///
@@ -199,6 +201,18 @@ impl Path {
             }
         }
         if !(l0 >= ZERO_LENGTH) {
+            // Not zero length when the ends are apart: the quadrature missed an abrupt
+            // change between its nodes (t^1e6 moves only in the last 1e-5 of [0, 1]).
+            let chord = (c.position(u1) - c.position(u0)).norm();
+            if chord > ZERO_LENGTH {
+                return Err(PathError::NoConvergence {
+                    kind: kind.into(),
+                    tolerance,
+                    detail: format!(
+                        "its ends are {chord:e} m apart but its speed integrates to {l0:e} m: it changes too abruptly between u = {u0} and u = {u1} (a jump in a formula?)"
+                    ),
+                });
+            }
             return Err(PathError::ZeroLength {
                 kind: kind.into(),
                 length: l0,

@@ -96,7 +96,9 @@ impl Helix {
             radius,
             pitch,
             turns,
-            start_angle,
+            // Reduced to [0, 2π): sin/cos of a huge angle (1e16 rad) have lost every
+            // digit of the small increments u, so the helix would jump.
+            start_angle: start_angle.rem_euclid(TAU),
             e1,
             e2,
             e3,
