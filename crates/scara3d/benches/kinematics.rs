@@ -1,5 +1,6 @@
 //! Benchmarks of the kinematics hot paths (issue 6): closed-form IK of one point on
-//! one branch, FK + J + J⁻¹ of one configuration, J̇, and `inverse_state`
+//! one branch, FK + J + J⁻¹ of one configuration (three calls, `fk_j_jinv`, or the
+//! combined `Arm::pose_jacobian`), J̇, and `inverse_state`
 //! (IK + q̇ + q̈ + q⃛). Every input set is a fixed ring of 256 reachable states
 //! (a fixed-seed LCG), cycled so the branch predictor cannot learn a single input.
 //!
@@ -55,7 +56,13 @@ fn states(arm: &Arm) -> (Vec<JointState>, Vec<CartesianState>) {
     let mut js = Vec::with_capacity(N);
     let mut cs = Vec::with_capacity(N);
     for q in qs {
-        let mut v = || Vec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        let mut v = || {
+            Vec3::new(
+                rng.range(-2.0, 2.0),
+                rng.range(-2.0, 2.0),
+                rng.range(-2.0, 2.0),
+            )
+        };
         let s = JointState {
             q,
             qd: v(),
@@ -114,6 +121,13 @@ fn kinematics(c: &mut Criterion) {
             let j = arm.jacobian(q);
             let ji = arm.jacobian_inverse(q);
             black_box((p, j, ji))
+        });
+    });
+    let mut i = 0usize;
+    g.bench_function("pose_jacobian", |b| {
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(arm.pose_jacobian(black_box(&qs[i]), &guard))
         });
     });
     let mut i = 0usize;

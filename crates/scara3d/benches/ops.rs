@@ -78,7 +78,10 @@ fn states(arm: &Arm) -> (Vec<JointState>, Vec<CartesianState>) {
 #[inline(never)]
 fn op_ik(arm: &Arm, points: &[Vec3], n: usize) {
     for i in 0..n {
-        black_box(arm.inverse(black_box(&points[i % RING]), Branch::default()).ok());
+        black_box(
+            arm.inverse(black_box(&points[i % RING]), Branch::default())
+                .ok(),
+        );
     }
 }
 
@@ -86,7 +89,19 @@ fn op_ik(arm: &Arm, points: &[Vec3], n: usize) {
 fn op_fk_j_jinv(arm: &Arm, js: &[JointState], n: usize) {
     for i in 0..n {
         let q = black_box(&js[i % RING].q);
-        black_box((arm.forward(q), arm.jacobian(q), arm.jacobian_inverse(q).ok()));
+        black_box((
+            arm.forward(q),
+            arm.jacobian(q),
+            arm.jacobian_inverse(q).ok(),
+        ));
+    }
+}
+
+#[inline(never)]
+fn op_pose_jacobian(arm: &Arm, js: &[JointState], n: usize) {
+    let guard = SingularityGuard::default();
+    for i in 0..n {
+        black_box(arm.pose_jacobian(black_box(&js[i % RING].q), &guard).ok());
     }
 }
 
@@ -219,7 +234,16 @@ fn main() {
     let ops: Vec<Op> = vec![
         ("ik_one_branch", n, Box::new(|k| op_ik(&arm, &points, k))),
         ("fk_j_jinv", n, Box::new(|k| op_fk_j_jinv(&arm, &js, k))),
-        ("jacobian_dot", n, Box::new(|k| op_jacobian_dot(&arm, &js, k))),
+        (
+            "pose_jacobian",
+            n,
+            Box::new(|k| op_pose_jacobian(&arm, &js, k)),
+        ),
+        (
+            "jacobian_dot",
+            n,
+            Box::new(|k| op_jacobian_dot(&arm, &js, k)),
+        ),
         (
             "inverse_state",
             n,
@@ -266,7 +290,10 @@ fn main() {
             Box::new(|k| op_planning(&spline_trap, k)),
         ),
     ];
-    println!("{:<40} {:>12} {:>12}  calls/round", "op", "min ns", "median ns");
+    println!(
+        "{:<40} {:>12} {:>12}  calls/round",
+        "op", "min ns", "median ns"
+    );
     for (name, calls, mut f) in ops {
         if filter.as_deref().is_some_and(|p| !name.contains(p)) {
             continue;

@@ -5,7 +5,7 @@ use super::arm::{Arm, Branch, Elbow, Reach, SingularityGuard, Trig};
 use super::error::{KinematicsError, Side};
 use super::jacobian::{jdot_from, jinv_from, third_order_term};
 use crate::math::{CartesianState, JointState, Joints, Vec3};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 /// How far (m) a wrist point may lie outside the reachable annulus and still be solved
 /// (as the nearest boundary pose): it absorbs rounding in FK(IK(p)) round trips.
@@ -75,21 +75,152 @@ impl<'a> IntoIterator for &'a IkSolutions {
     }
 }
 
-/// Wraps an angle in (−3π, 3π] into (−π, π].
+/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 (checked in the
+/// tests) at about half its cost: the fdlibm arctangent (Sun Microsystems, 1993;
+/// freely distributable) with its coefficients, reduced to t = min(|x|, |y|) /
+/// max(|x|, |y|) ≤ 1 so only three of fdlibm's ranges occur, with the range's
+/// reduction (2t − 1)/(2 + t) or (t − 1)/(t + 1) folded into the one division (its
+/// numerator is then exact by Sterbenz's lemma). Zero, infinite or NaN input goes to
+/// `f64::atan2`.
 #[inline]
-fn wrap_pi(a: f64) -> f64 {
-    if a > PI {
-        a - TAU
-    } else if a <= -PI {
-        a + TAU
+#[allow(
+    clippy::excessive_precision,
+    reason = "fdlibm's published digits, kept for traceability"
+)]
+fn atan2(y: f64, x: f64) -> f64 {
+    const AT: [f64; 11] = [
+        3.333_333_333_333_293_180_27e-1,
+        -1.999_999_999_987_648_324_76e-1,
+        1.428_571_427_250_346_637_11e-1,
+        -1.111_111_040_546_235_578_80e-1,
+        9.090_887_133_436_506_561_96e-2,
+        -7.691_876_205_044_829_994_95e-2,
+        6.661_073_137_387_531_206_69e-2,
+        -5.833_570_133_790_573_486_45e-2,
+        4.976_877_994_615_932_360_17e-2,
+        -3.653_157_274_421_691_552_70e-2,
+        1.628_582_011_536_578_236_23e-2,
+    ];
+    // atan(1/2) and atan(1), high and low parts.
+    const HI: [f64; 2] = [4.636_476_090_008_060_935_15e-1, FRAC_PI_4];
+    const LO: [f64; 2] = [
+        2.269_877_745_296_168_709_24e-17,
+        3.061_616_997_868_383_017_93e-17,
+    ];
+    const PIO2_LO: f64 = 6.123_233_995_736_766_035_87e-17;
+    const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
+    if !(num > 0.0 && den < f64::INFINITY) {
+        return y.atan2(x);
+    }
+    // t = num/den ∈ (0, 1]: t < 7/16 direct; t < 11/16 about 1/2; else about 1.
+    let (xr, hi, lo) = if 16.0 * num < 7.0 * den {
+        (num / den, 0.0, 0.0)
+    } else if 16.0 * num < 11.0 * den {
+        ((2.0 * num - den) / (2.0 * den + num), HI[0], LO[0])
     } else {
-        a
+        ((num - den) / (num + den), HI[1], LO[1])
+    };
+    let z = xr * xr;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let mut r = hi - ((xr * (s1 + s2) - lo) - xr);
+    if swap {
+        r = FRAC_PI_2 + (PIO2_LO - r);
+    }
+    if x.is_sign_negative() {
+        r = PI + (PI_LO - r);
+    }
+    if y.is_sign_negative() { -r } else { r }
+}
+
+/// x·0 + y·0 + z·0: ±0 when every component is finite, NaN otherwise.
+#[inline]
+fn zeroed(v: &Vec3) -> f64 {
+    v.x * 0.0 + v.y * 0.0 + v.z * 0.0
+}
+
+/// The error for the first non-finite input of [`Arm::inverse_state`], in the order
+/// point, velocity, acceleration, jerk, `theta3_near` (the slow path).
+#[cold]
+#[inline(never)]
+fn non_finite_input(cart: &CartesianState, theta3_near: f64) -> KinematicsError {
+    if let Err(e) = check_point(&cart.p) {
+        return e;
+    }
+    for (names, v) in [
+        (["velocity.x", "velocity.y", "velocity.z"], &cart.v),
+        (
+            ["acceleration.x", "acceleration.y", "acceleration.z"],
+            &cart.a,
+        ),
+        (["jerk.x", "jerk.y", "jerk.z"], &cart.j),
+    ] {
+        for i in 0..3 {
+            if !v[i].is_finite() {
+                return KinematicsError::NonFinite {
+                    field: names[i],
+                    value: v[i],
+                };
+            }
+        }
+    }
+    KinematicsError::NonFinite {
+        field: "theta3_near",
+        value: theta3_near,
     }
 }
 
-/// The raw IK result, with the heading's sine and cosine.
+/// The error for the first non-finite joint rate (the slow path).
+#[cold]
+#[inline(never)]
+fn non_finite_rates(qd: &Vec3, qdd: &Vec3, qddd: &Vec3) -> KinematicsError {
+    for (field, v) in [
+        ("joint velocity", qd),
+        ("joint acceleration", qdd),
+        ("joint jerk", qddd),
+    ] {
+        for i in 0..3 {
+            if !v[i].is_finite() {
+                return KinematicsError::NonFinite { field, value: v[i] };
+            }
+        }
+    }
+    KinematicsError::NonFinite {
+        field: "joint jerk",
+        value: f64::NAN,
+    }
+}
+
+/// atan2's −π (the cut approached from below) as π, so angles lie in (−π, π].
+#[inline]
+fn not_minus_pi(a: f64) -> f64 {
+    if a <= -PI { PI } else { a }
+}
+
+/// √(a² + b²): the plain formula where its squares neither overflow nor lose
+/// precision to underflow (|a|, |b| within about 1e±150), else `hypot`.
+#[inline]
+fn norm2(a: f64, b: f64) -> f64 {
+    let q = a * a + b * b;
+    if q > 1e-290 && q < 1e290 {
+        q.sqrt()
+    } else {
+        a.hypot(b)
+    }
+}
+
+/// The raw IK result, with the sines and cosines of the three angles (from the
+/// geometry, not from the angles: they feed the derivative maps).
 struct RawIk {
     q: Joints,
+    s1: f64,
+    c1: f64,
+    s2: f64,
+    c2: f64,
     s3: f64,
     c3: f64,
     /// Signed radius of the tool from the yaw axis, ±ρ (exactly 0 on the axis), m.
@@ -113,17 +244,13 @@ impl Arm {
         let dx = p.x - self.base.x;
         let dy = p.y - self.base.y;
         let dz = p.z - self.base.z - self.tool.d_z;
-        let rho = dx.hypot(dy);
+        let rho = norm2(dx, dy);
         let (theta3, s3, c3, r) = if rho > 0.0 {
-            let t = dx.atan2(dy);
+            let t = atan2(dx, dy);
+            let (s, c) = (dx / rho, dy / rho);
             match branch.reach {
-                Reach::Front => (t, dx / rho, dy / rho, rho),
-                Reach::Back => (
-                    if t <= 0.0 { t + PI } else { t - PI },
-                    -dx / rho,
-                    -dy / rho,
-                    -rho,
-                ),
+                Reach::Front => (t, s, c, rho),
+                Reach::Back => (if t <= 0.0 { t + PI } else { t - PI }, -s, -c, -rho),
             }
         } else {
             let (s, c) = on_axis.sin_cos();
@@ -131,7 +258,7 @@ impl Arm {
         };
         let w = r - self.tool.d_r;
         // Planar two-link problem in the arm plane: L1 (C1, S1) + L2 (C2, S2) = (w, dz).
-        let dist = w.hypot(dz);
+        let dist = norm2(w, dz);
         let outer = l1 + l2;
         let inner = (l1 - l2).abs();
         if !(dist <= outer + REACH_TOLERANCE && dist >= inner - REACH_TOLERANCE) {
@@ -161,11 +288,27 @@ impl Arm {
             Elbow::Down => s_abs,
             Elbow::Up => -s_abs,
         };
-        let rel = s.atan2(c);
-        let theta1 = wrap_pi(dz.atan2(w) - (l2 * s).atan2(l1 + l2 * c));
-        let theta2 = wrap_pi(theta1 + rel);
+        // θ1 = atan2(dz, w) − atan2(L2 s, L1 + L2 c) as one angle difference:
+        // atan2(y1, x1) − atan2(y2, x2) = atan2(y1 x2 − x1 y2, x1 x2 + y1 y2), whose
+        // arguments over their norm are cos θ1 and sin θ1. Then link 2's absolute
+        // direction is link 1's turned by θ2 − θ1: C2 = C1 c − S1 s, S2 = S1 c + C1 s.
+        let (x2, y2) = (l1 + l2 * c, l2 * s);
+        let (x, y) = (w * x2 + dz * y2, dz * x2 - w * y2);
+        let n = norm2(x, y);
+        let (c1, s1) = if n > 0.0 { (x / n, y / n) } else { (1.0, 0.0) };
+        let theta1 = if n > 0.0 {
+            not_minus_pi(atan2(y, x))
+        } else {
+            0.0
+        };
+        let (c2, s2) = (c1 * c - s1 * s, s1 * c + c1 * s);
+        let theta2 = not_minus_pi(atan2(s2, c2));
         Ok(RawIk {
             q: Joints::new(theta1, theta2, theta3),
+            s1,
+            c1,
+            s2,
+            c2,
             s3,
             c3,
             r,
@@ -255,36 +398,22 @@ impl Arm {
         theta3_near: f64,
         guard: &SingularityGuard,
     ) -> Result<JointState, KinematicsError> {
-        check_point(&cart.p)?;
-        for (names, v) in [
-            (["velocity.x", "velocity.y", "velocity.z"], &cart.v),
-            (
-                ["acceleration.x", "acceleration.y", "acceleration.z"],
-                &cart.a,
-            ),
-            (["jerk.x", "jerk.y", "jerk.z"], &cart.j),
-        ] {
-            for i in 0..3 {
-                if !v[i].is_finite() {
-                    return Err(KinematicsError::NonFinite {
-                        field: names[i],
-                        value: v[i],
-                    });
-                }
-            }
-        }
-        if !theta3_near.is_finite() {
-            return Err(KinematicsError::NonFinite {
-                field: "theta3_near",
-                value: theta3_near,
-            });
+        // One test for all 13 inputs (x·0 is ±0 for finite x, NaN otherwise); the cold
+        // path names the first offending field.
+        if zeroed(&cart.p) + zeroed(&cart.v) + zeroed(&cart.a) + zeroed(&cart.j) + theta3_near * 0.0
+            != 0.0
+        {
+            return Err(non_finite_input(cart, theta3_near));
         }
         let raw = self.ik_raw(&cart.p, branch, theta3_near)?;
         let mut q = raw.q;
-        q.z += TAU * ((theta3_near - q.z) / TAU).round();
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
-        let mut t = Trig::from_parts(self, s1, c1, s2, c2, raw.s3, raw.c3);
+        // The 2π turn nearest to `theta3_near` (`round` is a library call on baseline
+        // x86-64: skip it when the quotient rounds to 0 anyway).
+        let turns = (theta3_near - q.z) / TAU;
+        if turns.abs() >= 0.5 {
+            q.z += TAU * turns.round();
+        }
+        let mut t = Trig::from_parts(self, raw.s1, raw.c1, raw.s2, raw.c2, raw.s3, raw.c3);
         // The radius from the input (±ρ) rather than from the angles: exactly 0 on the
         // axis, and J⁻¹'s third row is then (C3, −S3, 0)/(±ρ) with ρ as measured.
         t.r = raw.r;
@@ -295,16 +424,8 @@ impl Arm {
         let qdd = ji * (cart.a - jd * qd);
         let c = third_order_term(self, &t, &qd, &qdd);
         let qddd = ji * (cart.j - c);
-        for (field, v) in [
-            ("joint velocity", &qd),
-            ("joint acceleration", &qdd),
-            ("joint jerk", &qddd),
-        ] {
-            for i in 0..3 {
-                if !v[i].is_finite() {
-                    return Err(KinematicsError::NonFinite { field, value: v[i] });
-                }
-            }
+        if zeroed(&qd) + zeroed(&qdd) + zeroed(&qddd) != 0.0 {
+            return Err(non_finite_rates(&qd, &qdd, &qddd));
         }
         Ok(JointState { q, qd, qdd, qddd })
     }
@@ -365,6 +486,72 @@ mod tests {
         let phi = 0.3f64.atan2(0.4);
         assert!((q.x - (2.0 * phi - PI / 2.0)).abs() < 1e-14, "{q:?}");
         assert!((q.y - 2.0 * phi).abs() < 1e-14, "{q:?}");
+    }
+
+    /// Distance in units in the last place between two finite doubles.
+    fn ulps(a: f64, b: f64) -> u64 {
+        let key = |v: f64| {
+            let i = v.to_bits() as i64;
+            if i < 0 { i64::MIN - i } else { i }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    /// The fast atan2 against the platform's (independent implementation) on 400 000
+    /// pseudo-random pairs over every octant and many magnitudes, at every range
+    /// boundary of its reduction, and on zeros, infinities and NaN.
+    #[test]
+    fn fast_atan2_matches_the_platform_to_one_ulp() {
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0;
+        for i in 0..400_000i32 {
+            let scale = 10f64.powi(i % 13 - 6);
+            let y = (2.0 * next() - 1.0) * scale;
+            let x = (2.0 * next() - 1.0) * scale * if i % 3 == 0 { 1e-3 } else { 1.0 };
+            let d = ulps(atan2(y, x), y.atan2(x));
+            worst = worst.max(d);
+            assert!(
+                d <= 1,
+                "atan2({y:e}, {x:e}): {} vs {} ({d} ulp)",
+                atan2(y, x),
+                y.atan2(x)
+            );
+        }
+        // Ratios at and next to the range boundaries 7/16 and 11/16 and 1.
+        for r in [7.0f64 / 16.0, 11.0 / 16.0, 1.0] {
+            for k in -3i64..=3 {
+                let t = f64::from_bits(r.to_bits().wrapping_add_signed(k));
+                for (y, x) in [(t, 1.0), (1.0, t), (-t, -1.0), (-1.0, t)] {
+                    assert!(ulps(atan2(y, x), y.atan2(x)) <= 1, "atan2({y}, {x})");
+                }
+            }
+        }
+        for (y, x) in [
+            (0.0, 1.0),
+            (-0.0, 1.0),
+            (0.0, -1.0),
+            (-0.0, -1.0),
+            (1.0, 0.0),
+            (1.0, -0.0),
+            (0.0, 0.0),
+            (-0.0, -0.0),
+            (f64::INFINITY, 1.0),
+            (1.0, f64::NEG_INFINITY),
+        ] {
+            assert_eq!(
+                atan2(y, x).to_bits(),
+                y.atan2(x).to_bits(),
+                "atan2({y}, {x})"
+            );
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+        assert!(worst <= 1);
     }
 
     #[test]

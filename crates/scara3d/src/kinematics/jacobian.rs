@@ -100,7 +100,44 @@ pub(super) fn third_order_term(arm: &Arm, t: &Trig, qd: &Vec3, qdd: &Vec3) -> Ve
     Vec3::new(cu * t.s3 + ce * t.c3, cu * t.c3 - ce * t.s3, cz)
 }
 
+/// The tool point, J and J⁻¹ of one configuration, from one set of sines and
+/// cosines (see [`Arm::pose_jacobian`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PoseJacobian {
+    /// The tool point FK(q), world frame, m.
+    pub p: Vec3,
+    /// J = ∂p/∂q, m/rad.
+    pub j: Mat3,
+    /// J⁻¹, rad/m.
+    pub j_inv: Mat3,
+}
+
 impl Arm {
+    /// FK, J and J⁻¹ at `q` (rad) together: the same values as [`Arm::forward`],
+    /// [`Arm::jacobian`] and [`Arm::jacobian_inverse_guarded`], for the price of one
+    /// sine and cosine per joint instead of three. No allocation.
+    ///
+    /// Errors: [`KinematicsError::NonFinite`] for a NaN/∞ angle,
+    /// [`KinematicsError::Singular`] when `guard` refuses J⁻¹.
+    pub fn pose_jacobian(
+        &self,
+        q: &Joints,
+        guard: &SingularityGuard,
+    ) -> Result<PoseJacobian, KinematicsError> {
+        check_joints(q)?;
+        let t = Trig::new(self, q);
+        guard.check_raw(t.r.abs(), t.d.abs(), t.cd)?;
+        Ok(PoseJacobian {
+            p: Vec3::new(
+                self.base.x + t.r * t.s3,
+                self.base.y + t.r * t.c3,
+                self.base.z + self.l1 * t.s1 + self.l2 * t.s2 + self.tool.d_z,
+            ),
+            j: j_from(self, &t),
+            j_inv: jinv_from(self, &t),
+        })
+    }
+
     /// The Jacobian J = ∂p/∂q at `q` (rad), m/rad, so that ṗ = J q̇ (module doc).
     #[must_use]
     pub fn jacobian(&self, q: &Joints) -> Mat3 {
@@ -218,6 +255,51 @@ mod tests {
             (paper - fd[(1, 1)]).abs() > 1e-3,
             "the paper's entry should be visibly wrong: {paper} vs {}",
             fd[(1, 1)]
+        );
+    }
+
+    /// `pose_jacobian` against independent references: FK written out here, J by
+    /// central differences of FK, J·J⁻¹ = I; and the same refusal as J⁻¹ alone.
+    #[test]
+    fn pose_jacobian_matches_references() {
+        let arm = Arm {
+            tool: super::super::ToolOffset {
+                d_r: 0.05,
+                d_z: 0.03,
+            },
+            base: Vec3::new(-0.2, 0.1, 0.4),
+            ..Arm::default()
+        };
+        let guard = SingularityGuard::default();
+        for q in [
+            Joints::new(0.4, -0.7, 2.1),
+            Joints::new(1.2, 0.1, -2.9),
+            Joints::new(-0.3, -1.9, 0.5),
+        ] {
+            let pj = arm.pose_jacobian(&q, &guard).unwrap();
+            let r = arm.l1 * q.x.cos() + arm.l2 * q.y.cos() + arm.tool.d_r;
+            let p = Vec3::new(
+                arm.base.x + r * q.z.sin(),
+                arm.base.y + r * q.z.cos(),
+                arm.base.z + arm.l1 * q.x.sin() + arm.l2 * q.y.sin() + arm.tool.d_z,
+            );
+            assert!((pj.p - p).norm() < 1e-15, "{q:?}");
+            assert!((pj.j - fd_jacobian(&arm, &q)).abs().max() < 1e-9, "{q:?}");
+            assert!(
+                (pj.j * pj.j_inv - Mat3::identity()).abs().max() < 1e-12,
+                "{q:?}"
+            );
+        }
+        let stretched = Joints::new(0.3, 0.3, 0.0);
+        assert_eq!(
+            arm.pose_jacobian(&stretched, &guard)
+                .unwrap_err()
+                .to_string(),
+            arm.jacobian_inverse(&stretched).unwrap_err().to_string()
+        );
+        assert!(
+            arm.pose_jacobian(&Joints::new(0.0, f64::INFINITY, 0.0), &guard)
+                .is_err()
         );
     }
 

@@ -56,5 +56,6 @@ pub use arm::{Arm, Branch, Elbow, Reach, Singularity, SingularityGuard, ToolOffs
 pub use error::{KinematicsError, Num, Rate, Side, SingularityKind};
 pub use forward::check_finite3;
 pub use inverse::{IkSolution, IkSolutions, REACH_TOLERANCE};
+pub use jacobian::PoseJacobian;
 pub use limits::JointLimits;
 pub use spec::{ArmSpec, LimitsSpec, arm_from_toml};

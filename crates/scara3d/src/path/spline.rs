@@ -149,6 +149,10 @@ pub(crate) struct MomentSpline {
     pub(crate) t: Vec<f64>,
     pub(crate) y: Vec<Vec3>,
     pub(crate) m: Vec<Vec3>,
+    /// Piece i in the power basis of b = u − tᵢ: S = c₀ + c₁ b + c₂ b² + c₃ b³ with
+    /// c₀ = yᵢ, c₁ = (yᵢ₊₁ − yᵢ)/h − h (2Mᵢ + Mᵢ₊₁)/6, c₂ = Mᵢ/2, c₃ = (Mᵢ₊₁ − Mᵢ)/6h
+    /// (the moment form expanded once, so an evaluation needs no division).
+    coef: Vec<[Vec3; 4]>,
 }
 
 impl MomentSpline {
@@ -182,7 +186,19 @@ impl MomentSpline {
             }
         }
         thomas(&sub, &diag, &sup, &mut rhs);
-        MomentSpline { t, y, m: rhs }
+        let m = rhs;
+        let coef = (0..n)
+            .map(|i| {
+                let h = h[i];
+                [
+                    y[i],
+                    (y[i + 1] - y[i]) / h - (m[i] * 2.0 + m[i + 1]) * (h / 6.0),
+                    m[i] * 0.5,
+                    (m[i + 1] - m[i]) / (6.0 * h),
+                ]
+            })
+            .collect();
+        MomentSpline { t, y, m, coef }
     }
 
     /// The piece index i with tᵢ ≤ u < tᵢ₊₁ (clamped to the first/last piece).
@@ -196,24 +212,31 @@ impl MomentSpline {
 
     /// S, S', S'', S''' at u using piece i's polynomial (also outside the piece: the
     /// one-sided limits at its ends).
+    #[inline]
     pub(crate) fn eval_piece(&self, i: usize, u: f64) -> [Vec3; 4] {
-        let h = self.t[i + 1] - self.t[i];
-        let a = self.t[i + 1] - u;
         let b = u - self.t[i];
-        let (m0, m1) = (self.m[i], self.m[i + 1]);
-        let c0 = self.y[i] / h - m0 * (h / 6.0);
-        let c1 = self.y[i + 1] / h - m1 * (h / 6.0);
+        let [c0, c1, c2, c3] = self.coef[i];
         [
-            m0 * (a * a * a / (6.0 * h)) + m1 * (b * b * b / (6.0 * h)) + c0 * a + c1 * b,
-            m1 * (b * b / (2.0 * h)) - m0 * (a * a / (2.0 * h)) + c1 - c0,
-            m0 * (a / h) + m1 * (b / h),
-            (m1 - m0) / h,
+            c0 + (c1 + (c2 + c3 * b) * b) * b,
+            c1 + (c2 * 2.0 + c3 * (3.0 * b)) * b,
+            c2 * 2.0 + c3 * (6.0 * b),
+            c3 * 6.0,
         ]
     }
 
     /// S, S', S'', S''' at u.
+    #[inline]
     pub(crate) fn eval(&self, u: f64) -> [Vec3; 4] {
         self.eval_piece(self.piece(u), u)
+    }
+
+    /// S' at u (for the arc-length quadrature, which needs the speed only).
+    #[inline]
+    pub(crate) fn tangent(&self, u: f64) -> Vec3 {
+        let i = self.piece(u);
+        let b = u - self.t[i];
+        let [_, c1, c2, c3] = self.coef[i];
+        c1 + (c2 * 2.0 + c3 * (3.0 * b)) * b
     }
 
     /// The interior knots.
@@ -268,6 +291,10 @@ impl Curve for CubicSpline {
     fn eval(&self, u: f64) -> CurvePoint {
         let [p, d1, d2, d3] = self.s.eval(u);
         CurvePoint { p, d1, d2, d3 }
+    }
+
+    fn tangent(&self, u: f64) -> Vec3 {
+        self.s.tangent(u)
     }
 
     fn breakpoints(&self) -> Vec<f64> {
