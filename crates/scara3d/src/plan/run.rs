@@ -221,7 +221,12 @@ fn process_chunk(
         checker.observe(&sample, sample.sd);
         samples.push(sample);
     }
-    let mut bytes = Vec::new();
+    // Room for a CSV row of 27 shortest-form floats, so the buffer never regrows.
+    let mut bytes = Vec::with_capacity(if encoder.is_some() {
+        samples.len() * 27 * 25
+    } else {
+        0
+    });
     if let Some(encode) = encoder {
         encode(first, &samples, &mut bytes)?;
     }
