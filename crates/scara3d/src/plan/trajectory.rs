@@ -298,7 +298,13 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
 #[inline]
 pub(crate) fn unwrap_near(angle: f64, near: f64) -> f64 {
     let tau = std::f64::consts::TAU;
-    angle + ((near - angle) / tau).round() * tau
+    let turns = (near - angle) / tau;
+    // `round` is a library call on baseline x86-64; skip it where it returns 0.
+    if turns.abs() < 0.5 {
+        angle
+    } else {
+        angle + turns.round() * tau
+    }
 }
 
 /// Shifts joint `i` of the whole reference table by the 2π turn (nearest to none)
