@@ -72,7 +72,7 @@ fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
         .into_trajectory()
         .map_err(|e| Failure::failed(format!("{}: {e}", a.job.display())))?;
     if let Some(rate) = a.rate {
-        if !(rate >= plan::MIN_RATE && rate <= plan::MAX_RATE) {
+        if !(plan::MIN_RATE..=plan::MAX_RATE).contains(&rate) {
             return Err(Failure::usage(format!(
                 "--rate {rate:e} is invalid: it must be a number of Hz in [1e-6, 1e7]"
             )));

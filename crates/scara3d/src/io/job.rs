@@ -154,7 +154,7 @@ impl JobSpec {
             ..RunOptions::default()
         };
         if let Some(rate) = self.output.rate {
-            if !(rate >= crate::plan::MIN_RATE && rate <= crate::plan::MAX_RATE) {
+            if !(crate::plan::MIN_RATE..=crate::plan::MAX_RATE).contains(&rate) {
                 return Err(JobError::Field {
                     field: "output.rate",
                     value: crate::math::short(rate),

@@ -15,7 +15,7 @@ pub use check::{
     Checker, Place, Report, SingularityMargin, SingularityThresholds, Violation, ViolationKind,
 };
 pub use run::{
-    DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome, RunOptions, fit,
+    DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome, RunOptions, Sink, fit,
     guard_count, run,
 };
 pub use sample::{COLUMNS, Sample};

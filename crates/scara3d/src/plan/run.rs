@@ -64,7 +64,7 @@ impl RunOptions {
     /// Checks the options: rate in [[`MIN_RATE`], [`MAX_RATE`]] Hz, thresholds
     /// non-negative.
     pub fn validate(&self) -> Result<(), PlanError> {
-        if !(self.rate >= MIN_RATE && self.rate <= MAX_RATE) {
+        if !(MIN_RATE..=MAX_RATE).contains(&self.rate) {
             return Err(PlanError::InvalidRate { value: self.rate });
         }
         for (field, v) in [
@@ -123,9 +123,19 @@ pub fn fit(
     }
     loop {
         guard_count(&trajectory, options)?;
+        // Peaks between the output samples count too: fit on a grid of at least
+        // FIT_SAMPLES instants, denser than the output when that is coarse.
+        let dense = RunOptions {
+            rate: options
+                .rate
+                .max(FIT_SAMPLES / trajectory.duration().max(1e-9))
+                .min(MAX_RATE),
+            max_samples: options.max_samples.max(FIT_SAMPLES as u64 + 2),
+            ..*options
+        };
         let report = check_pass(
             &trajectory,
-            options,
+            &dense,
             None,
             &mut |_, _| Ok(()),
             &mut |_, _| {},
@@ -149,6 +159,9 @@ pub fn fit(
     }
 }
 
+/// Receives each chunk of samples, in time order, with its encoding.
+pub type Sink<'a> = dyn FnMut(&[Sample], &[u8]) -> Result<(), PlanError> + 'a;
+
 /// Turns a chunk of samples into output bytes: `(index of the first sample, the
 /// samples, the buffer to append to)`. Called from worker threads.
 pub type Encoder<'a> = &'a (dyn Fn(u64, &[Sample], &mut Vec<u8>) -> Result<(), IoError> + Sync);
@@ -164,7 +177,7 @@ pub fn run(
     trajectory: &Trajectory,
     options: &RunOptions,
     encoder: Option<Encoder<'_>>,
-    sink: &mut dyn FnMut(&[Sample], &[u8]) -> Result<(), PlanError>,
+    sink: &mut Sink<'_>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Outcome, PlanError> {
     options.validate()?;
@@ -253,7 +266,7 @@ fn check_pass(
     trajectory: &Trajectory,
     options: &RunOptions,
     encoder: Option<Encoder<'_>>,
-    sink: &mut dyn FnMut(&[Sample], &[u8]) -> Result<(), PlanError>,
+    sink: &mut Sink<'_>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Report, PlanError> {
     use rayon::prelude::*;
