@@ -349,19 +349,10 @@ impl Checker {
     /// across the window (its width times the next derivative on both sides), plus
     /// 1e-6 of the values on its two sides, plus 1e-12. Does not count as samples.
     pub fn observe_instant(&mut self, before: &Sample, after: &Sample) {
-        let (samples, last_t) = (self.report.samples, self.report.last_t);
-        let (first_q, last_q) = (self.first_q, self.last_q);
-        // The two sides are 2δ apart in time: no step check between them and the
-        // neighbouring samples.
-        for s in [before, after] {
-            // Limits and peaks only: the jump check is for consecutive samples.
-            self.last_q = None;
-            self.observe(s, s.sd);
-        }
-        self.report.samples = samples;
-        self.report.last_t = last_t;
-        self.first_q = first_q;
-        self.last_q = last_q;
+        // Limits and peaks of both sides; the checks between consecutive samples
+        // are for the sample stream, which these two are not part of.
+        self.observe_state(before, before.sd);
+        self.observe_state(after, after.sd);
         let (a, b) = (&before.joints, &after.joints);
         // The smooth change over the window is about its width times the next
         // derivative; a step is anything well beyond that and beyond rounding.
@@ -402,9 +393,22 @@ impl Checker {
 
     /// Checks one sample; `path_speed` is the profile's ṡ at it (m/s).
     pub fn observe(&mut self, sample: &Sample, path_speed: f64) {
+        self.report.samples += 1;
+        self.report.last_t = sample.t;
+        self.observe_state(sample, path_speed);
+        let edge = Edge::of(sample);
+        if let Some(last) = self.last_q {
+            self.check_step(&last, &edge, &Place::of(sample));
+        } else {
+            self.first_q = Some((edge, Place::of(sample)));
+        }
+        self.last_q = Some(edge);
+    }
+
+    /// The checks of one state on its own: peaks, limits, singularity nearness and
+    /// the round-trip errors (not the checks between consecutive samples).
+    fn observe_state(&mut self, sample: &Sample, path_speed: f64) {
         let r = &mut self.report;
-        r.samples += 1;
-        r.last_t = sample.t;
         let js = &sample.joints;
         for i in 0..3 {
             let (q, w, a, j) = (js.q[i], js.qd[i], js.qdd[i], js.qddd[i]);
@@ -487,13 +491,6 @@ impl Checker {
                 }
             }
         }
-        let edge = Edge::of(sample);
-        if let Some(last) = self.last_q {
-            self.check_step(&last, &edge, &Place::of(sample));
-        } else {
-            self.first_q = Some((edge, Place::of(sample)));
-        }
-        self.last_q = Some(edge);
         if sing.radius < self.thresholds.radius {
             let th = self.thresholds.radius;
             self.record(

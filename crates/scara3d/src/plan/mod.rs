@@ -54,14 +54,15 @@ pub enum PlanError {
         /// Where.
         place: Place,
     },
-    /// The heading θ3 jumps along the path: it passes through the yaw axis.
+    /// A joint angle turns by a finite amount within a vanishing step of the path:
+    /// in practice the heading θ3 where the path passes through the yaw axis.
     #[error(
-        "the arm heading theta3 turns by {jump:.3} rad within a tiny step near s = {s:.6} m: the path passes through (or too close to) the yaw axis, where the heading is undefined"
+        "a joint angle turns by {jump:.3} rad within a tiny step near s = {s:.6} m: the path passes through (or too close to) the yaw axis, where the heading theta3 is undefined"
     )]
-    HeadingJump {
+    AngleJump {
         /// Arc length, m.
         s: f64,
-        /// Heading change, rad.
+        /// Angle change, rad.
         jump: f64,
     },
     /// The profile was built for another length than the path's.

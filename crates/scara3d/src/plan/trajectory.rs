@@ -9,13 +9,13 @@ use super::{Place, PlanError, Sample};
 
 /// Largest joint-angle change allowed between neighbouring nodes of the reference
 /// table, rad. Beyond it the table is refined; it bounds how far the interpolated
-/// reference can be from the true heading (a quarter of it), far below the π that
+/// reference can be from the true angle (a quarter of it), far below the π that
 /// would make the unwrapping pick the wrong turn.
 const MAX_ANGLE_STEP: f64 = std::f64::consts::FRAC_PI_4;
 
-/// Nodes of the θ3 reference table: first try, and the most it may grow to.
-const HEADING_NODES_MIN: usize = 257;
-const HEADING_NODES_MAX: usize = 1 << 20;
+/// Nodes of the joint-angle reference table: first try, and the most it may grow to.
+const REFERENCE_NODES_MIN: usize = 257;
+const REFERENCE_NODES_MAX: usize = 1 << 20;
 
 /// Below this |C'(u)| (m per unit of u, relative to the path length) the path
 /// parameter is stationary (a cusp of the parametrisation) and u̇ = ṡ/|C'| is undefined.
@@ -253,7 +253,7 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
     };
     let (u0, u1) = path.domain();
     let curve = path.curve();
-    let mut nodes = HEADING_NODES_MIN;
+    let mut nodes = REFERENCE_NODES_MIN;
     loop {
         let mut table: Vec<[f64; 3]> = Vec::with_capacity(nodes);
         let mut worst_step = (0.0f64, 0.0f64);
@@ -284,13 +284,13 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
             }
             return Ok(table);
         }
-        if nodes >= HEADING_NODES_MAX {
-            return Err(PlanError::HeadingJump {
+        if nodes >= REFERENCE_NODES_MAX {
+            return Err(PlanError::AngleJump {
                 s: path.s_at(worst_step.1),
                 jump: worst_step.0,
             });
         }
-        nodes = ((nodes - 1) * 4 + 1).min(HEADING_NODES_MAX);
+        nodes = ((nodes - 1) * 4 + 1).min(REFERENCE_NODES_MAX);
     }
 }
 
