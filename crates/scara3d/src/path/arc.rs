@@ -176,25 +176,7 @@ mod tests {
     use crate::path::Path;
 
     fn fd_check(c: &dyn Curve) {
-        let (u0, u1) = c.domain();
-        let h = 1e-5;
-        for k in 1..40 {
-            let u = u0 + (u1 - u0) * f64::from(k) / 40.0;
-            let (m, e, p) = (c.eval(u - h), c.eval(u), c.eval(u + h));
-            let sc = 1.0 + e.d1.norm() + e.d2.norm() + e.d3.norm();
-            assert!(
-                ((p.p - m.p) / (2.0 * h) - e.d1).norm() < 1e-8 * sc,
-                "d1 at {u}"
-            );
-            assert!(
-                ((p.d1 - m.d1) / (2.0 * h) - e.d2).norm() < 1e-8 * sc,
-                "d2 at {u}"
-            );
-            assert!(
-                ((p.d2 - m.d2) / (2.0 * h) - e.d3).norm() < 1e-8 * sc,
-                "d3 at {u}"
-            );
-        }
+        crate::path::testing::assert_derivatives_match_differences(c, 40, 1e-5, 1e-8, &[]);
     }
 
     #[test]

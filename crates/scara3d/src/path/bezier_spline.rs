@@ -207,27 +207,7 @@ mod tests {
                 );
             }
         }
-        let h = 1e-6;
-        for k in 1..200 {
-            let u = a + (b - a) * f64::from(k) / 200.0;
-            if t.iter().any(|&x| (x - u).abs() < 2.0 * h) {
-                continue;
-            }
-            let (m, e, p) = (c.eval(u - h), c.eval(u), c.eval(u + h));
-            let sc = 1.0 + e.d1.norm() + e.d2.norm() + e.d3.norm();
-            assert!(
-                ((p.p - m.p) / (2.0 * h) - e.d1).norm() < 1e-7 * sc,
-                "d1 at {u}"
-            );
-            assert!(
-                ((p.d1 - m.d1) / (2.0 * h) - e.d2).norm() < 1e-7 * sc,
-                "d2 at {u}"
-            );
-            assert!(
-                ((p.d2 - m.d2) / (2.0 * h) - e.d3).norm() < 1e-7 * sc,
-                "d3 at {u}"
-            );
-        }
+        crate::path::testing::assert_derivatives_match_differences(c, 200, 1e-6, 1e-7, t);
         assert_eq!(c.breakpoints(), t[1..n].to_vec());
     }
 
