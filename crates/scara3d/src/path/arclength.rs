@@ -110,20 +110,7 @@ pub struct ArcCursor {
 impl ArcCursor {
     /// The cursor after a result at parameter u with arc length s and point `p`.
     fn at(k: usize, u: f64, s: f64, p: &CurvePoint) -> ArcCursor {
-        let speed = p.d1.norm();
-        if !(speed > 0.0) {
-            return ArcCursor {
-                k,
-                u,
-                s,
-                speed: 0.0,
-                dspeed: 0.0,
-                ddspeed: 0.0,
-                drift: 0.0,
-            };
-        }
-        let dspeed = p.d1.dot(&p.d2) / speed;
-        let ddspeed = (p.d2.norm_squared() + p.d1.dot(&p.d3) - dspeed * dspeed) / speed;
+        let [speed, dspeed, ddspeed] = speed_derivatives(p);
         ArcCursor {
             k,
             u,
@@ -137,7 +124,8 @@ impl ArcCursor {
 }
 
 /// [v, v', v''] of the speed v = |C'| at a point (v' = C'·C''/v,
-/// v'' = (|C''|² + C'·C''' − v'²)/v); all 0 where v is not > 0.
+/// v'' = (|C''|² + C'·C''' − v'²)/v); all 0 where v is not > 0 or any of them is
+/// not finite.
 #[inline]
 fn speed_derivatives(p: &CurvePoint) -> [f64; 3] {
     let speed = p.d1.norm();
@@ -147,16 +135,24 @@ fn speed_derivatives(p: &CurvePoint) -> [f64; 3] {
     let inv = 1.0 / speed;
     let dspeed = p.d1.dot(&p.d2) * inv;
     let ddspeed = (p.d2.norm_squared() + p.d1.dot(&p.d3) - dspeed * dspeed) * inv;
+    if !(speed + dspeed + ddspeed).is_finite() {
+        return [0.0; 3];
+    }
     [speed, dspeed, ddspeed]
 }
 
-/// The result of [`Path::locate`]: the parameter u(s) and the curve point there.
+/// The result of [`Path::locate`]: the parameter u(s), the curve point there and the
+/// derivatives of the arc-length rate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Located {
     /// The parameter u with s(u) = s (to `1e-12 · L`).
     pub u: f64,
     /// C(u), C'(u), C''(u), C'''(u) at that parameter.
     pub point: CurvePoint,
+    /// [v, v', v''] at u: v = ds/du = |C'| (m per unit of u), v' = dv/du = C'·C''/v
+    /// and v'' = d²v/du² = (|C''|² + C'·C''' − v'²)/v; all three 0 where v is not > 0
+    /// (a stationary point of the parametrisation) or not finite.
+    pub speed: [f64; 3],
 }
 
 impl Path {
@@ -528,7 +524,11 @@ impl Path {
         }
         let point = self.curve.eval(u);
         *cursor = ArcCursor::at(k, u, s_u, &point);
-        Located { u, point }
+        Located {
+            u,
+            point,
+            speed: [cursor.speed, cursor.dspeed, cursor.ddspeed],
+        }
     }
 
     /// The warm sequential step of [`Path::locate`]: from the cursor at (u_a, s_a)
@@ -594,7 +594,11 @@ impl Path {
                     ddspeed: gb2,
                     drift,
                 };
-                return Some(Located { u, point });
+                return Some(Located {
+                    u,
+                    point,
+                    speed: [gb, gb1, gb2],
+                });
             }
             u -= f / gb;
         }
@@ -747,6 +751,30 @@ mod tests {
                 }
             }
             assert!((seq.u - 0.5 * (lo + hi)).abs() < 1e-10, "s={s}");
+        }
+    }
+
+    #[test]
+    fn located_speed_derivatives_match_the_closed_form() {
+        // C = (x, a x², 0): v = √(1 + 4a²x²), v' = 4a²x/v, v'' = 4a²/v³; both the
+        // warm (Hermite) route and the cold (K15) route must carry them.
+        let a = 2.0;
+        let p = Path::new(Box::new(Parabola { a, x1: 1.5 }), 1e-10).unwrap();
+        let l = p.length();
+        let check = |r: &Located| {
+            let x = r.u;
+            let v = (1.0 + 4.0 * a * a * x * x).sqrt();
+            let want = [v, 4.0 * a * a * x / v, 4.0 * a * a / (v * v * v)];
+            for i in 0..3 {
+                let e = (r.speed[i] - want[i]).abs();
+                assert!(e <= 1e-13 * want[i].abs().max(1.0), "x={x} i={i}: {e:e}");
+            }
+        };
+        let mut cur = p.cursor();
+        for i in 0..=3000 {
+            let s = l * f64::from(i) / 3000.0;
+            check(&p.locate(s, &mut cur));
+            check(&p.locate(s, &mut p.cursor()));
         }
     }
 

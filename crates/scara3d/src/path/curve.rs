@@ -90,10 +90,10 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
 impl CurvePoint {
     /// True when C and all three derivatives are finite.
     #[must_use]
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        crate::math::is_finite3(&self.p)
-            && crate::math::is_finite3(&self.d1)
-            && crate::math::is_finite3(&self.d2)
-            && crate::math::is_finite3(&self.d3)
+        // x·0 is ±0 for finite x and NaN otherwise: one comparison, no branches.
+        let z = |v: &crate::math::Vec3| v.x * 0.0 + v.y * 0.0 + v.z * 0.0;
+        z(&self.p) + z(&self.d1) + z(&self.d2) + z(&self.d3) == 0.0
     }
 }

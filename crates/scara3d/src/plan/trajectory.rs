@@ -41,6 +41,8 @@ pub struct Trajectory {
     reference: Vec<[f64; 3]>,
     /// The curve's domain (u0, u1).
     domain: (f64, f64),
+    /// (nodes − 1)/(u1 − u0): reference-table intervals per unit of u.
+    reference_scale: f64,
 }
 
 impl Trajectory {
@@ -64,6 +66,7 @@ impl Trajectory {
         }
         let reference = reference_table(&arm, branch, &path)?;
         let domain = path.domain();
+        let reference_scale = (reference.len() - 1) as f64 / (domain.1 - domain.0);
         Ok(Trajectory {
             arm,
             branch,
@@ -73,6 +76,7 @@ impl Trajectory {
             scale: 1.0,
             reference,
             domain,
+            reference_scale,
         })
     }
 
@@ -214,8 +218,7 @@ impl Trajectory {
     #[inline]
     fn reference_at(&self, u: f64) -> [f64; 3] {
         let n = self.reference.len() - 1;
-        let (u0, u1) = self.domain;
-        let x = ((u - u0) / (u1 - u0)).clamp(0.0, 1.0) * n as f64;
+        let x = ((u - self.domain.0) * self.reference_scale).clamp(0.0, n as f64);
         let i = (x as usize).min(n - 1);
         let f = x - i as f64;
         let (a, b) = (self.reference[i], self.reference[i + 1]);
@@ -298,7 +301,7 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
 #[inline]
 pub(crate) fn unwrap_near(angle: f64, near: f64) -> f64 {
     let tau = std::f64::consts::TAU;
-    let turns = (near - angle) / tau;
+    let turns = (near - angle) * (1.0 / tau);
     // `round` is a library call on baseline x86-64; skip it where it returns 0.
     if turns.abs() < 0.5 {
         angle
@@ -366,9 +369,18 @@ impl Sampler<'_> {
                 reason: tr.path.curve().diagnose(loc.u),
             });
         }
-        let g = c.d1.norm();
-        // g is finite here (checked above), so `<=` also catches nothing else.
-        if g <= MIN_PARAMETER_SPEED * tr.path.length().max(1e-300) {
+        // g = |C'|, g' and g'' from the arc-length inversion, which computed them at u
+        // (all 0 where g is not > 0, or where g' or g'' overflow).
+        let [g, g1, g2] = loc.speed;
+        let min_speed = MIN_PARAMETER_SPEED * tr.path.length().max(1e-300);
+        if g <= min_speed {
+            if c.d1.norm() > min_speed {
+                // Finite C', C'', C''' whose speed derivatives overflow.
+                return Err(PlanError::NonFinitePath {
+                    place: place(),
+                    reason: tr.path.curve().diagnose(loc.u),
+                });
+            }
             // A stationary point of the parametrisation (e.g. a Bézier whose first two
             // control points coincide). The tool moves along the unit tangent T, the
             // direction of the first non-zero derivative: ṗ = ṡ T, p̈ = s̈ T + ṡ² κ N,
@@ -390,11 +402,10 @@ impl Sampler<'_> {
                 _ => Err(PlanError::StationaryParameter { place: place() }),
             };
         }
-        let g1 = c.d1.dot(&c.d2) / g;
-        let g2 = (c.d2.norm_squared() + c.d1.dot(&c.d3)) / g - g1 * g1 / g;
-        let ud = v / g;
-        let udd = (a - g1 * ud * ud) / g;
-        let uddd = (j - g2 * ud * ud * ud - 3.0 * g1 * ud * udd) / g;
+        let ig = 1.0 / g;
+        let ud = v * ig;
+        let udd = (a - g1 * ud * ud) * ig;
+        let uddd = (j - g2 * ud * ud * ud - 3.0 * g1 * ud * udd) * ig;
         let cart = CartesianState {
             p: c.p,
             v: c.d1 * ud,
