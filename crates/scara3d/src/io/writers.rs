@@ -40,50 +40,71 @@ impl Format {
     }
 }
 
+/// Longest CSV or JSON field a finite `f64` can take, plus its separator: 24
+/// characters (`-2.2250738585072014e-308`) and a comma, bytes.
+const FIELD_MAX: usize = 25;
+
+/// Bytes of one NPY row: 27 little-endian `f64`.
+const NPY_ROW: usize = COLUMNS.len() * 8;
+
 impl Format {
     /// Appends the encoding of `samples` to `out`; `first` is the index of the first
     /// of them in the whole trajectory (JSON separates rows with commas). Pure, so
     /// chunks can be encoded on several threads and written in order. Refuses
     /// non-finite values, naming the column and the time.
     pub fn encode(self, first: u64, samples: &[Sample], out: &mut Vec<u8>) -> Result<(), IoError> {
-        let mut buf = ryu::Buffer::new();
-        for (k, sample) in samples.iter().enumerate() {
-            let row = sample.row();
-            for (i, v) in row.iter().enumerate() {
-                if !v.is_finite() {
-                    return Err(IoError::NonFinite {
-                        column: COLUMNS[i],
-                        value: *v,
-                        t: sample.t,
-                    });
-                }
-            }
-            match self {
-                Format::Csv | Format::Json => {
-                    let json = self == Format::Json;
+        match self {
+            Format::Csv | Format::Json => {
+                let json = self == Format::Json;
+                // One reservation for the whole chunk: no regrowth per field.
+                out.reserve(samples.len() * (COLUMNS.len() * FIELD_MAX + 3));
+                let mut buf = zmij::Buffer::new();
+                for (k, sample) in samples.iter().enumerate() {
+                    let row = finite_row(sample)?;
                     if json {
                         if first + k as u64 > 0 {
                             out.push(b',');
                         }
                         out.push(b'[');
                     }
-                    for (i, v) in row.iter().enumerate() {
-                        if i > 0 {
-                            out.push(b',');
-                        }
+                    push_float(out, &mut buf, row[0]);
+                    for v in &row[1..] {
+                        out.push(b',');
                         push_float(out, &mut buf, *v);
                     }
                     out.push(if json { b']' } else { b'\n' });
                 }
-                Format::Npy => {
-                    for v in row {
-                        out.extend_from_slice(&v.to_le_bytes());
+            }
+            Format::Npy => {
+                out.reserve(samples.len() * NPY_ROW);
+                for sample in samples {
+                    let row = finite_row(sample)?;
+                    let mut bytes = [0u8; NPY_ROW];
+                    for (b, v) in bytes.chunks_exact_mut(8).zip(row) {
+                        b.copy_from_slice(&v.to_le_bytes());
                     }
+                    out.extend_from_slice(&bytes);
                 }
             }
         }
         Ok(())
     }
+}
+
+/// The row of `sample`, or the error naming its first non-finite column.
+fn finite_row(sample: &Sample) -> Result<[f64; 27], IoError> {
+    let row = sample.row();
+    // x·0 is ±0 for finite x and NaN otherwise: one test per row on the hot path.
+    let probe: f64 = row.iter().map(|v| v * 0.0).sum();
+    if probe == 0.0 {
+        return Ok(row);
+    }
+    let i = row.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Err(IoError::NonFinite {
+        column: COLUMNS[i],
+        value: row[i],
+        t: sample.t,
+    })
 }
 
 /// Writes samples to a file atomically: nothing appears at the target until
@@ -189,12 +210,21 @@ impl TrajectoryWriter {
     }
 }
 
-/// Appends the shortest round-trip decimal form of a finite `v` (ryu), written
-/// without a trailing ".0" for integers so that files stay compact.
-fn push_float(out: &mut Vec<u8>, buf: &mut ryu::Buffer, v: f64) {
-    let s = buf.format_finite(v);
-    let s = s.strip_suffix(".0").unwrap_or(s);
-    out.extend_from_slice(s.as_bytes());
+/// Appends the shortest decimal form of a finite `v` that reads back to the same
+/// `f64` (zmij), without a trailing ".0" for integers so that files stay compact
+/// and with exponents written as `1e16`, `5e-9` (no `+`).
+fn push_float(out: &mut Vec<u8>, buf: &mut zmij::Buffer, v: f64) {
+    let s = buf.format_finite(v).as_bytes();
+    let s = s.strip_suffix(b".0").unwrap_or(s);
+    // zmij writes a positive exponent as `e+16`; it does so only from 1e16 up.
+    if v.abs() >= 1e16
+        && let Some(e) = s.iter().position(|&c| c == b'+')
+    {
+        out.extend_from_slice(&s[..e]);
+        out.extend_from_slice(&s[e + 1..]);
+        return;
+    }
+    out.extend_from_slice(s);
 }
 
 /// The NPY 1.0 header for a (samples, 27) little-endian float64 C-order array,
@@ -340,6 +370,146 @@ mod tests {
             }
         ));
         assert!(!path.exists());
+    }
+
+    /// The formatted value read back by Rust's own parser (an independent
+    /// implementation) is the same `f64`, bit for bit; the text is ryu's (the
+    /// formatter this file used before, a second independent algorithm) with
+    /// integers' ".0" dropped; and it is a plain CSV/JSON number.
+    fn check_float(v: f64, buf: &mut zmij::Buffer, reference: &mut ryu::Buffer) {
+        let mut out = Vec::new();
+        push_float(&mut out, buf, v);
+        let text = std::str::from_utf8(&out).unwrap();
+        let back: f64 = text.parse().unwrap();
+        assert_eq!(back.to_bits(), v.to_bits(), "{v:e} printed as {text}");
+        let r = reference.format_finite(v);
+        assert_eq!(text, r.strip_suffix(".0").unwrap_or(r), "{v:e}");
+        assert!(
+            text.bytes()
+                .all(|c| c.is_ascii_digit() || c == b'.' || c == b'-' || c == b'e'),
+            "{text}"
+        );
+        assert!(!text.ends_with(".0") && !text.starts_with('.'), "{text}");
+    }
+
+    #[test]
+    fn floats_round_trip_and_match_a_second_formatter() {
+        let mut buf = zmij::Buffer::new();
+        let mut reference = ryu::Buffer::new();
+        let mut check = |v: f64| check_float(v, &mut buf, &mut reference);
+        // splitmix64: a reproducible stream of bit patterns.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        };
+        for _ in 0..100_000 {
+            let v = f64::from_bits(next());
+            if v.is_finite() {
+                check(v);
+            }
+            // Subnormals, both signs.
+            let m = next();
+            check(f64::from_bits(m & 0x800f_ffff_ffff_ffff));
+            // Trajectory-like magnitudes: 1e-12 .. 1e3.
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            check(-u * 10f64.powi((next() % 16) as i32 - 12));
+        }
+        // Powers of ten and their neighbours, over the whole range.
+        for e in -323..=308 {
+            let p: f64 = format!("1e{e}").parse().unwrap();
+            for k in -2i64..=2 {
+                let b = (p.to_bits() as i64 + k) as u64;
+                check(f64::from_bits(b));
+                check(-f64::from_bits(b));
+            }
+        }
+        // Powers of two and their neighbours.
+        let powers_of_two = (0..52).map(|k| 1u64 << k).chain((1..2047).map(|e| e << 52));
+        for bits in powers_of_two {
+            check(f64::from_bits(bits));
+            check(f64::from_bits(bits + 1));
+            check(f64::from_bits(bits - 1));
+        }
+        // Integers, times on a 1 kHz grid, around 2^53 and the exponent switch.
+        for i in 0..20_000u64 {
+            check(i as f64);
+            check(-(i as f64));
+            check(i as f64 / 1000.0);
+            check(((1u64 << 53) - 10_000 + i) as f64);
+        }
+        for v in [
+            0.0,
+            -0.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::MIN,
+            f64::EPSILON,
+            1e15,
+            9.999999999999998e15,
+            1e16,
+            1e-5,
+            9.999999999999999e-6,
+            123456.789e10,
+        ] {
+            check(v);
+        }
+        // Spelled out: no "+" in exponents, no ".0" on integers.
+        let mut out = Vec::new();
+        for v in [1e16, 1.5e300, 5e-9, 3.0, -0.0] {
+            push_float(&mut out, &mut buf, v);
+            out.push(b' ');
+        }
+        assert_eq!(out, b"1e16 1.5e300 5e-9 3 -0 ");
+    }
+
+    #[test]
+    fn every_non_finite_column_is_named() {
+        for i in 0..COLUMNS.len() {
+            let mut row = sample(3).row();
+            row[i] = if i % 2 == 0 {
+                f64::NAN
+            } else {
+                f64::NEG_INFINITY
+            };
+            // Rebuild a sample whose row() has the bad value at i, through the
+            // public fields (the row order is COLUMNS).
+            let s = sample_from_row(&row);
+            assert_eq!(s.row()[i].to_bits(), row[i].to_bits());
+            for format in [Format::Csv, Format::Json, Format::Npy] {
+                let mut out = Vec::new();
+                let e = format.encode(0, &[sample(0), s], &mut out).unwrap_err();
+                match e {
+                    IoError::NonFinite { column, t, .. } => {
+                        assert_eq!(column, COLUMNS[i]);
+                        assert_eq!(t.to_bits(), s.t.to_bits());
+                    }
+                    other => panic!("{other}"),
+                }
+            }
+        }
+    }
+
+    fn sample_from_row(r: &[f64; 27]) -> Sample {
+        let mut s = Sample {
+            t: r[0],
+            s: r[1],
+            u: r[20],
+            ..Sample::default()
+        };
+        s.cart.p = Vec3::new(r[2], r[3], r[4]);
+        s.cart.v = Vec3::new(r[5], r[6], r[7]);
+        s.cart.a = Vec3::new(r[8], r[9], r[10]);
+        s.joints.q = Vec3::new(r[11], r[12], r[13]);
+        s.joints.qd = Vec3::new(r[14], r[15], r[16]);
+        s.joints.qdd = Vec3::new(r[17], r[18], r[19]);
+        s.cart.j = Vec3::new(r[21], r[22], r[23]);
+        s.joints.qddd = Vec3::new(r[24], r[25], r[26]);
+        s
     }
 
     #[test]
