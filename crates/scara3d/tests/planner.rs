@@ -531,6 +531,45 @@ fn a_corner_crossed_at_speed_is_an_infinite_acceleration_violation() {
     }
 }
 
+/// Found in session 2: a corner written inside a formula (`abs`, `min`, `max`) was
+/// "violations none" — it was no breakpoint, so neither side of it was checked. The
+/// corner of x = 0.1|t − 1| lies at t = 1, s = |C(1) − C(0)| = √(0.1² + 0.05²) m, and
+/// the yaw velocity steps there (θ3 = atan2(x, y) turns back); ρ, hence θ1 and θ2,
+/// have zero slope on both sides, so only θ3 jumps. min/max corners likewise, on a
+/// spherical path.
+#[test]
+fn a_corner_inside_a_formula_is_an_infinite_acceleration_violation() {
+    let profile = "[profile]\ntype = \"polynomial-345\"\nduration = 4.0\n";
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"parametric\"\nx = \"0.10*abs(t - 1)\"\ny = \"0.35\"\nz = \"0.10 + 0.05*t\"\nt = [0.0, 2.0]\n\n{profile}"
+    );
+    let v = violations_of(&text);
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert_eq!(v[0].kind, ViolationKind::VelocityJump, "{}", v[0]);
+    assert_eq!(v[0].joint, Some(3), "{}", v[0]);
+    let s_corner = (0.1f64 * 0.1 + 0.05 * 0.05).sqrt();
+    assert!((v[0].worst.s - s_corner).abs() < 1e-8, "{}", v[0]);
+    // The same line without the corner (x = 0.1 (1 − t) is smooth) passes.
+    let smooth = text.replace("0.10*abs(t - 1)", "0.10*(1 - t)");
+    assert!(violations_of(&smooth).is_empty());
+    // A spherical path whose radius is the smaller of two lines: a corner where they
+    // cross (t = 0.5); the polar angle min(...) never switches inside [0, 2].
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"spherical\"\ncenter = [0.0, 0.0, 0.1]\nrho = \"min(0.30 + 0.1*t, 0.40 - 0.1*t)\"\nphi = \"1.2 + 0.1*t\"\ntheta = \"min(0.1*t, 1)\"\nt = [0.0, 2.0]\n\n{profile}"
+    );
+    let v = violations_of(&text);
+    assert!(!v.is_empty());
+    for v in &v {
+        assert_eq!(v.kind, ViolationKind::VelocityJump, "{v}");
+        // Reported just after the corner: 1e-9 of the duration later.
+        assert!(
+            (v.worst.u - 0.5).abs() < 1e-7,
+            "u = {:e}: {v}",
+            v.worst.u - 0.5
+        );
+    }
+}
+
 /// A C1 joint (line into a tangent arc) steps the curvature: infinite joint jerk,
 /// reported where a jerk limit is set and only then.
 #[test]

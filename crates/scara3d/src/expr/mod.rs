@@ -44,6 +44,7 @@
 
 mod error;
 mod jet;
+mod kinks;
 mod parse;
 mod tape;
 

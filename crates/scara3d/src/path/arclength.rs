@@ -765,9 +765,9 @@ mod tests {
             let x = r.u;
             let v = (1.0 + 4.0 * a * a * x * x).sqrt();
             let want = [v, 4.0 * a * a * x / v, 4.0 * a * a / (v * v * v)];
-            for i in 0..3 {
-                let e = (r.speed[i] - want[i]).abs();
-                assert!(e <= 1e-13 * want[i].abs().max(1.0), "x={x} i={i}: {e:e}");
+            for (i, (got, want)) in r.speed.iter().zip(want).enumerate() {
+                let e = (got - want).abs();
+                assert!(e <= 1e-13 * want.abs().max(1.0), "x={x} i={i}: {e:e}");
             }
         };
         let mut cur = p.cursor();

@@ -58,6 +58,16 @@ pub(crate) fn parse_field(field: &'static str, src: &str) -> Result<Formula, Par
     Formula::parse(src, VAR).map_err(|source| ParametricError::Formula { field, source })
 }
 
+/// The switch points of the non-smooth operations (`abs`, `min`, `max`) of every
+/// formula inside (t0, t1), merged, increasing, without duplicates: the curve's
+/// breakpoints (see [`Formula::kinks`]).
+pub(crate) fn kinks_of(formulas: &[&Formula], t0: f64, t1: f64) -> Vec<f64> {
+    let mut all: Vec<f64> = formulas.iter().flat_map(|f| f.kinks(t0, t1)).collect();
+    all.sort_by(f64::total_cmp);
+    all.dedup();
+    all
+}
+
 /// Checks a domain [t0, t1]: finite and t0 < t1.
 pub(crate) fn check_domain(t0: f64, t1: f64) -> Result<(), ParametricError> {
     if t0.is_finite() && t1.is_finite() && t0 < t1 {
@@ -99,7 +109,10 @@ pub(crate) fn check_fields<const N: usize>(
 /// the user's own unit). C', C'', C''' are exact (order-3 jets, see [`crate::expr`]).
 ///
 /// Continuity C2 (analytic wherever finite), or C0 when a formula uses `abs`, `min`
-/// or `max`, whose derivatives may jump.
+/// or `max`, whose derivatives may jump: where they switch branch inside the domain
+/// (found when the path is built, [`Formula::kinks`]) are the curve's breakpoints,
+/// so the arc-length table splits there and the planner checks both sides (a corner
+/// such as `x = "abs(t - 1)"` is reported as a velocity jump).
 #[derive(Clone, Debug)]
 pub struct Parametric {
     x: Formula,
@@ -107,6 +120,8 @@ pub struct Parametric {
     z: Formula,
     t0: f64,
     t1: f64,
+    /// Switch points of abs/min/max inside (t0, t1), increasing.
+    kinks: Vec<f64>,
 }
 
 impl Parametric {
@@ -120,7 +135,15 @@ impl Parametric {
         let y = parse_field("y", y)?;
         let z = parse_field("z", z)?;
         check_domain(t0, t1)?;
-        Ok(Parametric { x, y, z, t0, t1 })
+        let kinks = kinks_of(&[&x, &y, &z], t0, t1);
+        Ok(Parametric {
+            x,
+            y,
+            z,
+            t0,
+            t1,
+            kinks,
+        })
     }
 
     /// The formulas `[x, y, z]`.
@@ -175,6 +198,10 @@ impl Curve for Parametric {
         } else {
             Continuity::C0
         }
+    }
+
+    fn breakpoints(&self) -> Vec<f64> {
+        self.kinks.clone()
     }
 
     fn kind(&self) -> &'static str {

@@ -5,7 +5,8 @@ use crate::expr::{Formula, Jet3};
 use crate::math::Vec3;
 use crate::path::curve::{Continuity, Curve, CurvePoint};
 use crate::path::parametric::{
-    ParametricError, check_domain, check_fields, diagnose_fields, parse_field, point_from_jets,
+    ParametricError, check_domain, check_fields, diagnose_fields, kinks_of, parse_field,
+    point_from_jets,
 };
 
 /// C(t) = c + ρ (cos θ cos φ, cos θ sin φ, sin θ), t ∈ [t0, t1], from three formulas
@@ -28,6 +29,8 @@ pub struct Spherical {
     theta: Formula,
     t0: f64,
     t1: f64,
+    /// Switch points of abs/min/max inside (t0, t1), increasing (the breakpoints).
+    kinks: Vec<f64>,
 }
 
 impl Spherical {
@@ -55,6 +58,7 @@ impl Spherical {
         let phi = parse_field("phi", phi)?;
         let theta = parse_field("theta", theta)?;
         check_domain(t0, t1)?;
+        let kinks = kinks_of(&[&rho, &phi, &theta], t0, t1);
         Ok(Spherical {
             center,
             rho,
@@ -62,6 +66,7 @@ impl Spherical {
             theta,
             t0,
             t1,
+            kinks,
         })
     }
 
@@ -137,6 +142,10 @@ impl Curve for Spherical {
         } else {
             Continuity::C0
         }
+    }
+
+    fn breakpoints(&self) -> Vec<f64> {
+        self.kinks.clone()
     }
 
     fn kind(&self) -> &'static str {

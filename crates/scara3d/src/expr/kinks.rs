@@ -1,0 +1,222 @@
+//! Where a formula's non-smooth operations switch branch: the parameters at which the
+//! argument of an `abs`, or the difference of the two arguments of a `min` or `max`,
+//! changes sign. A path splits its arc-length table there and the planner checks both
+//! sides of each such point, so a corner written as `abs(t - 1)` is reported as one.
+
+use super::Formula;
+use super::jet::Jet3;
+use super::tape::{self, Func1, Func2, Op};
+
+/// Uniform cells the domain is first cut into.
+const GRID: usize = 4096;
+
+/// How often a cell that may hide two sign changes (an extremum of the switching
+/// function heading towards zero) is halved, at most.
+const MAX_SPLIT_DEPTH: u32 = 24;
+
+/// The switching functions of a formula at one parameter, one per non-smooth
+/// instruction in tape order: the argument of `abs`, a − b for `min(a, b)` and
+/// `max(a, b)`. Allocates (set-up only).
+fn switching(f: &Formula, t: f64, out: &mut Vec<Jet3>) {
+    out.clear();
+    let mut st = vec![Jet3::default(); f.stack.max(1)];
+    let mut sp = 0usize;
+    for &op in &f.ops {
+        match op {
+            Op::F1(Func1::Abs) => out.push(st[sp - 1]),
+            Op::F2(Func2::Min | Func2::Max) => out.push(st[sp - 2] - st[sp - 1]),
+            _ => {}
+        }
+        tape::step(&mut st, &mut sp, op, t);
+    }
+}
+
+/// Strict opposite signs (zero counts as neither).
+fn opposite(a: f64, b: f64) -> bool {
+    (a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0)
+}
+
+impl Formula {
+    /// The parameters strictly inside (t0, t1) where an `abs`, `min` or `max` of this
+    /// formula switches branch (its argument, or the difference of its arguments,
+    /// changes sign): where the formula's derivatives may jump. Increasing, without
+    /// duplicates; empty for a smooth formula ([`Formula::is_smooth`]).
+    ///
+    /// Found by sign changes on a grid of 4096 uniform cells, each bisected to the
+    /// neighbouring floating-point numbers (the result is the end of the bracket on
+    /// the far side of the switch, so evaluating there takes the new branch); a cell
+    /// whose ends have the same sign but whose slopes show an extremum heading towards
+    /// zero is halved (up to 24 times) to find a pair of switches inside it. Switches
+    /// closer together than that resolution, or where the switching function is not
+    /// finite, may go unseen. A tangency (sign not changing, as `abs(t²)` at 0) is not
+    /// a switch: the formula is smooth there. Set-up cost: 4097 step-by-step
+    /// evaluations and the bisections; allocates.
+    #[must_use]
+    pub fn kinks(&self, t0: f64, t1: f64) -> Vec<f64> {
+        if self.smooth || !(t0.is_finite() && t1.is_finite() && t0 < t1) {
+            return Vec::new();
+        }
+        let at = |k: usize| {
+            if k == GRID {
+                t1
+            } else {
+                t0 + (t1 - t0) * (k as f64 / GRID as f64)
+            }
+        };
+        let mut grid: Vec<Vec<Jet3>> = Vec::with_capacity(GRID + 1);
+        let mut buf = Vec::new();
+        for k in 0..=GRID {
+            switching(self, at(k), &mut buf);
+            grid.push(buf.clone());
+        }
+        let m = grid[0].len();
+        let mut found = Vec::new();
+        for j in 0..m {
+            let value = |t: f64, buf: &mut Vec<Jet3>| {
+                switching(self, t, buf);
+                buf[j]
+            };
+            for k in 0..GRID {
+                let (ta, tb) = (at(k), at(k + 1));
+                let (fa, fb) = (grid[k][j], grid[k + 1][j]);
+                // A switch exactly on an interior grid point.
+                if k > 0 && fa.v == 0.0 && opposite(grid[k - 1][j].v, fb.v) {
+                    found.push(ta);
+                    continue;
+                }
+                self.cell(ta, tb, fa, fb, 0, &mut |t| value(t, &mut buf), &mut found);
+            }
+        }
+        found.retain(|&t| t > t0 && t < t1);
+        found.sort_by(f64::total_cmp);
+        found.dedup();
+        found
+    }
+
+    /// The switches of one switching function `g` in the cell [ta, tb] with end jets
+    /// `fa`, `fb`, pushed onto `found`.
+    #[allow(clippy::too_many_arguments, reason = "a private recursive helper")]
+    fn cell(
+        &self,
+        ta: f64,
+        tb: f64,
+        fa: Jet3,
+        fb: Jet3,
+        depth: u32,
+        g: &mut impl FnMut(f64) -> Jet3,
+        found: &mut Vec<f64>,
+    ) {
+        if opposite(fa.v, fb.v) {
+            found.push(bisect(ta, tb, fa.v, g));
+            return;
+        }
+        // Same sign (or a zero at an end, handled by the neighbouring cell): look
+        // inside only when the function heads towards zero at ta and away at tb.
+        let towards = (fa.v > 0.0 && fa.d1 < 0.0 && fb.d1 > 0.0)
+            || (fa.v < 0.0 && fa.d1 > 0.0 && fb.d1 < 0.0);
+        if !towards || depth >= MAX_SPLIT_DEPTH {
+            return;
+        }
+        let tm = 0.5 * (ta + tb);
+        if !(tm > ta && tm < tb) {
+            return;
+        }
+        let fm = g(tm);
+        if fm.v == 0.0 {
+            // Touching zero at the midpoint: a switch only if the sign changes across.
+            let (l, r) = (g(0.5 * (ta + tm)), g(0.5 * (tm + tb)));
+            if opposite(l.v, r.v) {
+                found.push(tm);
+            }
+            return;
+        }
+        self.cell(ta, tm, fa, fm, depth + 1, g, found);
+        self.cell(tm, tb, fm, fb, depth + 1, g, found);
+    }
+}
+
+/// Bisection of a sign change of `g` on [a, b] (`ga` = g(a).v) down to adjacent
+/// floating-point numbers; returns the end on b's side of the switch.
+fn bisect(mut a: f64, mut b: f64, ga: f64, g: &mut impl FnMut(f64) -> Jet3) -> f64 {
+    let neg = ga < 0.0;
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if !(m > a && m < b) {
+            break;
+        }
+        let gm = g(m).v;
+        if gm.is_nan() {
+            break;
+        }
+        if (gm < 0.0) == neg && gm != 0.0 {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinks(src: &str, t0: f64, t1: f64) -> Vec<f64> {
+        Formula::parse(src, "t").unwrap().kinks(t0, t1)
+    }
+
+    #[test]
+    fn smooth_formulas_have_none() {
+        assert!(kinks("sin(t) + t^2", -5.0, 5.0).is_empty());
+        // Non-smooth operations that never switch inside the domain.
+        assert!(kinks("abs(t) + max(t, -1)", 0.5, 2.0).is_empty());
+        // A tangency is not a switch.
+        assert!(kinks("abs((t - 1)^2)", 0.0, 2.0).is_empty());
+    }
+
+    #[test]
+    fn abs_min_max_switches_at_the_closed_form_roots() {
+        let k = kinks("abs(t - 1)", 0.0, 2.0);
+        assert_eq!(k.len(), 1);
+        assert!((k[0] - 1.0).abs() <= 2.0 * f64::EPSILON, "{k:?}");
+        // min/max: where the arguments cross, t² = 2 (t = √2) and cos t = t (Dottie
+        // number 0.739085133215160641655...).
+        let k = kinks("min(t^2, 2) + 0.1*max(cos(t), t)", 0.0, 3.0);
+        assert_eq!(k.len(), 2, "{k:?}");
+        assert!((k[0] - 0.739_085_133_215_160_6).abs() < 1e-15, "{k:?}");
+        assert!((k[1] - std::f64::consts::SQRT_2).abs() < 1e-15, "{k:?}");
+        // Every root of sin(5t) in (0, 2π): kπ/5, k = 1..9.
+        let k = kinks("abs(sin(5*t))", 0.0, std::f64::consts::TAU);
+        assert_eq!(k.len(), 9, "{k:?}");
+        for (i, t) in k.iter().enumerate() {
+            let want = (i + 1) as f64 * std::f64::consts::PI / 5.0;
+            assert!((t - want).abs() < 1e-14, "{i}: {t} vs {want}");
+        }
+    }
+
+    #[test]
+    fn the_result_is_on_the_new_branch() {
+        // Just past the switch of abs(t - 1/3) the argument is ≥ 0.
+        let k = kinks("abs(t - 1/3)", 0.0, 1.0);
+        assert_eq!(k.len(), 1);
+        assert!(k[0] - 1.0 / 3.0 >= 0.0 && k[0] - 1.0 / 3.0 <= 1e-16);
+    }
+
+    #[test]
+    fn a_pair_inside_one_grid_cell_is_found() {
+        // (t − c)² − 1e-9 with c = 0.50006 has roots c ± 3.16e-5, both inside the
+        // grid cell [2048/4096, 2049/4096] = [0.5, 0.500244], whose ends are positive.
+        let c = 0.50006;
+        let k = kinks("abs((t - 0.50006)^2 - 1e-9)", 0.0, 1.0);
+        assert_eq!(k.len(), 2, "{k:?}");
+        let r = 1e-9f64.sqrt();
+        assert!((k[0] - (c - r)).abs() < 1e-12 && (k[1] - (c + r)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_switch_on_a_grid_point_is_found_once() {
+        // t = 0.5 is grid point 2048 exactly.
+        let k = kinks("abs(t - 0.5) + abs(t - 0.5)", 0.0, 1.0);
+        assert_eq!(k, vec![0.5]);
+    }
+}
