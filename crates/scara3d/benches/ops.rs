@@ -86,6 +86,25 @@ fn op_ik(arm: &Arm, points: &[Vec3], n: usize) {
 }
 
 #[inline(never)]
+fn op_forward(arm: &Arm, js: &[JointState], n: usize) {
+    for i in 0..n {
+        black_box(arm.forward(black_box(&js[i % RING].q)));
+    }
+}
+
+/// IK along a smooth sweep (consecutive points close together, as the planner
+/// visits them; branch outcomes then repeat from call to call).
+#[inline(never)]
+fn op_ik_sweep(arm: &Arm, points: &[Vec3], n: usize) {
+    for i in 0..n {
+        black_box(
+            arm.inverse(black_box(&points[i % points.len()]), Branch::default())
+                .ok(),
+        );
+    }
+}
+
+#[inline(never)]
 fn op_fk_j_jinv(arm: &Arm, js: &[JointState], n: usize) {
     for i in 0..n {
         let q = black_box(&js[i % RING].q);
@@ -213,6 +232,15 @@ fn main() {
     let arm = Arm::default();
     let (js, cs) = states(&arm);
     let points: Vec<Vec3> = cs.iter().map(|c| c.p).collect();
+    // 4096 points on a closed smooth joint-space loop: θ3 once around, the elbow
+    // bending and stretching, every atan2 octant visited in order.
+    let sweep: Vec<Vec3> = (0..4096)
+        .map(|k| {
+            let u = std::f64::consts::TAU * k as f64 / 4096.0;
+            let t1 = 0.5 + 0.6 * (2.0 * u).sin();
+            arm.forward(&Joints::new(t1, t1 - 1.4 + 0.9 * (3.0 * u).cos(), u - 3.1))
+        })
+        .collect();
     let spline_spec: PathSpec = JobSpec::from_toml(SPLINE_SCURVE).expect("parses").path;
     let spline_path = spline_spec.build().expect("builds");
     let trap = ProfileSpec {
@@ -233,6 +261,8 @@ fn main() {
     type Op<'a> = (&'a str, usize, Box<dyn FnMut(usize) + 'a>);
     let ops: Vec<Op> = vec![
         ("ik_one_branch", n, Box::new(|k| op_ik(&arm, &points, k))),
+        ("ik_sweep", n, Box::new(|k| op_ik_sweep(&arm, &sweep, k))),
+        ("forward", n, Box::new(|k| op_forward(&arm, &js, k))),
         ("fk_j_jinv", n, Box::new(|k| op_fk_j_jinv(&arm, &js, k))),
         (
             "pose_jacobian",
