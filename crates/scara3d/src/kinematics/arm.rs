@@ -287,12 +287,14 @@ impl SingularityGuard {
 
     /// Errors with the nearer-than-allowed singularity (radius checked first); the
     /// comparison is `measure < threshold`, so NaN measures are refused too.
+    #[inline]
     pub fn check(&self, s: &Singularity) -> Result<(), KinematicsError> {
         self.check_raw(s.radius, s.elbow, 1.0)
     }
 
     /// `radius` = |r| m, `elbow` = |D|, `cos_rel` = cos(θ2 − θ1) (its sign tells
     /// stretched from folded).
+    #[inline]
     pub(super) fn check_raw(
         &self,
         radius: f64,

@@ -3,9 +3,10 @@
 
 use super::arm::{Arm, Branch, Elbow, Reach, SingularityGuard, Trig};
 use super::error::{KinematicsError, Side};
-use super::jacobian::{jdot_from, jinv_from, third_order_term};
+use super::jacobian::{JinvArm, jdot_qd_arm, third_order_arm, to_arm_frame};
+use super::trig::atan2;
 use crate::math::{CartesianState, JointState, Joints, Vec3};
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+use std::f64::consts::{PI, TAU};
 
 /// How far (m) a wrist point may lie outside the reachable annulus and still be solved
 /// (as the nearest boundary pose): it absorbs rounding in FK(IK(p)) round trips.
@@ -73,68 +74,6 @@ impl<'a> IntoIterator for &'a IkSolutions {
     fn into_iter(self) -> Self::IntoIter {
         self.iter()
     }
-}
-
-/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 (checked in the
-/// tests) at about half its cost: the fdlibm arctangent (Sun Microsystems, 1993;
-/// freely distributable) with its coefficients, reduced to t = min(|x|, |y|) /
-/// max(|x|, |y|) ≤ 1 so only three of fdlibm's ranges occur, with the range's
-/// reduction (2t − 1)/(2 + t) or (t − 1)/(t + 1) folded into the one division (its
-/// numerator is then exact by Sterbenz's lemma). Zero, infinite or NaN input goes to
-/// `f64::atan2`.
-#[inline]
-#[allow(
-    clippy::excessive_precision,
-    reason = "fdlibm's published digits, kept for traceability"
-)]
-fn atan2(y: f64, x: f64) -> f64 {
-    const AT: [f64; 11] = [
-        3.333_333_333_333_293_180_27e-1,
-        -1.999_999_999_987_648_324_76e-1,
-        1.428_571_427_250_346_637_11e-1,
-        -1.111_111_040_546_235_578_80e-1,
-        9.090_887_133_436_506_561_96e-2,
-        -7.691_876_205_044_829_994_95e-2,
-        6.661_073_137_387_531_206_69e-2,
-        -5.833_570_133_790_573_486_45e-2,
-        4.976_877_994_615_932_360_17e-2,
-        -3.653_157_274_421_691_552_70e-2,
-        1.628_582_011_536_578_236_23e-2,
-    ];
-    // atan(1/2) and atan(1), high and low parts.
-    const HI: [f64; 2] = [4.636_476_090_008_060_935_15e-1, FRAC_PI_4];
-    const LO: [f64; 2] = [
-        2.269_877_745_296_168_709_24e-17,
-        3.061_616_997_868_383_017_93e-17,
-    ];
-    const PIO2_LO: f64 = 6.123_233_995_736_766_035_87e-17;
-    const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
-    let (ax, ay) = (x.abs(), y.abs());
-    let swap = ay > ax;
-    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
-    if !(num > 0.0 && den < f64::INFINITY) {
-        return y.atan2(x);
-    }
-    // t = num/den ∈ (0, 1]: t < 7/16 direct; t < 11/16 about 1/2; else about 1.
-    let (xr, hi, lo) = if 16.0 * num < 7.0 * den {
-        (num / den, 0.0, 0.0)
-    } else if 16.0 * num < 11.0 * den {
-        ((2.0 * num - den) / (2.0 * den + num), HI[0], LO[0])
-    } else {
-        ((num - den) / (num + den), HI[1], LO[1])
-    };
-    let z = xr * xr;
-    let w = z * z;
-    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
-    let mut r = hi - ((xr * (s1 + s2) - lo) - xr);
-    if swap {
-        r = FRAC_PI_2 + (PIO2_LO - r);
-    }
-    if x.is_sign_negative() {
-        r = PI + (PI_LO - r);
-    }
-    if y.is_sign_negative() { -r } else { r }
 }
 
 /// x·0 + y·0 + z·0: ±0 when every component is finite, NaN otherwise.
@@ -227,6 +166,40 @@ struct RawIk {
     r: f64,
 }
 
+/// The error for a point `dist` m from the shoulder in the arm plane, outside the
+/// annulus `inner..=outer` (the slow path).
+#[cold]
+#[inline(never)]
+fn unreachable(p: &Vec3, branch: Branch, dist: f64, inner: f64, outer: f64) -> KinematicsError {
+    let (side, by) = if dist > outer {
+        (Side::Beyond, dist - outer)
+    } else {
+        (Side::Inside, inner - dist)
+    };
+    KinematicsError::Unreachable {
+        point: [p.x, p.y, p.z],
+        reach: branch.reach,
+        side,
+        distance_outside: by,
+        distance: dist,
+        inner,
+        outer,
+    }
+}
+
+/// The error naming the first non-finite coordinate of `p` (the slow path).
+#[cold]
+#[inline(never)]
+fn non_finite_point(p: &Vec3) -> KinematicsError {
+    match check_point(p) {
+        Err(e) => e,
+        Ok(()) => KinematicsError::NonFinite {
+            field: "point",
+            value: f64::NAN,
+        },
+    }
+}
+
 fn check_point(p: &Vec3) -> Result<(), KinematicsError> {
     for (field, v) in [("point.x", p.x), ("point.y", p.y), ("point.z", p.z)] {
         if !v.is_finite() {
@@ -262,20 +235,7 @@ impl Arm {
         let outer = l1 + l2;
         let inner = (l1 - l2).abs();
         if !(dist <= outer + REACH_TOLERANCE && dist >= inner - REACH_TOLERANCE) {
-            let (side, by) = if dist > outer {
-                (Side::Beyond, dist - outer)
-            } else {
-                (Side::Inside, inner - dist)
-            };
-            return Err(KinematicsError::Unreachable {
-                point: [p.x, p.y, p.z],
-                reach: branch.reach,
-                side,
-                distance_outside: by,
-                distance: dist,
-                inner,
-                outer,
-            });
+            return Err(unreachable(p, branch, dist, inner, outer));
         }
         // cos and |sin| of the relative angle θ2a = θ2 − θ1; the sine from the factored
         // form sin² = (outer² − d²)(d² − inner²) / (2 L1 L2)², accurate near the boundary.
@@ -331,7 +291,9 @@ impl Arm {
     /// |L1 − L2| ≤ |w, dz| ≤ L1 + L2, tolerance [`REACH_TOLERANCE`]),
     /// [`KinematicsError::JointLimit`] naming the joint.
     pub fn inverse(&self, p: &Vec3, branch: Branch) -> Result<Joints, KinematicsError> {
-        check_point(p)?;
+        if zeroed(p) != 0.0 {
+            return Err(non_finite_point(p));
+        }
         let raw = self.ik_raw(p, branch, 0.0)?;
         self.limits.fit_position(&raw.q)
     }
@@ -418,12 +380,16 @@ impl Arm {
         // axis, and J⁻¹'s third row is then (C3, −S3, 0)/(±ρ) with ρ as measured.
         t.r = raw.r;
         guard.check_raw(t.r.abs(), t.d.abs(), t.cd)?;
-        let ji = jinv_from(self, &t);
-        let qd = ji * cart.v;
-        let jd = jdot_from(self, &t, &qd);
-        let qdd = ji * (cart.a - jd * qd);
-        let c = third_order_term(self, &t, &qd, &qdd);
-        let qddd = ji * (cart.j - c);
+        // Everything in the arm frame (u, e, z): J⁻¹ is then a 2×2 block and a scalar,
+        // and J̇ q̇ and c come out in that frame (no 3×3 matrix is built).
+        let ji = JinvArm::new(self, &t);
+        let qd = ji.apply(&t, &to_arm_frame(&t, &cart.v));
+        let qdd = ji.apply(
+            &t,
+            &(to_arm_frame(&t, &cart.a) - jdot_qd_arm(self, &t, &qd)),
+        );
+        let c = third_order_arm(self, &t, &qd, &qdd);
+        let qddd = ji.apply(&t, &(to_arm_frame(&t, &cart.j) - c));
         if zeroed(&qd) + zeroed(&qdd) + zeroed(&qddd) != 0.0 {
             return Err(non_finite_rates(&qd, &qdd, &qddd));
         }
@@ -486,72 +452,6 @@ mod tests {
         let phi = 0.3f64.atan2(0.4);
         assert!((q.x - (2.0 * phi - PI / 2.0)).abs() < 1e-14, "{q:?}");
         assert!((q.y - 2.0 * phi).abs() < 1e-14, "{q:?}");
-    }
-
-    /// Distance in units in the last place between two finite doubles.
-    fn ulps(a: f64, b: f64) -> u64 {
-        let key = |v: f64| {
-            let i = v.to_bits() as i64;
-            if i < 0 { i64::MIN - i } else { i }
-        };
-        key(a).abs_diff(key(b))
-    }
-
-    /// The fast atan2 against the platform's (independent implementation) on 400 000
-    /// pseudo-random pairs over every octant and many magnitudes, at every range
-    /// boundary of its reduction, and on zeros, infinities and NaN.
-    #[test]
-    fn fast_atan2_matches_the_platform_to_one_ulp() {
-        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut worst = 0;
-        for i in 0..400_000i32 {
-            let scale = 10f64.powi(i % 13 - 6);
-            let y = (2.0 * next() - 1.0) * scale;
-            let x = (2.0 * next() - 1.0) * scale * if i % 3 == 0 { 1e-3 } else { 1.0 };
-            let d = ulps(atan2(y, x), y.atan2(x));
-            worst = worst.max(d);
-            assert!(
-                d <= 1,
-                "atan2({y:e}, {x:e}): {} vs {} ({d} ulp)",
-                atan2(y, x),
-                y.atan2(x)
-            );
-        }
-        // Ratios at and next to the range boundaries 7/16 and 11/16 and 1.
-        for r in [7.0f64 / 16.0, 11.0 / 16.0, 1.0] {
-            for k in -3i64..=3 {
-                let t = f64::from_bits(r.to_bits().wrapping_add_signed(k));
-                for (y, x) in [(t, 1.0), (1.0, t), (-t, -1.0), (-1.0, t)] {
-                    assert!(ulps(atan2(y, x), y.atan2(x)) <= 1, "atan2({y}, {x})");
-                }
-            }
-        }
-        for (y, x) in [
-            (0.0, 1.0),
-            (-0.0, 1.0),
-            (0.0, -1.0),
-            (-0.0, -1.0),
-            (1.0, 0.0),
-            (1.0, -0.0),
-            (0.0, 0.0),
-            (-0.0, -0.0),
-            (f64::INFINITY, 1.0),
-            (1.0, f64::NEG_INFINITY),
-        ] {
-            assert_eq!(
-                atan2(y, x).to_bits(),
-                y.atan2(x).to_bits(),
-                "atan2({y}, {x})"
-            );
-        }
-        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
-        assert!(worst <= 1);
     }
 
     #[test]

@@ -51,6 +51,7 @@ mod inverse;
 mod jacobian;
 mod limits;
 mod spec;
+mod trig;
 
 pub use arm::{Arm, Branch, Elbow, Reach, Singularity, SingularityGuard, ToolOffset};
 pub use error::{KinematicsError, Num, Rate, Side, SingularityKind};

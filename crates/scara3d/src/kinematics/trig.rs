@@ -1,0 +1,170 @@
+//! A fast arctangent for the kinematics hot paths (fdlibm's kernel, Sun
+//! Microsystems, 1993; freely distributable), moved here from inverse.rs.
+//!
+//! A branch-free variant (every range's reduction computed, one kept by table
+//! lookups) was measured slower on this machine, on random and on smooth inputs
+//! (ik_one_branch min 85 vs 76 ns, ik_sweep 88 vs 80 ns): the range branches of this
+//! version are cheap next to the longer dependency chain of the selects.
+//!
+//! Accuracy (tested against the standard library on 400 000 pseudo-random inputs, at
+//! the reduction boundaries and on the special values, see the tests): within 1 ulp
+//! of `f64::atan2`.
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 (checked in the
+/// tests) at about half its cost: the fdlibm arctangent (Sun Microsystems, 1993;
+/// freely distributable) with its coefficients, reduced to t = min(|x|, |y|) /
+/// max(|x|, |y|) ≤ 1 so only three of fdlibm's ranges occur, with the range's
+/// reduction (2t − 1)/(2 + t) or (t − 1)/(t + 1) folded into the one division (its
+/// numerator is then exact by Sterbenz's lemma). Zero, infinite or NaN input goes to
+/// `f64::atan2`.
+#[inline]
+#[allow(
+    clippy::excessive_precision,
+    reason = "fdlibm's published digits, kept for traceability"
+)]
+pub(super) fn atan2(y: f64, x: f64) -> f64 {
+    const AT: [f64; 11] = [
+        3.333_333_333_333_293_180_27e-1,
+        -1.999_999_999_987_648_324_76e-1,
+        1.428_571_427_250_346_637_11e-1,
+        -1.111_111_040_546_235_578_80e-1,
+        9.090_887_133_436_506_561_96e-2,
+        -7.691_876_205_044_829_994_95e-2,
+        6.661_073_137_387_531_206_69e-2,
+        -5.833_570_133_790_573_486_45e-2,
+        4.976_877_994_615_932_360_17e-2,
+        -3.653_157_274_421_691_552_70e-2,
+        1.628_582_011_536_578_236_23e-2,
+    ];
+    // atan(1/2) and atan(1), high and low parts.
+    const HI: [f64; 2] = [4.636_476_090_008_060_935_15e-1, FRAC_PI_4];
+    const LO: [f64; 2] = [
+        2.269_877_745_296_168_709_24e-17,
+        3.061_616_997_868_383_017_93e-17,
+    ];
+    const PIO2_LO: f64 = 6.123_233_995_736_766_035_87e-17;
+    const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
+    if !(num > 0.0 && den < f64::INFINITY) {
+        return y.atan2(x);
+    }
+    // t = num/den ∈ (0, 1]: t < 7/16 direct; t < 11/16 about 1/2; else about 1.
+    let (xr, hi, lo) = if 16.0 * num < 7.0 * den {
+        (num / den, 0.0, 0.0)
+    } else if 16.0 * num < 11.0 * den {
+        ((2.0 * num - den) / (2.0 * den + num), HI[0], LO[0])
+    } else {
+        ((num - den) / (num + den), HI[1], LO[1])
+    };
+    let z = xr * xr;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let mut r = hi - ((xr * (s1 + s2) - lo) - xr);
+    if swap {
+        r = FRAC_PI_2 + (PIO2_LO - r);
+    }
+    if x.is_sign_negative() {
+        r = PI + (PI_LO - r);
+    }
+    if y.is_sign_negative() { -r } else { r }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance in units in the last place between two finite doubles.
+    fn ulps(a: f64, b: f64) -> u64 {
+        let key = |v: f64| {
+            let i = v.to_bits() as i64;
+            if i < 0 { i64::MIN - i } else { i }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    /// A fixed-seed LCG in [0, 1).
+    fn lcg(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The fast atan2 against the platform's (independent implementation) on 400 000
+    /// pseudo-random pairs over every octant and many magnitudes, at every range
+    /// boundary of its reduction, and on zeros, infinities and NaN.
+    #[test]
+    fn fast_atan2_matches_the_platform_to_one_ulp() {
+        let mut next = lcg(0x9e37_79b9_7f4a_7c15);
+        let mut worst = 0;
+        for i in 0..400_000i32 {
+            let scale = 10f64.powi(i % 13 - 6);
+            let y = (2.0 * next() - 1.0) * scale;
+            let x = (2.0 * next() - 1.0) * scale * if i % 3 == 0 { 1e-3 } else { 1.0 };
+            let d = ulps(atan2(y, x), y.atan2(x));
+            worst = worst.max(d);
+            assert!(
+                d <= 1,
+                "atan2({y:e}, {x:e}): {} vs {} ({d} ulp)",
+                atan2(y, x),
+                y.atan2(x)
+            );
+        }
+        // Ratios at and next to the range boundaries 7/16 and 11/16 and 1, in every
+        // octant (both orders, all four sign combinations).
+        for r in [7.0f64 / 16.0, 11.0 / 16.0, 1.0] {
+            for k in -3i64..=3 {
+                let t = f64::from_bits(r.to_bits().wrapping_add_signed(k));
+                for (a, b) in [(t, 1.0), (1.0, t)] {
+                    for (sy, sx) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                        let (y, x) = (sy * a, sx * b);
+                        assert!(ulps(atan2(y, x), y.atan2(x)) <= 1, "atan2({y}, {x})");
+                    }
+                }
+            }
+        }
+        // Extreme ratios: tiny over huge, subnormal numerators.
+        for (y, x) in [
+            (1e-300, 1e300),
+            (-5e-324, 1.0),
+            (1.0, -1e-310),
+            (1e308, 1e-308),
+        ] {
+            assert!(ulps(atan2(y, x), y.atan2(x)) <= 1, "atan2({y}, {x})");
+        }
+        for (y, x) in [
+            (0.0, 1.0),
+            (-0.0, 1.0),
+            (0.0, -1.0),
+            (-0.0, -1.0),
+            (1.0, 0.0),
+            (1.0, -0.0),
+            (-1.0, 0.0),
+            (0.0, 0.0),
+            (-0.0, -0.0),
+            (0.0, -0.0),
+            (f64::INFINITY, 1.0),
+            (1.0, f64::NEG_INFINITY),
+            (-1.0, f64::INFINITY),
+            (f64::INFINITY, f64::NEG_INFINITY),
+            (f64::NEG_INFINITY, f64::INFINITY),
+        ] {
+            assert_eq!(
+                atan2(y, x).to_bits(),
+                y.atan2(x).to_bits(),
+                "atan2({y}, {x})"
+            );
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+        assert!(atan2(f64::NAN, f64::INFINITY).is_nan());
+        assert!(worst <= 1);
+    }
+}
