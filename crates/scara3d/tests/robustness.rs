@@ -821,13 +821,18 @@ fn domain_errors_report_the_parameter_value() {
             other => panic!("{f}: {other:?}"),
         };
         assert!(e.contains("path.x") || e.contains(" in x"), "{e}");
-        let u = number_after(&e, "at u = ").unwrap_or_else(|| panic!("{e}"));
+        let u = number_after(&e, "at t = ").unwrap_or_else(|| panic!("{e}"));
         assert!((t0..=1.0).contains(&u), "{e}");
         let formula = Formula::parse(f, "t").unwrap();
         assert!(
             !formula.eval(u).is_finite(),
-            "{f}: reported u = {u} but the formula is finite there"
+            "{f}: reported t = {u} but the formula is finite there"
         );
+        // It is where the trouble begins: finite just before (asin(2t) from t = 0.5).
+        if u > t0 {
+            assert!(formula.eval(u - 1e-12).is_finite(), "{f}: t = {u}");
+            assert!((u - 0.5).abs() < 1e-12, "{f}: t = {u}");
+        }
         assert!(formula.check(u).is_err());
     }
     // A pole between the quadrature nodes: the place reported is next to it.

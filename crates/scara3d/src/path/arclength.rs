@@ -190,9 +190,11 @@ impl Path {
         cuts.push(u1);
 
         let kind = curve.kind();
-        let non_finite = |c: &dyn Curve, u: f64| PathError::NonFinite {
+        let non_finite_at = |c: &dyn Curve, u: f64| PathError::NonFinite {
             kind: kind.into(),
+            param: c.parameter_name(),
             u,
+            domain: [u0, u1],
             detail: c.diagnose(u).unwrap_or_else(|| {
                 let p = c.eval(u);
                 format!(
@@ -203,6 +205,31 @@ impl Path {
                     p.d3.as_slice()
                 )
             }),
+        };
+        let non_finite = |c: &dyn Curve, bad: f64| {
+            // Where the trouble begins, not a quadrature node: the first failing point
+            // of a uniform scan from the start, then bisection against the last good one.
+            let at = |i: u32| u0 + (bad - u0) * (f64::from(i) / 1024.0);
+            let fails = |u: f64| !c.eval(u).is_finite();
+            let u = match (0..=1024).find(|&i| fails(at(i))) {
+                Some(0) | None => at(0).min(bad),
+                Some(i) => {
+                    let (mut good, mut bad) = (at(i - 1), at(i));
+                    for _ in 0..200 {
+                        let m = 0.5 * (good + bad);
+                        if !(m > good && m < bad) {
+                            break;
+                        }
+                        if fails(m) {
+                            bad = m;
+                        } else {
+                            good = m;
+                        }
+                    }
+                    bad
+                }
+            };
+            non_finite_at(c, u)
         };
 
         // First pass: coarse estimate of the length.

@@ -92,7 +92,9 @@ impl Composite {
                 if !p.is_finite() {
                     return Err(PathError::NonFinite {
                         kind: s.kind().into(),
+                        param: s.parameter_name(),
                         u,
+                        domain: [a, b],
                         detail: format!(
                             "segments[{j}] at its parameter {u}: {}",
                             s.diagnose(u).unwrap_or_else(|| "a non-finite value".into())

@@ -80,8 +80,15 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     /// The job-file name of the path type, e.g. `"helix"`.
     fn kind(&self) -> &'static str;
 
+    /// The name of the curve parameter in the job file and in messages: `"t"` for
+    /// the formula paths (parametric, spherical), `"u"` otherwise.
+    fn parameter_name(&self) -> &'static str {
+        "u"
+    }
+
     /// When `eval(u)` is not finite, a short explanation in words of why (e.g.
-    /// "sqrt of a negative number (-0.25) in x"), for error messages. Slow path only.
+    /// "sqrt of a negative number (-0.25) in x = \"sqrt(t - 1)\""), for error messages.
+    /// Slow path only.
     fn diagnose(&self, _u: f64) -> Option<String> {
         None
     }

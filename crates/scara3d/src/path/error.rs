@@ -95,12 +95,20 @@ pub enum PathError {
         length: f64,
     },
     /// The curve gives a non-finite value (NaN or ±∞) at some parameter.
-    #[error("the {kind} path is not finite at u = {u}: {detail}")]
+    #[error(
+        "the {kind} path is not finite at {param} = {u}: {detail}; it must be finite, with finite derivatives, on its whole domain {param} = [{}, {}]",
+        domain[0], domain[1]
+    )]
     NonFinite {
         /// The path type.
         kind: String,
-        /// The parameter where it happened.
+        /// The name of the parameter, `"t"` (formula paths) or `"u"`.
+        param: &'static str,
+        /// Where it starts: the first failing parameter of a scan from the start of
+        /// the domain, refined by bisection.
         u: f64,
+        /// The parameter domain [start, end].
+        domain: [f64; 2],
         /// Why, from [`crate::path::Curve::diagnose`] when it knows.
         detail: String,
     },

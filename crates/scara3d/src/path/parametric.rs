@@ -6,7 +6,7 @@ use crate::math::Vec3;
 use crate::path::curve::{Continuity, Curve, CurvePoint};
 
 /// The formula variable of both formula paths.
-const VAR: &str = "t";
+pub(crate) const VAR: &str = "t";
 
 /// Why a parametric or spherical path could not be built, naming the argument (`x`,
 /// `y`, `z`, `rho`, `phi`, `theta`, `t` or `center`). The job-file layer puts `path.`
@@ -78,13 +78,14 @@ pub(crate) fn check_domain(t0: f64, t1: f64) -> Result<(), ParametricError> {
 }
 
 /// For `Curve::diagnose`: the first field whose formula fails step by step at `t`,
-/// as "sqrt of a negative number (-0.25) in x".
+/// as `sqrt of a negative number (-0.25) in x = "sqrt(t - 1)"`.
 pub(crate) fn diagnose_fields(fields: &[(&'static str, &Formula)], t: f64) -> Option<String> {
     for (name, f) in fields {
         if let Err(e) = f.check(t) {
+            let src = f.source();
             return Some(match e {
-                ExprError::Eval { message, .. } => format!("{message} in {name}"),
-                other => format!("{other} in {name}"),
+                ExprError::Eval { message, .. } => format!("{message} in {name} = {src:?}"),
+                other => format!("{other} in {name} = {src:?}"),
             });
         }
     }
@@ -208,6 +209,10 @@ impl Curve for Parametric {
         "parametric"
     }
 
+    fn parameter_name(&self) -> &'static str {
+        VAR
+    }
+
     fn diagnose(&self, t: f64) -> Option<String> {
         diagnose_fields(&[("x", &self.x), ("y", &self.y), ("z", &self.z)], t)
     }
@@ -302,11 +307,11 @@ mod tests {
         assert!(!c.eval(0.0).is_finite());
         assert_eq!(
             c.diagnose(0.0).unwrap(),
-            "ln of a non-positive number (0) in y"
+            "ln of a non-positive number (0) in y = \"0.1*ln(t)\""
         );
         assert_eq!(
             c.diagnose(0.75).unwrap(),
-            "sqrt of a negative number (-0.25) in z"
+            "sqrt of a negative number (-0.25) in z = \"sqrt(t - 1)\""
         );
         assert_eq!(c.diagnose(1.5), None);
         let e = c.check(0.75).unwrap_err();

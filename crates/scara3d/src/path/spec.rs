@@ -639,7 +639,12 @@ mod tests {
             ),
             (
                 "type = \"parametric\"\nx = \"sqrt(t - 0.5)\"\ny = \"t\"\nz = \"0\"\nt = [0, 1]\n",
-                "not finite at u = ",
+                "not finite at t = 0: sqrt of a negative number (-0.5) in x = \"sqrt(t - 0.5)\"; it must be finite, with finite derivatives, on its whole domain t = [0, 1]",
+            ),
+            (
+                // The trouble starts at t = 1 exactly (ln 0), found by bisection.
+                "type = \"parametric\"\nx = \"t\"\ny = \"0.3\"\nz = \"ln(1 - t)\"\nt = [0, 2]\n",
+                "not finite at t = 1: ln of a non-positive number (0) in z = \"ln(1 - t)\"",
             ),
             (
                 "type = \"spherical\"\ncenter = [0, 0, 0]\nrho = \"1\"\nphi = \"foo(t)\"\ntheta = \"0\"\nt = [0, 1]\n",

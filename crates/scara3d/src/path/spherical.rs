@@ -5,7 +5,7 @@ use crate::expr::{Formula, Jet3};
 use crate::math::Vec3;
 use crate::path::curve::{Continuity, Curve, CurvePoint};
 use crate::path::parametric::{
-    ParametricError, check_domain, check_fields, diagnose_fields, kinks_of, parse_field,
+    ParametricError, VAR, check_domain, check_fields, diagnose_fields, kinks_of, parse_field,
     point_from_jets,
 };
 
@@ -152,6 +152,10 @@ impl Curve for Spherical {
         "spherical"
     }
 
+    fn parameter_name(&self) -> &'static str {
+        VAR
+    }
+
     fn diagnose(&self, t: f64) -> Option<String> {
         diagnose_fields(
             &[
@@ -281,11 +285,11 @@ mod tests {
         assert!(!s.eval(-0.25).is_finite());
         assert_eq!(
             s.diagnose(-0.25).unwrap(),
-            "sqrt of a negative number (-0.25) in rho"
+            "sqrt of a negative number (-0.25) in rho = \"sqrt(t)\""
         );
         assert_eq!(
             s.diagnose(1.5).unwrap(),
-            "asin of a number outside [-1, 1] (1.5) in theta"
+            "asin of a number outside [-1, 1] (1.5) in theta = \"asin(t)\""
         );
         assert_eq!(s.diagnose(0.5), None);
         assert_eq!(
