@@ -219,27 +219,25 @@ struct ChunkOut {
     checker: Checker,
 }
 
+/// Samples, checks and encodes samples `first..end` into the (recycled) buffers
+/// `samples` and `bytes`, which are cleared first.
 fn process_chunk(
     trajectory: &Trajectory,
     options: &RunOptions,
     encoder: Option<Encoder<'_>>,
-    first: u64,
-    end: u64,
+    (first, end): (u64, u64),
+    (mut samples, mut bytes): (Vec<Sample>, Vec<u8>),
 ) -> Result<ChunkOut, PlanError> {
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
     let mut sampler = trajectory.sampler();
-    let mut samples = Vec::with_capacity((end - first) as usize);
+    samples.clear();
+    samples.reserve((end - first) as usize);
     for i in first..end {
         let sample = sampler.at(i as f64 / options.rate)?;
         checker.observe(&sample, sample.sd);
         samples.push(sample);
     }
-    // Room for a CSV row of 27 shortest-form floats, so the buffer never regrows.
-    let mut bytes = Vec::with_capacity(if encoder.is_some() {
-        samples.len() * 27 * 25
-    } else {
-        0
-    });
+    bytes.clear();
     if let Some(encode) = encoder {
         encode(first, &samples, &mut bytes)?;
     }
@@ -259,9 +257,45 @@ fn resolve_threads(threads: usize) -> usize {
     }
 }
 
-/// One pass over every sample: sample, check and encode chunks in parallel, then
-/// merge the checks and hand the chunks to `sink` in time order. The calling thread
-/// delivers batch k (to `sink`, e.g. a file) while the pool computes batch k + 1.
+/// Chunks that may be done but not yet delivered with `threads` workers: each
+/// worker's current chunk, and as many again finished ahead of the oldest one
+/// still being computed. Bounds memory to a few chunks per thread.
+fn window(threads: usize) -> u64 {
+    2 * threads as u64 + 1
+}
+
+/// What the workers and the delivering thread share.
+struct Window {
+    /// Chunks handed to the sink so far (chunk k may start once k < delivered + window).
+    delivered: u64,
+    /// Set when the delivering thread stops early (an error): workers quit.
+    stop: bool,
+}
+
+/// Stops the pass if a worker thread panics: the others then quit instead of
+/// waiting at the window for the chunk that will never come, their senders drop,
+/// and the delivering thread's receive fails (the scope re-raises the panic).
+struct ReleaseOnPanic<'a>(&'a (std::sync::Mutex<Window>, std::sync::Condvar));
+
+impl Drop for ReleaseOnPanic<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            let (lock, cond) = self.0;
+            lock.lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .stop = true;
+            cond.notify_all();
+        }
+    }
+}
+
+/// One pass over every sample. Worker threads take chunks in index order, sample,
+/// check and encode each, and send it to the calling thread, which merges the
+/// checks and hands the chunks to `sink` (e.g. a file write) in time order while
+/// the workers go on. A worker waits before starting a chunk more than
+/// [`window`] chunks ahead of delivery, and finished buffers are recycled, so
+/// memory stays bounded and no page is faulted in twice. The first error in time
+/// order is the one returned, whatever the number of threads.
 fn check_pass(
     trajectory: &Trajectory,
     options: &RunOptions,
@@ -269,64 +303,104 @@ fn check_pass(
     sink: &mut Sink<'_>,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Report, PlanError> {
-    use rayon::prelude::*;
-    type Batch = Vec<Result<ChunkOut, PlanError>>;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::{Condvar, Mutex, PoisonError, mpsc};
+    type Buffers = (Vec<Sample>, Vec<u8>);
     let total = trajectory.sample_count(options.rate)?;
-    let threads = resolve_threads(options.threads);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| PlanError::Output(format!("cannot start {threads} worker threads: {e}")))?;
+    let chunks = total.div_ceil(CHUNK);
+    let threads = resolve_threads(options.threads).min(chunks.max(1) as usize);
+    let ahead = window(threads);
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
-    // Two chunks per thread per batch keeps every core busy while bounding memory.
-    let batch = CHUNK * 2 * threads as u64;
-    let compute = |start: u64| -> Batch {
-        let end = (start + batch).min(total);
-        let bounds: Vec<(u64, u64)> = (start..end)
-            .step_by(CHUNK as usize)
-            .map(|a| (a, (a + CHUNK).min(end)))
-            .collect();
-        bounds
-            .par_iter()
-            .map(|&(a, b)| process_chunk(trajectory, options, encoder, a, b))
-            .collect()
-    };
+    let next = AtomicU64::new(0);
+    let gate = (
+        Mutex::new(Window {
+            delivered: 0,
+            stop: false,
+        }),
+        Condvar::new(),
+    );
+    let pool: Mutex<Vec<Buffers>> = Mutex::new(Vec::new());
     progress(0, total);
-    let mut current: Option<(Batch, u64)> = None;
-    let mut start = 0;
-    loop {
-        let mut next: Option<(Batch, u64)> = None;
-        let mut delivered: Result<(), PlanError> = Ok(());
-        pool.in_place_scope(|scope| {
-            if start < total {
-                let slot = &mut next;
-                let compute = &compute;
-                let first = start;
-                scope.spawn(move |_| {
-                    *slot = Some((compute(first), (first + batch).min(total)));
-                });
-            }
-            if let Some((outs, end)) = current.take() {
-                delivered = (|| -> Result<(), PlanError> {
-                    for out in outs {
-                        let out = out?;
-                        checker.merge(out.checker);
-                        sink(&out.samples, &out.bytes)?;
+    let delivered = std::thread::scope(|scope| -> Result<(), PlanError> {
+        let (tx, rx) = mpsc::channel::<(u64, Result<ChunkOut, PlanError>)>();
+        for _ in 0..threads {
+            let tx = tx.clone();
+            let (next, gate, pool) = (&next, &gate, &pool);
+            std::thread::Builder::new()
+                .name("scara3d-sampler".into())
+                .spawn_scoped(scope, move || {
+                    let _release = ReleaseOnPanic(gate);
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        if k >= chunks {
+                            return;
+                        }
+                        {
+                            let (lock, cond) = gate;
+                            let mut w = lock.lock().unwrap_or_else(PoisonError::into_inner);
+                            while !w.stop && k >= w.delivered + ahead {
+                                w = cond.wait(w).unwrap_or_else(PoisonError::into_inner);
+                            }
+                            if w.stop {
+                                return;
+                            }
+                        }
+                        let buffers = pool
+                            .lock()
+                            .unwrap_or_else(PoisonError::into_inner)
+                            .pop()
+                            .unwrap_or_default();
+                        let first = k * CHUNK;
+                        let bounds = (first, (first + CHUNK).min(total));
+                        let out = process_chunk(trajectory, options, encoder, bounds, buffers);
+                        if tx.send((k, out)).is_err() {
+                            return;
+                        }
                     }
-                    progress(end, total);
-                    Ok(())
-                })();
-            }
-        });
-        delivered?;
-        match next {
-            Some((outs, end)) => {
-                current = Some((outs, end));
-                start = end;
-            }
-            None => break,
+                })
+                .map_err(|e| {
+                    PlanError::Output(format!("cannot start {threads} worker threads: {e}"))
+                })?;
         }
-    }
+        drop(tx);
+        // Chunk k waits in slot k % ahead until all before it are delivered.
+        let mut slots: Vec<Option<Result<ChunkOut, PlanError>>> =
+            (0..ahead).map(|_| None).collect();
+        let mut deliver = || -> Result<(), PlanError> {
+            for k in 0..chunks {
+                let slot = (k % ahead) as usize;
+                while slots[slot].is_none() {
+                    // Every sender gone with chunks missing: a worker panicked (the
+                    // scope re-raises it).
+                    let (i, out) = rx.recv().map_err(|_| {
+                        PlanError::Output("a sampling worker thread stopped".into())
+                    })?;
+                    slots[(i % ahead) as usize] = Some(out);
+                }
+                let out = slots[slot].take().expect("slot filled above")?;
+                checker.merge(out.checker);
+                sink(&out.samples, &out.bytes)?;
+                pool.lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .push((out.samples, out.bytes));
+                let (lock, cond) = &gate;
+                lock.lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .delivered = k + 1;
+                cond.notify_all();
+                progress(((k + 1) * CHUNK).min(total), total);
+            }
+            Ok(())
+        };
+        let r = deliver();
+        // Release workers waiting at the window (after an error), then join them.
+        let (lock, cond) = &gate;
+        lock.lock().unwrap_or_else(PoisonError::into_inner).stop = true;
+        cond.notify_all();
+        drop(rx);
+        r
+    });
+    delivered?;
     // Both sides of every instant where the motion may change abruptly: a corner
     // or a curvature step of the path, an acceleration step of the profile.
     let delta = 1e-9 * trajectory.duration().max(1e-3);
@@ -336,4 +410,144 @@ fn check_pass(
         checker.observe_instant(&before, &after);
     }
     Ok(checker.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::Job;
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    /// A line job of about 60 000 samples at 5 kHz (15 chunks).
+    fn line() -> (Trajectory, RunOptions) {
+        let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"line\"\nfrom = [0.1, 0.3, 0.3]\nto = [0.2, 0.3, 0.2]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.012\na_max = 0.05\n";
+        let (traj, mut options) = Job::from_toml(text).unwrap().into_trajectory().unwrap();
+        options.rate = 5000.0;
+        let n = traj.sample_count(options.rate).unwrap();
+        assert!(n > 14 * CHUNK && n < 20 * CHUNK, "{n}");
+        (traj, options)
+    }
+
+    /// The encoder fails on chunks 5 and 9; the error is chunk 5's and the sink has
+    /// seen exactly chunks 0..5, complete and in order, for any number of threads.
+    #[test]
+    fn the_first_error_in_time_order_wins_and_nothing_after_it_is_delivered() {
+        let (traj, mut options) = line();
+        let encode = |first: u64, samples: &[Sample], out: &mut Vec<u8>| {
+            let k = first / CHUNK;
+            if k == 5 || k == 9 {
+                return Err(IoError::Invalid {
+                    path: format!("chunk{k}").into(),
+                    reason: "test".into(),
+                });
+            }
+            out.extend_from_slice(&first.to_le_bytes());
+            assert_eq!(samples.len() as u64, CHUNK);
+            Ok(())
+        };
+        for threads in [1, 2, 4] {
+            options.threads = threads;
+            let mut seen = Vec::new();
+            let mut times = Vec::new();
+            let err = run(
+                &traj,
+                &options,
+                Some(&encode),
+                &mut |samples, bytes| {
+                    seen.push(u64::from_le_bytes(bytes.try_into().unwrap()));
+                    times.extend(samples.iter().map(|s| s.t));
+                    Ok(())
+                },
+                &mut |_, _| {},
+            )
+            .unwrap_err();
+            assert!(err.to_string().contains("chunk5"), "{threads}: {err}");
+            assert_eq!(seen, (0..5).map(|k| k * CHUNK).collect::<Vec<_>>());
+            assert_eq!(times.len() as u64, 5 * CHUNK);
+            for (i, t) in times.iter().enumerate() {
+                assert_eq!(t.to_bits(), (i as f64 / options.rate).to_bits());
+            }
+        }
+    }
+
+    /// No chunk starts more than `window` chunks ahead of the one being delivered
+    /// (memory stays bounded), and a refusing sink stops the pass at once.
+    #[test]
+    fn work_ahead_is_bounded_and_a_sink_error_stops_the_pass() {
+        let (traj, mut options) = line();
+        for threads in [1, 2, 3] {
+            options.threads = threads;
+            let started = AtomicU64::new(0);
+            let encode = |first: u64, _: &[Sample], _: &mut Vec<u8>| {
+                started.fetch_max(first / CHUNK, Ordering::SeqCst);
+                Ok(())
+            };
+            let mut calls = 0u64;
+            let err = run(
+                &traj,
+                &options,
+                Some(&encode),
+                &mut |_, _| {
+                    let furthest = started.load(Ordering::SeqCst);
+                    assert!(
+                        furthest < calls + window(threads),
+                        "{threads} threads: chunk {furthest} started while {calls} was delivered"
+                    );
+                    calls += 1;
+                    if calls == 7 {
+                        return Err(PlanError::Output("disk full".into()));
+                    }
+                    Ok(())
+                },
+                &mut |_, _| {},
+            )
+            .unwrap_err();
+            assert_eq!(err.to_string(), "disk full");
+            assert_eq!(calls, 7);
+        }
+    }
+
+    /// A panicking worker does not leave the others waiting for its chunk: the
+    /// pass ends and re-raises the panic (checked with a watchdog, not a timing).
+    #[test]
+    fn a_worker_panic_ends_the_pass() {
+        let (traj, mut options) = line();
+        options.threads = 2;
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let encode = |first: u64, _: &[Sample], _: &mut Vec<u8>| {
+                assert!(first / CHUNK != 2, "injected failure");
+                Ok(())
+            };
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                run(
+                    &traj,
+                    &options,
+                    Some(&encode),
+                    &mut |_, _| Ok(()),
+                    &mut |_, _| {},
+                )
+                .is_ok()
+            }));
+            let _ = tx.send(r.is_err());
+        });
+        let panicked = rx
+            .recv_timeout(std::time::Duration::from_secs(120))
+            .expect("the pass hung after a worker panicked");
+        assert!(panicked);
+    }
+
+    #[test]
+    fn progress_reaches_the_total_in_order() {
+        let (traj, mut options) = line();
+        options.threads = 2;
+        let mut seen = Vec::new();
+        let out = run(&traj, &options, None, &mut |_, _| Ok(()), &mut |d, t| {
+            seen.push((d, t))
+        })
+        .unwrap();
+        assert_eq!(seen.first(), Some(&(0, out.samples)));
+        assert_eq!(seen.last(), Some(&(out.samples, out.samples)));
+        assert!(seen.windows(2).all(|w| w[0].0 < w[1].0));
+    }
 }
