@@ -3,8 +3,13 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::thread::JoinHandle;
 
 use super::IoError;
+
+/// Bytes written between two background writebacks, bytes (64 MiB).
+const SYNC_EVERY: u64 = 64 << 20;
 
 /// A file being written atomically.
 ///
@@ -13,11 +18,59 @@ use super::IoError;
 /// and renames it over the target; dropping an uncommitted `AtomicFile` (an error, a
 /// panic, an early return) deletes the temporary file, so a failed or interrupted
 /// write never leaves a truncated file and never replaces a good one.
+///
+/// Large files are written back to the disk while they are written: every
+/// 64 MiB a helper thread syncs the data written so far, so that the sync of
+/// [`AtomicFile::commit`] finds little left to do.
 #[derive(Debug)]
 pub struct AtomicFile {
     target: PathBuf,
     temp: PathBuf,
     writer: Option<BufWriter<File>>,
+    /// The background writeback thread, started by the first 64 MiB.
+    flusher: Option<Flusher>,
+    /// Bytes written since the last writeback was asked for.
+    unsynced: u64,
+    /// Bytes between writebacks ([`SYNC_EVERY`]; smaller in tests).
+    sync_every: u64,
+}
+
+/// A thread that syncs the temporary file's data each time it is asked to
+/// (requests made while it is busy merge into one).
+#[derive(Debug)]
+struct Flusher {
+    kick: mpsc::SyncSender<()>,
+    thread: JoinHandle<std::io::Result<()>>,
+}
+
+impl Flusher {
+    fn start(file: File) -> std::io::Result<Flusher> {
+        let (kick, requests) = mpsc::sync_channel::<()>(1);
+        let thread = std::thread::Builder::new()
+            .name("scara3d-writeback".into())
+            .spawn(move || {
+                for () in requests {
+                    file.sync_data()?;
+                }
+                Ok(())
+            })?;
+        Ok(Flusher { kick, thread })
+    }
+
+    /// Asks for a writeback of everything written so far (no wait).
+    fn kick(&self) {
+        // Full: a writeback is pending and will cover these bytes too. Gone: the
+        // thread stopped on an error, which `stop` reports.
+        let _ = self.kick.try_send(());
+    }
+
+    /// Stops the thread and returns its first error.
+    fn stop(self) -> std::io::Result<()> {
+        drop(self.kick);
+        self.thread
+            .join()
+            .unwrap_or_else(|_| Err(std::io::Error::other("the writeback thread panicked")))
+    }
 }
 
 impl AtomicFile {
@@ -50,6 +103,9 @@ impl AtomicFile {
             target: target.to_path_buf(),
             temp,
             writer: Some(BufWriter::with_capacity(1 << 16, file)),
+            flusher: None,
+            unsynced: 0,
+            sync_every: SYNC_EVERY,
         })
     }
 
@@ -66,6 +122,24 @@ impl AtomicFile {
         &self.target
     }
 
+    /// Counts `n` bytes accepted and asks for a background writeback every
+    /// `sync_every` bytes.
+    fn written(&mut self, n: usize) -> std::io::Result<()> {
+        self.unsynced += n as u64;
+        if self.unsynced < self.sync_every {
+            return Ok(());
+        }
+        self.unsynced = 0;
+        if self.flusher.is_none() {
+            let file = self.writer().get_ref().try_clone()?;
+            self.flusher = Some(Flusher::start(file)?);
+        }
+        if let Some(f) = &self.flusher {
+            f.kick();
+        }
+        Ok(())
+    }
+
     /// Flushes and syncs the data and renames the temporary file over the target.
     pub fn commit(mut self) -> Result<(), IoError> {
         let io = |e| IoError::Io {
@@ -73,20 +147,44 @@ impl AtomicFile {
             source: e,
         };
         let writer = self.writer.take().expect("commit is called once");
-        let file = writer.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
+        let file = writer.into_inner().map_err(|e| io(e.into_error()));
+        // Even when the flush failed: the thread must stop before the file is
+        // removed (by the error path, `Drop`).
+        let background = self
+            .flusher
+            .take()
+            .map_or(Ok(()), Flusher::stop)
+            .map_err(io);
+        let file = match (file, background) {
+            (Ok(f), Ok(())) => f,
+            (Err(e), _) | (Ok(_), Err(e)) => {
+                // Not renamed: remove the temporary file, as `Drop` would.
+                let _ = std::fs::remove_file(&self.temp);
+                return Err(e);
+            }
+        };
+        if let Err(e) = file.sync_all() {
+            let _ = std::fs::remove_file(&self.temp);
+            return Err(io(e));
+        }
         drop(file);
-        std::fs::rename(&self.temp, &self.target).map_err(io)?;
+        if let Err(e) = std::fs::rename(&self.temp, &self.target) {
+            let _ = std::fs::remove_file(&self.temp);
+            return Err(io(e));
+        }
         Ok(())
     }
 }
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.writer().write(buf)
+        let n = self.writer().write(buf)?;
+        self.written(n)?;
+        Ok(n)
     }
     fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
-        self.writer().write_all(buf)
+        self.writer().write_all(buf)?;
+        self.written(buf.len())
     }
     fn flush(&mut self) -> std::io::Result<()> {
         self.writer().flush()
@@ -95,6 +193,9 @@ impl Write for AtomicFile {
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
+        if let Some(f) = self.flusher.take() {
+            let _ = f.stop();
+        }
         if self.writer.take().is_some() {
             // Not committed: discard the partial output. Nothing useful can be done
             // if removal fails, and the target was never touched.
@@ -162,6 +263,57 @@ mod tests {
         let fresh = d.join("fresh.csv");
         drop(AtomicFile::create(&fresh).unwrap());
         assert!(!fresh.exists());
+    }
+
+    /// Many background writebacks while writing (one every 1000 bytes here): the
+    /// content is exactly what was written, in order, and no temporary file or
+    /// thread is left, whether committed or dropped.
+    #[test]
+    fn background_writeback_keeps_content_and_contract() {
+        let d = tmpdir("flush");
+        let target = d.join("big.csv");
+        std::fs::write(&target, "previous").unwrap();
+        let expected: Vec<u8> = (0..200_000u32).map(|i| (i * 7 % 251) as u8).collect();
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.sync_every = 1000;
+        for piece in expected.chunks(777) {
+            f.write_all(piece).unwrap();
+        }
+        let n = f.write(&expected[..10]).unwrap();
+        assert!(
+            f.flusher.is_some(),
+            "the writeback thread should have started"
+        );
+        assert_eq!(std::fs::read(&target).unwrap(), b"previous");
+        f.commit().unwrap();
+        let mut want = expected.clone();
+        want.extend_from_slice(&expected[..n]);
+        assert_eq!(std::fs::read(&target).unwrap(), want);
+        assert_eq!(entries(&d), vec!["big.csv".to_string()]);
+        // Dropped after writebacks: the old file stays, the temporary goes.
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.sync_every = 1000;
+        f.write_all(&expected).unwrap();
+        assert!(f.flusher.is_some());
+        drop(f);
+        assert_eq!(std::fs::read(&target).unwrap(), want);
+        assert_eq!(entries(&d), vec!["big.csv".to_string()]);
+    }
+
+    /// A commit that cannot rename (the target became a directory meanwhile) fails,
+    /// names the path, and leaves no temporary file.
+    #[test]
+    fn failed_commit_leaves_no_temp() {
+        let d = tmpdir("failcommit");
+        let target = d.join("out.csv");
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.write_all(b"data").unwrap();
+        std::fs::create_dir(&target).unwrap();
+        std::fs::write(target.join("keep"), "x").unwrap();
+        let e = f.commit().unwrap_err();
+        assert!(e.to_string().contains("out.csv"), "{e}");
+        assert_eq!(entries(&d), vec!["out.csv".to_string()]);
+        assert!(target.join("keep").exists());
     }
 
     #[test]
