@@ -212,6 +212,7 @@ fn check_point(p: &Vec3) -> Result<(), KinematicsError> {
 impl Arm {
     /// IK on `branch`; θ1, θ2 in (−π, π], θ3 = the branch's heading in (−π, π]
     /// (`on_axis` when the point is on the yaw axis, where any heading works).
+    #[inline(always)]
     fn ik_raw(&self, p: &Vec3, branch: Branch, on_axis: f64) -> Result<RawIk, KinematicsError> {
         let (l1, l2) = (self.l1, self.l2);
         let dx = p.x - self.base.x;
@@ -239,11 +240,12 @@ impl Arm {
         }
         // cos and |sin| of the relative angle θ2a = θ2 − θ1; the sine from the factored
         // form sin² = (outer² − d²)(d² − inner²) / (2 L1 L2)², accurate near the boundary.
-        let denom = 2.0 * l1 * l2;
-        let c = ((w * w + dz * dz - l1 * l1 - l2 * l2) / denom).clamp(-1.0, 1.0);
+        // 1/(2 L1 L2) does not depend on the point: off the critical path.
+        let inv_denom = 1.0 / (2.0 * l1 * l2);
+        let c = ((w * w + dz * dz - l1 * l1 - l2 * l2) * inv_denom).clamp(-1.0, 1.0);
         let a = ((outer - dist) * (outer + dist)).max(0.0);
         let b = ((dist - inner) * (dist + inner)).max(0.0);
-        let s_abs = (a * b).sqrt() / denom;
+        let s_abs = (a * b).sqrt() * inv_denom;
         let s = match branch.elbow {
             Elbow::Down => s_abs,
             Elbow::Up => -s_abs,
@@ -251,18 +253,23 @@ impl Arm {
         // θ1 = atan2(dz, w) − atan2(L2 s, L1 + L2 c) as one angle difference:
         // atan2(y1, x1) − atan2(y2, x2) = atan2(y1 x2 − x1 y2, x1 x2 + y1 y2), whose
         // arguments over their norm are cos θ1 and sin θ1. Then link 2's absolute
-        // direction is link 1's turned by θ2 − θ1: C2 = C1 c − S1 s, S2 = S1 c + C1 s.
+        // direction is link 1's turned by θ2 − θ1: C2 = C1 c − S1 s, S2 = S1 c + C1 s;
+        // θ2 takes the same rotation of the unnormalised (x, y) (atan2 ignores the
+        // scale), so neither angle waits for the norm; only the sines and cosines
+        // (for the derivative maps) divide by it. (x, y) = (0, 0) only with the wrist
+        // on the shoulder: θ1 = 0 there.
         let (x2, y2) = (l1 + l2 * c, l2 * s);
         let (x, y) = (w * x2 + dz * y2, dz * x2 - w * y2);
-        let n = norm2(x, y);
-        let (c1, s1) = if n > 0.0 { (x / n, y / n) } else { (1.0, 0.0) };
-        let theta1 = if n > 0.0 {
-            not_minus_pi(atan2(y, x))
+        let (x, y) = if x != 0.0 || y != 0.0 {
+            (x, y)
         } else {
-            0.0
+            (1.0, 0.0)
         };
+        let theta1 = not_minus_pi(atan2(y, x));
+        let theta2 = not_minus_pi(atan2(y * c + x * s, x * c - y * s));
+        let n = norm2(x, y);
+        let (c1, s1) = (x / n, y / n);
         let (c2, s2) = (c1 * c - s1 * s, s1 * c + c1 * s);
-        let theta2 = not_minus_pi(atan2(s2, c2));
         Ok(RawIk {
             q: Joints::new(theta1, theta2, theta3),
             s1,
@@ -371,7 +378,7 @@ impl Arm {
         let mut q = raw.q;
         // The 2π turn nearest to `theta3_near` (`round` is a library call on baseline
         // x86-64: skip it when the quotient rounds to 0 anyway).
-        let turns = (theta3_near - q.z) / TAU;
+        let turns = (theta3_near - q.z) * (1.0 / TAU);
         if turns.abs() >= 0.5 {
             q.z += TAU * turns.round();
         }

@@ -62,6 +62,7 @@ impl JointLimits {
     /// into its position range, the smallest such move; the angle is unchanged when it
     /// already fits or the joint has no range. Errors with [`KinematicsError::JointLimit`]
     /// (naming the joint) when no shift fits.
+    #[inline]
     pub fn fit_position(&self, q: &Joints) -> Result<Joints, KinematicsError> {
         let mut out = *q;
         for i in 0..3 {

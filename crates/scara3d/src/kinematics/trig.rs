@@ -6,6 +6,12 @@
 //! (ik_one_branch min 85 vs 76 ns, ik_sweep 88 vs 80 ns): the range branches of this
 //! version are cheap next to the longer dependency chain of the selects.
 //!
+//! A fast sin_cos was tried for the FK side too (fdlibm's kernels with a Cody–Waite
+//! reduction, scalar and two lanes per SSE2 register, within 1 ulp of the library):
+//! glibc 2.36 picks its FMA `sincos` on this CPU, and at min-of-9 that was as fast
+//! or faster (Arm::forward 26.9 ns with glibc vs 28.6 ns paired, 30 ns scalar), so
+//! the library is kept there.
+//!
 //! Accuracy (tested against the standard library on 400 000 pseudo-random inputs, at
 //! the reduction boundaries and on the special values, see the tests): within 1 ulp
 //! of `f64::atan2`.
