@@ -106,6 +106,8 @@ fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
 struct Progress {
     bar: Option<ProgressBar>,
     start: Instant,
+    /// Whether stderr is a terminal, asked once (not once per chunk).
+    terminal: bool,
 }
 
 impl Progress {
@@ -113,12 +115,13 @@ impl Progress {
         Progress {
             bar: None,
             start: Instant::now(),
+            terminal: std::io::stderr().is_terminal(),
         }
     }
 
     fn update(&mut self, done: u64, total: u64) {
         if self.bar.is_none() {
-            if !std::io::stderr().is_terminal() || self.start.elapsed() < Duration::from_secs(1) {
+            if !self.terminal || self.start.elapsed() < Duration::from_secs(1) {
                 return;
             }
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
