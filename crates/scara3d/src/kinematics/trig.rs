@@ -4,7 +4,9 @@
 //! A branch-free variant (every range's reduction computed, one kept by table
 //! lookups) was measured slower on this machine, on random and on smooth inputs
 //! (ik_one_branch min 85 vs 76 ns, ik_sweep 88 vs 80 ns): the range branches of this
-//! version are cheap next to the longer dependency chain of the selects.
+//! version are cheap next to the longer dependency chain of the selects. Nor did a
+//! two-lane version (θ1 and θ2 of the IK in one SSE2 register, selects as masks):
+//! 467 → 511 instructions and ik_one_branch min 75 → 80 ns.
 //!
 //! A fast sin_cos was tried for the FK side too (fdlibm's kernels with a Cody–Waite
 //! reduction, scalar and two lanes per SSE2 register, within 1 ulp of the library):
