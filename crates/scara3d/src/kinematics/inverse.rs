@@ -164,6 +164,9 @@ struct RawIk {
     c3: f64,
     /// Signed radius of the tool from the yaw axis, ±ρ (exactly 0 on the axis), m.
     r: f64,
+    /// sin(θ2 − θ1) and cos(θ2 − θ1), from the triangle (not from S1…C2).
+    d: f64,
+    cd: f64,
 }
 
 /// The error for a point `dist` m from the shoulder in the arm plane, outside the
@@ -255,20 +258,24 @@ impl Arm {
         // arguments over their norm are cos θ1 and sin θ1. Then link 2's absolute
         // direction is link 1's turned by θ2 − θ1: C2 = C1 c − S1 s, S2 = S1 c + C1 s;
         // θ2 takes the same rotation of the unnormalised (x, y) (atan2 ignores the
-        // scale), so neither angle waits for the norm; only the sines and cosines
-        // (for the derivative maps) divide by it. (x, y) = (0, 0) only with the wrist
-        // on the shoulder: θ1 = 0 there.
+        // scale), so neither angle waits for the norm. (x, y) = (0, 0) only with the
+        // wrist on the shoulder: θ1 = 0 there. The norm needs no square root:
+        // (x, y) is (w, dz) times the conjugate of (x2, y2) as complex numbers, and
+        // |(x2, y2)|² = L1² + 2 L1 L2 c + L2² (c² + s²) = d² by the law of cosines, so
+        // |(x, y)| = d · d = w² + dz² (to rounding, c and s being consistent wherever
+        // the guard lets the rates through).
         let (x2, y2) = (l1 + l2 * c, l2 * s);
         let (x, y) = (w * x2 + dz * y2, dz * x2 - w * y2);
-        let (x, y) = if x != 0.0 || y != 0.0 {
-            (x, y)
-        } else {
-            (1.0, 0.0)
-        };
+        let nonzero = x != 0.0 || y != 0.0;
+        let (x, y) = if nonzero { (x, y) } else { (1.0, 0.0) };
         let theta1 = not_minus_pi(atan2(y, x));
         let theta2 = not_minus_pi(atan2(y * c + x * s, x * c - y * s));
-        let n = norm2(x, y);
-        let (c1, s1) = (x / n, y / n);
+        let inv_n = if nonzero {
+            1.0 / (w * w + dz * dz)
+        } else {
+            1.0
+        };
+        let (c1, s1) = (x * inv_n, y * inv_n);
         let (c2, s2) = (c1 * c - s1 * s, s1 * c + c1 * s);
         Ok(RawIk {
             q: Joints::new(theta1, theta2, theta3),
@@ -279,6 +286,8 @@ impl Arm {
             s3,
             c3,
             r,
+            d: s,
+            cd: c,
         })
     }
 
@@ -382,10 +391,20 @@ impl Arm {
         if turns.abs() >= 0.5 {
             q.z += TAU * turns.round();
         }
-        let mut t = Trig::from_parts(self, raw.s1, raw.c1, raw.s2, raw.c2, raw.s3, raw.c3);
         // The radius from the input (±ρ) rather than from the angles: exactly 0 on the
-        // axis, and J⁻¹'s third row is then (C3, −S3, 0)/(±ρ) with ρ as measured.
-        t.r = raw.r;
+        // axis, and J⁻¹'s third row is then (C3, −S3, 0)/(±ρ) with ρ as measured. The
+        // elbow's sine and cosine straight from the triangle (D = S2 C1 − C2 S1 = s).
+        let t = Trig {
+            s1: raw.s1,
+            c1: raw.c1,
+            s2: raw.s2,
+            c2: raw.c2,
+            s3: raw.s3,
+            c3: raw.c3,
+            r: raw.r,
+            d: raw.d,
+            cd: raw.cd,
+        };
         guard.check_raw(t.r.abs(), t.d.abs(), t.cd)?;
         // Everything in the arm frame (u, e, z): J⁻¹ is then a 2×2 block and a scalar,
         // and J̇ q̇ and c come out in that frame (no 3×3 matrix is built).
