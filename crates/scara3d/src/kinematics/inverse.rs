@@ -480,6 +480,56 @@ mod tests {
         assert!((q.y - 2.0 * phi).abs() < 1e-14, "{q:?}");
     }
 
+    /// The sines and cosines ik_raw hands to the derivative maps (C1, S1 from the
+    /// law-of-cosines norm, C2, S2 by rotation, D and cos D from the triangle, ±ρ)
+    /// against the library's sin/cos of the angles it returns, on pseudo-random
+    /// reachable points of every branch, with a base and tool offset.
+    #[test]
+    fn raw_sines_match_the_angles() {
+        let arm = Arm {
+            base: Vec3::new(0.1, -0.2, 0.05),
+            tool: super::super::ToolOffset {
+                d_r: 0.04,
+                d_z: -0.03,
+            },
+            ..Arm::new(0.30, 0.25).unwrap()
+        };
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for _ in 0..20_000 {
+            let p = Vec3::new(
+                arm.base.x + (2.0 * next() - 1.0) * 0.6,
+                arm.base.y + (2.0 * next() - 1.0) * 0.6,
+                arm.base.z + (2.0 * next() - 1.0) * 0.6,
+            );
+            for branch in Branch::ALL {
+                let Ok(raw) = arm.ik_raw(&p, branch, 0.0) else {
+                    continue;
+                };
+                let q = raw.q;
+                let tol = 1e-14;
+                assert!((raw.c1 - q.x.cos()).abs() < tol, "{p:?} {branch}");
+                assert!((raw.s1 - q.x.sin()).abs() < tol, "{p:?} {branch}");
+                assert!((raw.c2 - q.y.cos()).abs() < tol, "{p:?} {branch}");
+                assert!((raw.s2 - q.y.sin()).abs() < tol, "{p:?} {branch}");
+                assert!((raw.c3 - q.z.cos()).abs() < tol, "{p:?} {branch}");
+                assert!((raw.s3 - q.z.sin()).abs() < tol, "{p:?} {branch}");
+                assert!((raw.d - (q.y - q.x).sin()).abs() < tol, "{p:?} {branch}");
+                assert!((raw.cd - (q.y - q.x).cos()).abs() < tol, "{p:?} {branch}");
+                let r = arm.l1 * q.x.cos() + arm.l2 * q.y.cos() + arm.tool.d_r;
+                assert!((raw.r - r).abs() < 1e-14, "{p:?} {branch}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
+    }
+
     #[test]
     fn on_the_axis_heading_is_chosen_not_nan() {
         let arm = Arm::default();
