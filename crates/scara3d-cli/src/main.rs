@@ -1,7 +1,10 @@
 //! `scara3d`: the command-line interface. It parses arguments, calls the library and
 //! prints; all logic lives in the `scara3d` crate.
 //!
-//! Exit codes: 0 success, 1 a planning or validation failure, 2 a usage error.
+//! Exit codes: 0 success, 1 a planning or validation failure, 2 a usage error, and
+//! 128 + the signal number after SIGINT, SIGTERM or SIGHUP (130 for Ctrl-C), which
+//! delete any partial output first: an interrupted run leaves no temporary file and
+//! never replaces an existing output.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 mod arm_args;
@@ -68,7 +71,40 @@ impl From<scara3d::Error> for Failure {
     }
 }
 
+/// On SIGINT, SIGTERM or SIGHUP: delete the temporary files of the outputs being
+/// written and end with 128 + the signal number, as a shell reports a process the
+/// signal killed.
+#[cfg(unix)]
+fn remove_partial_output_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    // Should the thread not start, `signals` is dropped with the closure and the
+    // default actions come back.
+    let _ = std::thread::Builder::new()
+        .name("scara3d-signals".into())
+        .spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                let removed = scara3d::io::remove_temporary_files();
+                let name = match signal {
+                    SIGINT => "SIGINT",
+                    SIGTERM => "SIGTERM",
+                    _ => "SIGHUP",
+                };
+                if removed > 0 {
+                    eprintln!("interrupted by {name}: the partial output was deleted");
+                } else {
+                    eprintln!("interrupted by {name}");
+                }
+                std::process::exit(128 + signal);
+            }
+        });
+}
+
 fn main() -> ExitCode {
+    #[cfg(unix)]
+    remove_partial_output_on_signals();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Plan(a) => planning::plan(a),

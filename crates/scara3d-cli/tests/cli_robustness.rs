@@ -503,3 +503,76 @@ fn missing_job_file_is_named_once() {
     let e = one_line_error(&run(&["check", s(&job)]), 1);
     assert_eq!(e.matches("nope.toml").count(), 1, "{e}");
 }
+
+/// Ctrl-C (SIGINT) or SIGTERM while a long plan is being written: the process ends
+/// with 128 + the signal number, the partial output (the hidden temporary file) is
+/// gone and an existing output keeps its old contents. Before, the temporary file
+/// stayed behind.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_plan_leaves_no_partial_output() {
+    // examples/07 slowed to about an hour: far longer than the test waits.
+    let job = example_text("07")
+        .replace("type = \"s-curve\"", "type = \"trapezoidal\"")
+        .lines()
+        .filter(|l| !l.starts_with("j_max"))
+        .collect::<Vec<_>>()
+        .join("\n")
+        .replace("v_max = 0.30", "v_max = 0.0003");
+    for (signal, code) in [("INT", 130), ("TERM", 143)] {
+        let d = tmp(&format!("signal-{signal}"));
+        let job_path = d.join("job.toml");
+        std::fs::write(&job_path, &job).unwrap();
+        let out = d.join("out.csv");
+        std::fs::write(&out, "old contents").unwrap();
+        let child = bin()
+            .args([
+                "plan",
+                s(&job_path),
+                "-o",
+                s(&out),
+                "--max-samples",
+                "100000000",
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait until the temporary file exists and has data in it.
+        let temp = || {
+            std::fs::read_dir(&d)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .find(|p| {
+                    p.file_name()
+                        .is_some_and(|n| n.to_string_lossy().ends_with(".tmp"))
+                })
+        };
+        let start = std::time::Instant::now();
+        loop {
+            if temp().is_some_and(|t| std::fs::metadata(t).is_ok_and(|m| m.len() > 0)) {
+                break;
+            }
+            assert!(
+                start.elapsed().as_secs() < 60,
+                "no temporary output appeared"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let status = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let output = child.wait_with_output().unwrap();
+        let e = stderr(&output);
+        assert_eq!(output.status.code(), Some(code), "SIG{signal}: {e}");
+        assert!(e.contains(&format!("interrupted by SIG{signal}")), "{e}");
+        assert!(
+            temp().is_none(),
+            "SIG{signal}: the temporary file is still there"
+        );
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "old contents");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}

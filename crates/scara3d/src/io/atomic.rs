@@ -3,10 +3,35 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
+use std::sync::{Mutex, PoisonError, mpsc};
 use std::thread::JoinHandle;
 
 use super::IoError;
+
+/// The temporary files of the [`AtomicFile`]s of this process not yet committed or
+/// dropped (see [`remove_temporary_files`]).
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn live() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    LIVE.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Deletes the temporary file of every [`AtomicFile`] of this process that is
+/// neither committed nor dropped, and returns how many it deleted. For a handler of
+/// SIGINT or SIGTERM that is about to end the process: the process then leaves no
+/// partial output behind (the targets keep their old contents, or stay absent), as
+/// a failed run does. The files' writers may keep writing to the unlinked files
+/// until the process ends; a commit after this fails.
+pub fn remove_temporary_files() -> usize {
+    let mut files = live();
+    let mut removed = 0;
+    for path in files.drain(..) {
+        if std::fs::remove_file(&path).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
 
 /// Bytes written between two background writebacks, bytes (64 MiB).
 const SYNC_EVERY: u64 = 64 << 20;
@@ -95,9 +120,15 @@ impl AtomicFile {
         temp_name.push(name);
         temp_name.push(format!(".{}.tmp", std::process::id()));
         let temp = dir.join(temp_name);
-        let file = File::create(&temp).map_err(|e| IoError::Io {
-            path: target.to_path_buf(),
-            source: e,
+        // Registered before it exists, so that a signal handler running at any
+        // moment after the creation finds it.
+        live().push(temp.clone());
+        let file = File::create(&temp).map_err(|e| {
+            forget(&temp);
+            IoError::Io {
+                path: target.to_path_buf(),
+                source: e,
+            }
         })?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
@@ -191,6 +222,14 @@ impl Write for AtomicFile {
     }
 }
 
+/// Takes `temp` off the list of live temporary files.
+fn forget(temp: &Path) {
+    let mut files = live();
+    if let Some(i) = files.iter().position(|p| p == temp) {
+        files.swap_remove(i);
+    }
+}
+
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if let Some(f) = self.flusher.take() {
@@ -201,6 +240,8 @@ impl Drop for AtomicFile {
             // if removal fails, and the target was never touched.
             let _ = std::fs::remove_file(&self.temp);
         }
+        // Committed (renamed) or removed: nothing left for a signal handler.
+        forget(&self.temp);
     }
 }
 

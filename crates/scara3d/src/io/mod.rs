@@ -5,7 +5,7 @@ mod atomic;
 mod job;
 mod writers;
 
-pub use atomic::{AtomicFile, same_file};
+pub use atomic::{AtomicFile, remove_temporary_files, same_file};
 pub use job::{ChecksSpec, Job, JobError, JobSpec, MAX_JOB_BYTES, OutputSpec};
 pub use writers::{Format, TrajectoryWriter};
 
