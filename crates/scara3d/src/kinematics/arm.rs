@@ -116,6 +116,7 @@ impl Arm {
     /// The singularity measures at `q` (rad): `radius` = |r| (m), `elbow` =
     /// |sin(θ2 − θ1)|. det J = r · L1 · L2 · sin(θ2 − θ1) vanishes when either is 0.
     #[must_use]
+    #[inline]
     pub fn singularity(&self, q: &Joints) -> Singularity {
         let t = Trig::new(self, q);
         Singularity {
