@@ -16,7 +16,7 @@ pub(crate) struct CommonArgs {
     /// The job file (TOML with [arm], [path], [profile], [output]).
     job: PathBuf,
     /// Sampling rate, Hz (default: [output] rate, else 1000).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     rate: Option<f64>,
     /// Slow the profile uniformly until every joint limit holds (as
     /// `fit_joint_limits = true` in [profile]).
@@ -74,7 +74,7 @@ fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
     if let Some(rate) = a.rate {
         if !(plan::MIN_RATE..=plan::MAX_RATE).contains(&rate) {
             return Err(Failure::usage(format!(
-                "--rate {rate:e} is invalid: it must be a number of Hz in [1e-6, 1e7]"
+                "--rate {rate:?} is invalid: it must be a number of Hz in [1e-6, 1e7]"
             )));
         }
         options.rate = rate;

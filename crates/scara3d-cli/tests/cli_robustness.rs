@@ -114,6 +114,15 @@ fn exit_codes_success_failure_usage() {
         let e = one_line_error(&run(&args), 2);
         assert!(!e.contains("NaN") || e.contains("--rate NaN"), "{e}");
     }
+    // A negative rate written as two arguments is the rate's value, not a flag.
+    let e = one_line_error(
+        &run(&["plan", s(&example("01-")), "--rate", "-1", "-o", s(&out)]),
+        2,
+    );
+    assert!(
+        e.contains("--rate -1.0 is invalid") && e.contains("[1e-6, 1e7]"),
+        "{e}"
+    );
     // Planning and validation failures: 1, one line.
     let bad = d.join("bad.toml");
     std::fs::write(&bad, example_text("01-").replace("l1 = 0.30", "l1 = -0.30")).unwrap();
