@@ -233,9 +233,11 @@ fn process_chunk(
     samples.clear();
     samples.reserve((end - first) as usize);
     for i in first..end {
-        let sample = sampler.at(i as f64 / options.rate)?;
-        checker.observe(&sample, sample.sd);
-        samples.push(sample);
+        // Written in place: no move of each sample out of a Result and into the Vec.
+        samples.push(Sample::default());
+        let sample = samples.last_mut().expect("just pushed");
+        sampler.at_into(i as f64 / options.rate, sample)?;
+        checker.observe(sample, sample.sd);
     }
     bytes.clear();
     if let Some(encode) = encoder {

@@ -352,6 +352,14 @@ impl Sampler<'_> {
     /// (p̈ contains the centripetal term ṡ² κ N: the paper's eq. 20 drops it), then
     /// IK on the kept branch with θ3 unwrapped and q̇, q̈, q⃛ from the Jacobian maps.
     pub fn at(&mut self, t: f64) -> Result<Sample, PlanError> {
+        let mut sample = Sample::default();
+        self.at_into(t, &mut sample)?;
+        Ok(sample)
+    }
+
+    /// [`Sampler::at`] written into `out` (for filling a buffer of samples without
+    /// moving each one); on an error `out` is left partly written.
+    pub fn at_into(&mut self, t: f64, out: &mut Sample) -> Result<(), PlanError> {
         let tr = self.traj;
         let lambda = tr.scale;
         let ps = tr.profile.eval(lambda * t);
@@ -392,15 +400,16 @@ impl Sampler<'_> {
                 .find(|d| d.norm() > 0.0)
                 .map(|d| d.normalize());
             let slow = v.abs() <= 1e-6 * lambda * tr.profile.peaks().v;
-            return match dir {
+            *out = match dir {
                 Some(dir) if slow => {
-                    at_rest(tr, t, ps.s, loc.u, c.p, [dir * v, dir * a, dir * j], place)
+                    at_rest(tr, t, ps.s, loc.u, c.p, [dir * v, dir * a, dir * j], place)?
                 }
                 None if v == 0.0 && a == 0.0 && j == 0.0 => {
-                    at_rest(tr, t, ps.s, loc.u, c.p, [Vec3::zeros(); 3], place)
+                    at_rest(tr, t, ps.s, loc.u, c.p, [Vec3::zeros(); 3], place)?
                 }
-                _ => Err(PlanError::StationaryParameter { place: place() }),
+                _ => return Err(PlanError::StationaryParameter { place: place() }),
             };
+            return Ok(());
         }
         let ig = 1.0 / g;
         let ud = v * ig;
@@ -418,14 +427,13 @@ impl Sampler<'_> {
                 place: place(),
                 source: e,
             })?;
-        Ok(Sample {
-            t,
-            s: ps.s,
-            sd: v,
-            u: loc.u,
-            cart,
-            joints,
-        })
+        out.t = t;
+        out.s = ps.s;
+        out.sd = v;
+        out.u = loc.u;
+        out.cart = cart;
+        out.joints = joints;
+        Ok(())
     }
 }
 
