@@ -300,6 +300,30 @@ pub struct Checker {
     last_q: Option<Edge>,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
     slots: [usize; 24],
+    bounds: Bounds,
+}
+
+/// The joint limits as plain numbers for the per-sample comparisons, ±∞ where no
+/// limit is set: position [lo, hi] (rad) and the largest |velocity| (rad/s),
+/// |acceleration| (rad/s²) and |jerk| (rad/s³), per joint.
+#[derive(Clone, Copy, Debug)]
+struct Bounds {
+    lo: [f64; 3],
+    hi: [f64; 3],
+    /// [velocity, acceleration, jerk][joint].
+    max: [[f64; 3]; 3],
+}
+
+impl Bounds {
+    fn of(l: &JointLimits) -> Bounds {
+        let inf = f64::INFINITY;
+        let rate = |v: [Option<f64>; 3]| v.map(|m| m.unwrap_or(inf));
+        Bounds {
+            lo: l.position.map(|p| p.map_or(-inf, |[lo, _]| lo)),
+            hi: l.position.map(|p| p.map_or(inf, |[_, hi]| hi)),
+            max: [rate(l.velocity), rate(l.acceleration), rate(l.jerk)],
+        }
+    }
 }
 
 impl Checker {
@@ -315,6 +339,7 @@ impl Checker {
         Checker {
             arm: arm.clone(),
             limits: arm.limits,
+            bounds: Bounds::of(&arm.limits),
             thresholds,
             report: Report {
                 samples: 0,
@@ -434,60 +459,16 @@ impl Checker {
             r.singularity.elbow_at = Place::of(sample);
         }
 
+        // Plain comparisons against ±∞ where no limit is set; the records are cold.
+        let b = self.bounds;
         for i in 0..3 {
-            let joint = Some(i as u8 + 1);
-            if let Some([lo, hi]) = self.limits.position[i] {
-                let q = js.q[i];
-                if q < lo {
-                    self.record(
-                        i,
-                        ViolationKind::Position,
-                        joint,
-                        lo,
-                        q,
-                        lo - q,
-                        Place::of(sample),
-                    );
-                } else if q > hi {
-                    self.record(
-                        i,
-                        ViolationKind::Position,
-                        joint,
-                        hi,
-                        q,
-                        q - hi,
-                        Place::of(sample),
-                    );
-                }
+            let q = js.q[i];
+            if q < b.lo[i] || q > b.hi[i] {
+                self.record_position(i, q, sample);
             }
-            let checks = [
-                (
-                    3 + i,
-                    ViolationKind::Velocity,
-                    self.limits.velocity[i],
-                    js.qd[i],
-                ),
-                (
-                    6 + i,
-                    ViolationKind::Acceleration,
-                    self.limits.acceleration[i],
-                    js.qdd[i],
-                ),
-                (9 + i, ViolationKind::Jerk, self.limits.jerk[i], js.qddd[i]),
-            ];
-            for (slot, kind, limit, value) in checks {
-                if let Some(max) = limit
-                    && value.abs() > max
-                {
-                    self.record(
-                        slot,
-                        kind,
-                        joint,
-                        max,
-                        value,
-                        value.abs() - max,
-                        Place::of(sample),
-                    );
+            for (k, value) in [js.qd[i], js.qdd[i], js.qddd[i]].into_iter().enumerate() {
+                if value.abs() > b.max[k][i] {
+                    self.record_rate(k, i, value, sample);
                 }
             }
         }
@@ -556,6 +537,47 @@ impl Checker {
 
     /// Records a broken limit; `excess` ranks how bad it is (larger is worse).
     #[allow(clippy::too_many_arguments)]
+    /// Records joint `i`'s position `q` outside its range (the slow path).
+    #[cold]
+    #[inline(never)]
+    fn record_position(&mut self, i: usize, q: f64, sample: &Sample) {
+        let (lo, hi) = (self.bounds.lo[i], self.bounds.hi[i]);
+        let (limit, excess) = if q < lo { (lo, lo - q) } else { (hi, q - hi) };
+        let joint = Some(i as u8 + 1);
+        self.record(
+            i,
+            ViolationKind::Position,
+            joint,
+            limit,
+            q,
+            excess,
+            Place::of(sample),
+        );
+    }
+
+    /// Records joint `i`'s rate of order `k` (0 velocity, 1 acceleration, 2 jerk)
+    /// beyond its limit (the slow path).
+    #[cold]
+    #[inline(never)]
+    fn record_rate(&mut self, k: usize, i: usize, value: f64, sample: &Sample) {
+        let kind = [
+            ViolationKind::Velocity,
+            ViolationKind::Acceleration,
+            ViolationKind::Jerk,
+        ][k];
+        let max = self.bounds.max[k][i];
+        let joint = Some(i as u8 + 1);
+        self.record(
+            3 + 3 * k + i,
+            kind,
+            joint,
+            max,
+            value,
+            value.abs() - max,
+            Place::of(sample),
+        );
+    }
+
     fn record(
         &mut self,
         slot: usize,
