@@ -3,7 +3,8 @@
 use crate::math::Vec3;
 
 /// A point of a curve with its first three derivatives with respect to the curve
-/// parameter u: C(u) in m, C'(u) in m per unit of u, C''(u) in m per unit of u², C'''(u) in m per unit of u³.
+/// parameter u: C(u) in m, C'(u) in m per unit of u, C''(u) in m per unit of u²,
+/// C'''(u) in m per unit of u³.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CurvePoint {
     /// C(u), m.
