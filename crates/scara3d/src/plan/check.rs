@@ -535,8 +535,6 @@ impl Checker {
         }
     }
 
-    /// Records a broken limit; `excess` ranks how bad it is (larger is worse).
-    #[allow(clippy::too_many_arguments)]
     /// Records joint `i`'s position `q` outside its range (the slow path).
     #[cold]
     #[inline(never)]
@@ -578,6 +576,8 @@ impl Checker {
         );
     }
 
+    /// Records a broken limit; `excess` ranks how bad it is (larger is worse).
+    #[allow(clippy::too_many_arguments)]
     fn record(
         &mut self,
         slot: usize,
