@@ -291,6 +291,21 @@ impl Drop for ReleaseOnPanic<'_> {
     }
 }
 
+/// Stops the pass when dropped, however the delivering side ends: normally, on an
+/// error, or by a panic in `sink`, `progress` or the merge (without it, workers
+/// waiting at the window would sleep forever and the scope would never join).
+struct StopOnDrop<'a>(&'a (std::sync::Mutex<Window>, std::sync::Condvar));
+
+impl Drop for StopOnDrop<'_> {
+    fn drop(&mut self) {
+        let (lock, cond) = self.0;
+        lock.lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .stop = true;
+        cond.notify_all();
+    }
+}
+
 /// One pass over every sample. Worker threads take chunks in index order, sample,
 /// check and encode each, and send it to the calling thread, which merges the
 /// checks and hands the chunks to `sink` (e.g. a file write) in time order while
@@ -365,6 +380,8 @@ fn check_pass(
                 })?;
         }
         drop(tx);
+        // Declared after `rx`, so dropped before it, also when unwinding.
+        let stop = StopOnDrop(&gate);
         // Chunk k waits in slot k % ahead until all before it are delivered.
         let mut slots: Vec<Option<Result<ChunkOut, PlanError>>> =
             (0..ahead).map(|_| None).collect();
@@ -396,9 +413,7 @@ fn check_pass(
         };
         let r = deliver();
         // Release workers waiting at the window (after an error), then join them.
-        let (lock, cond) = &gate;
-        lock.lock().unwrap_or_else(PoisonError::into_inner).stop = true;
-        cond.notify_all();
+        drop(stop);
         drop(rx);
         r
     });
@@ -537,6 +552,42 @@ mod tests {
             .recv_timeout(std::time::Duration::from_secs(120))
             .expect("the pass hung after a worker panicked");
         assert!(panicked);
+    }
+
+    /// Found by review: a panic in the sink or in the progress callback (on the
+    /// calling thread) left the workers waiting at the window, and the pass hung
+    /// joining them. Now it ends and re-raises the panic.
+    #[test]
+    fn a_sink_or_progress_panic_ends_the_pass() {
+        for which in ["sink", "progress"] {
+            let (traj, mut options) = line();
+            options.threads = 2;
+            let (tx, rx) = std::sync::mpsc::channel();
+            std::thread::spawn(move || {
+                let mut chunks = 0;
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    run(
+                        &traj,
+                        &options,
+                        None,
+                        &mut |_, _| {
+                            chunks += 1;
+                            assert!(which != "sink" || chunks < 2, "injected sink failure");
+                            Ok(())
+                        },
+                        &mut |done, _| {
+                            assert!(which != "progress" || done < CHUNK, "injected failure");
+                        },
+                    )
+                    .is_ok()
+                }));
+                let _ = tx.send(r.is_err());
+            });
+            let panicked = rx
+                .recv_timeout(std::time::Duration::from_secs(120))
+                .unwrap_or_else(|_| panic!("the pass hung after the {which} panicked"));
+            assert!(panicked, "{which}");
+        }
     }
 
     #[test]
