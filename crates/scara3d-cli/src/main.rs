@@ -77,6 +77,7 @@ impl From<scara3d::Error> for Failure {
 #[cfg(unix)]
 fn remove_partial_output_on_signals() {
     use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    use std::io::Write;
     let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
         return;
     };
@@ -92,11 +93,14 @@ fn remove_partial_output_on_signals() {
                     SIGTERM => "SIGTERM",
                     _ => "SIGHUP",
                 };
-                if removed > 0 {
-                    eprintln!("interrupted by {name}: the partial output was deleted");
+                // Not `eprintln!`: it panics when stderr is gone (SIGHUP from a closed
+                // terminal), and this thread must reach the exit.
+                let what = if removed > 0 {
+                    ": the partial output was deleted"
                 } else {
-                    eprintln!("interrupted by {name}");
-                }
+                    ""
+                };
+                let _ = writeln!(std::io::stderr(), "interrupted by {name}{what}");
                 std::process::exit(128 + signal);
             }
         });

@@ -528,13 +528,19 @@ fn an_interrupted_plan_leaves_no_partial_output() {
         .collect::<Vec<_>>()
         .join("\n")
         .replace("v_max = 0.30", "v_max = 0.0003");
-    for (signal, code) in [("INT", 130), ("TERM", 143)] {
+    // (signal, exit code, whether stderr is closed before the signal: found by
+    // review, the handler's message then panicked and the run went on to the end.)
+    for (signal, code, closed) in [
+        ("INT", 130, false),
+        ("TERM", 143, false),
+        ("HUP", 129, true),
+    ] {
         let d = tmp(&format!("signal-{signal}"));
         let job_path = d.join("job.toml");
         std::fs::write(&job_path, &job).unwrap();
         let out = d.join("out.csv");
         std::fs::write(&out, "old contents").unwrap();
-        let child = bin()
+        let mut child = bin()
             .args([
                 "plan",
                 s(&job_path),
@@ -568,6 +574,9 @@ fn an_interrupted_plan_leaves_no_partial_output() {
             );
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
+        if closed {
+            drop(child.stderr.take());
+        }
         let status = Command::new("kill")
             .args([format!("-{signal}"), child.id().to_string()])
             .status()
@@ -576,7 +585,9 @@ fn an_interrupted_plan_leaves_no_partial_output() {
         let output = child.wait_with_output().unwrap();
         let e = stderr(&output);
         assert_eq!(output.status.code(), Some(code), "SIG{signal}: {e}");
-        assert!(e.contains(&format!("interrupted by SIG{signal}")), "{e}");
+        if !closed {
+            assert!(e.contains(&format!("interrupted by SIG{signal}")), "{e}");
+        }
         assert!(
             temp().is_none(),
             "SIG{signal}: the temporary file is still there"
