@@ -10,9 +10,12 @@ use super::tape::{self, Func1, Func2, Op};
 /// Uniform cells the domain is first cut into.
 const GRID: usize = 4096;
 
-/// How often a cell that may hide two sign changes (an extremum of the switching
-/// function heading towards zero) is halved, at most.
+/// How often a cell that may hide several sign changes is halved, at most.
 const MAX_SPLIT_DEPTH: u32 = 24;
+
+/// The most halvings of cells per switching function (bounds the set-up cost of
+/// wildly oscillating formulas).
+const MAX_SPLITS: u32 = 1 << 18;
 
 /// The switching functions of a formula at one parameter, one per non-smooth
 /// instruction in tape order: the argument of `abs`, a − b for `min(a, b)` and
@@ -44,10 +47,12 @@ impl Formula {
     ///
     /// Found by sign changes on a grid of 4096 uniform cells, each bisected to the
     /// neighbouring floating-point numbers (the result is the end of the bracket on
-    /// the far side of the switch, so evaluating there takes the new branch); a cell
-    /// whose ends have the same sign but whose slopes show an extremum heading towards
-    /// zero is halved (up to 24 times) to find a pair of switches inside it. Switches
-    /// closer together than that resolution, or where the switching function is not
+    /// the far side of the switch, so evaluating there takes the new branch). A cell
+    /// is first halved (up to 24 times, 2^18 halvings in all per switching function)
+    /// until the switching function is monotone across it, or its values at the ends
+    /// are far from zero for its derivatives (Taylor estimates from the ends): then
+    /// it holds one switch or none. Switches closer together than
+    /// that resolution, beyond that budget, or where the switching function is not
     /// finite, may go unseen. A tangency (sign not changing, as `abs(t²)` at 0) is not
     /// a switch: the formula is smooth there. Set-up cost: 4097 step-by-step
     /// evaluations and the bisections; allocates.
@@ -76,6 +81,7 @@ impl Formula {
                 switching(self, t, buf);
                 buf[j]
             };
+            let mut budget = MAX_SPLITS;
             for k in 0..GRID {
                 let (ta, tb) = (at(k), at(k + 1));
                 let (fa, fb) = (grid[k][j], grid[k + 1][j]);
@@ -84,7 +90,16 @@ impl Formula {
                     found.push(ta);
                     continue;
                 }
-                self.cell(ta, tb, fa, fb, 0, &mut |t| value(t, &mut buf), &mut found);
+                self.cell(
+                    ta,
+                    tb,
+                    fa,
+                    fb,
+                    0,
+                    &mut budget,
+                    &mut |t| value(t, &mut buf),
+                    &mut found,
+                );
             }
         }
         found.retain(|&t| t > t0 && t < t1);
@@ -94,7 +109,13 @@ impl Formula {
     }
 
     /// The switches of one switching function `g` in the cell [ta, tb] with end jets
-    /// `fa`, `fb`, pushed onto `found`.
+    /// `fa`, `fb`, pushed onto `found`; `budget` counts the evaluations left.
+    ///
+    /// A cell is simple when |g| at both ends exceeds twice what its end derivatives
+    /// let it change by across the cell (no switch), or when g' keeps its sign and
+    /// exceeds twice what g'' and g''' let it change by (g monotone: a sign change of
+    /// g is one switch), or when g vanishes identically at both ends. Other cells
+    /// are halved. The bounds are Taylor estimates from the ends, not rigorous.
     #[allow(clippy::too_many_arguments, reason = "a private recursive helper")]
     fn cell(
         &self,
@@ -103,36 +124,46 @@ impl Formula {
         fa: Jet3,
         fb: Jet3,
         depth: u32,
+        budget: &mut u32,
         g: &mut impl FnMut(f64) -> Jet3,
         found: &mut Vec<f64>,
     ) {
-        if opposite(fa.v, fb.v) {
-            found.push(bisect(ta, tb, fa.v, g));
-            return;
-        }
-        // Same sign (or a zero at an end, handled by the neighbouring cell): look
-        // inside only when the function heads towards zero at ta and away at tb.
-        let towards = (fa.v > 0.0 && fa.d1 < 0.0 && fb.d1 > 0.0)
-            || (fa.v < 0.0 && fa.d1 > 0.0 && fb.d1 < 0.0);
-        if !towards || depth >= MAX_SPLIT_DEPTH {
-            return;
-        }
+        let h = tb - ta;
+        let reach = |d: fn(&Jet3) -> f64| d(&fa).abs().max(d(&fb).abs());
+        let change =
+            h * reach(|j| j.d1) + 0.5 * h * h * reach(|j| j.d2) + h * h * h / 6.0 * reach(|j| j.d3);
+        // No switch: the values are far from zero for what the derivatives allow.
+        let far = fa.v.abs().min(fb.v.abs()) > 2.0 * change;
+        // At most one: the slope keeps its sign, and is large for what the higher
+        // derivatives let it change by across the cell.
+        let bend = h * reach(|j| j.d2) + 0.5 * h * h * reach(|j| j.d3);
+        let monotone = same_sign(fa.d1, fb.d1) && fa.d1.abs().min(fb.d1.abs()) > 2.0 * bend;
+        // Identically zero on the cell (abs of something that vanishes on a range).
+        let flat = [fa, fb]
+            .iter()
+            .all(|j| j.v == 0.0 && j.d1 == 0.0 && j.d2 == 0.0);
+        let simple = far || monotone || flat || depth >= MAX_SPLIT_DEPTH || *budget == 0;
         let tm = 0.5 * (ta + tb);
-        if !(tm > ta && tm < tb) {
-            return;
-        }
-        let fm = g(tm);
-        if fm.v == 0.0 {
-            // Touching zero at the midpoint: a switch only if the sign changes across.
-            let (l, r) = (g(0.5 * (ta + tm)), g(0.5 * (tm + tb)));
-            if opposite(l.v, r.v) {
-                found.push(tm);
+        if simple || !(tm > ta && tm < tb) {
+            if opposite(fa.v, fb.v) {
+                found.push(bisect(ta, tb, fa.v, g));
             }
             return;
         }
-        self.cell(ta, tm, fa, fm, depth + 1, g, found);
-        self.cell(tm, tb, fm, fb, depth + 1, g, found);
+        *budget -= 1;
+        let fm = g(tm);
+        if fm.v == 0.0 && opposite(fa.v, fb.v) && !(opposite(fa.v, fm.v) || opposite(fm.v, fb.v)) {
+            // Exactly zero at the midpoint, between ends of opposite signs.
+            found.push(tm);
+        }
+        self.cell(ta, tm, fa, fm, depth + 1, budget, g, found);
+        self.cell(tm, tb, fm, fb, depth + 1, budget, g, found);
     }
+}
+
+/// Both ≥ 0 or both ≤ 0.
+fn same_sign(a: f64, b: f64) -> bool {
+    (a >= 0.0 && b >= 0.0) || (a <= 0.0 && b <= 0.0)
 }
 
 /// Bisection of a sign change of `g` on [a, b] (`ga` = g(a).v) down to adjacent
@@ -211,6 +242,26 @@ mod tests {
         assert_eq!(k.len(), 2, "{k:?}");
         let r = 1e-9f64.sqrt();
         assert!((k[0] - (c - r)).abs() < 1e-12 && (k[1] - (c + r)).abs() < 1e-12);
+    }
+
+    /// Found by review: a cell holding three switches gave one (bisection found one
+    /// and stopped), and a fast oscillation lost a seventh of its switches.
+    #[test]
+    fn three_switches_in_one_cell_and_fast_oscillations_are_all_found() {
+        // x³ − 1e-8 x = x (x² − 1e-8), x = t − c: roots c − 1e-4, c, c + 1e-4.
+        let c = 0.50006;
+        let k = kinks("abs((t - 0.50006)^3 - 1e-8*(t - 0.50006))", 0.0, 1.0);
+        assert_eq!(k.len(), 3, "{k:?}");
+        for (t, want) in k.iter().zip([c - 1e-4, c, c + 1e-4]) {
+            assert!((t - want).abs() < 1e-12, "{t} vs {want}");
+        }
+        // sin(200 t) on (0, 100): kπ/200, k = 1..6366, about 1.55 per grid cell.
+        let k = kinks("abs(sin(200*t))", 0.0, 100.0);
+        assert_eq!(k.len(), 6366);
+        for (i, t) in k.iter().enumerate() {
+            let want = (i + 1) as f64 * std::f64::consts::PI / 200.0;
+            assert!((t - want).abs() < 1e-12, "{i}: {t} vs {want}");
+        }
     }
 
     #[test]
