@@ -185,6 +185,22 @@ pub enum KinematicsError {
         /// The value given.
         value: f64,
     },
+    /// An angle too large to be resolved to the precision the planner needs (its
+    /// 2π turns would eat the digits of the angle itself).
+    #[error(
+        "{field} = {value} rad is too large: |{field}| must be at most {max} rad (about {turns} turns)",
+        value = Num(*value),
+        max = Num(*max),
+        turns = Num((*max / std::f64::consts::TAU).round())
+    )]
+    AngleTooLarge {
+        /// The input, e.g. `theta3_near`.
+        field: &'static str,
+        /// The value given, rad.
+        value: f64,
+        /// The largest magnitude accepted, rad.
+        max: f64,
+    },
     /// A point outside the reachable annulus of the arm on the requested reach.
     #[error(
         "point ({x}, {y}, {z}) is {d} m {where_} of the arm on reach {reach} \

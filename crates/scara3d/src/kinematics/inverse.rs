@@ -12,6 +12,11 @@ use std::f64::consts::{PI, TAU};
 /// (as the nearest boundary pose): it absorbs rounding in FK(IK(p)) round trips.
 pub const REACH_TOLERANCE: f64 = 1e-12;
 
+/// The largest |`theta3_near`| (rad) [`Arm::inverse_state`] accepts: beyond it the
+/// 2π turns added to θ3 would lose more than about 1e-10 rad of the angle itself
+/// (the ulp of 1e6 is 1.2e-10), so the sampled θ3 would no longer match the point.
+pub const MAX_UNWRAPPED_ANGLE: f64 = 1e6;
+
 /// One inverse-kinematics solution: the branch and the joint angles (rad).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct IkSolution {
@@ -110,6 +115,17 @@ fn non_finite_input(cart: &CartesianState, theta3_near: f64) -> KinematicsError 
     KinematicsError::NonFinite {
         field: "theta3_near",
         value: theta3_near,
+    }
+}
+
+/// The error for a `theta3_near` beyond [`MAX_UNWRAPPED_ANGLE`] (the slow path).
+#[cold]
+#[inline(never)]
+fn angle_too_large(theta3_near: f64) -> KinematicsError {
+    KinematicsError::AngleTooLarge {
+        field: "theta3_near",
+        value: theta3_near,
+        max: MAX_UNWRAPPED_ANGLE,
     }
 }
 
@@ -226,7 +242,8 @@ impl Arm {
             let t = atan2(dx, dy);
             let (s, c) = (dx / rho, dy / rho);
             match branch.reach {
-                Reach::Front => (t, s, c, rho),
+                // atan2(−0, y < 0) is −π: the cut is taken as +π, like θ1 and θ2.
+                Reach::Front => (not_minus_pi(t), s, c, rho),
                 Reach::Back => (if t <= 0.0 { t + PI } else { t - PI }, -s, -c, -rho),
             }
         } else {
@@ -366,7 +383,8 @@ impl Arm {
     /// (the same as the polar-coordinate jerk r⃛ − 3ṙθ̇3² − 3rθ̇3θ̈3 along u and
     /// 3r̈θ̇3 + 3ṙθ̈3 + rθ⃛3 − rθ̇3³ along e, minus J q⃛).
     ///
-    /// Errors: NaN/∞ input ([`KinematicsError::NonFinite`]), unreachable point,
+    /// Errors: NaN/∞ input ([`KinematicsError::NonFinite`]), |`theta3_near`| beyond
+    /// [`MAX_UNWRAPPED_ANGLE`] ([`KinematicsError::AngleTooLarge`]), unreachable point,
     /// [`KinematicsError::Singular`] when |r| < `guard.min_radius` or
     /// |sin(θ2 − θ1)| < `guard.min_elbow`, and `NonFinite` should a rate overflow.
     pub fn inverse_state(
@@ -382,6 +400,9 @@ impl Arm {
             != 0.0
         {
             return Err(non_finite_input(cart, theta3_near));
+        }
+        if theta3_near.abs() > MAX_UNWRAPPED_ANGLE {
+            return Err(angle_too_large(theta3_near));
         }
         let raw = self.ik_raw(&cart.p, branch, theta3_near)?;
         let mut q = raw.q;
@@ -528,6 +549,41 @@ mod tests {
             }
         }
         assert!(checked > 10_000, "{checked}");
+    }
+
+    /// Found by review: a far `theta3_near` was accepted and its 2π turns ate the
+    /// digits of θ3 (FK(q) off by 0.72 m at 1e17); and x = −0 gave θ3 = −π.
+    #[test]
+    fn far_theta3_near_is_refused_and_the_cut_is_plus_pi() {
+        let arm = Arm::default();
+        let guard = SingularityGuard::default();
+        let cart = CartesianState {
+            p: Vec3::new(0.2, 0.3, 0.1),
+            ..CartesianState::default()
+        };
+        let branch = Branch::default();
+        for near in [1e5, -9.9e5, MAX_UNWRAPPED_ANGLE] {
+            let js = arm.inverse_state(&cart, branch, near, &guard).unwrap();
+            assert!((js.q.z - near).abs() <= PI, "{near}: {}", js.q.z);
+            let e = (arm.forward(&js.q) - cart.p).norm();
+            assert!(e < 1e-9, "theta3_near = {near}: FK error {e:e} m");
+        }
+        for near in [1.0000001e6, -1e9, 1e300] {
+            let e = arm.inverse_state(&cart, branch, near, &guard).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    KinematicsError::AngleTooLarge {
+                        field: "theta3_near",
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+            assert!(e.to_string().contains("must be at most 1000000 rad"), "{e}");
+        }
+        let q = arm.inverse(&Vec3::new(-0.0, -0.4, 0.1), branch).unwrap();
+        assert_eq!(q.z, PI);
     }
 
     #[test]
