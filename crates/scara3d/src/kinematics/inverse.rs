@@ -8,8 +8,10 @@ use super::trig::atan2;
 use crate::math::{CartesianState, JointState, Joints, Vec3};
 use std::f64::consts::{PI, TAU};
 
-/// How far (m) a wrist point may lie outside the reachable annulus and still be solved
+/// How far a wrist point may lie outside the reachable annulus and still be solved
 /// (as the nearest boundary pose): it absorbs rounding in FK(IK(p)) round trips.
+/// In metres for arms with L1 + L2 ≤ 1 m; relative to L1 + L2 beyond (the tolerance
+/// is `REACH_TOLERANCE · max(1, L1 + L2)`), since rounding grows with the size.
 pub const REACH_TOLERANCE: f64 = 1e-12;
 
 /// The largest |`theta3_near`| (rad) [`Arm::inverse_state`] accepts: beyond it the
@@ -255,7 +257,8 @@ impl Arm {
         let dist = norm2(w, dz);
         let outer = l1 + l2;
         let inner = (l1 - l2).abs();
-        if !(dist <= outer + REACH_TOLERANCE && dist >= inner - REACH_TOLERANCE) {
+        let tol = REACH_TOLERANCE * outer.max(1.0);
+        if !(dist <= outer + tol && dist >= inner - tol) {
             return Err(unreachable(p, branch, dist, inner, outer));
         }
         // cos and |sin| of the relative angle θ2a = θ2 − θ1; the sine from the factored
@@ -321,7 +324,7 @@ impl Arm {
     ///
     /// Errors: [`KinematicsError::NonFinite`] for a NaN/∞ coordinate,
     /// [`KinematicsError::Unreachable`] (with the distance outside the annulus
-    /// |L1 − L2| ≤ |w, dz| ≤ L1 + L2, tolerance [`REACH_TOLERANCE`]),
+    /// |L1 − L2| ≤ |w, dz| ≤ L1 + L2, tolerance [`REACH_TOLERANCE`] · max(1, L1 + L2)),
     /// [`KinematicsError::JointLimit`] naming the joint.
     pub fn inverse(&self, p: &Vec3, branch: Branch) -> Result<Joints, KinematicsError> {
         if zeroed(p) != 0.0 {
@@ -549,6 +552,23 @@ mod tests {
             }
         }
         assert!(checked > 10_000, "{checked}");
+    }
+
+    /// The reach tolerance grows with the arm: the stretched poses of an 80 km arm
+    /// (FK of θ1 = θ2) were refused as 1.5e-11 m beyond reach by an absolute 1e-12 m.
+    #[test]
+    fn stretched_poses_of_a_huge_arm_round_trip() {
+        let arm = Arm::new(50_000.0, 30_000.0).unwrap();
+        for i in 0..200 {
+            let t = -1.5 + 3.0 * f64::from(i) / 199.0;
+            let q = Joints::new(t, t, 0.7);
+            let p = arm.forward(&q);
+            let back = arm
+                .inverse(&p, Branch::default())
+                .unwrap_or_else(|e| panic!("θ1 = θ2 = {t}: {e}"));
+            let e = (arm.forward(&back) - p).norm();
+            assert!(e <= 1e-10 * 80_000.0, "θ1 = θ2 = {t}: {e:e} m");
+        }
     }
 
     /// Found by review: a far `theta3_near` was accepted and its 2π turns ate the
