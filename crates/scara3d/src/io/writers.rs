@@ -60,7 +60,10 @@ impl Format {
                 out.reserve(samples.len() * (COLUMNS.len() * FIELD_MAX + 3));
                 let mut buf = zmij::Buffer::new();
                 for (k, sample) in samples.iter().enumerate() {
-                    let row = finite_row(sample)?;
+                    let row = sample.row();
+                    if !all_finite(&row) {
+                        return Err(non_finite(sample, &row));
+                    }
                     if json {
                         if first + k as u64 > 0 {
                             out.push(b',');
@@ -78,7 +81,10 @@ impl Format {
             Format::Npy => {
                 out.reserve(samples.len() * NPY_ROW);
                 for sample in samples {
-                    let row = finite_row(sample)?;
+                    let row = sample.row();
+                    if !all_finite(&row) {
+                        return Err(non_finite(sample, &row));
+                    }
                     let mut bytes = [0u8; NPY_ROW];
                     for (b, v) in bytes.chunks_exact_mut(8).zip(row) {
                         b.copy_from_slice(&v.to_le_bytes());
@@ -91,20 +97,29 @@ impl Format {
     }
 }
 
-/// The row of `sample`, or the error naming its first non-finite column.
-fn finite_row(sample: &Sample) -> Result<[f64; 27], IoError> {
-    let row = sample.row();
-    // x·0 is ±0 for finite x and NaN otherwise: one test per row on the hot path.
-    let probe: f64 = row.iter().map(|v| v * 0.0).sum();
-    if probe == 0.0 {
-        return Ok(row);
+/// True when every value of `row` is finite: x·0 is ±0 for finite x and NaN
+/// otherwise, summed in three independent lanes (no chain of 27 dependent adds).
+#[inline]
+fn all_finite(row: &[f64; 27]) -> bool {
+    let mut acc = [0.0f64; 3];
+    for c in row.chunks_exact(3) {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v * 0.0;
+        }
     }
+    acc[0] + acc[1] + acc[2] == 0.0
+}
+
+/// The error naming the first non-finite column of `row`, the row of `sample`.
+#[cold]
+#[inline(never)]
+fn non_finite(sample: &Sample, row: &[f64; 27]) -> IoError {
     let i = row.iter().position(|v| !v.is_finite()).unwrap_or(0);
-    Err(IoError::NonFinite {
+    IoError::NonFinite {
         column: COLUMNS[i],
         value: row[i],
         t: sample.t,
-    })
+    }
 }
 
 /// Writes samples to a file atomically: nothing appears at the target until
