@@ -17,6 +17,12 @@ const MAX_SPLIT_DEPTH: u32 = 24;
 /// wildly oscillating formulas).
 const MAX_SPLITS: u32 = 1 << 18;
 
+/// The most instructions run for halvings and bisections in one [`Formula::kinks`]
+/// call, over all its switching functions (a few tenths of a second): a long formula
+/// with many `abs` cannot make the set-up take hours. The grid itself costs
+/// 4097 evaluations of the formula on top.
+const MAX_STEPS: u64 = 1 << 25;
+
 /// The switching functions of a formula at one parameter, one per non-smooth
 /// instruction in tape order: the argument of `abs`, a − b for `min(a, b)` and
 /// `max(a, b)`. Allocates (set-up only).
@@ -48,7 +54,8 @@ impl Formula {
     /// Found by sign changes on a grid of 4096 uniform cells, each bisected to the
     /// neighbouring floating-point numbers (the result is the end of the bracket on
     /// the far side of the switch, so evaluating there takes the new branch). A cell
-    /// is first halved (up to 24 times, 2^18 halvings in all per switching function)
+    /// is first halved (up to 24 times, 2^18 halvings in all per switching function,
+    /// and at most 2^25 instructions of halvings and bisections over the formula)
     /// until the switching function is monotone across it, or its values at the ends
     /// are far from zero for its derivatives (Taylor estimates from the ends): then
     /// it holds one switch or none. Switches closer together than
@@ -76,10 +83,16 @@ impl Formula {
         }
         let m = grid[0].len();
         let mut found = Vec::new();
+        // Evaluations left for halvings and bisections, over all switching functions.
+        let mut evals = MAX_STEPS / (self.ops.len().max(1) as u64);
         for j in 0..m {
-            let value = |t: f64, buf: &mut Vec<Jet3>| {
-                switching(self, t, buf);
-                buf[j]
+            let mut value = |t: f64| {
+                if evals == 0 {
+                    return None;
+                }
+                evals -= 1;
+                switching(self, t, &mut buf);
+                Some(buf[j])
             };
             let mut budget = MAX_SPLITS;
             for k in 0..GRID {
@@ -90,16 +103,7 @@ impl Formula {
                     found.push(ta);
                     continue;
                 }
-                self.cell(
-                    ta,
-                    tb,
-                    fa,
-                    fb,
-                    0,
-                    &mut budget,
-                    &mut |t| value(t, &mut buf),
-                    &mut found,
-                );
+                self.cell(ta, tb, fa, fb, 0, &mut budget, &mut value, &mut found);
             }
         }
         found.retain(|&t| t > t0 && t < t1);
@@ -125,7 +129,7 @@ impl Formula {
         fb: Jet3,
         depth: u32,
         budget: &mut u32,
-        g: &mut impl FnMut(f64) -> Jet3,
+        g: &mut impl FnMut(f64) -> Option<Jet3>,
         found: &mut Vec<f64>,
     ) {
         let h = tb - ta;
@@ -151,7 +155,13 @@ impl Formula {
             return;
         }
         *budget -= 1;
-        let fm = g(tm);
+        let Some(fm) = g(tm) else {
+            // Out of evaluations: keep what this cell shows at its ends.
+            if opposite(fa.v, fb.v) {
+                found.push(bisect(ta, tb, fa.v, g));
+            }
+            return;
+        };
         if fm.v == 0.0 && opposite(fa.v, fb.v) && !(opposite(fa.v, fm.v) || opposite(fm.v, fb.v)) {
             // Exactly zero at the midpoint, between ends of opposite signs.
             found.push(tm);
@@ -167,15 +177,19 @@ fn same_sign(a: f64, b: f64) -> bool {
 }
 
 /// Bisection of a sign change of `g` on [a, b] (`ga` = g(a).v) down to adjacent
-/// floating-point numbers; returns the end on b's side of the switch.
-fn bisect(mut a: f64, mut b: f64, ga: f64, g: &mut impl FnMut(f64) -> Jet3) -> f64 {
+/// floating-point numbers (or until `g` has no evaluations left); returns the end on
+/// b's side of the switch.
+fn bisect(mut a: f64, mut b: f64, ga: f64, g: &mut impl FnMut(f64) -> Option<Jet3>) -> f64 {
     let neg = ga < 0.0;
     for _ in 0..200 {
         let m = 0.5 * (a + b);
         if !(m > a && m < b) {
             break;
         }
-        let gm = g(m).v;
+        // Out of evaluations: the bracket so far (b is on the new branch's side).
+        let Some(gm) = g(m).map(|j| j.v) else {
+            break;
+        };
         if gm.is_nan() {
             break;
         }
@@ -262,6 +276,20 @@ mod tests {
             let want = (i + 1) as f64 * std::f64::consts::PI / 200.0;
             assert!((t - want).abs() < 1e-12, "{i}: {t} vs {want}");
         }
+    }
+
+    /// The set-up work is bounded over all switching functions: 60 fast-oscillating
+    /// `abs` terms (about 190 000 switches in all) would cost billions of steps of
+    /// halvings and bisections; with the step budget it ends with a partial, sorted
+    /// answer inside the domain.
+    #[test]
+    fn many_oscillating_switches_end_within_the_budget() {
+        let src: Vec<String> = (0..60).map(|k| format!("abs(sin(1e3*t+{k}))")).collect();
+        let f = Formula::parse(&src.join("+"), "t").unwrap();
+        let k = f.kinks(0.0, 10.0);
+        assert!(!k.is_empty());
+        assert!(k.windows(2).all(|w| w[0] < w[1]));
+        assert!(k.iter().all(|&t| t > 0.0 && t < 10.0));
     }
 
     #[test]
