@@ -59,6 +59,37 @@ fn one_line_error(o: &Output, code: i32) -> String {
     e
 }
 
+/// The hidden temporary output files (`.NAME.PID.tmp`) in `d`.
+fn temp_files(d: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            p.file_name()
+                .is_some_and(|n| n.to_string_lossy().ends_with(".tmp"))
+        })
+        .collect()
+}
+
+/// Waits (up to 30 s) until a temporary output file in `d` holds data, or `child`
+/// has ended; true when one does.
+fn wait_for_temp_data(d: &Path, child: &mut std::process::Child) -> bool {
+    let start = std::time::Instant::now();
+    while start.elapsed().as_secs() < 30 {
+        if temp_files(d)
+            .iter()
+            .any(|t| std::fs::metadata(t).is_ok_and(|m| m.len() > 0))
+        {
+            return true;
+        }
+        if child.try_wait().unwrap().is_some() {
+            return false;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    false
+}
+
 /// The names in a directory, sorted.
 fn entries(d: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(d)
@@ -281,21 +312,7 @@ fn killed_plan_leaves_the_target_untouched() {
         .spawn()
         .unwrap();
     // Wait until the temporary file exists and has data, then kill the process.
-    let temp_written = || {
-        std::fs::read_dir(&d).unwrap().any(|e| {
-            let e = e.unwrap();
-            e.file_name().to_string_lossy().ends_with(".tmp")
-                && e.metadata().is_ok_and(|m| m.len() > 0)
-        })
-    };
-    let mut waited = 0;
-    while !temp_written() && waited < 600 {
-        if child.try_wait().unwrap().is_some() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-        waited += 1;
-    }
+    wait_for_temp_data(&d, &mut child);
     let _ = child.kill();
     let status = child.wait().unwrap();
     assert!(
@@ -554,26 +571,10 @@ fn an_interrupted_plan_leaves_no_partial_output() {
             .spawn()
             .unwrap();
         // Wait until the temporary file exists and has data in it.
-        let temp = || {
-            std::fs::read_dir(&d)
-                .unwrap()
-                .map(|e| e.unwrap().path())
-                .find(|p| {
-                    p.file_name()
-                        .is_some_and(|n| n.to_string_lossy().ends_with(".tmp"))
-                })
-        };
-        let start = std::time::Instant::now();
-        loop {
-            if temp().is_some_and(|t| std::fs::metadata(t).is_ok_and(|m| m.len() > 0)) {
-                break;
-            }
-            assert!(
-                start.elapsed().as_secs() < 60,
-                "no temporary output appeared"
-            );
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
+        assert!(
+            wait_for_temp_data(&d, &mut child),
+            "no temporary output appeared"
+        );
         if closed {
             drop(child.stderr.take());
         }
@@ -589,7 +590,7 @@ fn an_interrupted_plan_leaves_no_partial_output() {
             assert!(e.contains(&format!("interrupted by SIG{signal}")), "{e}");
         }
         assert!(
-            temp().is_none(),
+            temp_files(&d).is_empty(),
             "SIG{signal}: the temporary file is still there"
         );
         assert_eq!(std::fs::read_to_string(&out).unwrap(), "old contents");
