@@ -50,6 +50,7 @@ mod forward;
 mod inverse;
 mod jacobian;
 mod limits;
+pub(crate) mod sincos_lanes;
 mod spec;
 mod trig;
 

@@ -1,6 +1,7 @@
 //! Checks at every sample: joint limits, nearness to singularities, and the
 //! round-trip error |FK(q) − C(u)|.
 
+use crate::kinematics::sincos_lanes::pose_lanes;
 use crate::kinematics::{Arm, JointLimits};
 use crate::math::Vec3;
 
@@ -376,8 +377,10 @@ impl Checker {
     pub fn observe_instant(&mut self, before: &Sample, after: &Sample) {
         // Limits and peaks of both sides; the checks between consecutive samples
         // are for the sample stream, which these two are not part of.
-        self.observe_state(before, before.sd);
-        self.observe_state(after, after.sd);
+        let kb = kin_of(&self.arm, std::slice::from_ref(before))[0];
+        let ka = kin_of(&self.arm, std::slice::from_ref(after))[0];
+        self.observe_state(before, before.sd, &kb);
+        self.observe_state(after, after.sd, &ka);
         let (a, b) = (&before.joints, &after.joints);
         // The smooth change over the window is about its width times the next
         // derivative; a step is anything well beyond that and beyond rounding.
@@ -417,10 +420,34 @@ impl Checker {
     }
 
     /// Checks one sample; `path_speed` is the profile's ṡ at it (m/s).
+    ///
+    /// The FK round trip and the singularity measures use the same four-lane kernel as
+    /// [`Checker::observe_chunk`] (this sample in one lane, the others padding), so
+    /// the report does not depend on how the samples were grouped.
     pub fn observe(&mut self, sample: &Sample, path_speed: f64) {
+        let kin = kin_of(&self.arm, std::slice::from_ref(sample))[0];
+        self.observe_one(sample, path_speed, &kin);
+    }
+
+    /// Checks consecutive samples, each with its own ṡ (`Sample::sd`, m/s) as the
+    /// path speed: the same report, violation records and order as
+    /// `for s in samples { self.observe(s, s.sd) }`, bit for bit, with the forward
+    /// kinematics and singularity measures of four samples computed at a time.
+    pub fn observe_chunk(&mut self, samples: &[Sample]) {
+        for group in samples.chunks(4) {
+            let kin = kin_of(&self.arm, group);
+            for (sample, k) in group.iter().zip(&kin) {
+                self.observe_one(sample, sample.sd, k);
+            }
+        }
+    }
+
+    /// [`Checker::observe`] with the kinematic figures of the sample given.
+    #[inline]
+    fn observe_one(&mut self, sample: &Sample, path_speed: f64, kin: &Kin) {
         self.report.samples += 1;
         self.report.last_t = sample.t;
-        self.observe_state(sample, path_speed);
+        self.observe_state(sample, path_speed, kin);
         let edge = Edge::of(sample);
         if let Some(last) = self.last_q {
             self.check_step(&last, &edge, &Place::of(sample));
@@ -431,8 +458,10 @@ impl Checker {
     }
 
     /// The checks of one state on its own: peaks, limits, singularity nearness and
-    /// the round-trip errors (not the checks between consecutive samples).
-    fn observe_state(&mut self, sample: &Sample, path_speed: f64) {
+    /// the round-trip errors (not the checks between consecutive samples); `kin` holds
+    /// the sample's FK error and singularity measures (from [`kin_of`]).
+    #[inline]
+    fn observe_state(&mut self, sample: &Sample, path_speed: f64, kin: &Kin) {
         let r = &mut self.report;
         let js = &sample.joints;
         for i in 0..3 {
@@ -447,9 +476,8 @@ impl Checker {
         r.peak_speed = r.peak_speed.max(speed);
         r.peak_acceleration = r.peak_acceleration.max(sample.cart.a.norm());
         r.max_speed_error = r.max_speed_error.max((speed - path_speed.abs()).abs());
-        let err = (self.arm.forward(&js.q) - sample.cart.p).norm();
-        r.max_position_error = r.max_position_error.max(err);
-        let sing = self.arm.singularity(&js.q);
+        r.max_position_error = r.max_position_error.max(kin.err);
+        let sing = kin;
         if sing.radius < r.singularity.radius {
             r.singularity.radius = sing.radius;
             r.singularity.radius_at = Place::of(sample);
@@ -679,6 +707,46 @@ impl Checker {
     pub fn finish(self) -> Report {
         self.report
     }
+}
+
+/// The kinematic figures of one sample for the checks.
+#[derive(Clone, Copy, Debug, Default)]
+struct Kin {
+    /// |FK(q) − p|, m: the round trip of the IK.
+    err: f64,
+    /// |r|, the tool's distance from the yaw axis, m.
+    radius: f64,
+    /// |sin(θ2 − θ1)|, dimensionless.
+    elbow: f64,
+}
+
+/// [`Kin`] of up to four samples (lane i of the result is `group[i]`'s; lanes past
+/// `group.len()` are padding), by the four-lane FK of `pose_lanes`. Lane i depends on
+/// `group[i]` only, so any grouping gives the same figures.
+#[inline]
+fn kin_of(arm: &Arm, group: &[Sample]) -> [Kin; 4] {
+    debug_assert!(group.len() <= 4);
+    let mut q = [[0.0; 4]; 3];
+    let mut p = [[0.0; 4]; 3];
+    for (lane, s) in group.iter().take(4).enumerate() {
+        for j in 0..3 {
+            q[j][lane] = s.joints.q[j];
+            p[j][lane] = s.cart.p[j];
+        }
+    }
+    let pose = pose_lanes(arm, &q);
+    let mut out = [Kin::default(); 4];
+    for (i, k) in out.iter_mut().enumerate() {
+        let dx = pose.p[0][i] - p[0][i];
+        let dy = pose.p[1][i] - p[1][i];
+        let dz = pose.p[2][i] - p[2][i];
+        *k = Kin {
+            err: (dx * dx + dy * dy + dz * dz).sqrt(),
+            radius: pose.r[i].abs(),
+            elbow: pose.d[i].abs(),
+        };
+    }
+    out
 }
 
 /// How far past its limit a violation's worst value is (larger is worse).
@@ -911,6 +979,180 @@ mod tests {
         c.observe(&a, 0.0);
         c.observe(&b, 0.0);
         assert!(c.finish().violations.is_empty());
+    }
+
+    /// Every number of a report as bits, labelled (NaN-safe, bit-exact comparison).
+    fn report_bits(r: &Report) -> Vec<(String, u64)> {
+        let mut out = Vec::new();
+        let mut f = |name: &str, v: f64| out.push((name.to_owned(), v.to_bits()));
+        let place = |f: &mut dyn FnMut(&str, f64), name: &str, p: &Place| {
+            f(&format!("{name}.t"), p.t);
+            f(&format!("{name}.s"), p.s);
+            f(&format!("{name}.u"), p.u);
+            for (i, v) in p.p.iter().enumerate() {
+                f(&format!("{name}.p[{i}]"), *v);
+            }
+        };
+        f("samples", r.samples as f64);
+        f("last_t", r.last_t);
+        for i in 0..3 {
+            f(&format!("peak_omega[{i}]"), r.peak_omega[i]);
+            f(&format!("peak_alpha[{i}]"), r.peak_alpha[i]);
+            f(&format!("peak_jerk[{i}]"), r.peak_jerk[i]);
+            f(&format!("theta_range[{i}][0]"), r.theta_range[i][0]);
+            f(&format!("theta_range[{i}][1]"), r.theta_range[i][1]);
+        }
+        f("peak_speed", r.peak_speed);
+        f("peak_acceleration", r.peak_acceleration);
+        f("singularity.radius", r.singularity.radius);
+        place(&mut f, "singularity.radius_at", &r.singularity.radius_at);
+        f("singularity.elbow", r.singularity.elbow);
+        place(&mut f, "singularity.elbow_at", &r.singularity.elbow_at);
+        f("max_position_error", r.max_position_error);
+        f("max_speed_error", r.max_speed_error);
+        for (k, v) in r.violations.iter().enumerate() {
+            let name = format!("violations[{k}] {:?} {:?}", v.kind, v.joint);
+            f(&format!("{name}.limit"), v.limit);
+            place(&mut f, &format!("{name}.first"), &v.first);
+            f(&format!("{name}.first_value"), v.first_value);
+            place(&mut f, &format!("{name}.worst"), &v.worst);
+            f(&format!("{name}.worst_value"), v.worst_value);
+            f(&format!("{name}.samples"), v.samples as f64);
+        }
+        out
+    }
+
+    /// Planned trajectories with violations of every per-sample kind: the spline of
+    /// examples/07 with tight limits, a base and a tool offset, and thresholds wide
+    /// enough that both singularity nearness checks fire; a line passing 4 mm from
+    /// the yaw axis.
+    fn planned() -> Vec<(Arm, SingularityThresholds, Vec<Sample>)> {
+        let spline = "[arm]\nl1 = 0.30\nl2 = 0.25\nbase = [0.01, 0.02, 0.03]\ntool = [0.02, -0.01]\n\
+            [arm.limits]\ntheta3 = [-0.5, 0.5]\nomega = [0.5, 0.4, 0.6]\nalpha = [2.0, 3.0, 1.0]\njerk = [20.0, 30.0, 10.0]\n\
+            [path]\ntype = \"spline\"\npoints = [[0.30, 0.10, 0.05], [0.20, 0.30, 0.15], [0.00, 0.40, 0.10], [-0.20, 0.30, 0.20], [-0.30, 0.10, 0.10]]\n\
+            knots = \"chord\"\nend = \"natural\"\n\
+            [profile]\ntype = \"s-curve\"\nv_max = 0.30\na_max = 1.5\nj_max = 20.0\n\
+            [output]\nrate = 3000\n\
+            [checks]\nsingularity_radius = 0.3\nsingularity_elbow = 0.9\n";
+        let line = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"line\"\nfrom = [0.004, -0.2, 0.2]\nto = [0.004, 0.2, 0.2]\n\
+            [profile]\ntype = \"trapezoidal\"\nv_max = 0.1\na_max = 0.5\n[output]\nrate = 2000\n";
+        [spline, line]
+            .iter()
+            .map(|text| {
+                let (traj, options) = crate::io::Job::from_toml(text)
+                    .unwrap()
+                    .into_trajectory()
+                    .unwrap();
+                let samples: Vec<Sample> = traj
+                    .samples(options.rate)
+                    .unwrap()
+                    .collect::<Result<_, _>>()
+                    .unwrap();
+                (traj.arm().clone(), options.thresholds, samples)
+            })
+            .collect()
+    }
+
+    /// `observe_chunk` over chunks of 1, 3, 4, 5 and 4096 samples (so groups of four
+    /// with every remainder, and chunk boundaries inside and between groups) gives the
+    /// report of `observe` sample by sample, bit for bit, with the violations in the
+    /// same order. The figures themselves are checked against the library's FK and
+    /// singularity measures (glibc sin/cos) over the same samples.
+    #[test]
+    fn observe_chunk_equals_observe_sample_by_sample() {
+        let mut kinds = std::collections::HashSet::new();
+        for (arm, th, samples) in planned() {
+            assert!(samples.len() > 4096 + 5, "{}", samples.len());
+            let mut one = Checker::new(&arm, th);
+            for s in &samples {
+                one.observe(s, s.sd);
+            }
+            let want = report_bits(one.report());
+            for len in [1, 3, 4, 5, 4096] {
+                let mut c = Checker::new(&arm, th);
+                for chunk in samples.chunks(len) {
+                    c.observe_chunk(chunk);
+                }
+                let got = report_bits(c.report());
+                assert_eq!(got.len(), want.len(), "chunks of {len}");
+                for (g, w) in got.iter().zip(&want) {
+                    assert_eq!(g, w, "chunks of {len}");
+                }
+                assert_eq!(c.report(), one.report(), "chunks of {len}");
+            }
+            // Against the library: the nearest approaches and the round-trip error.
+            let r = one.report();
+            let scale = arm.l1 + arm.l2;
+            let radius = samples
+                .iter()
+                .map(|s| arm.singularity(&s.joints.q).radius)
+                .fold(f64::INFINITY, f64::min);
+            let elbow = samples
+                .iter()
+                .map(|s| arm.singularity(&s.joints.q).elbow)
+                .fold(f64::INFINITY, f64::min);
+            let err = samples
+                .iter()
+                .map(|s| (arm.forward(&s.joints.q) - s.cart.p).norm())
+                .fold(0.0, f64::max);
+            assert!((r.singularity.radius - radius).abs() <= 1e-15 * scale);
+            assert!((r.singularity.elbow - elbow).abs() <= 1e-15);
+            assert!((r.max_position_error - err).abs() <= 1e-15 * scale);
+            assert!(r.max_position_error < 1e-12, "{}", r.max_position_error);
+            kinds.extend(r.violations.iter().map(|v| v.kind));
+        }
+        for kind in [
+            ViolationKind::Position,
+            ViolationKind::Velocity,
+            ViolationKind::Acceleration,
+            ViolationKind::Jerk,
+            ViolationKind::NearYawAxis,
+            ViolationKind::NearStretchedOrFolded,
+        ] {
+            assert!(kinds.contains(&kind), "no {kind:?} among {kinds:?}");
+        }
+    }
+
+    /// A sample's figures do not depend on its neighbours in a group: the same
+    /// sample observed alone, or after 0 to 3 other samples in one chunk, adds the
+    /// same FK error and singularity measures. Samples at angles next to multiples of
+    /// π/2 (many turns unwrapped) keep the checker's FK error at rounding level, which
+    /// a wrong quadrant or sign in the lane FK would break by a link length.
+    #[test]
+    fn figures_are_independent_of_grouping_and_right_at_every_quadrant() {
+        let arm = Arm {
+            base: Vec3::new(0.1, -0.2, 0.3),
+            ..Arm::default()
+        };
+        let th = SingularityThresholds::default();
+        let mut all = Vec::new();
+        for turns in [0.0, 2.0, -7.0, 15_000.0] {
+            for k in -4..=4 {
+                let a = f64::from(k) * std::f64::consts::FRAC_PI_2 + turns * std::f64::consts::TAU;
+                for d in [-1e-6, 0.0, 3e-7] {
+                    let q = Vec3::new(a + d + 0.1, -a - 0.3, a + d);
+                    all.push(sample_at(&arm, 0.0, q, Vec3::zeros()));
+                }
+            }
+        }
+        for s in &all {
+            let mut alone = Checker::new(&arm, th);
+            alone.observe(s, 0.0);
+            let alone = alone.finish();
+            assert!(alone.max_position_error < 1e-15, "{:?}", s.joints.q);
+            for before in 0..4 {
+                let mut group: Vec<Sample> = all[..before].to_vec();
+                group.push(*s);
+                let last = group.len() - 1;
+                // Same FK error and measures as alone, whatever precedes it.
+                let kin = kin_of(&arm, &group)[last];
+                let solo = kin_of(&arm, std::slice::from_ref(s))[0];
+                assert_eq!(
+                    [kin.err, kin.radius, kin.elbow].map(f64::to_bits),
+                    [solo.err, solo.radius, solo.elbow].map(f64::to_bits)
+                );
+            }
+        }
     }
 
     /// Slowing by λ scales velocity by λ, acceleration by λ², jerk by λ³: the factor
