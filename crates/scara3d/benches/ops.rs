@@ -189,6 +189,29 @@ fn op_pipeline(traj: &Trajectory, n: usize) {
     }
 }
 
+/// The pipeline as the planner runs it: `Sampler::fill` in buffers of 256 samples
+/// (joint states four at a time in SIMD lanes), `n` samples in all.
+#[inline(never)]
+fn op_pipeline_fill(traj: &Trajectory, n: usize) {
+    let count = traj.sample_count(1000.0).expect("count");
+    let mut buf = vec![scara3d::plan::Sample::default(); 256];
+    let mut sampler = traj.sampler();
+    let (mut done, mut first) = (0, 0u64);
+    while done < n {
+        if first >= count {
+            first = 0;
+            sampler = traj.sampler();
+        }
+        let len = (n - done).min(256).min((count - first) as usize);
+        sampler
+            .fill(first, 1000.0, black_box(&mut buf[..len]))
+            .expect("samples");
+        black_box(&buf);
+        first += len as u64;
+        done += len;
+    }
+}
+
 #[inline(never)]
 fn op_planning(toml: &str, n: usize) {
     for _ in 0..n {
@@ -308,6 +331,16 @@ fn main() {
             "pipeline_sample/spline-trapezoidal",
             n,
             Box::new(|k| op_pipeline(&t_spline, k)),
+        ),
+        (
+            "pipeline_fill/line-trapezoidal",
+            n,
+            Box::new(|k| op_pipeline_fill(&t_line, k)),
+        ),
+        (
+            "pipeline_fill/spline-trapezoidal",
+            n,
+            Box::new(|k| op_pipeline_fill(&t_spline, k)),
         ),
         (
             "planning/spline-trapezoidal/build_job",

@@ -678,3 +678,61 @@ fn a_spike_finer_than_the_arc_length_table_is_reported_not_followed() {
         }
     }
 }
+
+/// `Sampler::fill` (joint states four at a time in SIMD lanes, as the planner's
+/// passes run) gives every sample to the bit as `Sampler::at_into` one at a time,
+/// on every bundled example and on a line grazing the yaw axis (lanes declined near
+/// it), for buffers that are and are not multiples of four.
+#[test]
+fn batched_sampling_is_one_at_a_time_sampling_to_the_bit() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut jobs: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("toml"))
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect();
+    jobs.push(line_job("[-0.1, -0.29, 0.3]"));
+    let fields = |s: &Sample| {
+        let j = &s.joints;
+        let c = &s.cart;
+        let mut v = vec![s.t, s.s, s.sd, s.u];
+        for w in [c.p, c.v, c.a, c.j, j.q, j.qd, j.qdd, j.qddd] {
+            v.extend([w.x, w.y, w.z]);
+        }
+        v.into_iter().map(f64::to_bits).collect::<Vec<_>>()
+    };
+    let mut compared = 0;
+    for text in &jobs {
+        let (traj, _) = trajectory(text);
+        let rate = 200.0;
+        let n = traj.sample_count(rate).unwrap();
+        let mut one = traj.sampler();
+        let single: Vec<Sample> = (0..n)
+            .map(|i| {
+                let mut s = Sample::default();
+                one.at_into(i as f64 / rate, &mut s).map(|()| s)
+            })
+            .collect::<Result<_, _>>()
+            .unwrap_or_else(|e| panic!("{e}"));
+        for len in [7, 4096] {
+            let mut sampler = traj.sampler();
+            let mut first = 0u64;
+            while first < n {
+                let mut buf = vec![Sample::default(); len.min((n - first) as usize)];
+                sampler.fill(first, rate, &mut buf).unwrap();
+                for (k, s) in buf.iter().enumerate() {
+                    let i = first as usize + k;
+                    assert_eq!(
+                        fields(s),
+                        fields(&single[i]),
+                        "sample {i}, buffers of {len}"
+                    );
+                    compared += 1;
+                }
+                first += buf.len() as u64;
+            }
+        }
+    }
+    assert!(compared > 10_000, "{compared}");
+}

@@ -325,22 +325,9 @@ impl SingularityGuard {
 }
 
 /// Sines, cosines and the two singular factors of one configuration, computed once and
-/// shared by J, J⁻¹, J̇ and the differential maps.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Trig {
-    pub(super) s1: f64,
-    pub(super) c1: f64,
-    pub(super) s2: f64,
-    pub(super) c2: f64,
-    pub(super) s3: f64,
-    pub(super) c3: f64,
-    /// Signed radius r = L1 C1 + L2 C2 + d_r, m.
-    pub(super) r: f64,
-    /// D = sin(θ2 − θ1) = S2 C1 − C2 S1.
-    pub(super) d: f64,
-    /// cos(θ2 − θ1) = C2 C1 + S2 S1.
-    pub(super) cd: f64,
-}
+/// shared by J, J⁻¹, J̇ and the differential maps (the `f64` instance of the kernels'
+/// [`super::lanes::TrigL`]).
+pub(super) type Trig = super::lanes::TrigL<f64>;
 
 impl Trig {
     #[inline]

@@ -3,10 +3,10 @@
 
 use super::arm::{Arm, Branch, Elbow, Reach, SingularityGuard, Trig};
 use super::error::{KinematicsError, Side};
-use super::jacobian::{JinvArm, jdot_qd_arm, third_order_arm, to_arm_frame};
+use super::lanes::{self, F4, LANES, StateLanes};
 use super::trig::atan2;
 use crate::math::{CartesianState, JointState, Joints, Vec3};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 /// How far a wrist point may lie outside the reachable annulus and still be solved
 /// (as the nearest boundary pose): it absorbs rounding in FK(IK(p)) round trips.
@@ -221,6 +221,17 @@ fn non_finite_point(p: &Vec3) -> KinematicsError {
     }
 }
 
+/// The joint state of one lane of the kernel.
+#[inline(always)]
+fn joint_state(s: &StateLanes<f64>) -> JointState {
+    JointState {
+        q: Vec3::from(s.q),
+        qd: Vec3::from(s.qd),
+        qdd: Vec3::from(s.qdd),
+        qddd: Vec3::from(s.qddd),
+    }
+}
+
 fn check_point(p: &Vec3) -> Result<(), KinematicsError> {
     for (field, v) in [("point.x", p.x), ("point.y", p.y), ("point.z", p.z)] {
         if !v.is_finite() {
@@ -407,14 +418,70 @@ impl Arm {
         if theta3_near.abs() > MAX_UNWRAPPED_ANGLE {
             return Err(angle_too_large(theta3_near));
         }
+        let v3 = |v: &Vec3| [v.x, v.y, v.z];
+        let (p, v, a, j) = (v3(&cart.p), v3(&cart.v), v3(&cart.a), v3(&cart.j));
+        match lanes::state_kernel(self, branch, guard, [&p, &v, &a, &j], theta3_near) {
+            Some(state) => Ok(joint_state(&state)),
+            None => self.inverse_state_slow(cart, branch, theta3_near, guard),
+        }
+    }
+
+    /// [`Arm::inverse_state`] of four states at once (SIMD lanes), with the same
+    /// result for each, to the bit, as four calls; `None` when any of them needs the
+    /// scalar path (an error, the yaw axis, non-finite input): the caller then makes
+    /// the four calls, which name the error. For the planner's batches.
+    #[inline]
+    pub(crate) fn inverse_state_x4(
+        &self,
+        carts: &[CartesianState; LANES],
+        branch: Branch,
+        theta3_near: [f64; LANES],
+        guard: &SingularityGuard,
+    ) -> Option<[JointState; LANES]> {
+        let mut fine = true;
+        for (c, near) in carts.iter().zip(theta3_near) {
+            let z = zeroed(&c.p) + zeroed(&c.v) + zeroed(&c.a) + zeroed(&c.j) + near * 0.0;
+            fine &= (z == 0.0) & (near.abs() <= MAX_UNWRAPPED_ANGLE);
+        }
+        if !fine {
+            return None;
+        }
+        let lanes3 = |f: fn(&CartesianState) -> &Vec3| -> [F4; 3] {
+            std::array::from_fn(|k| F4::new(std::array::from_fn(|i| f(&carts[i])[k])))
+        };
+        let (p, v, a, j) = (
+            lanes3(|c| &c.p),
+            lanes3(|c| &c.v),
+            lanes3(|c| &c.a),
+            lanes3(|c| &c.j),
+        );
+        let out = lanes::state_kernel(self, branch, guard, [&p, &v, &a, &j], F4::new(theta3_near))?;
+        let arr = |v: &[F4; 3]| v.map(F4::to_array);
+        let (q, qd, qdd, qddd) = (arr(&out.q), arr(&out.qd), arr(&out.qdd), arr(&out.qddd));
+        let at = |v: &[[f64; LANES]; 3], i: usize| Vec3::new(v[0][i], v[1][i], v[2][i]);
+        Some(std::array::from_fn(|i| JointState {
+            q: at(&q, i),
+            qd: at(&qd, i),
+            qdd: at(&qdd, i),
+            qddd: at(&qddd, i),
+        }))
+    }
+
+    /// [`Arm::inverse_state`] where the kernel declines: on the yaw axis, or to name
+    /// the error. For any state the kernel solves, this gives its result to the bit
+    /// (the same operations; tested).
+    #[cold]
+    #[inline(never)]
+    pub(super) fn inverse_state_slow(
+        &self,
+        cart: &CartesianState,
+        branch: Branch,
+        theta3_near: f64,
+        guard: &SingularityGuard,
+    ) -> Result<JointState, KinematicsError> {
         let raw = self.ik_raw(&cart.p, branch, theta3_near)?;
         let mut q = raw.q;
-        // The 2π turn nearest to `theta3_near` (`round` is a library call on baseline
-        // x86-64: skip it when the quotient rounds to 0 anyway).
-        let turns = (theta3_near - q.z) * (1.0 / TAU);
-        if turns.abs() >= 0.5 {
-            q.z += TAU * turns.round();
-        }
+        q.z = lanes::unwrap_theta3(q.z, theta3_near);
         // The radius from the input (±ρ) rather than from the angles: exactly 0 on the
         // axis, and J⁻¹'s third row is then (C3, −S3, 0)/(±ρ) with ρ as measured. The
         // elbow's sine and cosine straight from the triangle (D = S2 C1 − C2 S1 = s).
@@ -430,16 +497,9 @@ impl Arm {
             cd: raw.cd,
         };
         guard.check_raw(t.r.abs(), t.d.abs(), t.cd)?;
-        // Everything in the arm frame (u, e, z): J⁻¹ is then a 2×2 block and a scalar,
-        // and J̇ q̇ and c come out in that frame (no 3×3 matrix is built).
-        let ji = JinvArm::new(self, &t);
-        let qd = ji.apply(&t, &to_arm_frame(&t, &cart.v));
-        let qdd = ji.apply(
-            &t,
-            &(to_arm_frame(&t, &cart.a) - jdot_qd_arm(self, &t, &qd)),
-        );
-        let c = third_order_arm(self, &t, &qd, &qdd);
-        let qddd = ji.apply(&t, &(to_arm_frame(&t, &cart.j) - c));
+        let v3 = |v: &Vec3| [v.x, v.y, v.z];
+        let [qd, qdd, qddd] =
+            lanes::rates(self, &t, [&v3(&cart.v), &v3(&cart.a), &v3(&cart.j)]).map(Vec3::from);
         if zeroed(&qd) + zeroed(&qdd) + zeroed(&qddd) != 0.0 {
             return Err(non_finite_rates(&qd, &qdd, &qddd));
         }

@@ -22,6 +22,7 @@
 
 use super::arm::{Arm, SingularityGuard, Trig};
 use super::error::KinematicsError;
+use super::lanes::third_order_arm;
 use crate::math::{CartesianState, JointState, Joints, Mat3, Vec3};
 
 /// J from shared trig, m/rad.
@@ -79,88 +80,12 @@ pub(super) fn jdot_from(arm: &Arm, t: &Trig, qd: &Vec3) -> Mat3 {
     )
 }
 
-/// The components of a world-frame vector `v` in the arm frame: radial
-/// u = (S3, C3, 0), tangential e = (C3, −S3, 0), vertical z (same unit as `v`).
-#[inline]
-pub(super) fn to_arm_frame(t: &Trig, v: &Vec3) -> Vec3 {
-    Vec3::new(t.s3 * v.x + t.c3 * v.y, t.c3 * v.x - t.s3 * v.y, v.z)
-}
-
-/// J⁻¹ (rad/m) applied to vectors given in the arm frame (u, e, z): from the closed
-/// form, J⁻¹ v = ((v_u C2 + v_z S2)/(L1 D), −(v_u C1 + v_z S1)/(L2 D), v_e/r), with
-/// the three reciprocals taken once (caller has checked r ≠ 0, D ≠ 0).
-#[derive(Clone, Copy, Debug)]
-pub(super) struct JinvArm {
-    /// 1/(L1 D), 1/m.
-    a: f64,
-    /// 1/(L2 D), 1/m.
-    b: f64,
-    /// 1/r, 1/m.
-    ir: f64,
-}
-
-impl JinvArm {
-    #[inline]
-    pub(super) fn new(arm: &Arm, t: &Trig) -> JinvArm {
-        JinvArm {
-            a: 1.0 / (arm.l1 * t.d),
-            b: 1.0 / (arm.l2 * t.d),
-            ir: 1.0 / t.r,
-        }
-    }
-
-    /// J⁻¹ w for `w` in the arm frame (m, m/s, … → rad, rad/s, …).
-    #[inline]
-    pub(super) fn apply(&self, t: &Trig, w: &Vec3) -> Vec3 {
-        Vec3::new(
-            (w.x * t.c2 + w.z * t.s2) * self.a,
-            -(w.x * t.c1 + w.z * t.s1) * self.b,
-            w.y * self.ir,
-        )
-    }
-}
-
-/// J̇ q̇ (m/s²) in the arm frame (u, e, z), for q̇ = `qd` (rad/s): with
-/// m_i = C_i u + S_i z and ṙ = −L1 S1 θ̇1 − L2 S2 θ̇2,
-/// J̇ q̇ = −L1 θ̇1² m1 − L2 θ̇2² m2 + 2 ṙ θ̇3 e − r θ̇3² u (see [`Arm::inverse_state`]).
-#[inline]
-pub(super) fn jdot_qd_arm(arm: &Arm, t: &Trig, qd: &Vec3) -> Vec3 {
-    let (k1, k2) = (arm.l1 * qd.x, arm.l2 * qd.y);
-    let (k1w, k2w) = (k1 * qd.x, k2 * qd.y);
-    let rd = -(k1 * t.s1) - k2 * t.s2;
-    Vec3::new(
-        -(k1w * t.c1) - k2w * t.c2 - t.r * qd.z * qd.z,
-        2.0 * rd * qd.z,
-        -(k1w * t.s1) - k2w * t.s2,
-    )
-}
-
-/// c = 2 J̇ q̈ + J̈ q̇ (m/s³), so that p⃛ = J q⃛ + c; derivation in
+/// c = 2 J̇ q̈ + J̈ q̇ (m/s³) in the world frame, so that p⃛ = J q⃛ + c; derivation in
 /// [`Arm::inverse_state`].
 #[inline]
 pub(super) fn third_order_term(arm: &Arm, t: &Trig, qd: &Vec3, qdd: &Vec3) -> Vec3 {
-    let c = third_order_arm(arm, t, qd, qdd);
-    Vec3::new(c.x * t.s3 + c.y * t.c3, c.x * t.c3 - c.y * t.s3, c.z)
-}
-
-/// [`third_order_term`] in the arm frame (u, e, z), m/s³.
-#[inline]
-pub(super) fn third_order_arm(arm: &Arm, t: &Trig, qd: &Vec3, qdd: &Vec3) -> Vec3 {
-    let (l1, l2) = (arm.l1, arm.l2);
-    let (w1, w2, w3) = (qd.x, qd.y, qd.z);
-    let (a1, a2, a3) = (qdd.x, qdd.y, qdd.z);
-    let (s1, c1, s2, c2, r) = (t.s1, t.c1, t.s2, t.c2, t.r);
-    let rd = -l1 * s1 * w1 - l2 * s2 * w2;
-    let rdd = -l1 * (c1 * w1 * w1 + s1 * a1) - l2 * (c2 * w2 * w2 + s2 * a2);
-    let cu = l1 * s1 * w1 * w1 * w1 + l2 * s2 * w2 * w2 * w2
-        - 3.0 * (l1 * c1 * w1 * a1 + l2 * c2 * w2 * a2)
-        - 3.0 * rd * w3 * w3
-        - 3.0 * r * w3 * a3;
-    let ce = 3.0 * rdd * w3 + 3.0 * rd * a3 - r * w3 * w3 * w3;
-    let cz = -l1 * c1 * w1 * w1 * w1
-        - l2 * c2 * w2 * w2 * w2
-        - 3.0 * (l1 * s1 * w1 * a1 + l2 * s2 * w2 * a2);
-    Vec3::new(cu, ce, cz)
+    let [cu, ce, cz] = third_order_arm(arm, t, &[qd.x, qd.y, qd.z], &[qdd.x, qdd.y, qdd.z]);
+    Vec3::new(cu * t.s3 + ce * t.c3, cu * t.c3 - ce * t.s3, cz)
 }
 
 /// The tool point, J and J⁻¹ of one configuration, from one set of sines and

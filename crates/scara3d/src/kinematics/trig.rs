@@ -18,6 +18,7 @@
 //! the reduction boundaries and on the special values, see the tests): within 1 ulp
 //! of `f64::atan2`.
 
+use super::lanes::Real;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 (checked in the
@@ -52,8 +53,6 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
         2.269_877_745_296_168_709_24e-17,
         3.061_616_997_868_383_017_93e-17,
     ];
-    const PIO2_LO: f64 = 6.123_233_995_736_766_035_87e-17;
-    const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
     let (ax, ay) = (x.abs(), y.abs());
     let swap = ay > ax;
     let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
@@ -82,8 +81,97 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
     if y.is_sign_negative() { -r } else { r }
 }
 
+/// π/2 − fl(π/2).
+#[allow(clippy::excessive_precision, reason = "fdlibm's published digits")]
+const PIO2_LO: f64 = 6.123_233_995_736_766_035_87e-17;
+/// π − fl(π).
+#[allow(clippy::excessive_precision, reason = "fdlibm's published digits")]
+const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
+
+/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 (checked in the
+/// tests), with no branch: the fdlibm arctangent (Sun Microsystems, 1993; freely
+/// distributable) with its coefficients, on t = min(|x|, |y|) / max(|x|, |y|) ≤ 1
+/// reduced by fdlibm's ranges (t < 7/16 as is; below 11/16 about 1/2 by
+/// (2t − 1)/(2 + t); else about 1 by (t − 1)/(t + 1)), each range's numerator and
+/// denominator picked by selects before the one division (the numerators are exact
+/// by Sterbenz's lemma). The octant steps are fdlibm's, as selects. Generic over [`Real`], without branches, so that four of it run in SIMD lanes
+/// (`kinematics::lanes`).
+/// For finite input it returns [`atan2`]'s result to the bit (tested), so one point
+/// computed alone and in a batch agree exactly. Scalar, it is slower than [`atan2`]
+/// in the IK (its selects wait for the comparisons where the branches are
+/// predicted: inverse_state 115 → 160 ns).
+///
+/// For finite input, including zeros of either sign (atan2(±0, −0) = ±π and
+/// atan2(±0, +0) = ±0, as IEEE 754 has it). Infinite or NaN input gives NaN or an
+/// unspecified angle (callers check finiteness first); |x|, |y| up to 1e300.
+#[inline(always)]
+#[allow(
+    clippy::excessive_precision,
+    reason = "fdlibm's published digits, kept for traceability"
+)]
+pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
+    const AT: [f64; 11] = [
+        3.333_333_333_333_293_180_27e-1,
+        -1.999_999_999_987_648_324_76e-1,
+        1.428_571_427_250_346_637_11e-1,
+        -1.111_111_040_546_235_578_80e-1,
+        9.090_887_133_436_506_561_96e-2,
+        -7.691_876_205_044_829_994_95e-2,
+        6.661_073_137_387_531_206_69e-2,
+        -5.833_570_133_790_573_486_45e-2,
+        4.976_877_994_615_932_360_17e-2,
+        -3.653_157_274_421_691_552_70e-2,
+        1.628_582_011_536_578_236_23e-2,
+    ];
+    // atan(1/2) and atan(1), high and low parts.
+    const ATAN_HALF: [f64; 2] = [
+        4.636_476_090_008_060_935_15e-1,
+        2.269_877_745_296_168_709_24e-17,
+    ];
+    const ATAN_ONE: [f64; 2] = [FRAC_PI_4, 3.061_616_997_868_383_017_93e-17];
+    let c = T::splat;
+    let zero = c(0.0);
+    // Every candidate is computed and then picked by a select.
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay.gt(ax);
+    let num = T::select(swap, ax, ay);
+    let den = T::select(swap, ay, ax);
+    // (Both zero stays in the first range: t = 0, and only the signs decide.)
+    let nonzero = den.gt(zero);
+    let about_half = nonzero & (c(16.0) * num).ge(c(7.0) * den);
+    let about_one = nonzero & (c(16.0) * num).ge(c(11.0) * den);
+    let (a_one, b_one) = (num - den, num + den);
+    let (a_half, b_half) = (c(2.0) * num - den, c(2.0) * den + num);
+    let b_direct = T::select(nonzero, den, c(1.0));
+    let pick =
+        |one: T, half: T, direct: T| T::select(about_one, one, T::select(about_half, half, direct));
+    let a = pick(a_one, a_half, num);
+    let b = pick(b_one, b_half, b_direct);
+    let hi = pick(c(ATAN_ONE[0]), c(ATAN_HALF[0]), zero);
+    let lo = pick(c(ATAN_ONE[1]), c(ATAN_HALF[1]), zero);
+    let xr = a / b;
+    let z = xr * xr;
+    let w = z * z;
+    let k = |i: usize| c(AT[i]);
+    let s1 = z * (k(0) + w * (k(2) + w * (k(4) + w * (k(6) + w * (k(8) + w * k(10))))));
+    let s2 = w * (k(1) + w * (k(3) + w * (k(5) + w * (k(7) + w * k(9)))));
+    // atan(num/den) ∈ [0, π/4].
+    let alpha = hi - ((xr * (s1 + s2) - lo) - xr);
+    // The octant, as fdlibm's two steps (so the result is [`atan2`]'s to the bit):
+    // swapped, π/2 − α; then for x < 0, π − that.
+    let r = T::select(swap, c(FRAC_PI_2) + (c(PIO2_LO) - alpha), alpha);
+    // x = −0 counts as negative only with y = ±0 too (atan2(±0, −0) = ±π); with
+    // y ≠ 0 the angle is ±π/2 exactly, which the second step would round away. The
+    // sign test by copysign (an and of the sign bit).
+    let x_neg = c(1.0).copysign(x).lt(zero) & (x.ne(zero) | !swap);
+    let r = T::select(x_neg, c(PI) + (c(PI_LO) - r), r);
+    // r ≥ +0: the sign is y's.
+    r.copysign(y)
+}
+
 #[cfg(test)]
 mod tests {
+    use super::super::lanes::F4;
     use super::*;
 
     /// Distance in units in the last place between two finite doubles.
@@ -174,5 +262,46 @@ mod tests {
         assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
         assert!(atan2(f64::NAN, f64::INFINITY).is_nan());
         assert!(worst <= 1);
+    }
+
+    /// The branch-free atan2 against the branchy one, to the bit, on 1 000 000
+    /// pseudo-random finite pairs over every octant and many magnitudes, at the range
+    /// boundaries and on signed zeros; and against the platform's within 1 ulp (an
+    /// independent implementation).
+    #[test]
+    fn select_atan2_is_the_branchy_one_to_the_bit() {
+        let mut next = lcg(0x2545_f491_4f6c_dd1d);
+        for i in 0..1_000_000i32 {
+            let scale = 10f64.powi(i % 17 - 8);
+            let y = (2.0 * next() - 1.0) * scale;
+            let x = (2.0 * next() - 1.0) * scale * if i % 5 == 0 { 1e-4 } else { 1.0 };
+            let (a, b) = (atan2_select(y, x), atan2(y, x));
+            let lanes = atan2_select(F4::new([y, -y, x, 0.5 * y]), F4::new([x, x, -y, -x]));
+            let single = [atan2(y, x), atan2(-y, x), atan2(x, -y), atan2(0.5 * y, -x)];
+            assert_eq!(lanes.to_array().map(f64::to_bits), single.map(f64::to_bits));
+            assert_eq!(a.to_bits(), b.to_bits(), "atan2({y:e}, {x:e}): {a} vs {b}");
+            assert!(ulps(a, y.atan2(x)) <= 1, "atan2({y:e}, {x:e})");
+        }
+        for r in [7.0f64 / 16.0, 11.0 / 16.0, 1.0] {
+            for k in -3i64..=3 {
+                let t = f64::from_bits(r.to_bits().wrapping_add_signed(k));
+                for (a, b) in [(t, 1.0), (1.0, t)] {
+                    for (sy, sx) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                        let (y, x) = (sy * a, sx * b);
+                        assert_eq!(atan2_select(y, x).to_bits(), atan2(y, x).to_bits());
+                    }
+                }
+            }
+        }
+        for y in [0.0, -0.0, 1.0, -1.0, 5e-324, -5e-324] {
+            for x in [0.0, -0.0, 1.0, -1.0, 5e-324, -5e-324] {
+                // (The branchy one hands zeros to the platform's atan2.)
+                assert_eq!(
+                    atan2_select(y, x).to_bits(),
+                    atan2(y, x).to_bits(),
+                    "atan2({y}, {x})"
+                );
+            }
+        }
     }
 }

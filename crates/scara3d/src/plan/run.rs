@@ -230,13 +230,12 @@ fn process_chunk(
 ) -> Result<ChunkOut, PlanError> {
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
     let mut sampler = trajectory.sampler();
+    // Written in place (no move of each sample out of a Result and into the Vec),
+    // four joint states at a time.
     samples.clear();
-    samples.reserve((end - first) as usize);
-    for i in first..end {
-        // Written in place: no move of each sample out of a Result and into the Vec.
-        samples.push(Sample::default());
-        let sample = samples.last_mut().expect("just pushed");
-        sampler.at_into(i as f64 / options.rate, sample)?;
+    samples.resize((end - first) as usize, Sample::default());
+    sampler.fill(first, options.rate, &mut samples)?;
+    for sample in &samples {
         checker.observe(sample, sample.sd);
     }
     bytes.clear();

@@ -1,6 +1,6 @@
 //! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
 
-use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, SingularityGuard};
+use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, LANES, SingularityGuard};
 use crate::math::{CartesianState, JointState, Vec3};
 use crate::path::{ArcCursor, Path};
 use crate::profile::Profile;
@@ -232,22 +232,25 @@ impl Trajectory {
     /// IK of `cart` on the kept branch, every angle unwrapped to its reference at u.
     #[inline]
     fn joints_at(&self, cart: &CartesianState, u: f64) -> Result<JointState, KinematicsError> {
-        let r = self.reference_at(u);
+        self.joints_near(cart, self.reference_at(u))
+    }
+
+    /// IK of `cart` on the kept branch, every angle unwrapped to `reference` (rad).
+    #[inline]
+    fn joints_near(
+        &self,
+        cart: &CartesianState,
+        reference: [f64; 3],
+    ) -> Result<JointState, KinematicsError> {
         let mut js = self
             .arm
-            .inverse_state(cart, self.branch, r[2], &self.guard)?;
-        js.q.x = unwrap_near(js.q.x, r[0]);
-        js.q.y = unwrap_near(js.q.y, r[1]);
+            .inverse_state(cart, self.branch, reference[2], &self.guard)?;
+        js.q.x = unwrap_near(js.q.x, reference[0]);
+        js.q.y = unwrap_near(js.q.y, reference[1]);
         Ok(js)
     }
 }
 
-/// Builds the joint-angle references: IK on `branch` at uniformly spaced u (no
-/// arc-length inversion needed: the sampler knows u), each angle unwrapped along the
-/// path, refined until no step exceeds [`MAX_ANGLE_STEP`], then each joint shifted
-/// by the 2π turn that fits its position limit. This also proves every node
-/// reachable, so a path that leaves the workspace is refused before any sampling,
-/// with the first place where it does.
 fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3]>, PlanError> {
     // Reach and angles only: the limits are checked per sample, not here.
     let free = Arm {
@@ -360,6 +363,73 @@ impl Sampler<'_> {
     /// [`Sampler::at`] written into `out` (for filling a buffer of samples without
     /// moving each one); on an error `out` is left partly written.
     pub fn at_into(&mut self, t: f64, out: &mut Sample) -> Result<(), PlanError> {
+        if let Pending::Joints(reference) = self.cartesian_into(t, out)? {
+            out.joints =
+                self.traj
+                    .joints_near(&out.cart, reference)
+                    .map_err(|e| PlanError::Kinematics {
+                        place: Place::new(t, out.s, out.u, &out.cart.p),
+                        source: e,
+                    })?;
+        }
+        Ok(())
+    }
+
+    /// The samples at t = (`first` + k) / `rate` (s) for k = 0, 1, … into `out`, in
+    /// order: the same samples, to the bit, as [`Sampler::at_into`] at each time,
+    /// with the joint states of four consecutive samples computed together in SIMD
+    /// lanes. Errors as the first failing [`Sampler::at_into`] would (`out` is then
+    /// left partly written).
+    pub fn fill(&mut self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
+        let tr = self.traj;
+        let time = |k: usize| (first + k as u64) as f64 / rate;
+        let mut start = 0;
+        for group in out.chunks_mut(LANES) {
+            if let Ok(group) = <&mut [Sample; LANES]>::try_from(&mut *group) {
+                let saved = self.cursor;
+                let mut near = [[0.0; 3]; LANES];
+                let mut pending = true;
+                for (k, sample) in group.iter_mut().enumerate() {
+                    match self.cartesian_into(time(start + k), sample) {
+                        Ok(Pending::Joints(r)) => near[k] = r,
+                        _ => {
+                            pending = false;
+                            break;
+                        }
+                    }
+                }
+                if pending {
+                    let carts = std::array::from_fn(|k| group[k].cart);
+                    let nears = near.map(|r| r[2]);
+                    if let Some(joints) =
+                        tr.arm.inverse_state_x4(&carts, tr.branch, nears, &tr.guard)
+                    {
+                        for ((sample, mut js), r) in group.iter_mut().zip(joints).zip(near) {
+                            js.q.x = unwrap_near(js.q.x, r[0]);
+                            js.q.y = unwrap_near(js.q.y, r[1]);
+                            sample.joints = js;
+                        }
+                        start += LANES;
+                        continue;
+                    }
+                }
+                // One sample of the four needs the scalar path: all four take it, from
+                // the same cursor (the warm start), for the same results.
+                self.cursor = saved;
+            }
+            for sample in group.iter_mut() {
+                self.at_into(time(start), sample)?;
+                start += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// Everything of the sample at `t` but the joint state: `out.t`, `s`, `sd`, `u`
+    /// and `cart`, and the reference angles at u for the IK to unwrap to; or the whole
+    /// sample at a stationary point of the parametrisation ([`Pending::Nothing`]).
+    #[inline]
+    fn cartesian_into(&mut self, t: f64, out: &mut Sample) -> Result<Pending, PlanError> {
         let tr = self.traj;
         let lambda = tr.scale;
         let ps = tr.profile.eval(lambda * t);
@@ -409,7 +479,7 @@ impl Sampler<'_> {
                 }
                 _ => return Err(PlanError::StationaryParameter { place: place() }),
             };
-            return Ok(());
+            return Ok(Pending::Nothing);
         }
         let ig = 1.0 / g;
         let ud = v * ig;
@@ -421,20 +491,21 @@ impl Sampler<'_> {
             a: c.d2 * (ud * ud) + c.d1 * udd,
             j: c.d3 * (ud * ud * ud) + c.d2 * (3.0 * ud * udd) + c.d1 * uddd,
         };
-        let joints = tr
-            .joints_at(&cart, loc.u)
-            .map_err(|e| PlanError::Kinematics {
-                place: place(),
-                source: e,
-            })?;
         out.t = t;
         out.s = ps.s;
         out.sd = v;
         out.u = loc.u;
         out.cart = cart;
-        out.joints = joints;
-        Ok(())
+        Ok(Pending::Joints(tr.reference_at(loc.u)))
     }
+}
+
+/// What [`Sampler::cartesian_into`] left to do.
+enum Pending {
+    /// The joint state, unwrapped to these reference angles (rad).
+    Joints([f64; 3]),
+    /// Nothing: the sample is complete.
+    Nothing,
 }
 
 /// The sample of an instant (nearly) at rest at p, with the given velocity,

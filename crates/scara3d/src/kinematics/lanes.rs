@@ -1,0 +1,628 @@
+//! The IK and the joint-state kernel written once over a number type [`Real`]: `f64`
+//! for one point, [`F4`] for four at a time.
+//!
+//! [`F4`] is four `f64` lanes whose every operation is the `f64` operation applied
+//! lane by lane (plain safe Rust over `[f64; 4]`: LLVM packs the four into SSE2 pairs
+//! on baseline x86-64, into one AVX register when built with
+//! `-C target-cpu=native`). Lane `i` of a result therefore depends only on lane `i`
+//! of the inputs and equals, bit for bit, what the `f64` instance computes for that
+//! input: batching changes the speed, never a number (tested).
+//!
+//! The kernels have no error paths: a point or state needing one (on the yaw axis,
+//! unreachable, near a singularity, coordinates beyond ~1e145, a rate that
+//! overflows) makes them return `None`, and the caller takes the scalar path of
+//! [`super::Arm::inverse_state`], which names the error or handles the special case.
+
+use super::arm::{Arm, Branch, Elbow, Reach, SingularityGuard};
+use super::trig::{atan2, atan2_select};
+use std::f64::consts::{PI, TAU};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+/// A number type the kernels run on: `f64`, or four lanes of it ([`F4`]). Every
+/// operation is IEEE 754's, lane by lane.
+pub(crate) trait Real:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// A comparison's result: `bool`, or a lane mask.
+    type Mask: Copy
+        + BitAnd<Output = Self::Mask>
+        + BitOr<Output = Self::Mask>
+        + Not<Output = Self::Mask>;
+    /// Every lane `v`.
+    fn splat(v: f64) -> Self;
+    /// √x (IEEE, correctly rounded).
+    fn sqrt(self) -> Self;
+    /// |x|.
+    fn abs(self) -> Self;
+    /// `f64::max` lane by lane (a NaN operand gives the other).
+    fn max(self, other: Self) -> Self;
+    /// `f64::min` lane by lane (a NaN operand gives the other).
+    fn min(self, other: Self) -> Self;
+    /// |self| with the sign bit of `sign`.
+    fn copysign(self, sign: Self) -> Self;
+    /// self > other.
+    fn gt(self, other: Self) -> Self::Mask;
+    /// self ≥ other.
+    fn ge(self, other: Self) -> Self::Mask;
+    /// self < other.
+    fn lt(self, other: Self) -> Self::Mask;
+    /// self ≤ other.
+    fn le(self, other: Self) -> Self::Mask;
+    /// self ≠ other (true for NaN).
+    fn ne(self, other: Self) -> Self::Mask;
+    /// `a` where `m`, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// Whether `m` holds in every lane.
+    fn all(m: Self::Mask) -> bool;
+    /// atan2(self, x), rad: the same bits for `f64` ([`atan2`], branchy, faster
+    /// alone) and [`F4`] ([`atan2_select`], branch-free).
+    fn atan2(self, x: Self) -> Self;
+    /// `f` lane by lane over two operands (for rare fix-ups: not vectorised).
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self;
+}
+
+impl Real for f64 {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(v: f64) -> f64 {
+        v
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, other: f64) -> f64 {
+        f64::max(self, other)
+    }
+    #[inline(always)]
+    fn min(self, other: f64) -> f64 {
+        f64::min(self, other)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: f64) -> f64 {
+        f64::copysign(self, sign)
+    }
+    #[inline(always)]
+    fn gt(self, other: f64) -> bool {
+        self > other
+    }
+    #[inline(always)]
+    fn ge(self, other: f64) -> bool {
+        self >= other
+    }
+    #[inline(always)]
+    fn lt(self, other: f64) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn le(self, other: f64) -> bool {
+        self <= other
+    }
+    #[inline(always)]
+    fn ne(self, other: f64) -> bool {
+        self != other
+    }
+    #[inline(always)]
+    fn select(m: bool, a: f64, b: f64) -> f64 {
+        if m { a } else { b }
+    }
+    #[inline(always)]
+    fn all(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn atan2(self, x: f64) -> f64 {
+        atan2(self, x)
+    }
+    #[inline(always)]
+    fn zip(self, other: f64, f: impl Fn(f64, f64) -> f64) -> f64 {
+        f(self, other)
+    }
+}
+
+/// Number of lanes of [`F4`].
+pub(crate) const LANES: usize = 4;
+
+/// Four `f64` lanes (`wide`'s portable SIMD type: two SSE2 registers on baseline
+/// x86-64, one AVX register with `-C target-cpu=native`, NEON on aarch64).
+pub(crate) type F4 = wide::f64x4;
+
+impl Real for F4 {
+    type Mask = F4;
+    #[inline(always)]
+    fn splat(v: f64) -> F4 {
+        F4::splat(v)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> F4 {
+        F4::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> F4 {
+        F4::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, other: F4) -> F4 {
+        F4::max(self, other)
+    }
+    #[inline(always)]
+    fn min(self, other: F4) -> F4 {
+        F4::min(self, other)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: F4) -> F4 {
+        F4::copysign(self, sign)
+    }
+    #[inline(always)]
+    fn gt(self, other: F4) -> F4 {
+        self.simd_gt(other)
+    }
+    #[inline(always)]
+    fn ge(self, other: F4) -> F4 {
+        self.simd_ge(other)
+    }
+    #[inline(always)]
+    fn lt(self, other: F4) -> F4 {
+        self.simd_lt(other)
+    }
+    #[inline(always)]
+    fn le(self, other: F4) -> F4 {
+        self.simd_le(other)
+    }
+    #[inline(always)]
+    fn ne(self, other: F4) -> F4 {
+        self.simd_ne(other)
+    }
+    #[inline(always)]
+    fn select(m: F4, a: F4, b: F4) -> F4 {
+        wide::Select::select(m, a, b)
+    }
+    #[inline(always)]
+    fn all(m: F4) -> bool {
+        F4::all(m)
+    }
+    #[inline(always)]
+    fn atan2(self, x: F4) -> F4 {
+        atan2_select(self, x)
+    }
+    #[inline]
+    fn zip(self, other: F4, f: impl Fn(f64, f64) -> f64) -> F4 {
+        let (a, b) = (self.to_array(), other.to_array());
+        F4::new(std::array::from_fn(|i| f(a[i], b[i])))
+    }
+}
+
+/// A vector of three [`Real`]s (x, y, z, or the arm-frame u, e, z).
+pub(crate) type V<T> = [T; 3];
+
+/// Sines, cosines and the two singular factors of one configuration (per lane),
+/// computed once and shared by J, J⁻¹, J̇ and the differential maps; `Trig` in
+/// arm.rs is the `f64` instance.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TrigL<T> {
+    /// sin θ1, cos θ1.
+    pub(crate) s1: T,
+    pub(crate) c1: T,
+    /// sin θ2, cos θ2.
+    pub(crate) s2: T,
+    pub(crate) c2: T,
+    /// sin θ3, cos θ3.
+    pub(crate) s3: T,
+    pub(crate) c3: T,
+    /// Signed radius r = L1 C1 + L2 C2 + d_r (from the IK: ±ρ), m.
+    pub(crate) r: T,
+    /// D = sin(θ2 − θ1) = S2 C1 − C2 S1.
+    pub(crate) d: T,
+    /// cos(θ2 − θ1) = C2 C1 + S2 S1.
+    pub(crate) cd: T,
+}
+
+/// The IK of the kernel: the angles and the sines and cosines from the geometry
+/// (not from the angles) that the derivative maps use.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct IkLanes<T> {
+    /// θ1, θ2, θ3, rad, in (−π, π].
+    pub(crate) q: V<T>,
+    /// The sines and cosines.
+    pub(crate) t: TrigL<T>,
+}
+
+/// atan2's −π (the cut approached from below) as π, so angles lie in (−π, π].
+#[inline(always)]
+fn fold_pi<T: Real>(a: T) -> T {
+    T::select(a.le(T::splat(-PI)), T::splat(PI), a)
+}
+
+/// Whether every lane of the squared norm `q` lies where its plain square root is
+/// exact to rounding (elsewhere the scalar path uses `hypot`).
+#[inline(always)]
+fn plain_norm_range<T: Real>(q: T) -> bool {
+    T::all(q.gt(T::splat(1e-290)) & q.lt(T::splat(1e290)))
+}
+
+/// The closed-form IK of `p` (world frame, m) on `branch`, lane by lane, or `None`
+/// when some lane needs the scalar path (on the yaw axis, unreachable by more than
+/// the tolerance, the wrist on the shoulder, coordinates beyond ~1e145 or NaN).
+/// The arithmetic is that of the scalar IK in inverse.rs, operation for operation
+/// (`clamp(−1, 1)` as max/min, the same for finite values).
+#[inline(always)]
+pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<IkLanes<T>> {
+    let k = T::splat;
+    let (l1, l2) = (arm.l1, arm.l2);
+    let dx = p[0] - k(arm.base.x);
+    let dy = p[1] - k(arm.base.y);
+    let dz = p[2] - k(arm.base.z) - k(arm.tool.d_z);
+    let q = dx * dx + dy * dy;
+    if !plain_norm_range(q) {
+        return None;
+    }
+    let rho = q.sqrt();
+    let t = dx.atan2(dy);
+    let (s, c) = (dx / rho, dy / rho);
+    let (theta3, s3, c3, r) = match branch.reach {
+        Reach::Front => (fold_pi(t), s, c, rho),
+        Reach::Back => (T::select(t.le(k(0.0)), t + k(PI), t - k(PI)), -s, -c, -rho),
+    };
+    let w = r - k(arm.tool.d_r);
+    let dist2 = w * w + dz * dz;
+    if !plain_norm_range(dist2) {
+        return None;
+    }
+    let dist = dist2.sqrt();
+    let outer = l1 + l2;
+    let inner = (l1 - l2).abs();
+    let tol = super::inverse::REACH_TOLERANCE * outer.max(1.0);
+    if !T::all(dist.le(k(outer + tol)) & dist.ge(k(inner - tol))) {
+        return None;
+    }
+    let inv_denom = 1.0 / (2.0 * l1 * l2);
+    let c = ((w * w + dz * dz - k(l1 * l1) - k(l2 * l2)) * k(inv_denom))
+        .max(k(-1.0))
+        .min(k(1.0));
+    let (o, i) = (k(outer), k(inner));
+    let a = ((o - dist) * (o + dist)).max(k(0.0));
+    let b = ((dist - i) * (dist + i)).max(k(0.0));
+    let s_abs = (a * b).sqrt() * k(inv_denom);
+    let s = match branch.elbow {
+        Elbow::Down => s_abs,
+        Elbow::Up => -s_abs,
+    };
+    let (x2, y2) = (k(l1) + k(l2) * c, k(l2) * s);
+    let (x, y) = (w * x2 + dz * y2, dz * x2 - w * y2);
+    if !T::all(x.ne(k(0.0)) | y.ne(k(0.0))) {
+        return None;
+    }
+    let theta1 = fold_pi(y.atan2(x));
+    let theta2 = fold_pi((y * c + x * s).atan2(x * c - y * s));
+    let inv_n = k(1.0) / (w * w + dz * dz);
+    let (c1, s1) = (x * inv_n, y * inv_n);
+    let (c2, s2) = (c1 * c - s1 * s, s1 * c + c1 * s);
+    Some(IkLanes {
+        q: [theta1, theta2, theta3],
+        t: TrigL {
+            s1,
+            c1,
+            s2,
+            c2,
+            s3,
+            c3,
+            r,
+            d: s,
+            cd: c,
+        },
+    })
+}
+
+/// The joint state (rad, rad/s, rad/s², rad/s³) of the kernel.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StateLanes<T> {
+    pub(crate) q: V<T>,
+    pub(crate) qd: V<T>,
+    pub(crate) qdd: V<T>,
+    pub(crate) qddd: V<T>,
+}
+
+/// Components of a world-frame vector in the arm frame: radial u = (S3, C3, 0),
+/// tangential e = (C3, −S3, 0), vertical z (same unit as `v`).
+#[inline(always)]
+fn to_arm_frame<T: Real>(t: &TrigL<T>, v: &V<T>) -> V<T> {
+    [t.s3 * v[0] + t.c3 * v[1], t.c3 * v[0] - t.s3 * v[1], v[2]]
+}
+
+/// J⁻¹ (rad/m) for vectors in the arm frame: J⁻¹ w = ((w_u C2 + w_z S2)/(L1 D),
+/// −(w_u C1 + w_z S1)/(L2 D), w_e/r), with the reciprocals taken once.
+#[derive(Clone, Copy)]
+struct JinvArm<T> {
+    a: T,
+    b: T,
+    ir: T,
+}
+
+impl<T: Real> JinvArm<T> {
+    #[inline(always)]
+    fn new(arm: &Arm, t: &TrigL<T>) -> JinvArm<T> {
+        let one = T::splat(1.0);
+        JinvArm {
+            a: one / (T::splat(arm.l1) * t.d),
+            b: one / (T::splat(arm.l2) * t.d),
+            ir: one / t.r,
+        }
+    }
+
+    #[inline(always)]
+    fn apply(&self, t: &TrigL<T>, w: &V<T>) -> V<T> {
+        [
+            (w[0] * t.c2 + w[2] * t.s2) * self.a,
+            -(w[0] * t.c1 + w[2] * t.s1) * self.b,
+            w[1] * self.ir,
+        ]
+    }
+}
+
+/// J̇ q̇ (m/s²) in the arm frame for q̇ = `qd` (rad/s): with m_i = C_i u + S_i z and
+/// ṙ = −L1 S1 θ̇1 − L2 S2 θ̇2, J̇ q̇ = −L1 θ̇1² m1 − L2 θ̇2² m2 + 2 ṙ θ̇3 e − r θ̇3² u.
+#[inline(always)]
+fn jdot_qd_arm<T: Real>(arm: &Arm, t: &TrigL<T>, qd: &V<T>) -> V<T> {
+    let (k1, k2) = (T::splat(arm.l1) * qd[0], T::splat(arm.l2) * qd[1]);
+    let (k1w, k2w) = (k1 * qd[0], k2 * qd[1]);
+    let rd = -(k1 * t.s1) - k2 * t.s2;
+    [
+        -(k1w * t.c1) - k2w * t.c2 - t.r * qd[2] * qd[2],
+        T::splat(2.0) * rd * qd[2],
+        -(k1w * t.s1) - k2w * t.s2,
+    ]
+}
+
+/// c = 2 J̇ q̈ + J̈ q̇ (m/s³) in the arm frame (u, e, z), so that p⃛ = J q⃛ + c; the
+/// derivation is in [`Arm::inverse_state`]'s documentation.
+#[inline(always)]
+pub(crate) fn third_order_arm<T: Real>(arm: &Arm, t: &TrigL<T>, qd: &V<T>, qdd: &V<T>) -> V<T> {
+    let (l1, l2) = (T::splat(arm.l1), T::splat(arm.l2));
+    let three = T::splat(3.0);
+    let [w1, w2, w3] = *qd;
+    let [a1, a2, a3] = *qdd;
+    let (s1, c1, s2, c2, r) = (t.s1, t.c1, t.s2, t.c2, t.r);
+    let rd = -l1 * s1 * w1 - l2 * s2 * w2;
+    let rdd = -l1 * (c1 * w1 * w1 + s1 * a1) - l2 * (c2 * w2 * w2 + s2 * a2);
+    let cu = l1 * s1 * w1 * w1 * w1 + l2 * s2 * w2 * w2 * w2
+        - three * (l1 * c1 * w1 * a1 + l2 * c2 * w2 * a2)
+        - three * rd * w3 * w3
+        - three * r * w3 * a3;
+    let ce = three * rdd * w3 + three * rd * a3 - r * w3 * w3 * w3;
+    let cz = -l1 * c1 * w1 * w1 * w1
+        - l2 * c2 * w2 * w2 * w2
+        - three * (l1 * s1 * w1 * a1 + l2 * s2 * w2 * a2);
+    [cu, ce, cz]
+}
+
+#[inline(always)]
+fn sub3<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Whether every lane of every component is finite.
+#[inline(always)]
+fn finite3<T: Real>(v: &V<T>) -> bool {
+    let zero = T::splat(0.0);
+    let z = v[0] * zero + v[1] * zero + v[2] * zero;
+    // z is ±0 where finite, NaN elsewhere (NaN ≠ 0 fails the test).
+    T::all(!z.ne(zero))
+}
+
+/// The rates of the joint state (rad/s, rad/s², rad/s³) from the sines and cosines
+/// `t` and the Cartesian rates ṗ, p̈, p⃛ (m/s, m/s², m/s³): q̇ = J⁻¹ ṗ,
+/// q̈ = J⁻¹ (p̈ − J̇ q̇), q⃛ = J⁻¹ (p⃛ − c), all in the arm frame (derivation in
+/// [`Arm::inverse_state`]). The caller has checked the singularity guard; no test
+/// here.
+#[inline(always)]
+pub(crate) fn rates<T: Real>(arm: &Arm, t: &TrigL<T>, [v, a, j]: [&V<T>; 3]) -> [V<T>; 3] {
+    let ji = JinvArm::new(arm, t);
+    let qd = ji.apply(t, &to_arm_frame(t, v));
+    let qdd = ji.apply(t, &sub3(&to_arm_frame(t, a), &jdot_qd_arm(arm, t, &qd)));
+    let c = third_order_arm(arm, t, &qd, &qdd);
+    let qddd = ji.apply(t, &sub3(&to_arm_frame(t, j), &c));
+    [qd, qdd, qddd]
+}
+
+/// θ3 moved by the 2π turns nearest to `near` (rad): `round` is a library call on
+/// baseline x86-64, so it is skipped when the quotient rounds to 0 anyway.
+#[inline(always)]
+pub(crate) fn unwrap_theta3(z: f64, near: f64) -> f64 {
+    let turns = (near - z) * (1.0 / TAU);
+    if turns.abs() >= 0.5 {
+        z + TAU * turns.round()
+    } else {
+        z
+    }
+}
+
+/// The whole joint state of the kernel: IK, θ3 unwrapped to the 2π turn nearest
+/// `near`, the singularity guard (that of `SingularityGuard::check_raw`), the rates.
+/// Inputs must be finite and |`near`| ≤ [`super::MAX_UNWRAPPED_ANGLE`] (the caller
+/// checks); `None` (a lane needing the scalar path's special case or error) sends the
+/// caller to the scalar path.
+#[inline(always)]
+pub(crate) fn state_kernel<T: Real>(
+    arm: &Arm,
+    branch: Branch,
+    guard: &SingularityGuard,
+    [p, v, a, j]: [&V<T>; 4],
+    near: T,
+) -> Option<StateLanes<T>> {
+    let IkLanes { mut q, t } = ik_kernel(arm, branch, p)?;
+    // The 2π turns: only where some lane is half a turn or more from `near` (rare:
+    // the reference wraps), lane by lane with `round`.
+    let turns = (near - q[2]) * T::splat(1.0 / TAU);
+    if !T::all(turns.abs().lt(T::splat(0.5))) {
+        q[2] = q[2].zip(near, unwrap_theta3);
+    }
+    let (min_r, min_e) = (T::splat(guard.min_radius), T::splat(guard.min_elbow));
+    // |r| and |D| at least the minimum and not zero (NaN fails).
+    let zero = T::splat(0.0);
+    let radius_ok = t.r.abs().ge(min_r) & t.r.ne(zero);
+    let elbow_ok = t.d.abs().ge(min_e) & t.d.ne(zero);
+    if !T::all(radius_ok & elbow_ok) {
+        return None;
+    }
+    let [qd, qdd, qddd] = rates(arm, &t, [v, a, j]);
+    if !(finite3(&qd) & finite3(&qdd) & finite3(&qddd)) {
+        return None;
+    }
+    Some(StateLanes { q, qd, qdd, qddd })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::ToolOffset;
+    use crate::math::{CartesianState, JointState, Joints, Vec3};
+
+    /// A fixed-seed LCG in [lo, hi).
+    fn lcg(seed: u64) -> impl FnMut(f64, f64) -> f64 {
+        let mut x = seed;
+        move |lo, hi| {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
+    fn arm() -> Arm {
+        Arm {
+            l1: 0.32,
+            l2: 0.27,
+            base: Vec3::new(0.01, -0.02, 0.05),
+            tool: ToolOffset {
+                d_r: 0.03,
+                d_z: -0.04,
+            },
+            ..Arm::default()
+        }
+    }
+
+    /// Cartesian states from random joint states (FK and the forward differential
+    /// map: an independent route to valid inputs) on every branch, some far from the
+    /// reference so that θ3 needs a 2π turn.
+    fn states(n: usize) -> Vec<(CartesianState, f64)> {
+        let arm = arm();
+        let mut rng = lcg(0x5eed_1234_abcd_0001);
+        let mut out = Vec::new();
+        while out.len() < n {
+            let q = Joints::new(rng(-3.0, 3.0), rng(-3.0, 3.0), rng(-3.1, 3.1));
+            let v = |rng: &mut dyn FnMut(f64, f64) -> f64, k: f64| {
+                Vec3::new(rng(-k, k), rng(-k, k), rng(-k, k))
+            };
+            let js = JointState {
+                q,
+                qd: v(&mut rng, 2.0),
+                qdd: v(&mut rng, 20.0),
+                qddd: v(&mut rng, 200.0),
+            };
+            let near = q.z
+                + if out.len() % 3 == 0 {
+                    rng(-40.0, 40.0)
+                } else {
+                    0.0
+                };
+            out.push((arm.forward_state(&js), near));
+        }
+        out
+    }
+
+    /// Four lanes give, bit for bit, what four scalar calls of the public
+    /// `inverse_state` give (whose fast path is the f64 instance of this kernel), on
+    /// every branch; and the kernel's f64 instance agrees with the scalar path that
+    /// names errors (`inverse_state_slow`, a separate implementation of the IK) to
+    /// the bit wherever both solve.
+    #[test]
+    fn lanes_scalar_kernel_and_slow_path_agree_to_the_bit() {
+        let arm = arm();
+        let guard = SingularityGuard::default();
+        let st = states(4000);
+        let (mut batched, mut declined) = (0, 0);
+        for branch in Branch::ALL {
+            for four in st.chunks_exact(LANES) {
+                let carts: [CartesianState; LANES] = std::array::from_fn(|i| four[i].0);
+                let nears: [f64; LANES] = std::array::from_fn(|i| four[i].1);
+                let single: Vec<_> = four
+                    .iter()
+                    .map(|(c, n)| arm.inverse_state(c, branch, *n, &guard))
+                    .collect();
+                for ((c, n), one) in four.iter().zip(&single) {
+                    let slow = arm.inverse_state_slow(c, branch, *n, &guard);
+                    match (one, &slow) {
+                        (Ok(a), Ok(b)) => assert_eq!(bits(a), bits(b), "{c:?} on {branch:?}"),
+                        (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                        _ => panic!("{c:?} on {branch:?}: {one:?} vs {slow:?}"),
+                    }
+                }
+                match arm.inverse_state_x4(&carts, branch, nears, &guard) {
+                    Some(lanes) => {
+                        batched += 1;
+                        for (l, one) in lanes.iter().zip(&single) {
+                            let one = one.as_ref().expect("the lanes solved it");
+                            assert_eq!(bits(l), bits(one), "on {branch:?}");
+                        }
+                    }
+                    None => {
+                        declined += 1;
+                        assert!(single.iter().any(Result::is_err), "declined, all solve");
+                    }
+                }
+            }
+        }
+        // Random states on a random branch: most are off the branch the state came
+        // from, so both outcomes occur often.
+        assert!(batched > 200 && declined > 200, "{batched} / {declined}");
+    }
+
+    fn bits(js: &JointState) -> [u64; 12] {
+        let v = [js.q, js.qd, js.qdd, js.qddd];
+        std::array::from_fn(|i| v[i / 3][i % 3].to_bits())
+    }
+
+    /// The lanes decline (for the scalar path to handle) a lane on the yaw axis, a
+    /// non-finite input and a far reference angle, while the other lanes are fine.
+    #[test]
+    fn one_special_lane_sends_all_four_to_the_scalar_path() {
+        let arm = arm();
+        let guard = SingularityGuard::default();
+        let st = states(64);
+        let branch = Branch::default();
+        let four: Vec<_> = st
+            .iter()
+            .filter(|(c, n)| arm.inverse_state(c, branch, *n, &guard).is_ok())
+            .take(LANES)
+            .copied()
+            .collect();
+        let carts: [CartesianState; LANES] = std::array::from_fn(|i| four[i].0);
+        let nears: [f64; LANES] = std::array::from_fn(|i| four[i].1);
+        assert!(
+            arm.inverse_state_x4(&carts, branch, nears, &guard)
+                .is_some()
+        );
+        let mut on_axis = carts;
+        on_axis[2].p = Vec3::new(arm.base.x, arm.base.y, 0.3);
+        assert!(
+            arm.inverse_state_x4(&on_axis, branch, nears, &guard)
+                .is_none()
+        );
+        let mut nan = carts;
+        nan[1].j.y = f64::NAN;
+        assert!(arm.inverse_state_x4(&nan, branch, nears, &guard).is_none());
+        let mut far = nears;
+        far[3] = 2e6;
+        assert!(arm.inverse_state_x4(&carts, branch, far, &guard).is_none());
+    }
+}
