@@ -10,7 +10,7 @@
 //!
 //! sin/cos (in [`sin_cos_lanes`]): a Cody–Waite reduction by π/2 in three parts, the
 //! quadrant k = round(|x|·2/π) by the 1.5·2⁵² addition (no libm `round`), the two
-//! rounding errors of the reduction kept exactly (Knuth's TwoSum) so the remainder
+//! rounding errors of the reduction kept exactly (Fast2Sum) so the remainder
 //! y0 + y1 is good to far beyond a double even next to a multiple of π/2; then the
 //! minimax kernels of fdlibm (`__kernel_sin`, `__kernel_cos` with their coefficients,
 //! in FreeBSD msun's branch-free form; Sun Microsystems, 1993: "Permission to use,
@@ -116,6 +116,32 @@ pub(crate) fn sin_cos_lanes(x: [f64; 4]) -> SinCos4 {
     out
 }
 
+/// sin and cos of one angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SinCos {
+    /// sin x, dimensionless.
+    pub(crate) sin: f64,
+    /// cos x, dimensionless.
+    pub(crate) cos: f64,
+}
+
+/// sin and cos of one angle `x` (rad) by the arithmetic of one lane of
+/// [`sin_cos_lanes`]: bit for bit what a lane of it gives for `x` (tested), without
+/// computing three padding lanes.
+#[must_use]
+#[inline]
+pub(crate) fn sin_cos_one(x: f64) -> SinCos {
+    let (sin, cos) = if reduced(x) { lane(x) } else { library(x) };
+    SinCos { sin, cos }
+}
+
+/// `f64::sin_cos`, out of line (the cold path of [`sin_cos_one`]).
+#[cold]
+#[inline(never)]
+fn library(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+
 /// Whether the lane arithmetic takes `x` (rad): |x| ≤ [`MAX_REDUCED`] (false for NaN).
 #[inline(always)]
 fn reduced(x: f64) -> bool {
@@ -133,14 +159,13 @@ fn fix_outside(x: &[f64; 4], out: &mut SinCos4) {
     }
 }
 
-/// `a − b = s + e` exactly (Knuth's TwoSum on a and −b; no condition on the
-/// magnitudes).
+/// `a − b = s + e` (Dekker's Fast2Sum on a and −b), exact when |a| ≥ |b| or when
+/// a − b is itself exact (then e = 0); both steps of the reduction meet one of the
+/// two, see [`lane`].
 #[inline(always)]
-fn two_diff(a: f64, b: f64) -> (f64, f64) {
+fn fast_diff(a: f64, b: f64) -> (f64, f64) {
     let s = a - b;
-    let bv = s - a;
-    let av = s - bv;
-    (s, (a - av) + (-b - bv))
+    (s, (a - s) - b)
 }
 
 /// sin and cos of one angle |x| ≤ [`MAX_REDUCED`] (rad), branch-free (garbage but
@@ -152,11 +177,16 @@ fn lane(x: f64) -> (f64, f64) {
     let big = ax * INVPIO2 + TOINT;
     let n = big.to_bits();
     let k = big - TOINT;
-    // |x| − k·π/2 as y0 + y1: the first step is exact (Sterbenz), the next two keep
-    // their rounding errors c2, c3.
+    // |x| − k·π/2 as y0 + y1. The products k·PIO2_i are exact (k < 2²⁰). r1 is exact
+    // (Sterbenz; r1 = |x| when k = 0). Each next step keeps its rounding error: for
+    // |x| ≥ 1, r1 is a multiple of 2⁻⁵² and k·PIO2_2 one of 2⁻⁶⁵ below 2⁻¹³, so
+    // either |r1| ≥ |k·PIO2_2| (Fast2Sum exact) or r1 − k·PIO2_2 (< 2⁻¹², a multiple
+    // of 2⁻⁶⁵) is exact; likewise r2 against k·PIO2_3 (a multiple of 2⁻⁹⁶ below
+    // 2⁻⁴⁸): r2 that small came from an exact step 2, so it is a multiple of 2⁻⁶⁵
+    // and r2 − k·PIO2_3 is exact. For |x| < 1, k ≤ 1 and |r1| ≥ 0.5 or k = 0.
     let r1 = ax - k * PIO2_1;
-    let (r2, c2) = two_diff(r1, k * PIO2_2);
-    let (r3, c3) = two_diff(r2, k * PIO2_3);
+    let (r2, c2) = fast_diff(r1, k * PIO2_2);
+    let (r3, c3) = fast_diff(r2, k * PIO2_3);
     let lo = (c2 + c3) - k * PIO2_3T;
     let y0 = r3 + lo;
     let y1 = (r3 - y0) + lo;
@@ -210,6 +240,43 @@ pub(crate) struct PoseLanes {
     pub(crate) d: [f64; 4],
 }
 
+/// Forward kinematics and the singular factors of one joint vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Pose {
+    /// Tool point, world frame, m.
+    pub(crate) p: [f64; 3],
+    /// Signed radius r = L1 cos θ1 + L2 cos θ2 + d_r, m.
+    pub(crate) r: f64,
+    /// D = sin(θ2 − θ1) = sin θ2 cos θ1 − cos θ2 sin θ1, dimensionless.
+    pub(crate) d: f64,
+}
+
+/// The arithmetic of [`Arm::forward`] and `Trig::from_parts`, in their order, from
+/// the sines and cosines of θ1, θ2, θ3.
+#[inline(always)]
+fn pose_from(arm: &Arm, t1: SinCos, t2: SinCos, t3: SinCos) -> Pose {
+    let (l1, l2, b, tool) = (arm.l1, arm.l2, arm.base, arm.tool);
+    let (s1, c1, s2, c2) = (t1.sin, t1.cos, t2.sin, t2.cos);
+    let r = l1 * c1 + l2 * c2 + tool.d_r;
+    Pose {
+        p: [
+            b.x + r * t3.sin,
+            b.y + r * t3.cos,
+            b.z + l1 * s1 + l2 * s2 + tool.d_z,
+        ],
+        r,
+        d: s2 * c1 - c2 * s1,
+    }
+}
+
+/// [`pose_lanes`] for one joint vector `q` = [θ1, θ2, θ3] (rad), with
+/// [`sin_cos_one`]: bit for bit a lane of [`pose_lanes`] (tested).
+#[must_use]
+#[inline]
+pub(crate) fn pose_one(arm: &Arm, q: [f64; 3]) -> Pose {
+    pose_from(arm, sin_cos_one(q[0]), sin_cos_one(q[1]), sin_cos_one(q[2]))
+}
+
 /// [`Arm::forward`] and the factors of [`Arm::singularity`] for four joint vectors,
 /// `q[j][lane]` = θ(j+1) of that lane (rad): the same arithmetic, in the same order,
 /// with the sines and cosines of [`sin_cos_lanes`] (within 1 ulp of the library's):
@@ -229,17 +296,17 @@ pub(crate) fn pose_lanes(arm: &Arm, q: &[[f64; 4]; 3]) -> PoseLanes {
         r: [0.0; 4],
         d: [0.0; 4],
     };
-    let (l1, l2, b, tool) = (arm.l1, arm.l2, arm.base, arm.tool);
+    let at = |t: &SinCos4, i: usize| SinCos {
+        sin: t.sin[i],
+        cos: t.cos[i],
+    };
     for i in 0..4 {
-        let (s1, c1) = (t1.sin[i], t1.cos[i]);
-        let (s2, c2) = (t2.sin[i], t2.cos[i]);
-        let (s3, c3) = (t3.sin[i], t3.cos[i]);
-        let r = l1 * c1 + l2 * c2 + tool.d_r;
-        out.p[0][i] = b.x + r * s3;
-        out.p[1][i] = b.y + r * c3;
-        out.p[2][i] = b.z + l1 * s1 + l2 * s2 + tool.d_z;
-        out.r[i] = r;
-        out.d[i] = s2 * c1 - c2 * s1;
+        let pose = pose_from(arm, at(&t1, i), at(&t2, i), at(&t3, i));
+        for j in 0..3 {
+            out.p[j][i] = pose.p[j];
+        }
+        out.r[i] = pose.r;
+        out.d[i] = pose.d;
     }
     out
 }
@@ -277,6 +344,13 @@ mod tests {
         let sc = sin_cos_lanes(x);
         let mut differ = 0;
         for i in 0..4 {
+            let one = sin_cos_one(x[i]);
+            assert_eq!(
+                (one.sin.to_bits(), one.cos.to_bits()),
+                (sc.sin[i].to_bits(), sc.cos[i].to_bits()),
+                "x = {:e}: sin_cos_one is not lane {i}",
+                x[i]
+            );
             let (s, c) = (x[i].sin(), x[i].cos());
             let (ds, dc) = (ulps(sc.sin[i], s), ulps(sc.cos[i], c));
             assert!(
@@ -392,6 +466,11 @@ mod tests {
         let sc = sin_cos_lanes(huge);
         for i in 0..4 {
             let (s, c) = huge[i].sin_cos();
+            let one = sin_cos_one(huge[i]);
+            assert_eq!(
+                (one.sin.to_bits(), one.cos.to_bits()),
+                (s.to_bits(), c.to_bits())
+            );
             assert_eq!(
                 (sc.sin[i].to_bits(), sc.cos[i].to_bits()),
                 (s.to_bits(), c.to_bits())
@@ -402,7 +481,11 @@ mod tests {
         let sc = sin_cos_lanes(x);
         for i in [0, 2, 3] {
             assert!(sc.sin[i].is_nan() && sc.cos[i].is_nan(), "lane {i}");
+            let one = sin_cos_one(x[i]);
+            assert!(one.sin.is_nan() && one.cos.is_nan(), "lane {i}");
         }
+        assert_eq!(sin_cos_one(-0.0).sin.to_bits(), (-0.0f64).to_bits());
+        assert_eq!(sin_cos_one(-0.0).cos, 1.0);
         let alone = sin_cos_lanes([0.7, 0.0, 0.0, 0.0]);
         assert_eq!(sc.sin[1].to_bits(), alone.sin[0].to_bits());
         assert_eq!(sc.cos[1].to_bits(), alone.cos[0].to_bits());
@@ -482,6 +565,19 @@ mod tests {
                 let pl = pose_lanes(&arm, &q);
                 for lane in 0..4 {
                     let joints = Joints::new(q[0][lane], q[1][lane], q[2][lane]);
+                    let one = pose_one(&arm, [q[0][lane], q[1][lane], q[2][lane]]);
+                    let bits = |v: [f64; 5]| v.map(f64::to_bits);
+                    assert_eq!(
+                        bits([one.p[0], one.p[1], one.p[2], one.r, one.d]),
+                        bits([
+                            pl.p[0][lane],
+                            pl.p[1][lane],
+                            pl.p[2][lane],
+                            pl.r[lane],
+                            pl.d[lane]
+                        ]),
+                        "pose_one is not lane {lane} at {joints:?}"
+                    );
                     let want = arm.forward(&joints);
                     let got = Vec3::new(pl.p[0][lane], pl.p[1][lane], pl.p[2][lane]);
                     assert!(

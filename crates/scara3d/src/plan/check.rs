@@ -1,7 +1,7 @@
 //! Checks at every sample: joint limits, nearness to singularities, and the
 //! round-trip error |FK(q) − C(u)|.
 
-use crate::kinematics::sincos_lanes::pose_lanes;
+use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one};
 use crate::kinematics::{Arm, JointLimits};
 use crate::math::Vec3;
 
@@ -377,8 +377,8 @@ impl Checker {
     pub fn observe_instant(&mut self, before: &Sample, after: &Sample) {
         // Limits and peaks of both sides; the checks between consecutive samples
         // are for the sample stream, which these two are not part of.
-        let kb = kin_of(&self.arm, std::slice::from_ref(before))[0];
-        let ka = kin_of(&self.arm, std::slice::from_ref(after))[0];
+        let kb = kin_one(&self.arm, before);
+        let ka = kin_one(&self.arm, after);
         self.observe_state(before, before.sd, &kb);
         self.observe_state(after, after.sd, &ka);
         let (a, b) = (&before.joints, &after.joints);
@@ -421,11 +421,11 @@ impl Checker {
 
     /// Checks one sample; `path_speed` is the profile's ṡ at it (m/s).
     ///
-    /// The FK round trip and the singularity measures use the same four-lane kernel as
-    /// [`Checker::observe_chunk`] (this sample in one lane, the others padding), so
-    /// the report does not depend on how the samples were grouped.
+    /// The FK round trip and the singularity measures use the arithmetic of one lane
+    /// of [`Checker::observe_chunk`]'s four-lane kernel (the same bits), so the report
+    /// does not depend on how the samples were grouped.
     pub fn observe(&mut self, sample: &Sample, path_speed: f64) {
-        let kin = kin_of(&self.arm, std::slice::from_ref(sample))[0];
+        let kin = kin_one(&self.arm, sample);
         self.observe_one(sample, path_speed, &kin);
     }
 
@@ -466,17 +466,17 @@ impl Checker {
         let js = &sample.joints;
         for i in 0..3 {
             let (q, w, a, j) = (js.q[i], js.qd[i], js.qdd[i], js.qddd[i]);
-            r.peak_omega[i] = r.peak_omega[i].max(w.abs());
-            r.peak_alpha[i] = r.peak_alpha[i].max(a.abs());
-            r.peak_jerk[i] = r.peak_jerk[i].max(j.abs());
-            r.theta_range[i][0] = r.theta_range[i][0].min(q);
-            r.theta_range[i][1] = r.theta_range[i][1].max(q);
+            raise(&mut r.peak_omega[i], w.abs());
+            raise(&mut r.peak_alpha[i], a.abs());
+            raise(&mut r.peak_jerk[i], j.abs());
+            lower(&mut r.theta_range[i][0], q);
+            raise(&mut r.theta_range[i][1], q);
         }
         let speed = sample.cart.v.norm();
-        r.peak_speed = r.peak_speed.max(speed);
-        r.peak_acceleration = r.peak_acceleration.max(sample.cart.a.norm());
-        r.max_speed_error = r.max_speed_error.max((speed - path_speed.abs()).abs());
-        r.max_position_error = r.max_position_error.max(kin.err);
+        raise(&mut r.peak_speed, speed);
+        raise(&mut r.peak_acceleration, sample.cart.a.norm());
+        raise(&mut r.max_speed_error, (speed - path_speed.abs()).abs());
+        raise(&mut r.max_position_error, kin.err);
         let sing = kin;
         if sing.radius < r.singularity.radius {
             r.singularity.radius = sing.radius;
@@ -488,14 +488,13 @@ impl Checker {
         }
 
         // Plain comparisons against ±∞ where no limit is set; the records are cold.
-        let b = self.bounds;
         for i in 0..3 {
             let q = js.q[i];
-            if q < b.lo[i] || q > b.hi[i] {
+            if q < self.bounds.lo[i] || q > self.bounds.hi[i] {
                 self.record_position(i, q, sample);
             }
             for (k, value) in [js.qd[i], js.qdd[i], js.qddd[i]].into_iter().enumerate() {
-                if value.abs() > b.max[k][i] {
+                if value.abs() > self.bounds.max[k][i] {
                     self.record_rate(k, i, value, sample);
                 }
             }
@@ -660,16 +659,16 @@ impl Checker {
         r.samples += o.samples;
         r.last_t = o.last_t;
         for i in 0..3 {
-            r.peak_omega[i] = r.peak_omega[i].max(o.peak_omega[i]);
-            r.peak_alpha[i] = r.peak_alpha[i].max(o.peak_alpha[i]);
-            r.peak_jerk[i] = r.peak_jerk[i].max(o.peak_jerk[i]);
-            r.theta_range[i][0] = r.theta_range[i][0].min(o.theta_range[i][0]);
-            r.theta_range[i][1] = r.theta_range[i][1].max(o.theta_range[i][1]);
+            raise(&mut r.peak_omega[i], o.peak_omega[i]);
+            raise(&mut r.peak_alpha[i], o.peak_alpha[i]);
+            raise(&mut r.peak_jerk[i], o.peak_jerk[i]);
+            lower(&mut r.theta_range[i][0], o.theta_range[i][0]);
+            raise(&mut r.theta_range[i][1], o.theta_range[i][1]);
         }
-        r.peak_speed = r.peak_speed.max(o.peak_speed);
-        r.peak_acceleration = r.peak_acceleration.max(o.peak_acceleration);
-        r.max_position_error = r.max_position_error.max(o.max_position_error);
-        r.max_speed_error = r.max_speed_error.max(o.max_speed_error);
+        raise(&mut r.peak_speed, o.peak_speed);
+        raise(&mut r.peak_acceleration, o.peak_acceleration);
+        raise(&mut r.max_position_error, o.max_position_error);
+        raise(&mut r.max_speed_error, o.max_speed_error);
         if o.singularity.radius < r.singularity.radius {
             r.singularity.radius = o.singularity.radius;
             r.singularity.radius_at = o.singularity.radius_at;
@@ -709,6 +708,24 @@ impl Checker {
     }
 }
 
+/// `*acc = max(*acc, v)`, keeping `*acc` when `v` is NaN or equal (so the earlier
+/// of two tied values, also of ±0, in the pass and in [`Checker::merge`] alike): one
+/// `maxsd`, where `f64::max` adds a NaN fix-up of four instructions.
+#[inline(always)]
+fn raise(acc: &mut f64, v: f64) {
+    if v > *acc {
+        *acc = v;
+    }
+}
+
+/// `*acc = min(*acc, v)`, keeping `*acc` when `v` is NaN or equal (see [`raise`]).
+#[inline(always)]
+fn lower(acc: &mut f64, v: f64) {
+    if v < *acc {
+        *acc = v;
+    }
+}
+
 /// The kinematic figures of one sample for the checks.
 #[derive(Clone, Copy, Debug, Default)]
 struct Kin {
@@ -737,16 +754,35 @@ fn kin_of(arm: &Arm, group: &[Sample]) -> [Kin; 4] {
     let pose = pose_lanes(arm, &q);
     let mut out = [Kin::default(); 4];
     for (i, k) in out.iter_mut().enumerate() {
-        let dx = pose.p[0][i] - p[0][i];
-        let dy = pose.p[1][i] - p[1][i];
-        let dz = pose.p[2][i] - p[2][i];
-        *k = Kin {
-            err: (dx * dx + dy * dy + dz * dz).sqrt(),
-            radius: pose.r[i].abs(),
-            elbow: pose.d[i].abs(),
+        let lane = Pose {
+            p: [pose.p[0][i], pose.p[1][i], pose.p[2][i]],
+            r: pose.r[i],
+            d: pose.d[i],
         };
+        *k = kin_from(&lane, [p[0][i], p[1][i], p[2][i]]);
     }
     out
+}
+
+/// [`Kin`] of one sample by the arithmetic of one lane of [`kin_of`] (the same bits).
+#[inline]
+fn kin_one(arm: &Arm, sample: &Sample) -> Kin {
+    let q = &sample.joints.q;
+    let p = &sample.cart.p;
+    kin_from(&pose_one(arm, [q.x, q.y, q.z]), [p.x, p.y, p.z])
+}
+
+/// The figures from the FK pose of a sample and its tool position `p` (m).
+#[inline(always)]
+fn kin_from(pose: &Pose, p: [f64; 3]) -> Kin {
+    let dx = pose.p[0] - p[0];
+    let dy = pose.p[1] - p[1];
+    let dz = pose.p[2] - p[2];
+    Kin {
+        err: (dx * dx + dy * dy + dz * dz).sqrt(),
+        radius: pose.r.abs(),
+        elbow: pose.d.abs(),
+    }
 }
 
 /// How far past its limit a violation's worst value is (larger is worse).
@@ -1114,8 +1150,9 @@ mod tests {
     }
 
     /// A sample's figures do not depend on its neighbours in a group: the same
-    /// sample observed alone, or after 0 to 3 other samples in one chunk, adds the
-    /// same FK error and singularity measures. Samples at angles next to multiples of
+    /// sample alone (the one-lane arithmetic of `observe`), padded alone in a group
+    /// of four, or after 0 to 3 other samples in a group, gives the same FK error and
+    /// singularity measures, bit for bit. Samples at angles next to multiples of
     /// π/2 (many turns unwrapped) keep the checker's FK error at rounding level, which
     /// a wrong quadrant or sign in the lane FK would break by a link length.
     #[test]
@@ -1146,11 +1183,11 @@ mod tests {
                 let last = group.len() - 1;
                 // Same FK error and measures as alone, whatever precedes it.
                 let kin = kin_of(&arm, &group)[last];
-                let solo = kin_of(&arm, std::slice::from_ref(s))[0];
-                assert_eq!(
-                    [kin.err, kin.radius, kin.elbow].map(f64::to_bits),
-                    [solo.err, solo.radius, solo.elbow].map(f64::to_bits)
-                );
+                let padded = kin_of(&arm, std::slice::from_ref(s))[0];
+                let solo = kin_one(&arm, s);
+                let bits = |k: Kin| [k.err, k.radius, k.elbow].map(f64::to_bits);
+                assert_eq!(bits(kin), bits(solo));
+                assert_eq!(bits(padded), bits(solo));
             }
         }
     }
