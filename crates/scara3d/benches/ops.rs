@@ -85,6 +85,21 @@ fn op_ik(arm: &Arm, points: &[Vec3], n: usize) {
     }
 }
 
+/// IK of the same points through the batch API (four at a time in SIMD lanes), per
+/// point: `n` points in batches of the ring's size.
+#[inline(never)]
+fn op_ik_many(arm: &Arm, points: &[Vec3], n: usize) {
+    let mut out = Vec::with_capacity(points.len());
+    let mut done = 0;
+    while done < n {
+        let len = (n - done).min(points.len());
+        arm.inverse_many(black_box(&points[..len]), Branch::default(), &mut out)
+            .expect("reachable");
+        black_box(&out);
+        done += len;
+    }
+}
+
 #[inline(never)]
 fn op_forward(arm: &Arm, js: &[JointState], n: usize) {
     for i in 0..n {
@@ -285,6 +300,7 @@ fn main() {
     let ops: Vec<Op> = vec![
         ("ik_one_branch", n, Box::new(|k| op_ik(&arm, &points, k))),
         ("ik_sweep", n, Box::new(|k| op_ik_sweep(&arm, &sweep, k))),
+        ("ik_many", n, Box::new(|k| op_ik_many(&arm, &points, k))),
         ("forward", n, Box::new(|k| op_forward(&arm, &js, k))),
         ("fk_j_jinv", n, Box::new(|k| op_fk_j_jinv(&arm, &js, k))),
         (

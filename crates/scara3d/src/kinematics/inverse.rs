@@ -19,6 +19,17 @@ pub const REACH_TOLERANCE: f64 = 1e-12;
 /// (the ulp of 1e6 is 1.2e-10), so the sampled θ3 would no longer match the point.
 pub const MAX_UNWRAPPED_ANGLE: f64 = 1e6;
 
+/// A point of [`Arm::inverse_many`] that has no solution: its index in the batch
+/// and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("point {index} of the batch: {error}")]
+pub struct BatchIkError {
+    /// Index of the point in the slice given.
+    pub index: usize,
+    /// Why it has no solution.
+    pub error: KinematicsError,
+}
+
 /// One inverse-kinematics solution: the branch and the joint angles (rad).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct IkSolution {
@@ -232,6 +243,13 @@ fn joint_state(s: &StateLanes<f64>) -> JointState {
     }
 }
 
+/// The error of point `index` of a batch (the cold path).
+#[cold]
+#[inline(never)]
+fn batch_error(index: usize, error: KinematicsError) -> BatchIkError {
+    BatchIkError { index, error }
+}
+
 fn check_point(p: &Vec3) -> Result<(), KinematicsError> {
     for (field, v) in [("point.x", p.x), ("point.y", p.y), ("point.z", p.z)] {
         if !v.is_finite() {
@@ -343,6 +361,54 @@ impl Arm {
         }
         let raw = self.ik_raw(p, branch, 0.0)?;
         self.limits.fit_position(&raw.q)
+    }
+
+    /// [`Arm::inverse`] of every point of `points` (world frame, m) on `branch`, into
+    /// `out` (cleared first; it grows only when its capacity is short, so a reused
+    /// `Vec` costs no allocation), four points at a time in SIMD lanes. Each angle
+    /// (rad) is the one [`Arm::inverse`] returns for that point, to the bit.
+    ///
+    /// Errors: the first point that [`Arm::inverse`] refuses, with its index
+    /// ([`BatchIkError`]); `out` then holds the solutions of the points before it.
+    pub fn inverse_many(
+        &self,
+        points: &[Vec3],
+        branch: Branch,
+        out: &mut Vec<Joints>,
+    ) -> Result<(), BatchIkError> {
+        out.clear();
+        out.reserve(points.len());
+        let mut fours = points.chunks_exact(LANES);
+        for four in fours.by_ref() {
+            let p: [F4; 3] = std::array::from_fn(|k| F4::new(std::array::from_fn(|i| four[i][k])));
+            // The kernel declines NaN too (its range tests fail); its angles are
+            // `ik_raw`'s to the bit, so the limits' verdict is `inverse`'s.
+            if let Some(ik) = lanes::ik_kernel(self, branch, &p) {
+                let [t1, t2, t3] = ik.q.map(F4::to_array);
+                for i in 0..LANES {
+                    let q = Joints::new(t1[i], t2[i], t3[i]);
+                    let q = self
+                        .limits
+                        .fit_position(&q)
+                        .map_err(|error| batch_error(out.len(), error))?;
+                    out.push(q);
+                }
+                continue;
+            }
+            for p in four {
+                let q = self
+                    .inverse(p, branch)
+                    .map_err(|error| batch_error(out.len(), error))?;
+                out.push(q);
+            }
+        }
+        for p in fours.remainder() {
+            let q = self
+                .inverse(p, branch)
+                .map_err(|error| batch_error(out.len(), error))?;
+            out.push(q);
+        }
+        Ok(())
     }
 
     /// Every IK solution for `p` (world frame, m), up to four, each with its branch, in

@@ -625,4 +625,56 @@ mod tests {
         far[3] = 2e6;
         assert!(arm.inverse_state_x4(&carts, branch, far, &guard).is_none());
     }
+
+    /// `inverse_many` returns each point's `inverse` to the bit (in lanes of four and
+    /// in the remainder, with the position limits' 2π shifts), and stops at the
+    /// first point `inverse` refuses, with its index and error.
+    #[test]
+    fn batch_ik_is_pointwise_ik_to_the_bit_and_names_the_failing_point() {
+        let mut arm = arm();
+        arm.limits.position[2] = Some([0.0, 6.0]);
+        let mut rng = lcg(0x0dd_ba11);
+        let points: Vec<Vec3> = (0..1003)
+            .map(|_| {
+                let q = Joints::new(rng(-1.5, 1.5), rng(-3.0, 3.0), rng(-3.1, 3.1));
+                arm.forward(&q)
+            })
+            .collect();
+        let mut out = Vec::new();
+        for branch in Branch::ALL {
+            let want: Vec<_> = points.iter().map(|p| arm.inverse(p, branch)).collect();
+            match want.iter().position(Result::is_err) {
+                None => {
+                    arm.inverse_many(&points, branch, &mut out)
+                        .expect("all solve");
+                    assert_eq!(out.len(), points.len());
+                }
+                Some(first) => {
+                    let e = arm.inverse_many(&points, branch, &mut out).unwrap_err();
+                    assert_eq!(e.index, first);
+                    assert_eq!(Err(&e.error), want[first].as_ref());
+                    assert_eq!(out.len(), first);
+                }
+            }
+            for (got, want) in out.iter().zip(&want) {
+                let want = want.as_ref().expect("solved before the first error");
+                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
+            }
+        }
+        // An unreachable point at index 6 (inside a lane group), a NaN at 9.
+        let mut bad = points[..12].to_vec();
+        bad[6] = Vec3::new(5.0, 0.0, 0.0);
+        bad[9].y = f64::NAN;
+        let e = arm
+            .inverse_many(&bad, Branch::default(), &mut out)
+            .unwrap_err();
+        assert_eq!(e.index, 6, "{e}");
+        assert!(e.to_string().starts_with("point 6 of the batch: "), "{e}");
+        assert_eq!(out.len(), 6);
+        bad[6] = points[6];
+        let e = arm
+            .inverse_many(&bad, Branch::default(), &mut out)
+            .unwrap_err();
+        assert_eq!((e.index, out.len()), (9, 9), "{e}");
+    }
 }

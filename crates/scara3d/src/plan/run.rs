@@ -231,13 +231,11 @@ fn process_chunk(
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
     let mut sampler = trajectory.sampler();
     // Written in place (no move of each sample out of a Result and into the Vec),
-    // four joint states at a time.
+    // four joint states, and four FK checks, at a time.
     samples.clear();
     samples.resize((end - first) as usize, Sample::default());
     sampler.fill(first, options.rate, &mut samples)?;
-    for sample in &samples {
-        checker.observe(sample, sample.sd);
-    }
+    checker.observe_chunk(&samples);
     bytes.clear();
     if let Some(encode) = encoder {
         encode(first, &samples, &mut bytes)?;
