@@ -335,30 +335,6 @@ impl Trig {
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
         let (s3, c3) = q.z.sin_cos();
-        Trig::from_parts(arm, s1, c1, s2, c2, s3, c3)
-    }
-
-    #[inline]
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn from_parts(
-        arm: &Arm,
-        s1: f64,
-        c1: f64,
-        s2: f64,
-        c2: f64,
-        s3: f64,
-        c3: f64,
-    ) -> Trig {
-        Trig {
-            s1,
-            c1,
-            s2,
-            c2,
-            s3,
-            c3,
-            r: arm.l1 * c1 + arm.l2 * c2 + arm.tool.d_r,
-            d: s2 * c1 - c2 * s1,
-            cd: c2 * c1 + s2 * s1,
-        }
+        Trig::from_parts(arm, [s1, c1, s2, c2, s3, c3])
     }
 }

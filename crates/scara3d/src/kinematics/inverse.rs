@@ -19,14 +19,14 @@ pub const REACH_TOLERANCE: f64 = 1e-12;
 /// (the ulp of 1e6 is 1.2e-10), so the sampled θ3 would no longer match the point.
 pub const MAX_UNWRAPPED_ANGLE: f64 = 1e6;
 
-/// A point of [`Arm::inverse_many`] that has no solution: its index in the batch
-/// and why.
+/// The first item of a batch call ([`Arm::inverse_many`], [`Arm::pose_jacobian_many`])
+/// that the one-item call refuses: its index in the batch and why.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("point {index} of the batch: {error}")]
-pub struct BatchIkError {
-    /// Index of the point in the slice given.
+#[error("item {index} of the batch: {error}")]
+pub struct BatchError {
+    /// Index of the item in the slice given.
     pub index: usize,
-    /// Why it has no solution.
+    /// Why the one-item call refuses it.
     pub error: KinematicsError,
 }
 
@@ -246,8 +246,8 @@ fn joint_state(s: &StateLanes<f64>) -> JointState {
 /// The error of point `index` of a batch (the cold path).
 #[cold]
 #[inline(never)]
-fn batch_error(index: usize, error: KinematicsError) -> BatchIkError {
-    BatchIkError { index, error }
+pub(super) fn batch_error(index: usize, error: KinematicsError) -> BatchError {
+    BatchError { index, error }
 }
 
 fn check_point(p: &Vec3) -> Result<(), KinematicsError> {
@@ -369,13 +369,13 @@ impl Arm {
     /// (rad) is the one [`Arm::inverse`] returns for that point, to the bit.
     ///
     /// Errors: the first point that [`Arm::inverse`] refuses, with its index
-    /// ([`BatchIkError`]); `out` then holds the solutions of the points before it.
+    /// ([`BatchError`]); `out` then holds the solutions of the points before it.
     pub fn inverse_many(
         &self,
         points: &[Vec3],
         branch: Branch,
         out: &mut Vec<Joints>,
-    ) -> Result<(), BatchIkError> {
+    ) -> Result<(), BatchError> {
         out.clear();
         out.reserve(points.len());
         let mut fours = points.chunks_exact(LANES);

@@ -227,6 +227,76 @@ pub(crate) struct TrigL<T> {
     pub(crate) cd: T,
 }
 
+impl<T: Real> TrigL<T> {
+    /// From the sines and cosines `[S1, C1, S2, C2, S3, C3]` of the joint angles:
+    /// r = L1 C1 + L2 C2 + d_r, D = S2 C1 − C2 S1, cos(θ2 − θ1) = C2 C1 + S2 S1.
+    #[inline(always)]
+    pub(crate) fn from_parts(arm: &Arm, [s1, c1, s2, c2, s3, c3]: [T; 6]) -> TrigL<T> {
+        let k = T::splat;
+        TrigL {
+            s1,
+            c1,
+            s2,
+            c2,
+            s3,
+            c3,
+            r: k(arm.l1) * c1 + k(arm.l2) * c2 + k(arm.tool.d_r),
+            d: s2 * c1 - c2 * s1,
+            cd: c2 * c1 + s2 * s1,
+        }
+    }
+}
+
+/// The tool point FK(q) from shared trig, world frame, m.
+#[inline(always)]
+pub(crate) fn point_from<T: Real>(arm: &Arm, t: &TrigL<T>) -> V<T> {
+    let k = T::splat;
+    [
+        k(arm.base.x) + t.r * t.s3,
+        k(arm.base.y) + t.r * t.c3,
+        k(arm.base.z) + k(arm.l1) * t.s1 + k(arm.l2) * t.s2 + k(arm.tool.d_z),
+    ]
+}
+
+/// The entries of J (m/rad), row by row, from shared trig (module doc of
+/// jacobian.rs).
+#[inline(always)]
+pub(crate) fn j_entries<T: Real>(arm: &Arm, t: &TrigL<T>) -> [T; 9] {
+    let (l1, l2) = (T::splat(arm.l1), T::splat(arm.l2));
+    [
+        -l1 * t.s3 * t.s1,
+        -l2 * t.s3 * t.s2,
+        t.c3 * t.r,
+        -l1 * t.c3 * t.s1,
+        -l2 * t.c3 * t.s2,
+        -t.s3 * t.r,
+        l1 * t.c1,
+        l2 * t.c2,
+        T::splat(0.0),
+    ]
+}
+
+/// The entries of J⁻¹ (rad/m), row by row, from shared trig; the caller has checked
+/// r ≠ 0 and D ≠ 0.
+#[inline(always)]
+pub(crate) fn jinv_entries<T: Real>(arm: &Arm, t: &TrigL<T>) -> [T; 9] {
+    let one = T::splat(1.0);
+    let a = one / (T::splat(arm.l1) * t.d);
+    let b = one / (T::splat(arm.l2) * t.d);
+    let ir = one / t.r;
+    [
+        t.s3 * t.c2 * a,
+        t.c3 * t.c2 * a,
+        t.s2 * a,
+        -t.s3 * t.c1 * b,
+        -t.c3 * t.c1 * b,
+        -t.s1 * b,
+        t.c3 * ir,
+        -t.s3 * ir,
+        T::splat(0.0),
+    ]
+}
+
 /// The IK of the kernel: the angles and the sines and cosines from the geometry
 /// (not from the angles) that the derivative maps use.
 #[derive(Clone, Copy, Debug)]
@@ -669,12 +739,55 @@ mod tests {
             .inverse_many(&bad, Branch::default(), &mut out)
             .unwrap_err();
         assert_eq!(e.index, 6, "{e}");
-        assert!(e.to_string().starts_with("point 6 of the batch: "), "{e}");
+        assert!(e.to_string().starts_with("item 6 of the batch: "), "{e}");
         assert_eq!(out.len(), 6);
         bad[6] = points[6];
         let e = arm
             .inverse_many(&bad, Branch::default(), &mut out)
             .unwrap_err();
         assert_eq!((e.index, out.len()), (9, 9), "{e}");
+    }
+
+    /// `pose_jacobian_many` against `pose_jacobian` one at a time (glibc's sin/cos:
+    /// the lanes' sines are within 1 ulp of them) to rounding, and J J⁻¹ = I for
+    /// the lanes' own matrices; the first configuration refused is named.
+    #[test]
+    fn batch_pose_jacobian_matches_the_single_call_and_names_the_refused_one() {
+        let arm = arm();
+        let guard = SingularityGuard::default();
+        let mut rng = lcg(0xfeed_f00d);
+        let qs: Vec<Joints> = (0..1001)
+            .map(|k| {
+                // Some unwrapped angles far from (−π, π].
+                let turn = if k % 7 == 0 { 40.0 * TAU } else { 0.0 };
+                Joints::new(rng(-1.5, 1.5), rng(-1.5, 1.5) - 1.6, rng(-3.1, 3.1) + turn)
+            })
+            .collect();
+        let mut out = Vec::new();
+        arm.pose_jacobian_many(&qs, &guard, &mut out)
+            .expect("regular");
+        assert_eq!(out.len(), qs.len());
+        for (q, got) in qs.iter().zip(&out) {
+            let want = arm.pose_jacobian(q, &guard).expect("regular");
+            assert!((got.p - want.p).norm() <= 1e-15, "{q:?}");
+            // J⁻¹'s error grows with its condition number ‖J‖ ‖J⁻¹‖ (D and r
+            // cancel near the singularities).
+            let scale = want.j.norm() * want.j_inv.norm();
+            assert!((got.j - want.j).norm() <= 2e-15 * want.j.norm(), "{q:?}");
+            let dji = (got.j_inv - want.j_inv).norm();
+            assert!(dji <= 1e-15 * scale * want.j_inv.norm(), "{q:?}");
+            let id = got.j * got.j_inv - crate::math::Mat3::identity();
+            assert!(id.norm() <= 1e-15 * scale, "{q:?}");
+        }
+        // Stretched (D = 0) at index 5, NaN at 10: each is the first refused in turn.
+        let mut bad = qs[..12].to_vec();
+        bad[5] = Joints::new(0.3, 0.3, 1.0);
+        bad[10].x = f64::NAN;
+        let e = arm.pose_jacobian_many(&bad, &guard, &mut out).unwrap_err();
+        assert_eq!((e.index, out.len()), (5, 5), "{e}");
+        assert_eq!(Err(e.error), arm.pose_jacobian(&bad[5], &guard));
+        bad[5] = qs[5];
+        let e = arm.pose_jacobian_many(&bad, &guard, &mut out).unwrap_err();
+        assert_eq!((e.index, out.len()), (10, 10), "{e}");
     }
 }

@@ -58,7 +58,7 @@ mod trig;
 pub use arm::{Arm, Branch, Elbow, Reach, Singularity, SingularityGuard, ToolOffset};
 pub use error::{KinematicsError, Num, Rate, Side, SingularityKind};
 pub use forward::check_finite3;
-pub use inverse::{BatchIkError, IkSolution, IkSolutions, MAX_UNWRAPPED_ANGLE, REACH_TOLERANCE};
+pub use inverse::{BatchError, IkSolution, IkSolutions, MAX_UNWRAPPED_ANGLE, REACH_TOLERANCE};
 pub use jacobian::PoseJacobian;
 pub(crate) use lanes::LANES;
 pub use limits::JointLimits;
