@@ -131,22 +131,6 @@ fn op_fk_j_jinv(arm: &Arm, js: &[JointState], n: usize) {
     }
 }
 
-/// FK + J + J⁻¹ through the batch API (four configurations at a time in SIMD
-/// lanes), per configuration.
-#[inline(never)]
-fn op_pose_jacobian_many(arm: &Arm, qs: &[Joints], n: usize) {
-    let guard = SingularityGuard::default();
-    let mut out = Vec::with_capacity(qs.len());
-    let mut done = 0;
-    while done < n {
-        let len = (n - done).min(qs.len());
-        arm.pose_jacobian_many(black_box(&qs[..len]), &guard, &mut out)
-            .expect("regular");
-        black_box(&out);
-        done += len;
-    }
-}
-
 #[inline(never)]
 fn op_pose_jacobian(arm: &Arm, js: &[JointState], n: usize) {
     let guard = SingularityGuard::default();
@@ -286,7 +270,6 @@ fn main() {
     let arm = Arm::default();
     let (js, cs) = states(&arm);
     let points: Vec<Vec3> = cs.iter().map(|c| c.p).collect();
-    let qs: Vec<Joints> = js.iter().map(|s| s.q).collect();
     // 4096 points on a closed smooth joint-space loop: θ3 once around, the elbow
     // bending and stretching, every atan2 octant visited in order.
     let sweep: Vec<Vec3> = (0..4096)
@@ -320,11 +303,6 @@ fn main() {
         ("ik_many", n, Box::new(|k| op_ik_many(&arm, &points, k))),
         ("forward", n, Box::new(|k| op_forward(&arm, &js, k))),
         ("fk_j_jinv", n, Box::new(|k| op_fk_j_jinv(&arm, &js, k))),
-        (
-            "pose_jacobian_many",
-            n,
-            Box::new(|k| op_pose_jacobian_many(&arm, &qs, k)),
-        ),
         (
             "pose_jacobian",
             n,

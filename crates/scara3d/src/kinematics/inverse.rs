@@ -19,8 +19,8 @@ pub const REACH_TOLERANCE: f64 = 1e-12;
 /// (the ulp of 1e6 is 1.2e-10), so the sampled θ3 would no longer match the point.
 pub const MAX_UNWRAPPED_ANGLE: f64 = 1e6;
 
-/// The first item of a batch call ([`Arm::inverse_many`], [`Arm::pose_jacobian_many`])
-/// that the one-item call refuses: its index in the batch and why.
+/// The first item of a batch call ([`Arm::inverse_many`]) that the one-item call
+/// refuses: its index in the batch and why.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("item {index} of the batch: {error}")]
 pub struct BatchError {
@@ -246,7 +246,7 @@ fn joint_state(s: &StateLanes<f64>) -> JointState {
 /// The error of point `index` of a batch (the cold path).
 #[cold]
 #[inline(never)]
-pub(super) fn batch_error(index: usize, error: KinematicsError) -> BatchError {
+fn batch_error(index: usize, error: KinematicsError) -> BatchError {
     BatchError { index, error }
 }
 

@@ -22,9 +22,7 @@
 
 use super::arm::{Arm, SingularityGuard, Trig};
 use super::error::KinematicsError;
-use super::inverse::{BatchError, batch_error};
-use super::lanes::{F4, LANES, Real, TrigL, j_entries, jinv_entries, point_from, third_order_arm};
-use super::sincos_lanes::sin_cos_lanes;
+use super::lanes::{j_entries, jinv_entries, point_from, third_order_arm};
 use crate::math::{CartesianState, JointState, Joints, Mat3, Vec3};
 
 /// J from shared trig, m/rad.
@@ -99,74 +97,6 @@ impl Arm {
             j: j_from(self, &t),
             j_inv: jinv_from(self, &t),
         })
-    }
-
-    /// [`Arm::pose_jacobian`] of every configuration of `qs` (rad) into `out`
-    /// (cleared first; a reused `Vec` costs no allocation), four at a time in SIMD
-    /// lanes: FK, J and J⁻¹ from one set of lane sines and cosines (each within
-    /// 1 ulp of the platform's, see `kinematics::sincos_lanes`), so each entry agrees
-    /// with [`Arm::pose_jacobian`]'s to rounding (tested), not always to the bit.
-    ///
-    /// Errors: the first configuration [`Arm::pose_jacobian`] refuses (non-finite,
-    /// or `guard` refusing J⁻¹), with its index ([`BatchError`]); `out` then holds
-    /// the results of the configurations before it.
-    pub fn pose_jacobian_many(
-        &self,
-        qs: &[Joints],
-        guard: &SingularityGuard,
-        out: &mut Vec<PoseJacobian>,
-    ) -> Result<(), BatchError> {
-        out.clear();
-        out.reserve(qs.len());
-        let mut fours = qs.chunks_exact(LANES);
-        for four in fours.by_ref() {
-            let angle = |k: usize| -> [f64; LANES] { std::array::from_fn(|i| four[i][k]) };
-            if four
-                .iter()
-                .all(|q| q.x * 0.0 + q.y * 0.0 + q.z * 0.0 == 0.0)
-            {
-                let [a, b, c] = [0, 1, 2].map(|k| sin_cos_lanes(angle(k)));
-                let f = F4::new;
-                let t = TrigL::from_parts(
-                    self,
-                    [f(a.sin), f(a.cos), f(b.sin), f(b.cos), f(c.sin), f(c.cos)],
-                );
-                let zero = F4::splat(0.0);
-                // `SingularityGuard::check_raw`'s test, lane by lane (NaN fails).
-                let fine = Real::ge(t.r.abs(), F4::splat(guard.min_radius))
-                    & Real::ne(t.r, zero)
-                    & Real::ge(t.d.abs(), F4::splat(guard.min_elbow))
-                    & Real::ne(t.d, zero);
-                if <F4 as Real>::all(fine) {
-                    let p = point_from(self, &t).map(F4::to_array);
-                    let j = j_entries(self, &t).map(F4::to_array);
-                    let ji = jinv_entries(self, &t).map(F4::to_array);
-                    for i in 0..LANES {
-                        let j: [f64; 9] = std::array::from_fn(|k| j[k][i]);
-                        let ji: [f64; 9] = std::array::from_fn(|k| ji[k][i]);
-                        out.push(PoseJacobian {
-                            p: Vec3::new(p[0][i], p[1][i], p[2][i]),
-                            j: Mat3::from_row_slice(&j),
-                            j_inv: Mat3::from_row_slice(&ji),
-                        });
-                    }
-                    continue;
-                }
-            }
-            for q in four {
-                let pj = self
-                    .pose_jacobian(q, guard)
-                    .map_err(|error| batch_error(out.len(), error))?;
-                out.push(pj);
-            }
-        }
-        for q in fours.remainder() {
-            let pj = self
-                .pose_jacobian(q, guard)
-                .map_err(|error| batch_error(out.len(), error))?;
-            out.push(pj);
-        }
-        Ok(())
     }
 
     /// The Jacobian J = ∂p/∂q at `q` (rad), m/rad, so that ṗ = J q̇ (module doc).

@@ -747,47 +747,4 @@ mod tests {
             .unwrap_err();
         assert_eq!((e.index, out.len()), (9, 9), "{e}");
     }
-
-    /// `pose_jacobian_many` against `pose_jacobian` one at a time (glibc's sin/cos:
-    /// the lanes' sines are within 1 ulp of them) to rounding, and J J⁻¹ = I for
-    /// the lanes' own matrices; the first configuration refused is named.
-    #[test]
-    fn batch_pose_jacobian_matches_the_single_call_and_names_the_refused_one() {
-        let arm = arm();
-        let guard = SingularityGuard::default();
-        let mut rng = lcg(0xfeed_f00d);
-        let qs: Vec<Joints> = (0..1001)
-            .map(|k| {
-                // Some unwrapped angles far from (−π, π].
-                let turn = if k % 7 == 0 { 40.0 * TAU } else { 0.0 };
-                Joints::new(rng(-1.5, 1.5), rng(-1.5, 1.5) - 1.6, rng(-3.1, 3.1) + turn)
-            })
-            .collect();
-        let mut out = Vec::new();
-        arm.pose_jacobian_many(&qs, &guard, &mut out)
-            .expect("regular");
-        assert_eq!(out.len(), qs.len());
-        for (q, got) in qs.iter().zip(&out) {
-            let want = arm.pose_jacobian(q, &guard).expect("regular");
-            assert!((got.p - want.p).norm() <= 1e-15, "{q:?}");
-            // J⁻¹'s error grows with its condition number ‖J‖ ‖J⁻¹‖ (D and r
-            // cancel near the singularities).
-            let scale = want.j.norm() * want.j_inv.norm();
-            assert!((got.j - want.j).norm() <= 2e-15 * want.j.norm(), "{q:?}");
-            let dji = (got.j_inv - want.j_inv).norm();
-            assert!(dji <= 1e-15 * scale * want.j_inv.norm(), "{q:?}");
-            let id = got.j * got.j_inv - crate::math::Mat3::identity();
-            assert!(id.norm() <= 1e-15 * scale, "{q:?}");
-        }
-        // Stretched (D = 0) at index 5, NaN at 10: each is the first refused in turn.
-        let mut bad = qs[..12].to_vec();
-        bad[5] = Joints::new(0.3, 0.3, 1.0);
-        bad[10].x = f64::NAN;
-        let e = arm.pose_jacobian_many(&bad, &guard, &mut out).unwrap_err();
-        assert_eq!((e.index, out.len()), (5, 5), "{e}");
-        assert_eq!(Err(e.error), arm.pose_jacobian(&bad[5], &guard));
-        bad[5] = qs[5];
-        let e = arm.pose_jacobian_many(&bad, &guard, &mut out).unwrap_err();
-        assert_eq!((e.index, out.len()), (10, 10), "{e}");
-    }
 }
