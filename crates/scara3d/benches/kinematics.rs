@@ -98,6 +98,15 @@ fn kinematics(c: &mut Criterion) {
             black_box(arm.inverse(black_box(&points[i]), branch))
         });
     });
+    // The batch API (four points at a time in SIMD lanes): per call of N points.
+    let mut out = Vec::with_capacity(N);
+    g.bench_function("ik_many_per_batch", |b| {
+        b.iter(|| {
+            arm.inverse_many(black_box(&points), branch, &mut out)
+                .expect("reachable");
+            black_box(&out);
+        });
+    });
     let mut i = 0usize;
     g.bench_function("ik_all_branches", |b| {
         b.iter(|| {

@@ -74,6 +74,32 @@ fn pipeline(c: &mut Criterion) {
     }
     g.finish();
 
+    // As the planner's passes sample: `Sampler::fill` over buffers of 256 (joint
+    // states four at a time in SIMD lanes); throughput per sample.
+    let mut g = c.benchmark_group("pipeline_fill");
+    g.throughput(criterion::Throughput::Elements(256));
+    for (name, toml) in jobs {
+        let traj = trajectory(toml);
+        let n = traj.sample_count(1000.0).expect("sample count");
+        let mut buf = vec![scara3d::plan::Sample::default(); 256];
+        let mut first = 0u64;
+        let mut sampler = traj.sampler();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                if first + 256 > n {
+                    first = 0;
+                    sampler = traj.sampler();
+                }
+                sampler
+                    .fill(first, 1000.0, black_box(&mut buf))
+                    .expect("samples");
+                first += 256;
+                black_box(&buf);
+            });
+        });
+    }
+    g.finish();
+
     let mut g = c.benchmark_group("planning");
     g.bench_function("spline-trapezoidal/parse_toml", |b| {
         b.iter(|| black_box(JobSpec::from_toml(black_box(&spline)).expect("parses")));
