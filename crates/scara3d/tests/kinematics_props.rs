@@ -488,8 +488,19 @@ fn invalid_arm_fields_and_non_finite_inputs() {
     );
     assert!(
         e.to_string()
-            .contains("arm.l1 = -0.3 is invalid: need a finite length > 0 m")
+            .contains("arm.l1 = -0.3 is invalid: need a length in [1e-6, 1e6] m")
     );
+    // Beyond the range the IK's fourth powers of the lengths overflow (an arm of
+    // 1e100 m gave NaN angles): refused, naming the field and the range.
+    for (l1, l2, field) in [(1e100, 0.3, "l1"), (0.3, 1e-9, "l2"), (2e6, 1.0, "l1")] {
+        let e = Arm::new(l1, l2).unwrap_err();
+        assert!(
+            matches!(e, KinematicsError::InvalidArm { field: f, .. } if f == field),
+            "{e}"
+        );
+        assert!(e.to_string().contains("in [1e-6, 1e6] m"), "{e}");
+    }
+    assert!(Arm::new(1e6, 1e-6).is_ok());
     let e = Arm::new(0.3, f64::NAN).unwrap_err();
     assert!(
         matches!(e, KinematicsError::InvalidArm { field: "l2", .. }),

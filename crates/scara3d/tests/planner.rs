@@ -693,6 +693,10 @@ fn batched_sampling_is_one_at_a_time_sampling_to_the_bit() {
         .map(|p| std::fs::read_to_string(p).unwrap())
         .collect();
     jobs.push(line_job("[-0.1, -0.29, 0.3]"));
+    // A stationary start of the parametrisation (the at-rest path of the sampler).
+    jobs.push(format!(
+        "{ARM}\n[path]\ntype = \"bezier\"\npoints = [[0.20, 0.20, 0.05], [0.20, 0.20, 0.05], [0.10, 0.45, 0.15], [-0.05, 0.40, 0.20]]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n"
+    ));
     let fields = |s: &Sample| {
         let j = &s.joints;
         let c = &s.cart;
@@ -703,9 +707,14 @@ fn batched_sampling_is_one_at_a_time_sampling_to_the_bit() {
         v.into_iter().map(f64::to_bits).collect::<Vec<_>>()
     };
     let mut compared = 0;
-    for text in &jobs {
+    for (j, text) in jobs.iter().enumerate() {
         let (traj, _) = trajectory(text);
-        let rate = 200.0;
+        // Every third job time-scaled, at a rate that is not a divisor of a second.
+        let (traj, rate) = if j % 3 == 0 {
+            (traj.with_time_scale(0.37).unwrap(), 997.3)
+        } else {
+            (traj, 200.0)
+        };
         let n = traj.sample_count(rate).unwrap();
         let mut one = traj.sampler();
         let single: Vec<Sample> = (0..n)
@@ -735,4 +744,65 @@ fn batched_sampling_is_one_at_a_time_sampling_to_the_bit() {
         }
     }
     assert!(compared > 10_000, "{compared}");
+}
+
+/// Where sampling fails mid-stream (a singularity guard the joint reference table
+/// does not check), `Sampler::fill` returns the error the first failing
+/// `Sampler::at_into` returns, for every start index and buffer length (so also
+/// when a four-sample group is sent back to the scalar path); and it refuses a bad
+/// rate or an index range that overflows, instead of sampling nonsense times.
+#[test]
+fn batched_sampling_fails_where_one_at_a_time_fails() {
+    let job = Job::from_toml(&line_job("[-0.1, -0.29, 0.3]")).unwrap();
+    let guard = scara3d::kinematics::SingularityGuard {
+        min_radius: 0.12,
+        min_elbow: 1e-6,
+    };
+    let traj = Trajectory::new(job.arm, job.branch, job.path, job.profile, guard).unwrap();
+    let rate = 500.0;
+    let n = traj.sample_count(rate).unwrap();
+    // The first sample that fails, one at a time; starts around it put the failure
+    // at every position of a four-sample group.
+    let mut one = traj.sampler();
+    let f = (0..n)
+        .find(|&i| {
+            one.at_into(i as f64 / rate, &mut Sample::default())
+                .is_err()
+        })
+        .expect("the guard stops the line near the yaw axis");
+    let mut failed = 0;
+    for first in [0u64, 1, 2, 3, 5, f.saturating_sub(9)]
+        .into_iter()
+        .chain(f.saturating_sub(4)..=f)
+    {
+        for len in [1u64, 2, 3, 4, 5, 6, 7, 8, 9, 4096] {
+            let len = len.min(n - first);
+            let mut one = traj.sampler();
+            let want = (0..len).find_map(|k| {
+                let mut s = Sample::default();
+                one.at_into((first + k) as f64 / rate, &mut s)
+                    .err()
+                    .map(|e| e.to_string())
+            });
+            let mut buf = vec![Sample::default(); len as usize];
+            let got = traj
+                .sampler()
+                .fill(first, rate, &mut buf)
+                .err()
+                .map(|e| e.to_string());
+            assert_eq!(got, want, "first {first}, length {len}");
+            failed += usize::from(got.is_some());
+        }
+    }
+    assert!(failed >= 40, "the guard must stop many of these: {failed}");
+    let mut buf = vec![Sample::default(); 9];
+    for bad in [0.0, -5.0, f64::NAN, f64::INFINITY] {
+        let e = traj.sampler().fill(0, bad, &mut buf).unwrap_err();
+        assert!(matches!(e, plan::PlanError::InvalidRate { .. }), "{e}");
+    }
+    let e = traj
+        .sampler()
+        .fill(u64::MAX - 2, rate, &mut buf)
+        .unwrap_err();
+    assert!(e.to_string().contains("first sample index"), "{e}");
 }

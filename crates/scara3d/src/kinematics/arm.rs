@@ -52,9 +52,14 @@ impl Default for Arm {
     }
 }
 
+/// The shortest link length [`Arm::validate`] accepts, m.
+pub const MIN_LINK: f64 = 1e-6;
+/// The longest link length [`Arm::validate`] accepts, m.
+pub const MAX_LINK: f64 = 1e6;
+
 impl Arm {
     /// An arm with links `l1`, `l2` (m), base at the origin, no tool offset and no
-    /// limits; errors if a length is not finite and positive.
+    /// limits; errors if a length is not in [[`MIN_LINK`], [`MAX_LINK`]].
     pub fn new(l1: f64, l2: f64) -> Result<Arm, KinematicsError> {
         let arm = Arm {
             l1,
@@ -68,9 +73,11 @@ impl Arm {
     /// Checks every field: lengths finite and > 0, base and tool finite, limits valid
     /// (see [`JointLimits::validate`]). The error names the field and its value.
     pub fn validate(&self) -> Result<(), KinematicsError> {
-        let positive = "need a finite length > 0 m";
+        // Beyond these the IK's fourth powers of the lengths (the factored sine of
+        // the elbow) leave the double range; no arm is near them.
+        let positive = "need a length in [1e-6, 1e6] m";
         for (field, v) in [("l1", self.l1), ("l2", self.l2)] {
-            if !(v.is_finite() && v > 0.0) {
+            if !(v.is_finite() && (MIN_LINK..=MAX_LINK).contains(&v)) {
                 return Err(KinematicsError::InvalidArm {
                     field,
                     value: v,

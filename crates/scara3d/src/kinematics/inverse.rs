@@ -275,7 +275,13 @@ impl Arm {
             match branch.reach {
                 // atan2(−0, y < 0) is −π: the cut is taken as +π, like θ1 and θ2.
                 Reach::Front => (not_minus_pi(t), s, c, rho),
-                Reach::Back => (if t <= 0.0 { t + PI } else { t - PI }, -s, -c, -rho),
+                // t − π rounds to −π for 0 < t < 2.2e-16: folded to +π as well.
+                Reach::Back => (
+                    not_minus_pi(if t <= 0.0 { t + PI } else { t - PI }),
+                    -s,
+                    -c,
+                    -rho,
+                ),
             }
         } else {
             let (s, c) = on_axis.sin_cos();

@@ -1,12 +1,14 @@
 //! The IK and the joint-state kernel written once over a number type [`Real`]: `f64`
 //! for one point, [`F4`] for four at a time.
 //!
-//! [`F4`] is four `f64` lanes whose every operation is the `f64` operation applied
-//! lane by lane (plain safe Rust over `[f64; 4]`: LLVM packs the four into SSE2 pairs
-//! on baseline x86-64, into one AVX register when built with
-//! `-C target-cpu=native`). Lane `i` of a result therefore depends only on lane `i`
-//! of the inputs and equals, bit for bit, what the `f64` instance computes for that
-//! input: batching changes the speed, never a number (tested).
+//! [`F4`] is `wide::f64x4`: four `f64` lanes in explicit SIMD registers (two SSE2
+//! registers on baseline x86-64, one AVX register when built with
+//! `-C target-cpu=native`, NEON on aarch64), whose add, sub, mul, div, sqrt, abs,
+//! copysign, comparisons and blends are the IEEE operations lane by lane (max/min
+//! with `f64::max`'s NaN rule). The kernels call them in the `f64` instance's order,
+//! so lane `i` of a result depends only on lane `i` of the inputs and equals, bit
+//! for bit, what the `f64` instance computes for that input: batching changes the
+//! speed, never a number (tested).
 //!
 //! The kernels have no error paths: a point or state needing one (on the yaw axis,
 //! unreachable, near a singularity, coordinates beyond ~1e145, a rate that
@@ -341,7 +343,13 @@ pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<
     let (s, c) = (dx / rho, dy / rho);
     let (theta3, s3, c3, r) = match branch.reach {
         Reach::Front => (fold_pi(t), s, c, rho),
-        Reach::Back => (T::select(t.le(k(0.0)), t + k(PI), t - k(PI)), -s, -c, -rho),
+        // t − π rounds to −π for 0 < t < 2.2e-16: folded to +π as well.
+        Reach::Back => (
+            fold_pi(T::select(t.le(k(0.0)), t + k(PI), t - k(PI))),
+            -s,
+            -c,
+            -rho,
+        ),
     };
     let w = r - k(arm.tool.d_r);
     let dist2 = w * w + dz * dz;
@@ -374,6 +382,12 @@ pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<
     }
     let theta1 = fold_pi(y.atan2(x));
     let theta2 = fold_pi((y * c + x * s).atan2(x * c - y * s));
+    // A defence: with the lengths validated nothing here overflows, but a NaN angle
+    // must never leave the kernel as a solution (the scalar path names it).
+    let zero = k(0.0);
+    if !T::all(!(theta1 * zero).ne(zero) & !(theta2 * zero).ne(zero)) {
+        return None;
+    }
     let inv_n = k(1.0) / (w * w + dz * dz);
     let (c1, s1) = (x * inv_n, y * inv_n);
     let (c2, s2) = (c1 * c - s1 * s, s1 * c + c1 * s);
@@ -746,5 +760,38 @@ mod tests {
             .inverse_many(&bad, Branch::default(), &mut out)
             .unwrap_err();
         assert_eq!((e.index, out.len()), (9, 9), "{e}");
+    }
+
+    /// On the back reach, atan2(dx, dy) − π rounds to −π for 0 < atan2 < 2.2e-16: θ3
+    /// must still be in (−π, π] (here +π), in the scalar IK, the batch and the
+    /// joint state alike.
+    #[test]
+    fn back_reach_theta3_is_never_minus_pi() {
+        let arm = Arm::default();
+        let back = Branch {
+            reach: Reach::Back,
+            ..Branch::default()
+        };
+        let p = Vec3::new(1e-20, 0.4, 0.1);
+        let q = arm.inverse(&p, back).expect("reachable");
+        assert_eq!(q.z, PI);
+        let mut out = Vec::new();
+        arm.inverse_many(&[p; 5], back, &mut out)
+            .expect("reachable");
+        assert!(out.iter().all(|b| b.z.to_bits() == PI.to_bits()), "{out:?}");
+        let cart = CartesianState {
+            p,
+            v: Vec3::new(0.01, 0.02, 0.0),
+            ..CartesianState::default()
+        };
+        let guard = SingularityGuard::default();
+        let js = arm
+            .inverse_state(&cart, back, 3.0, &guard)
+            .expect("regular");
+        assert_eq!(js.q.z, PI);
+        let four = arm
+            .inverse_state_x4(&[cart; LANES], back, [3.0; LANES], &guard)
+            .expect("regular");
+        assert!(four.iter().all(|j| j.q.z.to_bits() == PI.to_bits()));
     }
 }

@@ -55,7 +55,9 @@ pub(crate) mod sincos_lanes;
 mod spec;
 mod trig;
 
-pub use arm::{Arm, Branch, Elbow, Reach, Singularity, SingularityGuard, ToolOffset};
+pub use arm::{
+    Arm, Branch, Elbow, MAX_LINK, MIN_LINK, Reach, Singularity, SingularityGuard, ToolOffset,
+};
 pub use error::{KinematicsError, Num, Rate, Side, SingularityKind};
 pub use forward::check_finite3;
 pub use inverse::{BatchError, IkSolution, IkSolutions, MAX_UNWRAPPED_ANGLE, REACH_TOLERANCE};

@@ -1,12 +1,14 @@
-//! A fast arctangent for the kinematics hot paths (fdlibm's kernel, Sun
-//! Microsystems, 1993; freely distributable), moved here from inverse.rs.
+//! Fast arctangents for the kinematics hot paths (fdlibm's kernel, Sun
+//! Microsystems, 1993; freely distributable): [`atan2`] with branches for one point,
+//! [`atan2_select`] without, for SIMD lanes (`kinematics::lanes`), the same bits.
 //!
-//! A branch-free variant (every range's reduction computed, one kept by table
-//! lookups) was measured slower on this machine, on random and on smooth inputs
-//! (ik_one_branch min 85 vs 76 ns, ik_sweep 88 vs 80 ns): the range branches of this
-//! version are cheap next to the longer dependency chain of the selects. Nor did a
-//! two-lane version (θ1 and θ2 of the IK in one SSE2 register, selects as masks):
-//! 467 → 511 instructions and ik_one_branch min 75 → 80 ns.
+//! For one point the branchy version stays: a branch-free one (every range's
+//! reduction computed, one kept) was slower there, on random and on smooth inputs
+//! (second session: ik_one_branch min 85 vs 76 ns, ik_sweep 88 vs 80 ns; third:
+//! inverse_state 115 → 160 ns), its selects waiting for the comparisons where the
+//! branches are predicted; so was a two-lane version for θ1 and θ2 of one point
+//! (467 → 511 instructions). Across four points in lanes the branch-free one is the
+//! one that vectorises.
 //!
 //! A fast sin_cos was tried for the FK side too (fdlibm's kernels with a Cody–Waite
 //! reduction, scalar and two lanes per SSE2 register, within 1 ulp of the library):
@@ -21,8 +23,9 @@
 use super::lanes::Real;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 (checked in the
-/// tests) at about half its cost: the fdlibm arctangent (Sun Microsystems, 1993;
+/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 for max(|x|, |y|)
+/// up to 1e300 (checked in the tests; beyond ~1e307 the reduction's sums overflow)
+/// at about half its cost: the fdlibm arctangent (Sun Microsystems, 1993;
 /// freely distributable) with its coefficients, reduced to t = min(|x|, |y|) /
 /// max(|x|, |y|) ≤ 1 so only three of fdlibm's ranges occur, with the range's
 /// reduction (2t − 1)/(2 + t) or (t − 1)/(t + 1) folded into the one division (its
@@ -88,22 +91,21 @@ const PIO2_LO: f64 = 6.123_233_995_736_766_035_87e-17;
 #[allow(clippy::excessive_precision, reason = "fdlibm's published digits")]
 const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
 
-/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 (checked in the
-/// tests), with no branch: the fdlibm arctangent (Sun Microsystems, 1993; freely
-/// distributable) with its coefficients, on t = min(|x|, |y|) / max(|x|, |y|) ≤ 1
-/// reduced by fdlibm's ranges (t < 7/16 as is; below 11/16 about 1/2 by
-/// (2t − 1)/(2 + t); else about 1 by (t − 1)/(t + 1)), each range's numerator and
-/// denominator picked by selects before the one division (the numerators are exact
-/// by Sterbenz's lemma). The octant steps are fdlibm's, as selects. Generic over [`Real`], without branches, so that four of it run in SIMD lanes
-/// (`kinematics::lanes`).
-/// For finite input it returns [`atan2`]'s result to the bit (tested), so one point
-/// computed alone and in a batch agree exactly. Scalar, it is slower than [`atan2`]
-/// in the IK (its selects wait for the comparisons where the branches are
-/// predicted: inverse_state 115 → 160 ns).
+/// atan2(y, x) in [−π, π] without a branch, generic over [`Real`] so that four of
+/// it run in SIMD lanes (`kinematics::lanes`): the fdlibm arctangent (Sun
+/// Microsystems, 1993; freely distributable) with its coefficients, on
+/// t = min(|x|, |y|) / max(|x|, |y|) ≤ 1 reduced by fdlibm's ranges (t < 7/16 as is;
+/// below 11/16 about 1/2 by (2t − 1)/(2 + t); else about 1 by (t − 1)/(t + 1)), each
+/// range's numerator and denominator picked by selects before the one division (the
+/// numerators are exact by Sterbenz's lemma), then fdlibm's octant steps as selects.
 ///
-/// For finite input, including zeros of either sign (atan2(±0, −0) = ±π and
-/// atan2(±0, +0) = ±0, as IEEE 754 has it). Infinite or NaN input gives NaN or an
-/// unspecified angle (callers check finiteness first); |x|, |y| up to 1e300.
+/// For finite input with |x|, |y| up to 1e300 it returns [`atan2`]'s result to the
+/// bit (tested), so one point computed alone and in a batch agree exactly; that
+/// includes zeros of either sign (atan2(±0, −0) = ±π, atan2(±0, +0) = ±0, as IEEE
+/// 754 has it). Infinite or NaN input gives NaN or an unspecified angle (callers
+/// check finiteness first). Scalar it is slower than [`atan2`] in the IK (its
+/// selects wait for the comparisons where the branches are predicted:
+/// inverse_state 115 → 160 ns), so the `f64` instance of the kernels uses [`atan2`].
 #[inline(always)]
 #[allow(
     clippy::excessive_precision,

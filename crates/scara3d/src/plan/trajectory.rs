@@ -31,7 +31,7 @@ pub struct Trajectory {
     path: Path,
     profile: Box<dyn Profile>,
     guard: SingularityGuard,
-    /// Time scale λ ∈ (0, 1]: this trajectory runs the profile as s(λ t).
+    /// Time scale λ ∈ (0, 1e6]: this trajectory runs the profile as s(λ t).
     scale: f64,
     /// Joint-angle references [θ1, θ2, θ3] at uniformly spaced curve parameters u
     /// over the domain, each unwrapped along the path and shifted by the 2π turn that
@@ -251,6 +251,12 @@ impl Trajectory {
     }
 }
 
+/// Builds the joint-angle references: IK on `branch` at uniformly spaced u (no
+/// arc-length inversion needed: the sampler knows u), each angle unwrapped along the
+/// path, refined until no step exceeds [`MAX_ANGLE_STEP`], then each joint shifted
+/// by the 2π turn that fits its position limit. This also proves every node
+/// reachable, so a path that leaves the workspace is refused before any sampling,
+/// with the first place where it does.
 fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3]>, PlanError> {
     // Reach and angles only: the limits are checked per sample, not here.
     let free = Arm {
@@ -375,12 +381,24 @@ impl Sampler<'_> {
         Ok(())
     }
 
-    /// The samples at t = (`first` + k) / `rate` (s) for k = 0, 1, … into `out`, in
-    /// order: the same samples, to the bit, as [`Sampler::at_into`] at each time,
-    /// with the joint states of four consecutive samples computed together in SIMD
-    /// lanes. Errors as the first failing [`Sampler::at_into`] would (`out` is then
-    /// left partly written).
+    /// The samples at t = (`first` + k) / `rate` (s; `rate` in Hz) for k = 0, 1, …
+    /// into `out`, in order: the same samples, to the bit, as [`Sampler::at_into`] at
+    /// each time, with the joint states of four consecutive samples computed together
+    /// in SIMD lanes. Errors as the first failing [`Sampler::at_into`] would (`out` is
+    /// then left partly written); [`PlanError::InvalidRate`] for a `rate` that is not
+    /// finite and > 0, [`PlanError::InvalidOption`] when `first` + `out.len()`
+    /// overflows a u64.
     pub fn fill(&mut self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(PlanError::InvalidRate { value: rate });
+        }
+        if first.checked_add(out.len() as u64).is_none() {
+            return Err(PlanError::InvalidOption {
+                field: "first sample index",
+                value: first as f64,
+                valid: "an index such that first + the buffer's length fits in a u64",
+            });
+        }
         let tr = self.traj;
         let time = |k: usize| (first + k as u64) as f64 / rate;
         let mut start = 0;
