@@ -320,7 +320,10 @@ fn error_paths_exit_non_zero_with_one_line() {
     let e = fails(&["jacobian", "0", "0.5", "0", "--qdot", "1", "nan", "0"], 1);
     assert!(e.contains("qdot[1]"), "{e}");
     let e = fails(&["fk", "0", "0", "0", "--l1", "-1", "--l2", "0.25"], 1);
-    assert!(e.contains("arm.l1 = -1") && e.contains("[1e-6, 1e6] m"), "{e}");
+    assert!(
+        e.contains("arm.l1 = -1") && e.contains("[1e-6, 1e6] m"),
+        "{e}"
+    );
     // One link length alone would silently default the other: a usage error.
     let out = run(&["fk", "0", "0", "0", "--l1", "0.4"]);
     assert_eq!(out.status.code(), Some(2));
