@@ -53,6 +53,8 @@ pub(crate) mod lanes;
 mod limits;
 pub(crate) mod sincos_lanes;
 mod spec;
+#[cfg(test)]
+mod test_util;
 mod trig;
 
 pub use arm::{

@@ -313,30 +313,10 @@ pub(crate) fn pose_lanes(arm: &Arm, q: &[[f64; 4]; 3]) -> PoseLanes {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_util::{lcg, ulps};
     use super::*;
     use crate::math::{Joints, Vec3};
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-
-    /// Distance in units in the last place between two finite doubles (−0 and +0
-    /// are 0 apart; the sign of zero is tested separately).
-    fn ulps(a: f64, b: f64) -> u64 {
-        let key = |v: f64| {
-            let i = v.to_bits() as i64;
-            if i < 0 { i64::MIN - i } else { i }
-        };
-        key(a).abs_diff(key(b))
-    }
-
-    /// A fixed-seed LCG in [0, 1).
-    fn lcg(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
 
     /// Asserts every lane of `x` within 1 ulp of the library's sin and cos; returns
     /// how many of the eight values differ from the library's at all.

@@ -37,25 +37,6 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
     reason = "fdlibm's published digits, kept for traceability"
 )]
 pub(super) fn atan2(y: f64, x: f64) -> f64 {
-    const AT: [f64; 11] = [
-        3.333_333_333_333_293_180_27e-1,
-        -1.999_999_999_987_648_324_76e-1,
-        1.428_571_427_250_346_637_11e-1,
-        -1.111_111_040_546_235_578_80e-1,
-        9.090_887_133_436_506_561_96e-2,
-        -7.691_876_205_044_829_994_95e-2,
-        6.661_073_137_387_531_206_69e-2,
-        -5.833_570_133_790_573_486_45e-2,
-        4.976_877_994_615_932_360_17e-2,
-        -3.653_157_274_421_691_552_70e-2,
-        1.628_582_011_536_578_236_23e-2,
-    ];
-    // atan(1/2) and atan(1), high and low parts.
-    const HI: [f64; 2] = [4.636_476_090_008_060_935_15e-1, FRAC_PI_4];
-    const LO: [f64; 2] = [
-        2.269_877_745_296_168_709_24e-17,
-        3.061_616_997_868_383_017_93e-17,
-    ];
     let (ax, ay) = (x.abs(), y.abs());
     let swap = ay > ax;
     let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
@@ -84,6 +65,30 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
     if y.is_sign_negative() { -r } else { r }
 }
 
+/// fdlibm's atan coefficients aT[0..10] (|t| < 7/16).
+#[allow(clippy::excessive_precision, reason = "fdlibm's published digits")]
+const AT: [f64; 11] = [
+    3.333_333_333_333_293_180_27e-1,
+    -1.999_999_999_987_648_324_76e-1,
+    1.428_571_427_250_346_637_11e-1,
+    -1.111_111_040_546_235_578_80e-1,
+    9.090_887_133_436_506_561_96e-2,
+    -7.691_876_205_044_829_994_95e-2,
+    6.661_073_137_387_531_206_69e-2,
+    -5.833_570_133_790_573_486_45e-2,
+    4.976_877_994_615_932_360_17e-2,
+    -3.653_157_274_421_691_552_70e-2,
+    1.628_582_011_536_578_236_23e-2,
+];
+/// atan(1/2) and atan(1): high parts.
+#[allow(clippy::excessive_precision, reason = "fdlibm's published digits")]
+const HI: [f64; 2] = [4.636_476_090_008_060_935_15e-1, FRAC_PI_4];
+/// atan(1/2) and atan(1): low parts.
+#[allow(clippy::excessive_precision, reason = "fdlibm's published digits")]
+const LO: [f64; 2] = [
+    2.269_877_745_296_168_709_24e-17,
+    3.061_616_997_868_383_017_93e-17,
+];
 /// π/2 − fl(π/2).
 #[allow(clippy::excessive_precision, reason = "fdlibm's published digits")]
 const PIO2_LO: f64 = 6.123_233_995_736_766_035_87e-17;
@@ -112,25 +117,9 @@ const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
     reason = "fdlibm's published digits, kept for traceability"
 )]
 pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
-    const AT: [f64; 11] = [
-        3.333_333_333_333_293_180_27e-1,
-        -1.999_999_999_987_648_324_76e-1,
-        1.428_571_427_250_346_637_11e-1,
-        -1.111_111_040_546_235_578_80e-1,
-        9.090_887_133_436_506_561_96e-2,
-        -7.691_876_205_044_829_994_95e-2,
-        6.661_073_137_387_531_206_69e-2,
-        -5.833_570_133_790_573_486_45e-2,
-        4.976_877_994_615_932_360_17e-2,
-        -3.653_157_274_421_691_552_70e-2,
-        1.628_582_011_536_578_236_23e-2,
-    ];
     // atan(1/2) and atan(1), high and low parts.
-    const ATAN_HALF: [f64; 2] = [
-        4.636_476_090_008_060_935_15e-1,
-        2.269_877_745_296_168_709_24e-17,
-    ];
-    const ATAN_ONE: [f64; 2] = [FRAC_PI_4, 3.061_616_997_868_383_017_93e-17];
+    const ATAN_HALF: [f64; 2] = [HI[0], LO[0]];
+    const ATAN_ONE: [f64; 2] = [HI[1], LO[1]];
     let c = T::splat;
     let zero = c(0.0);
     // Every candidate is computed and then picked by a select.
@@ -174,27 +163,8 @@ pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
 #[cfg(test)]
 mod tests {
     use super::super::lanes::F4;
+    use super::super::test_util::{lcg, ulps};
     use super::*;
-
-    /// Distance in units in the last place between two finite doubles.
-    fn ulps(a: f64, b: f64) -> u64 {
-        let key = |v: f64| {
-            let i = v.to_bits() as i64;
-            if i < 0 { i64::MIN - i } else { i }
-        };
-        key(a).abs_diff(key(b))
-    }
-
-    /// A fixed-seed LCG in [0, 1).
-    fn lcg(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
 
     /// The fast atan2 against the platform's (independent implementation) on 400 000
     /// pseudo-random pairs over every octant and many magnitudes, at every range
