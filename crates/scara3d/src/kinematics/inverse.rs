@@ -1,9 +1,9 @@
 //! Closed-form inverse kinematics on all four branches, and the planner's hot path
 //! [`Arm::inverse_state`].
 
-use super::arm::{Arm, Branch, Elbow, Reach, SingularityGuard, Trig};
+use super::arm::{Arm, Branch, Reach, SingularityGuard};
 use super::error::{KinematicsError, Side};
-use super::lanes::{self, F4, LANES, StateLanes};
+use super::lanes::{self, F4, IkLanes, LANES, StateLanes};
 use super::trig::atan2;
 use crate::math::{CartesianState, JointState, Joints, Vec3};
 use std::f64::consts::PI;
@@ -181,23 +181,6 @@ fn norm2(a: f64, b: f64) -> f64 {
     }
 }
 
-/// The raw IK result, with the sines and cosines of the three angles (from the
-/// geometry, not from the angles: they feed the derivative maps).
-struct RawIk {
-    q: Joints,
-    s1: f64,
-    c1: f64,
-    s2: f64,
-    c2: f64,
-    s3: f64,
-    c3: f64,
-    /// Signed radius of the tool from the yaw axis, ±ρ (exactly 0 on the axis), m.
-    r: f64,
-    /// sin(θ2 − θ1) and cos(θ2 − θ1), from the triangle (not from S1…C2).
-    d: f64,
-    cd: f64,
-}
-
 /// The error for a point `dist` m from the shoulder in the arm plane, outside the
 /// annulus `inner..=outer` (the slow path).
 #[cold]
@@ -263,7 +246,12 @@ impl Arm {
     /// IK on `branch`; θ1, θ2 in (−π, π], θ3 = the branch's heading in (−π, π]
     /// (`on_axis` when the point is on the yaw axis, where any heading works).
     #[inline(always)]
-    fn ik_raw(&self, p: &Vec3, branch: Branch, on_axis: f64) -> Result<RawIk, KinematicsError> {
+    fn ik_raw(
+        &self,
+        p: &Vec3,
+        branch: Branch,
+        on_axis: f64,
+    ) -> Result<IkLanes<f64>, KinematicsError> {
         let (l1, l2) = (self.l1, self.l2);
         let dx = p.x - self.base.x;
         let dy = p.y - self.base.y;
@@ -296,54 +284,15 @@ impl Arm {
         if !(dist <= outer + tol && dist >= inner - tol) {
             return Err(unreachable(p, branch, dist, inner, outer));
         }
-        // cos and |sin| of the relative angle θ2a = θ2 − θ1; the sine from the factored
-        // form sin² = (outer² − d²)(d² − inner²) / (2 L1 L2)², accurate near the boundary.
-        // 1/(2 L1 L2) does not depend on the point: off the critical path.
-        let inv_denom = 1.0 / (2.0 * l1 * l2);
-        let c = ((w * w + dz * dz - l1 * l1 - l2 * l2) * inv_denom).clamp(-1.0, 1.0);
-        let a = ((outer - dist) * (outer + dist)).max(0.0);
-        let b = ((dist - inner) * (dist + inner)).max(0.0);
-        let s_abs = (a * b).sqrt() * inv_denom;
-        let s = match branch.elbow {
-            Elbow::Down => s_abs,
-            Elbow::Up => -s_abs,
-        };
-        // θ1 = atan2(dz, w) − atan2(L2 s, L1 + L2 c) as one angle difference:
-        // atan2(y1, x1) − atan2(y2, x2) = atan2(y1 x2 − x1 y2, x1 x2 + y1 y2), whose
-        // arguments over their norm are cos θ1 and sin θ1. Then link 2's absolute
-        // direction is link 1's turned by θ2 − θ1: C2 = C1 c − S1 s, S2 = S1 c + C1 s;
-        // θ2 takes the same rotation of the unnormalised (x, y) (atan2 ignores the
-        // scale), so neither angle waits for the norm. (x, y) = (0, 0) only with the
-        // wrist on the shoulder: θ1 = 0 there. The norm needs no square root:
-        // (x, y) is (w, dz) times the conjugate of (x2, y2) as complex numbers, and
-        // |(x2, y2)|² = L1² + 2 L1 L2 c + L2² (c² + s²) = d² by the law of cosines, so
-        // |(x, y)| = d · d = w² + dz² (to rounding, c and s being consistent wherever
-        // the guard lets the rates through).
-        let (x2, y2) = (l1 + l2 * c, l2 * s);
-        let (x, y) = (w * x2 + dz * y2, dz * x2 - w * y2);
-        let nonzero = x != 0.0 || y != 0.0;
-        let (x, y) = if nonzero { (x, y) } else { (1.0, 0.0) };
-        let theta1 = not_minus_pi(atan2(y, x));
-        let theta2 = not_minus_pi(atan2(y * c + x * s, x * c - y * s));
-        let inv_n = if nonzero {
-            1.0 / (w * w + dz * dz)
-        } else {
-            1.0
-        };
-        let (c1, s1) = (x * inv_n, y * inv_n);
-        let (c2, s2) = (c1 * c - s1 * s, s1 * c + c1 * s);
-        Ok(RawIk {
-            q: Joints::new(theta1, theta2, theta3),
-            s1,
-            c1,
-            s2,
-            c2,
-            s3,
-            c3,
-            r,
-            d: s,
-            cd: c,
-        })
+        // The rest is the kernel's (written once, generic over the number type).
+        Ok(lanes::planar(
+            self,
+            branch,
+            [theta3, s3, c3, r],
+            w,
+            dz,
+            dist,
+        ))
     }
 
     /// Joint angles (rad) that put the tool at `p` (world frame, m) on `branch`.
@@ -366,7 +315,7 @@ impl Arm {
             return Err(non_finite_point(p));
         }
         let raw = self.ik_raw(p, branch, 0.0)?;
-        self.limits.fit_position(&raw.q)
+        self.limits.fit_position(&Vec3::from(raw.q))
     }
 
     /// [`Arm::inverse`] of every point of `points` (world frame, m) on `branch`, into
@@ -429,7 +378,10 @@ impl Arm {
         }
         for branch in Branch::ALL {
             if let Ok(raw) = self.ik_raw(p, branch, 0.0) {
-                out.items[out.len] = IkSolution { branch, q: raw.q };
+                out.items[out.len] = IkSolution {
+                    branch,
+                    q: Vec3::from(raw.q),
+                };
                 out.len += 1;
             }
         }
@@ -551,23 +503,12 @@ impl Arm {
         theta3_near: f64,
         guard: &SingularityGuard,
     ) -> Result<JointState, KinematicsError> {
-        let raw = self.ik_raw(&cart.p, branch, theta3_near)?;
-        let mut q = raw.q;
+        let IkLanes { q, t } = self.ik_raw(&cart.p, branch, theta3_near)?;
+        let mut q = Vec3::from(q);
         q.z = lanes::unwrap_theta3(q.z, theta3_near);
         // The radius from the input (±ρ) rather than from the angles: exactly 0 on the
         // axis, and J⁻¹'s third row is then (C3, −S3, 0)/(±ρ) with ρ as measured. The
         // elbow's sine and cosine straight from the triangle (D = S2 C1 − C2 S1 = s).
-        let t = Trig {
-            s1: raw.s1,
-            c1: raw.c1,
-            s2: raw.s2,
-            c2: raw.c2,
-            s3: raw.s3,
-            c3: raw.c3,
-            r: raw.r,
-            d: raw.d,
-            cd: raw.cd,
-        };
         guard.check_raw(t.r.abs(), t.d.abs(), t.cd)?;
         let v3 = |v: &Vec3| [v.x, v.y, v.z];
         let [qd, qdd, qddd] =
@@ -581,6 +522,7 @@ impl Arm {
 
 #[cfg(test)]
 mod tests {
+    use super::super::Elbow;
     use super::*;
 
     #[test]
@@ -665,10 +607,10 @@ mod tests {
                 arm.base.z + (2.0 * next() - 1.0) * 0.6,
             );
             for branch in Branch::ALL {
-                let Ok(raw) = arm.ik_raw(&p, branch, 0.0) else {
+                let Ok(IkLanes { q, t: raw }) = arm.ik_raw(&p, branch, 0.0) else {
                     continue;
                 };
-                let q = raw.q;
+                let q = Vec3::from(q);
                 let tol = 1e-14;
                 assert!((raw.c1 - q.x.cos()).abs() < tol, "{p:?} {branch}");
                 assert!((raw.s1 - q.x.sin()).abs() < tol, "{p:?} {branch}");

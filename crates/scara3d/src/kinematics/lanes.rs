@@ -324,9 +324,9 @@ fn plain_norm_range<T: Real>(q: T) -> bool {
 
 /// The closed-form IK of `p` (world frame, m) on `branch`, lane by lane, or `None`
 /// when some lane needs the scalar path (on the yaw axis, unreachable by more than
-/// the tolerance, the wrist on the shoulder, coordinates beyond ~1e145 or NaN).
-/// The arithmetic is that of the scalar IK in inverse.rs, operation for operation
-/// (`clamp(−1, 1)` as max/min, the same for finite values).
+/// the tolerance, coordinates beyond ~1e145 or NaN). The heading part is that of
+/// the scalar IK in inverse.rs, operation for operation; the rest is [`planar`],
+/// which both share.
 #[inline(always)]
 pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<IkLanes<T>> {
     let k = T::splat;
@@ -363,6 +363,47 @@ pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<
     if !T::all(dist.le(k(outer + tol)) & dist.ge(k(inner - tol))) {
         return None;
     }
+    let ik = planar(arm, branch, [theta3, s3, c3, r], w, dz, dist);
+    // A defence: with the lengths validated nothing here overflows, but a NaN angle
+    // must never leave the kernel as a solution (the scalar path names it).
+    let zero = k(0.0);
+    if !T::all(!(ik.q[0] * zero).ne(zero) & !(ik.q[1] * zero).ne(zero)) {
+        return None;
+    }
+    Some(ik)
+}
+
+/// The planar two-link problem in the arm plane, L1 (C1, S1) + L2 (C2, S2) = (w, dz),
+/// for a point at distance `dist` = |(w, dz)| (m) inside the reachable annulus (the
+/// caller has checked it), given the heading part [θ3 (rad), S3, C3, r = ±ρ (m)]:
+/// the IK of the kernel and of the scalar `Arm::ik_raw`, written once.
+///
+/// cos and |sin| of the relative angle θ2a = θ2 − θ1; the sine from the factored
+/// form sin² = (outer² − d²)(d² − inner²) / (2 L1 L2)², accurate near the boundary
+/// (1/(2 L1 L2) does not depend on the point: off the critical path). θ1 =
+/// atan2(dz, w) − atan2(L2 s, L1 + L2 c) as one angle difference: atan2(y1, x1) −
+/// atan2(y2, x2) = atan2(y1 x2 − x1 y2, x1 x2 + y1 y2), whose arguments over their
+/// norm are cos θ1 and sin θ1. Link 2's absolute direction is link 1's turned by
+/// θ2 − θ1: C2 = C1 c − S1 s, S2 = S1 c + C1 s; θ2 takes the same rotation of the
+/// unnormalised (x, y) (atan2 ignores the scale), so neither angle waits for the
+/// norm. (x, y) = (0, 0) only with the wrist on the shoulder: θ1 = 0 there. The norm
+/// needs no square root: (x, y) is (w, dz) times the conjugate of (x2, y2) as complex
+/// numbers, and |(x2, y2)|² = L1² + 2 L1 L2 c + L2² (c² + s²) = d² by the law of
+/// cosines, so |(x, y)| = d · d = w² + dz² (to rounding). `clamp(−1, 1)` is written
+/// as max/min (the same for the finite values here).
+#[inline(always)]
+pub(crate) fn planar<T: Real>(
+    arm: &Arm,
+    branch: Branch,
+    [theta3, s3, c3, r]: [T; 4],
+    w: T,
+    dz: T,
+    dist: T,
+) -> IkLanes<T> {
+    let k = T::splat;
+    let (l1, l2) = (arm.l1, arm.l2);
+    let outer = l1 + l2;
+    let inner = (l1 - l2).abs();
     let inv_denom = 1.0 / (2.0 * l1 * l2);
     let c = ((w * w + dz * dz - k(l1 * l1) - k(l2 * l2)) * k(inv_denom))
         .max(k(-1.0))
@@ -377,21 +418,15 @@ pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<
     };
     let (x2, y2) = (k(l1) + k(l2) * c, k(l2) * s);
     let (x, y) = (w * x2 + dz * y2, dz * x2 - w * y2);
-    if !T::all(x.ne(k(0.0)) | y.ne(k(0.0))) {
-        return None;
-    }
+    let zero = k(0.0);
+    let nonzero = x.ne(zero) | y.ne(zero);
+    let (x, y) = (T::select(nonzero, x, k(1.0)), T::select(nonzero, y, zero));
     let theta1 = fold_pi(y.atan2(x));
     let theta2 = fold_pi((y * c + x * s).atan2(x * c - y * s));
-    // A defence: with the lengths validated nothing here overflows, but a NaN angle
-    // must never leave the kernel as a solution (the scalar path names it).
-    let zero = k(0.0);
-    if !T::all(!(theta1 * zero).ne(zero) & !(theta2 * zero).ne(zero)) {
-        return None;
-    }
-    let inv_n = k(1.0) / (w * w + dz * dz);
+    let inv_n = T::select(nonzero, k(1.0) / (w * w + dz * dz), k(1.0));
     let (c1, s1) = (x * inv_n, y * inv_n);
     let (c2, s2) = (c1 * c - s1 * s, s1 * c + c1 * s);
-    Some(IkLanes {
+    IkLanes {
         q: [theta1, theta2, theta3],
         t: TrigL {
             s1,
@@ -404,7 +439,7 @@ pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<
             d: s,
             cd: c,
         },
-    })
+    }
 }
 
 /// The joint state (rad, rad/s, rad/s², rad/s³) of the kernel.
@@ -626,9 +661,12 @@ mod tests {
 
     /// Four lanes give, bit for bit, what four scalar calls of the public
     /// `inverse_state` give (whose fast path is the f64 instance of this kernel), on
-    /// every branch; and the kernel's f64 instance agrees with the scalar path that
-    /// names errors (`inverse_state_slow`, a separate implementation of the IK) to
-    /// the bit wherever both solve.
+    /// every branch; and the kernel agrees to the bit with the scalar path that names
+    /// errors (`inverse_state_slow`: its own heading, norms with `hypot` and reach
+    /// test, the shared `planar` and `rates`) wherever both solve, and declines
+    /// exactly where that path errs. (The formulas themselves are checked against
+    /// independent references elsewhere: FK round trips, the sines against std
+    /// sin/cos of the angles, finite differences of the rates.)
     #[test]
     fn lanes_scalar_kernel_and_slow_path_agree_to_the_bit() {
         let arm = arm();
