@@ -195,6 +195,8 @@ mod tests {
                     for (sy, sx) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
                         let (y, x) = (sy * a, sx * b);
                         assert!(ulps(atan2(y, x), y.atan2(x)) <= 1, "atan2({y}, {x})");
+                        // The branch-free one, to the bit (its own test is below).
+                        assert_eq!(atan2_select(y, x).to_bits(), atan2(y, x).to_bits());
                     }
                 }
             }
@@ -237,9 +239,9 @@ mod tests {
     }
 
     /// The branch-free atan2 against the branchy one, to the bit, on 1 000 000
-    /// pseudo-random finite pairs over every octant and many magnitudes, at the range
-    /// boundaries and on signed zeros; and against the platform's within 1 ulp (an
-    /// independent implementation).
+    /// pseudo-random finite pairs over every octant and many magnitudes, in four
+    /// lanes, and on signed zeros (the range boundaries are in the test above); and
+    /// against the platform's within 1 ulp (an independent implementation).
     #[test]
     fn select_atan2_is_the_branchy_one_to_the_bit() {
         let mut next = lcg(0x2545_f491_4f6c_dd1d);
@@ -253,17 +255,6 @@ mod tests {
             assert_eq!(lanes.to_array().map(f64::to_bits), single.map(f64::to_bits));
             assert_eq!(a.to_bits(), b.to_bits(), "atan2({y:e}, {x:e}): {a} vs {b}");
             assert!(ulps(a, y.atan2(x)) <= 1, "atan2({y:e}, {x:e})");
-        }
-        for r in [7.0f64 / 16.0, 11.0 / 16.0, 1.0] {
-            for k in -3i64..=3 {
-                let t = f64::from_bits(r.to_bits().wrapping_add_signed(k));
-                for (a, b) in [(t, 1.0), (1.0, t)] {
-                    for (sy, sx) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
-                        let (y, x) = (sy * a, sx * b);
-                        assert_eq!(atan2_select(y, x).to_bits(), atan2(y, x).to_bits());
-                    }
-                }
-            }
         }
         for y in [0.0, -0.0, 1.0, -1.0, 5e-324, -5e-324] {
             for x in [0.0, -0.0, 1.0, -1.0, 5e-324, -5e-324] {
