@@ -227,6 +227,19 @@ fn op_pipeline_fill(traj: &Trajectory, n: usize) {
     }
 }
 
+/// The pipeline through the public stream, `Trajectory::samples` (blocks of 64
+/// computed ahead with `Sampler::fill`), `n` samples in all.
+#[inline(never)]
+fn op_pipeline_stream(traj: &Trajectory, n: usize) {
+    let mut done = 0;
+    while done < n {
+        for s in traj.samples(1000.0).expect("count").take(n - done) {
+            black_box(s.ok());
+            done += 1;
+        }
+    }
+}
+
 #[inline(never)]
 fn op_planning(toml: &str, n: usize) {
     for _ in 0..n {
@@ -357,6 +370,11 @@ fn main() {
             "pipeline_fill/spline-trapezoidal",
             n,
             Box::new(|k| op_pipeline_fill(&t_spline, k)),
+        ),
+        (
+            "pipeline_stream/spline-trapezoidal",
+            n,
+            Box::new(|k| op_pipeline_stream(&t_spline, k)),
         ),
         (
             "planning/spline-trapezoidal/build_job",

@@ -806,3 +806,58 @@ fn batched_sampling_fails_where_one_at_a_time_fails() {
         .unwrap_err();
     assert!(e.to_string().contains("first sample index"), "{e}");
 }
+
+/// Every field of a sample, as bits.
+fn sample_bits(s: &Sample) -> Vec<u64> {
+    let (j, c) = (&s.joints, &s.cart);
+    let mut v = vec![s.t, s.s, s.sd, s.u];
+    for w in [c.p, c.v, c.a, c.j, j.q, j.qd, j.qdd, j.qddd] {
+        v.extend([w.x, w.y, w.z]);
+    }
+    v.into_iter().map(f64::to_bits).collect()
+}
+
+/// `Trajectory::samples` (blocks of samples computed ahead with `Sampler::fill`)
+/// yields, item for item and to the bit, what one `Sampler::at` per time in
+/// sequence gives: on every bundled example (a count that is no multiple of the
+/// block), time-scaled at an odd rate, and where sampling fails mid-stream (the
+/// error at the same item, and the items after it, which the stream goes on to
+/// yield, the same too).
+#[test]
+fn the_sample_stream_is_one_at_a_time_sampling_to_the_bit() {
+    let item = |r: Result<Sample, plan::PlanError>| match r {
+        Ok(s) => Ok(sample_bits(&s)),
+        Err(e) => Err(e.to_string()),
+    };
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut trajectories: Vec<(Trajectory, f64)> = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) == Some("toml") {
+            let (traj, _) = trajectory(&std::fs::read_to_string(&path).unwrap());
+            trajectories.push((traj.with_time_scale(0.61).unwrap(), 333.3));
+        }
+    }
+    let job = Job::from_toml(&line_job("[-0.1, -0.29, 0.3]")).unwrap();
+    let guard = scara3d::kinematics::SingularityGuard {
+        min_radius: 0.12,
+        min_elbow: 1e-6,
+    };
+    let failing = Trajectory::new(job.arm, job.branch, job.path, job.profile, guard).unwrap();
+    trajectories.push((failing, 500.0));
+    let (mut items, mut errors) = (0, 0);
+    for (traj, rate) in &trajectories {
+        let n = traj.sample_count(*rate).unwrap();
+        let mut one = traj.sampler();
+        let want: Vec<_> = (0..n).map(|i| item(one.at(i as f64 / rate))).collect();
+        let got: Vec<_> = traj.samples(*rate).unwrap().map(item).collect();
+        assert_eq!(got.len(), want.len());
+        for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert_eq!(g, w, "item {i} of {n}");
+        }
+        items += n;
+        errors += want.iter().filter(|w| w.is_err()).count();
+    }
+    assert!(items > 10_000, "{items}");
+    assert!(errors > 0, "the guarded line must fail somewhere");
+}

@@ -454,7 +454,7 @@ impl Arm {
     /// result for each, to the bit, as four calls; `None` when any of them needs the
     /// scalar path (an error, the yaw axis, non-finite input): the caller then makes
     /// the four calls, which name the error. For the planner's batches.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn inverse_state_x4(
         &self,
         carts: &[CartesianState; LANES],

@@ -231,9 +231,14 @@ fn process_chunk(
     let mut checker = Checker::new(trajectory.arm(), options.thresholds);
     let mut sampler = trajectory.sampler();
     // Written in place (no move of each sample out of a Result and into the Vec),
-    // four joint states, and four FK checks, at a time.
-    samples.clear();
-    samples.resize((end - first) as usize, Sample::default());
+    // four joint states, and four FK checks, at a time. `fill` writes every field
+    // of every sample, so a recycled buffer of the right length is not cleared
+    // first (that was a second pass over 0.9 MB per chunk).
+    let len = (end - first) as usize;
+    if samples.len() != len {
+        samples.clear();
+        samples.resize(len, Sample::default());
+    }
     sampler.fill(first, options.rate, &mut samples)?;
     checker.observe_chunk(&samples);
     bytes.clear();

@@ -163,7 +163,10 @@ impl Trajectory {
         Ok((steps as u64).saturating_add(1))
     }
 
-    /// The samples at `rate` Hz, as a stream (constant memory).
+    /// The samples at `rate` Hz, as a stream (constant memory: a buffer of 64
+    /// samples, 14 KiB, allocated once, that [`Sampler::fill`] computes ahead).
+    /// Each item is, to the bit, what [`Sampler::at`] gives at that time in
+    /// sequence; an error comes at the sample where sampling one at a time fails.
     pub fn samples(&self, rate: f64) -> Result<Samples<'_>, PlanError> {
         let count = self.sample_count(rate)?;
         Ok(Samples {
@@ -171,6 +174,9 @@ impl Trajectory {
             rate,
             next: 0,
             count,
+            ahead: Vec::new(),
+            pos: 0,
+            single_until: 0,
         })
     }
 
@@ -553,13 +559,25 @@ fn at_rest(
     })
 }
 
+/// Samples that [`Samples`] computes ahead at a time, with [`Sampler::fill`] (four
+/// joint states at a time in SIMD lanes); 64 samples are 14 KiB.
+const SAMPLES_BLOCK: usize = 64;
+
 /// The samples of a trajectory at a fixed rate (see [`Trajectory::samples`]).
 #[derive(Debug)]
 pub struct Samples<'a> {
     sampler: Sampler<'a>,
     rate: f64,
+    /// Index of the next sample to yield.
     next: u64,
     count: u64,
+    /// Samples computed ahead; `ahead[pos..]` are not yielded yet.
+    ahead: Vec<Sample>,
+    pos: usize,
+    /// Below this index samples come one at a time from [`Sampler::at`]: the rest
+    /// of a block in which [`Sampler::fill`] failed, so that each item (the error
+    /// included) is the one-at-a-time one.
+    single_until: u64,
 }
 
 impl Samples<'_> {
@@ -577,9 +595,30 @@ impl Iterator for Samples<'_> {
         if self.next >= self.count {
             return None;
         }
-        let t = self.next as f64 / self.rate;
+        let i = self.next;
         self.next += 1;
-        Some(self.sampler.at(t))
+        if i < self.single_until {
+            return Some(self.sampler.at(i as f64 / self.rate));
+        }
+        if self.pos == self.ahead.len() {
+            // `count - i` ≥ 1, and i + n ≤ count fits in a u64.
+            let n = (self.count - i).min(SAMPLES_BLOCK as u64) as usize;
+            let saved = self.sampler.cursor;
+            self.ahead.clear();
+            self.ahead.resize(n, Sample::default());
+            self.pos = 0;
+            if self.sampler.fill(i, self.rate, &mut self.ahead).is_err() {
+                // Redo this block one at a time from the same warm start: `fill`
+                // evolves the cursor as `at` does, so the items are the same.
+                self.sampler.cursor = saved;
+                self.ahead.clear();
+                self.single_until = i + n as u64;
+                return Some(self.sampler.at(i as f64 / self.rate));
+            }
+        }
+        let sample = self.ahead[self.pos];
+        self.pos += 1;
+        Some(Ok(sample))
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {
