@@ -44,6 +44,15 @@ impl Format {
 /// characters (`-2.2250738585072014e-308`) and a comma, bytes.
 const FIELD_MAX: usize = 25;
 
+/// Bytes a field may scribble on while it is written ([`put_field`]): at least
+/// [`FIELD_MAX`], rounded up so that the copies are of fixed sizes.
+const SLOT: usize = 32;
+
+/// Longest CSV or JSON row, bytes: for JSON the `,[` before it, then 27 fields of
+/// at most [`FIELD_MAX`] bytes each (the last one's comma becomes the `]` or the
+/// newline).
+const LINE_MAX: usize = 2 + COLUMNS.len() * FIELD_MAX;
+
 /// Bytes of one NPY row: 27 little-endian `f64`.
 const NPY_ROW: usize = COLUMNS.len() * 8;
 
@@ -54,60 +63,128 @@ impl Format {
     /// non-finite values, naming the column and the time.
     pub fn encode(self, first: u64, samples: &[Sample], out: &mut Vec<u8>) -> Result<(), IoError> {
         match self {
-            Format::Csv | Format::Json => {
-                let json = self == Format::Json;
-                // One reservation for the whole chunk: no regrowth per field.
-                out.reserve(samples.len() * (COLUMNS.len() * FIELD_MAX + 3));
-                let mut buf = zmij::Buffer::new();
-                for (k, sample) in samples.iter().enumerate() {
-                    let row = sample.row();
-                    if !all_finite(&row) {
-                        return Err(non_finite(sample, &row));
-                    }
-                    if json {
-                        if first + k as u64 > 0 {
-                            out.push(b',');
-                        }
-                        out.push(b'[');
-                    }
-                    push_float(out, &mut buf, row[0]);
-                    for v in &row[1..] {
-                        out.push(b',');
-                        push_float(out, &mut buf, *v);
-                    }
-                    out.push(if json { b']' } else { b'\n' });
-                }
-            }
-            Format::Npy => {
-                out.reserve(samples.len() * NPY_ROW);
-                for sample in samples {
-                    let row = sample.row();
-                    if !all_finite(&row) {
-                        return Err(non_finite(sample, &row));
-                    }
-                    let mut bytes = [0u8; NPY_ROW];
-                    for (b, v) in bytes.chunks_exact_mut(8).zip(row) {
-                        b.copy_from_slice(&v.to_le_bytes());
-                    }
-                    out.extend_from_slice(&bytes);
-                }
-            }
+            Format::Csv => encode_text::<false>(first, samples, out),
+            Format::Json => encode_text::<true>(first, samples, out),
+            Format::Npy => encode_npy(samples, out),
         }
-        Ok(())
     }
 }
 
+/// CSV (`JSON = false`) or JSON (`JSON = true`) rows of `samples`, appended to
+/// `out`. Each row is formatted into one stack buffer (fixed-size copies, no
+/// capacity check per field) and appended with a single copy.
+fn encode_text<const JSON: bool>(
+    first: u64,
+    samples: &[Sample],
+    out: &mut Vec<u8>,
+) -> Result<(), IoError> {
+    // One reservation for the whole chunk: no regrowth per row.
+    out.reserve(samples.len() * LINE_MAX);
+    let mut buf = zmij::Buffer::new();
+    // The last field's slot may reach SLOT - FIELD_MAX bytes past the row.
+    let mut line = [0u8; LINE_MAX + SLOT - FIELD_MAX];
+    for (k, sample) in samples.iter().enumerate() {
+        let row = sample.row();
+        let mut pos = 0;
+        if JSON {
+            if first + k as u64 > 0 {
+                line[0] = b',';
+                pos = 1;
+            }
+            line[pos] = b'[';
+            pos += 1;
+        }
+        // One test for the whole row: if it passes, every value is below 1e16 in
+        // magnitude (hence finite, and printed without an exponent sign).
+        pos = if all_small(&row) {
+            put_row::<false>(&row, &mut buf, &mut line, pos)
+        } else if all_finite(&row) {
+            put_row::<true>(&row, &mut buf, &mut line, pos)
+        } else {
+            return Err(non_finite(sample, &row));
+        };
+        // The last field's comma becomes the row's end.
+        line[pos - 1] = if JSON { b']' } else { b'\n' };
+        out.extend_from_slice(&line[..pos]);
+    }
+    Ok(())
+}
+
+/// Writes the 27 fields of finite `row`, each followed by a comma, into `line`
+/// from `pos` on, and returns the position after the last comma. `BIG`: some
+/// values may be 1e16 or more in magnitude.
+#[inline(always)]
+fn put_row<const BIG: bool>(
+    row: &[f64; 27],
+    buf: &mut zmij::Buffer,
+    line: &mut [u8; LINE_MAX + SLOT - FIELD_MAX],
+    mut pos: usize,
+) -> usize {
+    for &v in row {
+        // pos <= 2 + 26 * FIELD_MAX here, so the slot always fits.
+        let slot: &mut [u8; SLOT] = (&mut line[pos..pos + SLOT])
+            .try_into()
+            .expect("a slice of SLOT bytes");
+        pos += put_field::<BIG>(slot, buf, v);
+    }
+    pos
+}
+
+/// NPY rows of `samples` (little-endian `f64`, [`COLUMNS`] order), appended to
+/// `out` (each row's 216 bytes are stored with plain moves).
+fn encode_npy(samples: &[Sample], out: &mut Vec<u8>) -> Result<(), IoError> {
+    out.reserve(samples.len() * NPY_ROW);
+    for sample in samples {
+        let row = sample.row();
+        if !all_finite(&row) {
+            return Err(non_finite(sample, &row));
+        }
+        let mut bytes = [0u8; NPY_ROW];
+        for (b, v) in bytes.chunks_exact_mut(8).zip(row) {
+            b.copy_from_slice(&v.to_le_bytes());
+        }
+        out.extend_from_slice(&bytes);
+    }
+    Ok(())
+}
+
+/// True when the magnitudes of `row` add up to less than 1e16: then every value
+/// is below 1e16 in magnitude, hence finite (a rounded sum of non-negative terms
+/// is at least each term, and NaN or an infinity makes the sum NaN or infinite).
+/// False may also mean a row of large but smaller values, for which the caller
+/// takes the exact, slower path. Four independent lanes, no early exit: a few
+/// vector adds.
+#[inline]
+fn all_small(row: &[f64; 27]) -> bool {
+    let mut acc = [0.0f64; 4];
+    let (quads, rest) = row.as_chunks::<4>();
+    for q in quads {
+        for (a, v) in acc.iter_mut().zip(q) {
+            *a += v.abs();
+        }
+    }
+    for (a, v) in acc.iter_mut().zip(rest) {
+        *a += v.abs();
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) < 1e16
+}
+
 /// True when every value of `row` is finite: x·0 is ±0 for finite x and NaN
-/// otherwise, summed in three independent lanes (no chain of 27 dependent adds).
+/// otherwise, summed in four independent lanes (no chain of 27 dependent adds;
+/// two vector registers).
 #[inline]
 fn all_finite(row: &[f64; 27]) -> bool {
-    let mut acc = [0.0f64; 3];
-    for c in row.chunks_exact(3) {
-        for (a, v) in acc.iter_mut().zip(c) {
+    let mut acc = [0.0f64; 4];
+    let (quads, rest) = row.as_chunks::<4>();
+    for q in quads {
+        for (a, v) in acc.iter_mut().zip(q) {
             *a += v * 0.0;
         }
     }
-    acc[0] + acc[1] + acc[2] == 0.0
+    for (a, v) in acc.iter_mut().zip(rest) {
+        *a += v * 0.0;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) == 0.0
 }
 
 /// The error naming the first non-finite column of `row`, the row of `sample`.
@@ -225,21 +302,77 @@ impl TrajectoryWriter {
     }
 }
 
-/// Appends the shortest decimal form of a finite `v` that reads back to the same
-/// `f64` (zmij), without a trailing ".0" for integers so that files stay compact
-/// and with exponents written as `1e16`, `5e-9` (no `+`).
-fn push_float(out: &mut Vec<u8>, buf: &mut zmij::Buffer, v: f64) {
+/// Writes at the start of `slot` the shortest decimal form of a finite `v` that
+/// reads back to the same `f64` (zmij), followed by a comma, and returns the bytes
+/// written (comma included, at most [`FIELD_MAX`]). Integers lose their trailing
+/// ".0", so that files stay compact, and exponents are written as `1e16`, `5e-9`
+/// (no `+`; zmij writes `e+16`, and only from 1e16 up, so only `BIG` rows need the
+/// test). The rest of the slot is overwritten with unspecified bytes.
+#[inline(always)]
+fn put_field<const BIG: bool>(slot: &mut [u8; SLOT], buf: &mut zmij::Buffer, v: f64) -> usize {
     let s = buf.format_finite(v).as_bytes();
-    let s = s.strip_suffix(b".0").unwrap_or(s);
-    // zmij writes a positive exponent as `e+16`; it does so only from 1e16 up.
-    if v.abs() >= 1e16
-        && let Some(e) = s.iter().position(|&c| c == b'+')
-    {
-        out.extend_from_slice(&s[..e]);
-        out.extend_from_slice(&s[e + 1..]);
-        return;
+    let n = s.len();
+    let big = BIG && v.abs() >= 1e16;
+    if n > 24 || big {
+        return put_slow(slot, s, big);
     }
-    out.extend_from_slice(s);
+    // 17..=24 bytes (most values) first; copies that overlap, of fixed sizes.
+    if n > 16 {
+        slot[..16].copy_from_slice(&s[..16]);
+        slot[n - 8..n].copy_from_slice(&s[n - 8..]);
+    } else if n >= 8 {
+        slot[..8].copy_from_slice(&s[..8]);
+        slot[n - 8..n].copy_from_slice(&s[n - 8..]);
+    } else if n >= 4 {
+        slot[..4].copy_from_slice(&s[..4]);
+        slot[n - 4..n].copy_from_slice(&s[n - 4..]);
+    } else if n > 0 {
+        slot[0] = s[0];
+        slot[n / 2] = s[n / 2];
+        slot[n - 1] = s[n - 1];
+    }
+    // "3.0" -> "3": the comma goes over the '.'.
+    let n = if s.ends_with(b".0") { n - 2 } else { n };
+    slot[n] = b',';
+    n + 1
+}
+
+/// [`put_field`] the plain way, for `big` (`|v| >= 1e16`), and for a text longer
+/// than zmij writes, were it ever so: `s` without a trailing ".0" and, if `big`,
+/// without the exponent's `+`.
+#[cold]
+#[inline(never)]
+fn put_slow(slot: &mut [u8; SLOT], s: &[u8], big: bool) -> usize {
+    let s = s.strip_suffix(b".0").unwrap_or(s);
+    let plus = if big {
+        s.iter().position(|&c| c == b'+')
+    } else {
+        None
+    };
+    let mut n = 0;
+    for (i, &c) in s.iter().enumerate() {
+        if Some(i) != plus {
+            slot[n] = c;
+            n += 1;
+        }
+    }
+    slot[n] = b',';
+    n + 1
+}
+
+/// The text of a finite `v` as a CSV or JSON field ([`put_field`] without the
+/// comma), appended to `out`. Checks on the way that both variants of
+/// [`put_field`] agree where both apply (`|v| < 1e16`).
+#[cfg(test)]
+fn push_float(out: &mut Vec<u8>, buf: &mut zmij::Buffer, v: f64) {
+    let mut slot = [0u8; SLOT];
+    let n = put_field::<true>(&mut slot, buf, v);
+    if v.abs() < 1e16 {
+        let mut fast = [0u8; SLOT];
+        let m = put_field::<false>(&mut fast, buf, v);
+        assert_eq!(slot[..n], fast[..m], "{v:e}");
+    }
+    out.extend_from_slice(&slot[..n - 1]);
 }
 
 /// The NPY 1.0 header for a (samples, 27) little-endian float64 C-order array,
@@ -536,5 +669,171 @@ mod tests {
         );
         let e = Format::from_path(Path::new("a.txt")).unwrap_err();
         assert!(e.to_string().contains(".csv, .json or .npy"));
+    }
+
+    /// splitmix64 from `seed`: a reproducible stream of bit patterns.
+    fn splitmix(mut state: u64) -> impl FnMut() -> u64 {
+        move || {
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+    }
+
+    /// Values for whole rows: (below 1e15 in magnitude) decimals of 1 to 17
+    /// significant digits from 1e-25 on, so texts of every length in both
+    /// notations; (wide) the extremes, integers, both zeros, values around 1e16
+    /// and 1e-5 (where the notation changes) and random bit patterns.
+    fn row_values() -> (Vec<f64>, Vec<f64>) {
+        let mut next = splitmix(7);
+        let mut small = vec![-0.0, 0.0, 5e-324, 1e-5, -9.999999999999999e-6, 1e15 - 1.0];
+        let mut wide = vec![
+            1e16,
+            -1e16,
+            1.7976931348623157e308,
+            -1.7976931348623157e308,
+            -2.2250738585072014e-308,
+            f64::MIN_POSITIVE,
+            9.999999999999998e15,
+            1e15,
+            123456789.0,
+            -42.0,
+            3.0,
+            1e300,
+            1.5e-300,
+            0.1,
+            -1.0 / 3.0,
+        ];
+        for _ in 0..2000 {
+            let d = (next() % 17) as u32 + 1;
+            let m = next() % 10u64.pow(d);
+            // m * 10^e < 10^(d + e) <= 1e14.
+            let e = (next() % u64::from(40 - d)) as i32 - 25;
+            let sign = if next().is_multiple_of(2) { "" } else { "-" };
+            small.push(format!("{sign}{m}e{e}").parse().unwrap());
+            let bits = f64::from_bits(next());
+            if bits.is_finite() {
+                wide.push(bits);
+            }
+        }
+        (small, wide)
+    }
+
+    /// The CSV field of `v` by a second formatter (ryu) with the integers' ".0"
+    /// dropped: the independent reference of the writer's text.
+    fn reference_field(v: f64, r: &mut ryu::Buffer) -> String {
+        let s = r.format_finite(v);
+        s.strip_suffix(".0").unwrap_or(s).to_string()
+    }
+
+    /// Whole rows through `Format::encode` (the row buffer, both row paths: all
+    /// values below 1e16, and rows with larger ones, including rows whose sum of
+    /// magnitudes overflows) against rows joined from ryu's texts, for CSV and for
+    /// JSON (with and without the leading comma).
+    #[test]
+    fn rows_of_extreme_values_match_a_second_formatter() {
+        let (small, wide) = row_values();
+        let mut rows: Vec<[f64; 27]> = small
+            .chunks_exact(27)
+            .chain(wide.chunks_exact(27))
+            .map(|c| c.try_into().unwrap())
+            .collect();
+        rows.push([f64::MAX; 27]);
+        rows.push([-0.0; 27]);
+        rows.push(std::array::from_fn(|i| if i == 13 { 1e16 } else { 0.5 }));
+        rows.push(std::array::from_fn(|i| i as f64 * 1e15));
+        let samples: Vec<Sample> = rows.iter().map(sample_from_row).collect();
+        let mut r = ryu::Buffer::new();
+        let mut lengths = [false; 25];
+        let texts: Vec<Vec<String>> = samples
+            .iter()
+            .map(|s| {
+                s.row()
+                    .iter()
+                    .map(|&v| {
+                        let t = reference_field(v, &mut r);
+                        lengths[t.len()] = true;
+                        t
+                    })
+                    .collect()
+            })
+            .collect();
+        assert!(lengths[1..].iter().all(|&l| l), "{lengths:?}");
+        // Both row paths are taken, many times.
+        let fast = samples.iter().filter(|s| all_small(&s.row())).count();
+        assert!(fast > 50 && fast < samples.len() - 50, "{fast}");
+
+        let mut csv = Vec::new();
+        Format::Csv.encode(0, &samples, &mut csv).unwrap();
+        let want: String = texts.iter().map(|t| t.join(",") + "\n").collect();
+        assert_eq!(String::from_utf8(csv).unwrap(), want);
+
+        for first in [0u64, 5] {
+            let mut json = Vec::new();
+            Format::Json.encode(first, &samples, &mut json).unwrap();
+            let want: String = texts
+                .iter()
+                .enumerate()
+                .map(|(k, t)| {
+                    let sep = if first + k as u64 > 0 { "," } else { "" };
+                    format!("{sep}[{}]", t.join(","))
+                })
+                .collect();
+            assert_eq!(String::from_utf8(json).unwrap(), want);
+        }
+
+        // NPY, read back by the format's definition (little-endian f64 in
+        // COLUMNS order), bit for bit.
+        let mut npy = Vec::new();
+        Format::Npy.encode(0, &samples, &mut npy).unwrap();
+        assert_eq!(npy.len(), samples.len() * 27 * 8);
+        for (bytes, s) in npy.chunks_exact(27 * 8).zip(&samples) {
+            for (b, v) in bytes.chunks_exact(8).zip(s.row()) {
+                assert_eq!(u64::from_le_bytes(b.try_into().unwrap()), v.to_bits());
+            }
+        }
+    }
+
+    /// The whole-row tests against the plain per-value definitions, on random
+    /// rows with NaN, infinities, values at 1e16 and sums that overflow.
+    #[test]
+    fn row_tests_match_their_definitions() {
+        let mut next = splitmix(11);
+        let specials = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e16,
+            -1e16,
+            9.999999999999998e15,
+            f64::MAX,
+            -0.0,
+            5e-324,
+        ];
+        for _ in 0..20_000 {
+            let mut row: [f64; 27] = std::array::from_fn(|_| {
+                let u = (next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+                u * 10f64.powi((next() % 40) as i32 - 20)
+            });
+            for _ in 0..next() % 3 {
+                row[(next() % 27) as usize] = specials[(next() % 9) as usize];
+            }
+            if next().is_multiple_of(4) {
+                // Each below 1e16, the sum above: the test may say no.
+                row = [4e14; 27];
+                row[(next() % 27) as usize] = (next() % 4) as f64 * 3e15;
+            }
+            // Sound (never true with a value at 1e16 or above, or NaN), and true
+            // whenever the magnitudes cannot add up to 1e16.
+            if all_small(&row) {
+                assert!(row.iter().all(|v| v.abs() < 1e16), "{row:?}");
+            }
+            if row.iter().all(|v| v.abs() < 1e16 / 32.0) {
+                assert!(all_small(&row), "{row:?}");
+            }
+            assert_eq!(all_finite(&row), row.iter().all(|v| v.is_finite()));
+        }
     }
 }
