@@ -235,7 +235,7 @@ impl TrajectoryWriter {
             format,
             announced: samples,
             written: 0,
-            line: Vec::with_capacity(27 * 24),
+            line: Vec::with_capacity(LINE_MAX),
         })
     }
 
@@ -255,9 +255,9 @@ impl TrajectoryWriter {
     /// Appends bytes made by [`Format::encode`] for the next `samples` samples (the
     /// first of them must have been encoded with index [`TrajectoryWriter::written`]).
     pub fn write_encoded(&mut self, bytes: &[u8], samples: u64) -> Result<(), IoError> {
-        let target = self.file.target().to_path_buf();
+        // The path is copied for an error only (not once per chunk or sample).
         self.file.write_all(bytes).map_err(|e| IoError::Io {
-            path: target,
+            path: self.file.target().to_path_buf(),
             source: e,
         })?;
         self.written += samples;
