@@ -450,6 +450,7 @@ impl Path {
     }
 
     /// The interval index k with s_k ≤ s ≤ s_{k+1}, starting from the cursor's.
+    #[inline]
     fn interval_of_s(&self, s: f64, hint: usize) -> usize {
         let n = self.u.len() - 1;
         if hint < n {
@@ -484,6 +485,7 @@ impl Path {
     /// costs O(1): usually one evaluation of C (the Hermite step of the type
     /// documentation), else one or two Newton steps of 16 evaluations of C'. Result:
     /// |s(u) − s| ≤ 1e-12 · L (+ rounding). No allocation.
+    #[inline]
     pub fn locate(&self, s: f64, cursor: &mut ArcCursor) -> Located {
         let length = self.length();
         let s = if s.is_nan() {
@@ -492,63 +494,43 @@ impl Path {
             s.clamp(0.0, length)
         };
         let k = self.interval_of_s(s, cursor.k);
-        let (mut lo, mut hi) = (self.u[k], self.u[k + 1]);
+        let (lo, hi) = (self.u[k], self.u[k + 1]);
         let (s_lo, s_hi) = (self.s[k], self.s[k + 1]);
         let tol = INVERSION_TOL * length + 8.0 * f64::EPSILON * s.abs().max(length);
-        let mut u;
-        let mut s_u;
-        if s - s_lo <= tol.min(0.5 * (s_hi - s_lo)) {
-            u = lo;
-            s_u = s_lo;
-        } else if s_hi - s <= tol.min(0.5 * (s_hi - s_lo)) {
-            u = hi;
-            s_u = s_hi;
-        } else {
-            // Third-order Taylor predictor of u(s) from the cursor: du/ds = 1/v,
-            // d²u/ds² = −v'/v³, d³u/ds³ = (3v'² − v v'')/v⁵; falls back to linear
-            // interpolation in the interval.
-            let (v, v1, v2) = (cursor.speed, cursor.dspeed, cursor.ddspeed);
-            let ds = s - cursor.s;
-            u = if v > 0.0 {
-                let iv = 1.0 / v;
-                let w = ds * iv;
-                cursor.u
-                    + w * (1.0
-                        + w * (-0.5 * v1 * iv
-                            + w * (3.0 * v1 * v1 - v * v2) * (iv * iv * (1.0 / 6.0))))
-            } else {
-                f64::NAN
-            };
-            if !(u > lo && u < hi) {
-                u = lo + (s - s_lo) / (s_hi - s_lo) * (hi - lo);
-            }
-            if let Some(done) = self.hermite_step(k, s, u, tol, cursor) {
-                return done;
-            }
-            let c = self.curve.as_ref();
-            s_u = self.s_in(k, u);
-            for _ in 0..100 {
-                let f = s_u - s;
-                if f.abs() <= tol {
-                    break;
-                }
-                if f > 0.0 {
-                    hi = u;
-                } else {
-                    lo = u;
-                }
-                let sp = c.tangent(u).norm();
-                let mut next = u - f / sp;
-                if !(next > lo && next < hi) {
-                    next = 0.5 * (lo + hi);
-                }
-                if next == u || !(hi > lo) {
-                    break;
-                }
-                u = next;
-                s_u = self.s_in(k, u);
-            }
+        let near = tol.min(0.5 * (s_hi - s_lo));
+        if s - s_lo <= near {
+            return self.settle(k, lo, s_lo, cursor);
         }
+        if s_hi - s <= near {
+            return self.settle(k, hi, s_hi, cursor);
+        }
+        // Third-order Taylor predictor of u(s) from the cursor: du/ds = 1/v,
+        // d²u/ds² = −v'/v³, d³u/ds³ = (3v'² − v v'')/v⁵; falls back to linear
+        // interpolation in the interval.
+        let (v, v1, v2) = (cursor.speed, cursor.dspeed, cursor.ddspeed);
+        let ds = s - cursor.s;
+        let mut u = if v > 0.0 {
+            let iv = 1.0 / v;
+            let w = ds * iv;
+            cursor.u
+                + w * (1.0
+                    + w * (-0.5 * v1 * iv + w * (3.0 * v1 * v1 - v * v2) * (iv * iv * (1.0 / 6.0))))
+        } else {
+            f64::NAN
+        };
+        if !(u > lo && u < hi) {
+            u = lo + (s - s_lo) / (s_hi - s_lo) * (hi - lo);
+        }
+        if let Some(done) = self.hermite_step(k, s, u, tol, cursor) {
+            return done;
+        }
+        self.newton(k, s, u, tol, cursor)
+    }
+
+    /// The end of [`Path::locate`] at parameter `u` of interval `k` with arc length
+    /// `s_u`: the curve point there, and the cursor moved to it.
+    #[inline]
+    fn settle(&self, k: usize, u: f64, s_u: f64, cursor: &mut ArcCursor) -> Located {
         let point = self.curve.eval(u);
         *cursor = ArcCursor::at(k, u, s_u, &point);
         Located {
@@ -556,6 +538,39 @@ impl Path {
             point,
             speed: [cursor.speed, cursor.dspeed, cursor.ddspeed],
         }
+    }
+
+    /// [`Path::locate`] where the warm step declines: safeguarded Newton on
+    /// s(u) − s with s(u) by K15 on interval `k` (bracket [u_k, u_k+1], bisection when
+    /// a step leaves it), from `u`.
+    #[cold]
+    #[inline(never)]
+    fn newton(&self, k: usize, s: f64, mut u: f64, tol: f64, cursor: &mut ArcCursor) -> Located {
+        let (mut lo, mut hi) = (self.u[k], self.u[k + 1]);
+        let c = self.curve.as_ref();
+        let mut s_u = self.s_in(k, u);
+        for _ in 0..100 {
+            let f = s_u - s;
+            if f.abs() <= tol {
+                break;
+            }
+            if f > 0.0 {
+                hi = u;
+            } else {
+                lo = u;
+            }
+            let sp = c.tangent(u).norm();
+            let mut next = u - f / sp;
+            if !(next > lo && next < hi) {
+                next = 0.5 * (lo + hi);
+            }
+            if next == u || !(hi > lo) {
+                break;
+            }
+            u = next;
+            s_u = self.s_in(k, u);
+        }
+        self.settle(k, u, s_u, cursor)
     }
 
     /// The warm sequential step of [`Path::locate`]: from the cursor at (u_a, s_a)
