@@ -44,8 +44,8 @@ impl Format {
 /// characters (`-2.2250738585072014e-308`) and a comma, bytes.
 const FIELD_MAX: usize = 25;
 
-/// Bytes a field may scribble on while it is written ([`put_field`]): at least
-/// [`FIELD_MAX`], rounded up so that the copies are of fixed sizes.
+/// Bytes of the window each field is written into ([`put_field`]; it writes at
+/// most [`FIELD_MAX`] of them): a fixed size, so that the window is an array.
 const SLOT: usize = 32;
 
 /// Longest CSV or JSON row, bytes: for JSON the `,[` before it, then 27 fields of
@@ -156,17 +156,7 @@ fn encode_npy(samples: &[Sample], out: &mut Vec<u8>) -> Result<(), IoError> {
 /// vector adds.
 #[inline]
 fn all_small(row: &[f64; 27]) -> bool {
-    let mut acc = [0.0f64; 4];
-    let (quads, rest) = row.as_chunks::<4>();
-    for q in quads {
-        for (a, v) in acc.iter_mut().zip(q) {
-            *a += v.abs();
-        }
-    }
-    for (a, v) in acc.iter_mut().zip(rest) {
-        *a += v.abs();
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) < 1e16
+    lane_sum(row, f64::abs) < 1e16
 }
 
 /// True when every value of `row` is finite: x·0 is ±0 for finite x and NaN
@@ -174,17 +164,24 @@ fn all_small(row: &[f64; 27]) -> bool {
 /// two vector registers).
 #[inline]
 fn all_finite(row: &[f64; 27]) -> bool {
+    lane_sum(row, |v| v * 0.0) == 0.0
+}
+
+/// Σ f(v) over `row`, in four independent lanes (v₀, v₄, … in the first) added
+/// pairwise at the end.
+#[inline(always)]
+fn lane_sum(row: &[f64; 27], f: impl Fn(f64) -> f64) -> f64 {
     let mut acc = [0.0f64; 4];
     let (quads, rest) = row.as_chunks::<4>();
     for q in quads {
-        for (a, v) in acc.iter_mut().zip(q) {
-            *a += v * 0.0;
+        for (a, &v) in acc.iter_mut().zip(q) {
+            *a += f(v);
         }
     }
-    for (a, v) in acc.iter_mut().zip(rest) {
-        *a += v * 0.0;
+    for (a, &v) in acc.iter_mut().zip(rest) {
+        *a += f(v);
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) == 0.0
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// The error naming the first non-finite column of `row`, the row of `sample`.
@@ -339,7 +336,8 @@ fn put_field<const BIG: bool>(slot: &mut [u8; SLOT], buf: &mut zmij::Buffer, v: 
 
 /// [`put_field`] the plain way, for `big` (`|v| >= 1e16`), and for a text longer
 /// than zmij writes, were it ever so: `s` without a trailing ".0" and, if `big`,
-/// without the exponent's `+`.
+/// without the exponent's `+`. zmij's texts are at most 24 bytes (17 digits, a
+/// sign, a point and `e-308`), so the slot always holds them and the comma.
 #[cold]
 #[inline(never)]
 fn put_slow(slot: &mut [u8; SLOT], s: &[u8], big: bool) -> usize {

@@ -220,7 +220,8 @@ struct ChunkOut {
 }
 
 /// Samples, checks and encodes samples `first..end` into the (recycled) buffers
-/// `samples` and `bytes`, which are cleared first.
+/// `samples` (resized only when its length differs: `fill` overwrites every
+/// field) and `bytes` (cleared first).
 fn process_chunk(
     trajectory: &Trajectory,
     options: &RunOptions,

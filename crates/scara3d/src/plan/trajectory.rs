@@ -610,6 +610,10 @@ impl Iterator for Samples<'_> {
             if self.sampler.fill(i, self.rate, &mut self.ahead).is_err() {
                 // Redo this block one at a time from the same warm start: `fill`
                 // evolves the cursor as `at` does, so the items are the same.
+                // (`fill` fails where `at` does, so any redo window would give
+                // these items; the rest of the block keeps a stream of errors from
+                // filling the same block again for each of them, at the cost of
+                // computing a failing block twice.)
                 self.sampler.cursor = saved;
                 self.ahead.clear();
                 self.single_until = i + n as u64;
