@@ -68,32 +68,40 @@ pub(crate) trait Real:
     fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self;
 }
 
+/// The [`Real`] methods that are the type's own methods of the same name (IEEE
+/// for `f64`; lane by lane, with `f64::max`'s NaN rule, for [`F4`]).
+macro_rules! forward_inherent {
+    ($t:ty) => {
+        #[inline(always)]
+        fn sqrt(self) -> $t {
+            <$t>::sqrt(self)
+        }
+        #[inline(always)]
+        fn abs(self) -> $t {
+            <$t>::abs(self)
+        }
+        #[inline(always)]
+        fn max(self, other: $t) -> $t {
+            <$t>::max(self, other)
+        }
+        #[inline(always)]
+        fn min(self, other: $t) -> $t {
+            <$t>::min(self, other)
+        }
+        #[inline(always)]
+        fn copysign(self, sign: $t) -> $t {
+            <$t>::copysign(self, sign)
+        }
+    };
+}
+
 impl Real for f64 {
     type Mask = bool;
     #[inline(always)]
     fn splat(v: f64) -> f64 {
         v
     }
-    #[inline(always)]
-    fn sqrt(self) -> f64 {
-        f64::sqrt(self)
-    }
-    #[inline(always)]
-    fn abs(self) -> f64 {
-        f64::abs(self)
-    }
-    #[inline(always)]
-    fn max(self, other: f64) -> f64 {
-        f64::max(self, other)
-    }
-    #[inline(always)]
-    fn min(self, other: f64) -> f64 {
-        f64::min(self, other)
-    }
-    #[inline(always)]
-    fn copysign(self, sign: f64) -> f64 {
-        f64::copysign(self, sign)
-    }
+    forward_inherent!(f64);
     #[inline(always)]
     fn gt(self, other: f64) -> bool {
         self > other
@@ -139,52 +147,26 @@ pub(crate) const LANES: usize = 4;
 /// x86-64, one AVX register with `-C target-cpu=native`, NEON on aarch64).
 pub(crate) type F4 = wide::f64x4;
 
+/// The comparisons of [`F4`]: `wide`'s lane masks (all ones where true).
+macro_rules! lane_comparisons {
+    ($($name:ident $simd:ident),*) => {
+        $(
+            #[inline(always)]
+            fn $name(self, other: F4) -> F4 {
+                self.$simd(other)
+            }
+        )*
+    };
+}
+
 impl Real for F4 {
     type Mask = F4;
     #[inline(always)]
     fn splat(v: f64) -> F4 {
         F4::splat(v)
     }
-    #[inline(always)]
-    fn sqrt(self) -> F4 {
-        F4::sqrt(self)
-    }
-    #[inline(always)]
-    fn abs(self) -> F4 {
-        F4::abs(self)
-    }
-    #[inline(always)]
-    fn max(self, other: F4) -> F4 {
-        F4::max(self, other)
-    }
-    #[inline(always)]
-    fn min(self, other: F4) -> F4 {
-        F4::min(self, other)
-    }
-    #[inline(always)]
-    fn copysign(self, sign: F4) -> F4 {
-        F4::copysign(self, sign)
-    }
-    #[inline(always)]
-    fn gt(self, other: F4) -> F4 {
-        self.simd_gt(other)
-    }
-    #[inline(always)]
-    fn ge(self, other: F4) -> F4 {
-        self.simd_ge(other)
-    }
-    #[inline(always)]
-    fn lt(self, other: F4) -> F4 {
-        self.simd_lt(other)
-    }
-    #[inline(always)]
-    fn le(self, other: F4) -> F4 {
-        self.simd_le(other)
-    }
-    #[inline(always)]
-    fn ne(self, other: F4) -> F4 {
-        self.simd_ne(other)
-    }
+    forward_inherent!(F4);
+    lane_comparisons!(gt simd_gt, ge simd_ge, lt simd_lt, le simd_le, ne simd_ne);
     #[inline(always)]
     fn select(m: F4, a: F4, b: F4) -> F4 {
         wide::Select::select(m, a, b)
