@@ -9,7 +9,7 @@
 
 use super::curve::{Continuity, Curve, CurvePoint};
 use super::error::PathError;
-use super::quadrature::{gk15, k15};
+use super::quadrature::{Gk15, gk15, k15};
 
 /// The default relative tolerance of the arc length: |L − L_exact| ≤ 1e-10 · L.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
@@ -235,7 +235,9 @@ impl Path {
         // First pass: coarse estimate of the length.
         let c: &dyn Curve = curve.as_ref();
         let mut speed = |v: f64| c.tangent(v).norm();
-        let mut initial: Vec<(f64, f64)> = Vec::with_capacity(INITIAL_SPLIT * (cuts.len() - 1));
+        // Each initial interval with its quadrature, which the second pass reuses.
+        let mut initial: Vec<(f64, f64, Gk15)> =
+            Vec::with_capacity(INITIAL_SPLIT * (cuts.len() - 1));
         let mut l0 = 0.0;
         for w in cuts.windows(2) {
             let h = (w[1] - w[0]) / INITIAL_SPLIT as f64;
@@ -247,7 +249,7 @@ impl Path {
                     return Err(non_finite(c, r.bad_x));
                 }
                 l0 += r.value;
-                initial.push((a, b));
+                initial.push((a, b, r));
             }
         }
         if !(l0 >= ZERO_LENGTH) {
@@ -278,11 +280,13 @@ impl Path {
         let mut ss = Vec::with_capacity(room);
         ss.push(0.0);
         let mut err = 0.0;
-        let mut stack: Vec<(f64, f64, u32)> = Vec::with_capacity(initial.len() + 64);
-        for &(a, b) in initial.iter().rev() {
-            stack.push((a, b, 0));
+        // Intervals still to settle: ends, bisection depth, and the quadrature when
+        // the first pass has it already (the same rule on the same interval).
+        let mut stack: Vec<(f64, f64, u32, Option<Gk15>)> = Vec::with_capacity(initial.len() + 64);
+        for &(a, b, r) in initial.iter().rev() {
+            stack.push((a, b, 0, Some(r)));
         }
-        while let Some((a, b, depth)) = stack.pop() {
+        while let Some((a, b, depth, known)) = stack.pop() {
             if us.len() + stack.len() > MAX_TABLE_INTERVALS {
                 return Err(PathError::NoConvergence {
                     kind: kind.into(),
@@ -292,7 +296,10 @@ impl Path {
                     ),
                 });
             }
-            let r = gk15(&mut speed, a, b);
+            let r = match known {
+                Some(r) => r,
+                None => gk15(&mut speed, a, b),
+            };
             if !r.finite {
                 return Err(non_finite(c, r.bad_x));
             }
@@ -303,8 +310,8 @@ impl Path {
                 ss.push(last + r.value);
                 err += r.error;
             } else {
-                stack.push((m, b, depth + 1));
-                stack.push((a, m, depth + 1));
+                stack.push((m, b, depth + 1, None));
+                stack.push((a, m, depth + 1, None));
             }
         }
         // Every node must give a finite point with finite derivatives.

@@ -272,18 +272,25 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
     let (u0, u1) = path.domain();
     let curve = path.curve();
     let mut nodes = REFERENCE_NODES_MIN;
+    let (mut points, mut solutions) = (Vec::new(), Vec::new());
     loop {
+        let u_at = |k: usize| u0 + (u1 - u0) * k as f64 / (nodes - 1) as f64;
+        points.clear();
+        points.extend((0..nodes).map(|k| curve.position(u_at(k))));
+        // Four nodes at a time in SIMD lanes, each angle `Arm::inverse`'s to the bit;
+        // the error is the first refused node's.
+        free.inverse_many(&points, branch, &mut solutions)
+            .map_err(|e| {
+                let u = u_at(e.index);
+                PlanError::Kinematics {
+                    place: Place::new(f64::NAN, path.s_at(u), u, &points[e.index]),
+                    source: e.error,
+                }
+            })?;
         let mut table: Vec<[f64; 3]> = Vec::with_capacity(nodes);
         let mut worst_step = (0.0f64, 0.0f64);
-        for k in 0..nodes {
-            let u = u0 + (u1 - u0) * k as f64 / (nodes - 1) as f64;
-            let p = curve.position(u);
-            let q = free
-                .inverse(&p, branch)
-                .map_err(|source| PlanError::Kinematics {
-                    place: Place::new(f64::NAN, path.s_at(u), u, &p),
-                    source,
-                })?;
+        for (k, q) in solutions.iter().enumerate() {
+            let u = u_at(k);
             let mut q = [q.x, q.y, q.z];
             if let Some(prev) = table.last() {
                 for i in 0..3 {
