@@ -62,6 +62,29 @@ impl Curve for Counting {
     }
 }
 
+/// The shortcuts `position` and `tangent` that curve types override for speed
+/// return `eval`'s point and first derivative, bit for bit, on every example path
+/// (at 2001 parameters through the domain, knots and both ends included).
+#[test]
+fn position_and_tangent_shortcuts_equal_eval_on_every_example() {
+    for (name, spec) in example_paths() {
+        let curve = spec.build_curve().unwrap();
+        let (u0, u1) = curve.domain();
+        let mut us: Vec<f64> = (0..=2000)
+            .map(|i| u0 + (u1 - u0) * f64::from(i) / 2000.0)
+            .collect();
+        us.extend(curve.breakpoints());
+        for u in us {
+            let full = curve.eval(u);
+            let (p, d1) = (curve.position(u), curve.tangent(u));
+            for k in 0..3 {
+                assert_eq!(p[k].to_bits(), full.p[k].to_bits(), "{name}: u = {u}");
+                assert_eq!(d1[k].to_bits(), full.d1[k].to_bits(), "{name}: u = {u}");
+            }
+        }
+    }
+}
+
 #[test]
 fn sequential_locate_equals_cold_and_is_o1_on_every_example() {
     for (name, spec) in example_paths() {

@@ -230,6 +230,16 @@ impl MomentSpline {
         self.eval_piece(self.piece(u), u)
     }
 
+    /// S at u (the joint-angle reference table needs the point only): the first
+    /// entry of [`Self::eval`], by the same operations.
+    #[inline]
+    pub(crate) fn position(&self, u: f64) -> Vec3 {
+        let i = self.piece(u);
+        let b = u - self.t[i];
+        let [c0, c1, c2, c3] = self.coef[i];
+        c0 + (c1 + (c2 + c3 * b) * b) * b
+    }
+
     /// S' at u (for the arc-length quadrature, which needs the speed only).
     #[inline]
     pub(crate) fn tangent(&self, u: f64) -> Vec3 {
@@ -291,6 +301,10 @@ impl Curve for CubicSpline {
     fn eval(&self, u: f64) -> CurvePoint {
         let [p, d1, d2, d3] = self.s.eval(u);
         CurvePoint { p, d1, d2, d3 }
+    }
+
+    fn position(&self, u: f64) -> Vec3 {
+        self.s.position(u)
     }
 
     fn tangent(&self, u: f64) -> Vec3 {
