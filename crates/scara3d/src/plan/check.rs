@@ -1,7 +1,8 @@
 //! Checks at every sample: joint limits, nearness to singularities, and the
 //! round-trip error |FK(q) − C(u)|.
 
-use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one};
+use crate::kinematics::lanes::F4;
+use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one, sin_cos_lanes};
 use crate::kinematics::{Arm, JointLimits};
 use crate::math::Vec3;
 
@@ -433,12 +434,150 @@ impl Checker {
     /// path speed: the same report, violation records and order as
     /// `for s in samples { self.observe(s, s.sd) }`, bit for bit, with the forward
     /// kinematics and singularity measures of four samples computed at a time.
+    ///
+    /// Each group of four samples goes through the lanes at once: its figures, the
+    /// running peaks and ranges, the limit and step tests. The peaks of a group are
+    /// folded into the running ones by `b > a ? b : a` (as one at a time), which keeps
+    /// the earliest of equal values in any grouping, so every peak and range has the
+    /// bits of the sample-by-sample pass. A group in which any test may record a
+    /// violation is recorded sample by sample in order (the records and their order
+    /// as one at a time); the first sample ever seen and a remainder of fewer than
+    /// four take the one-at-a-time path.
     pub fn observe_chunk(&mut self, samples: &[Sample]) {
-        for group in samples.chunks(4) {
-            let kin = kin_of(&self.arm, group);
-            for (sample, k) in group.iter().zip(&kin) {
+        let mut rest = samples;
+        if self.last_q.is_none()
+            && let Some((first, tail)) = rest.split_first()
+        {
+            // No step check before it: take it alone, so that every sample of a
+            // group below has a predecessor.
+            let kin = kin_one(&self.arm, first);
+            self.observe_one(first, first.sd, &kin);
+            rest = tail;
+        }
+        let (groups, remainder) = rest.as_chunks::<4>();
+        if let (Some(last), Some(prev)) = (groups.last(), self.last_q) {
+            let mut run = Run::start(&self.report, prev);
+            let consts = LaneConsts::of(self);
+            for group in groups {
+                self.observe_group(&mut run, &consts, group);
+            }
+            run.finish(&mut self.report, &last[3], groups.len());
+            self.last_q = Some(run.prev);
+        }
+        if !remainder.is_empty() {
+            let kin = kin_of(&self.arm, remainder);
+            for (sample, k) in remainder.iter().zip(&kin) {
                 self.observe_one(sample, sample.sd, k);
             }
+        }
+    }
+
+    /// [`Checker::observe_one`] of four consecutive samples in lanes (lane `l` is
+    /// `g[l]`), the running figures in `run`.
+    #[inline(never)]
+    fn observe_group(&mut self, run: &mut Run, c: &LaneConsts, g: &[Sample; 4]) {
+        let at = |f: fn(&Sample) -> f64| lanes_of(g, f);
+        let q = [
+            at(|s| s.joints.q.x),
+            at(|s| s.joints.q.y),
+            at(|s| s.joints.q.z),
+        ];
+        let p = [at(|s| s.cart.p.x), at(|s| s.cart.p.y), at(|s| s.cart.p.z)];
+        let kin = kin_lanes(&self.arm, &q, &p);
+        let p = p.map(F4::new);
+
+        // Peaks and ranges of the joints: per sample, the twelve joint values as three
+        // lane vectors (angles, then |rates|), folded in sample order.
+        let mut hi = [F4::splat(f64::NEG_INFINITY); 3];
+        let mut lo = F4::splat(f64::INFINITY);
+        for s in g {
+            let v = joint_lanes(s);
+            lo = lower4(lo, v[0]);
+            hi[0] = raise4(hi[0], v[0] & ANGLES_THEN_ABS);
+            hi[1] = raise4(hi[1], v[1].abs());
+            hi[2] = raise4(hi[2], v[2].abs());
+        }
+        for (acc, group) in run.hi.iter_mut().zip(hi) {
+            *acc = raise4(*acc, group);
+        }
+        run.lo = lower4(run.lo, lo);
+
+        // The tool's speed, acceleration and speed error (lane by lane, as `norm`).
+        let v = [at(|s| s.cart.v.x), at(|s| s.cart.v.y), at(|s| s.cart.v.z)].map(F4::new);
+        let a = [at(|s| s.cart.a.x), at(|s| s.cart.a.y), at(|s| s.cart.a.z)].map(F4::new);
+        let sd = F4::new(at(|s| s.sd));
+        let speed = norm4(v);
+        run.speed = raise4(run.speed, speed);
+        run.acceleration = raise4(run.acceleration, norm4(a));
+        run.speed_error = raise4(run.speed_error, (speed - sd.abs()).abs());
+        run.position_error = raise4(run.position_error, kin.err);
+
+        // The nearest approaches, with their places: the first lane of the smallest.
+        let sing = &mut self.report.singularity;
+        if kin.radius.simd_lt(F4::splat(sing.radius)).any() {
+            let r = kin.radius.to_array();
+            if let Some(l) = first_below(&r, sing.radius) {
+                sing.radius = r[l];
+                sing.radius_at = Place::of(&g[l]);
+            }
+        }
+        if kin.elbow.simd_lt(F4::splat(sing.elbow)).any() {
+            let e = kin.elbow.to_array();
+            if let Some(l) = first_below(&e, sing.elbow) {
+                sing.elbow = e[l];
+                sing.elbow_at = Place::of(&g[l]);
+            }
+        }
+
+        // The steps from the previous sample (lane 0: the last of the previous group).
+        let prev = run.prev;
+        let before = |now: &[f64; 4], last: f64| F4::new([last, now[0], now[1], now[2]]);
+        let step = |j: usize| (F4::new(q[j]) - before(&q[j], prev.q[j])).abs();
+        let jump = step(0).simd_gt(c.pi) | step(1).simd_gt(c.pi) | step(2).simd_gt(c.pi);
+        let pa = p.map(F4::to_array);
+        let d = [0, 1, 2].map(|j| p[j] - before(&pa[j], prev.p[j]));
+        let chord = norm4(d);
+        let s_now = at(|s| s.s);
+        let arc = (F4::new(s_now) - before(&s_now, prev.s)).abs();
+        let allowed = arc * c.arc_scale + c.chord_slack;
+
+        // Anything to record: the same comparisons as the one-at-a-time tests.
+        let suspect = hi[0].simd_gt(c.hi[0])
+            | hi[1].simd_gt(c.hi[1])
+            | hi[2].simd_gt(c.hi[2])
+            | lo.simd_lt(c.lo)
+            | kin.radius.simd_lt(c.radius)
+            | kin.elbow.simd_lt(c.elbow)
+            | jump
+            | chord.simd_gt(allowed);
+        if suspect.any() {
+            self.record_group(g, &kin, &prev);
+        }
+        run.prev = Edge::of(&g[3]);
+    }
+
+    /// The violations of a group of four samples after `prev`, one sample at a time
+    /// in order: exactly the records of [`Checker::observe_one`] on each (the slow
+    /// path of [`Checker::observe_group`]).
+    #[cold]
+    #[inline(never)]
+    fn record_group(&mut self, g: &[Sample; 4], kin: &KinLanes, prev: &Edge) {
+        let (err, radius, elbow) = (
+            kin.err.to_array(),
+            kin.radius.to_array(),
+            kin.elbow.to_array(),
+        );
+        let mut last = *prev;
+        for (l, sample) in g.iter().enumerate() {
+            let k = Kin {
+                err: err[l],
+                radius: radius[l],
+                elbow: elbow[l],
+            };
+            self.record_state(sample, &k);
+            let edge = Edge::of(sample);
+            self.check_step(&last, &edge, &Place::of(sample));
+            last = edge;
         }
     }
 
@@ -486,7 +625,14 @@ impl Checker {
             r.singularity.elbow = sing.elbow;
             r.singularity.elbow_at = Place::of(sample);
         }
+        self.record_state(sample, kin);
+    }
 
+    /// The violations of one state on its own: joint limits and singularity nearness
+    /// (the part of [`Checker::observe_state`] that records).
+    #[inline]
+    fn record_state(&mut self, sample: &Sample, sing: &Kin) {
+        let js = &sample.joints;
         // Plain comparisons against ±∞ where no limit is set; the records are cold.
         for i in 0..3 {
             let q = js.q[i];
@@ -782,6 +928,234 @@ fn kin_from(pose: &Pose, p: [f64; 3]) -> Kin {
         err: (dx * dx + dy * dy + dz * dz).sqrt(),
         radius: pose.r.abs(),
         elbow: pose.d.abs(),
+    }
+}
+
+/// `f` of each sample of a group, lane `l` of the result is `f(&g[l])`.
+#[inline(always)]
+fn lanes_of(g: &[Sample; 4], f: impl Fn(&Sample) -> f64) -> [f64; 4] {
+    [f(&g[0]), f(&g[1]), f(&g[2]), f(&g[3])]
+}
+
+/// [`Kin`] of four samples in lanes.
+#[derive(Clone, Copy, Debug)]
+struct KinLanes {
+    /// |FK(q) − p| per lane, m.
+    err: F4,
+    /// |r| per lane, m.
+    radius: F4,
+    /// |sin(θ2 − θ1)| per lane, dimensionless.
+    elbow: F4,
+}
+
+/// [`Kin`] of four samples from their joint angles `q[j][lane]` (rad) and tool
+/// positions `p[j][lane]` (m): the arithmetic of `pose_lanes` and [`kin_from`] in
+/// their order, on whole lane vectors (IEEE lane by lane, so each lane has the bits
+/// of [`kin_one`] for its sample; tested).
+#[inline(always)]
+fn kin_lanes(arm: &Arm, q: &[[f64; 4]; 3], p: &[[f64; 4]; 3]) -> KinLanes {
+    let t1 = sin_cos_lanes(q[0]);
+    let t2 = sin_cos_lanes(q[1]);
+    let t3 = sin_cos_lanes(q[2]);
+    let (s1, c1) = (F4::new(t1.sin), F4::new(t1.cos));
+    let (s2, c2) = (F4::new(t2.sin), F4::new(t2.cos));
+    let (s3, c3) = (F4::new(t3.sin), F4::new(t3.cos));
+    let k = F4::splat;
+    let (l1, l2, b, tool) = (k(arm.l1), k(arm.l2), arm.base, arm.tool);
+    let r = l1 * c1 + l2 * c2 + k(tool.d_r);
+    let x = k(b.x) + r * s3;
+    let y = k(b.y) + r * c3;
+    let z = k(b.z) + l1 * s1 + l2 * s2 + k(tool.d_z);
+    let d = s2 * c1 - c2 * s1;
+    let dx = x - F4::new(p[0]);
+    let dy = y - F4::new(p[1]);
+    let dz = z - F4::new(p[2]);
+    KinLanes {
+        err: (dx * dx + dy * dy + dz * dz).sqrt(),
+        radius: r.abs(),
+        elbow: d.abs(),
+    }
+}
+
+/// |v| lane by lane, in the order of `Vec3::norm` (((x² + y²) + z²), then √).
+#[inline(always)]
+fn norm4(v: [F4; 3]) -> F4 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// [`raise`] lane by lane: `v > acc ? v : acc` (keeps `acc` for a NaN `v` and for an
+/// equal one, ±0 included). On x86 that is exactly `MAXPD v, acc` (`wide`'s
+/// `fast_max` there), one instruction where the compare and blend take five;
+/// elsewhere the compare and blend (tested either way).
+#[inline(always)]
+fn raise4(acc: F4, v: F4) -> F4 {
+    #[cfg(all(
+        any(target_arch = "x86", target_arch = "x86_64"),
+        target_feature = "sse2"
+    ))]
+    {
+        v.fast_max(acc)
+    }
+    #[cfg(not(all(
+        any(target_arch = "x86", target_arch = "x86_64"),
+        target_feature = "sse2"
+    )))]
+    {
+        <F4 as crate::kinematics::lanes::Real>::select(v.simd_gt(acc), v, acc)
+    }
+}
+
+/// [`lower`] lane by lane: `v < acc ? v : acc` (`MINPD v, acc` on x86, see
+/// [`raise4`]).
+#[inline(always)]
+fn lower4(acc: F4, v: F4) -> F4 {
+    #[cfg(all(
+        any(target_arch = "x86", target_arch = "x86_64"),
+        target_feature = "sse2"
+    ))]
+    {
+        v.fast_min(acc)
+    }
+    #[cfg(not(all(
+        any(target_arch = "x86", target_arch = "x86_64"),
+        target_feature = "sse2"
+    )))]
+    {
+        <F4 as crate::kinematics::lanes::Real>::select(v.simd_lt(acc), v, acc)
+    }
+}
+
+/// The first lane of the smallest of `v` below `best` (NaN never is), as
+/// `for l in 0..4 { if v[l] < best { best = v[l] } }` would leave it.
+#[inline(always)]
+fn first_below(v: &[f64; 4], mut best: f64) -> Option<usize> {
+    let mut at = None;
+    for (l, &x) in v.iter().enumerate() {
+        if x < best {
+            best = x;
+            at = Some(l);
+        }
+    }
+    at
+}
+
+/// All bits set (a lane kept by `&`).
+const KEEP: f64 = f64::from_bits(u64::MAX);
+/// All bits but the sign (`&` gives |x|).
+const ABS: f64 = f64::from_bits(!(1 << 63));
+/// `&` with it keeps the three angles of [`joint_lanes`]'s first vector and takes
+/// |θ̇1| of its last lane.
+const ANGLES_THEN_ABS: F4 = F4::new([KEEP, KEEP, KEEP, ABS]);
+
+/// The twelve joint values of a sample as three lane vectors:
+/// [θ1, θ2, θ3, θ̇1], [θ̇2, θ̇3, θ̈1, θ̈2], [θ̈3, θ⃛1, θ⃛2, θ⃛3].
+#[inline(always)]
+fn joint_lanes(s: &Sample) -> [F4; 3] {
+    let j = &s.joints;
+    [
+        F4::new([j.q.x, j.q.y, j.q.z, j.qd.x]),
+        F4::new([j.qd.y, j.qd.z, j.qdd.x, j.qdd.y]),
+        F4::new([j.qdd.z, j.qddd.x, j.qddd.y, j.qddd.z]),
+    ]
+}
+
+/// The running figures of [`Checker::observe_chunk`] over its groups, in lanes.
+struct Run {
+    /// Running maxima in the layout of [`joint_lanes`] (after `&` with
+    /// [`ANGLES_THEN_ABS`] and |·|): [θ1, θ2, θ3 max, |θ̇1|], [|θ̇2|, |θ̇3|, |θ̈1|,
+    /// |θ̈2|], [|θ̈3|, |θ⃛1|, |θ⃛2|, |θ⃛3|].
+    hi: [F4; 3],
+    /// Running minima of θ1, θ2, θ3 (lanes 0–2; lane 3 unused).
+    lo: F4,
+    /// Running max |ṗ| (m/s), |p̈| (m/s²), ||ṗ| − |ṡ|| (m/s) and |FK(q) − p| (m), per
+    /// lane (each lane over its own samples: folded together at the end).
+    speed: F4,
+    acceleration: F4,
+    speed_error: F4,
+    position_error: F4,
+    /// The latest sample's edge.
+    prev: Edge,
+}
+
+impl Run {
+    /// The running figures of `r`, after the sample of `prev`.
+    fn start(r: &Report, prev: Edge) -> Run {
+        let (w, a, j, t) = (r.peak_omega, r.peak_alpha, r.peak_jerk, r.theta_range);
+        Run {
+            hi: [
+                F4::new([t[0][1], t[1][1], t[2][1], w[0]]),
+                F4::new([w[1], w[2], a[0], a[1]]),
+                F4::new([a[2], j[0], j[1], j[2]]),
+            ],
+            lo: F4::new([t[0][0], t[1][0], t[2][0], f64::INFINITY]),
+            speed: F4::splat(r.peak_speed),
+            acceleration: F4::splat(r.peak_acceleration),
+            speed_error: F4::splat(r.max_speed_error),
+            position_error: F4::splat(r.max_position_error),
+            prev,
+        }
+    }
+
+    /// Writes the running figures back into `r`, after `groups` groups of four
+    /// ending with `last`. The tool's maxima are of non-negative values (norms and
+    /// magnitudes: never −0), whose maximum is one value whatever the order; the
+    /// lanes are folded in lane order, as the pass would.
+    fn finish(&self, r: &mut Report, last: &Sample, groups: usize) {
+        let [h0, h1, h2] = self.hi.map(F4::to_array);
+        let lo = self.lo.to_array();
+        r.theta_range = [[lo[0], h0[0]], [lo[1], h0[1]], [lo[2], h0[2]]];
+        r.peak_omega = [h0[3], h1[0], h1[1]];
+        r.peak_alpha = [h1[2], h1[3], h2[0]];
+        r.peak_jerk = [h2[1], h2[2], h2[3]];
+        for (acc, lanes) in [
+            (&mut r.peak_speed, self.speed),
+            (&mut r.peak_acceleration, self.acceleration),
+            (&mut r.max_speed_error, self.speed_error),
+            (&mut r.max_position_error, self.position_error),
+        ] {
+            for v in lanes.to_array() {
+                raise(acc, v);
+            }
+        }
+        r.samples += 4 * groups as u64;
+        r.last_t = last.t;
+    }
+}
+
+/// The per-checker constants of [`Checker::observe_group`]'s tests, in lanes.
+struct LaneConsts {
+    /// The largest allowed values in the layout of [`Run::hi`]: upper angle bounds
+    /// (rad) and rate limits (rad/s, rad/s², rad/s³), +∞ where none.
+    hi: [F4; 3],
+    /// The lower angle bounds (rad) in lanes 0–2, −∞ where none (and in lane 3).
+    lo: F4,
+    /// The singularity thresholds, m and dimensionless.
+    radius: F4,
+    elbow: F4,
+    /// π, the largest step of a joint angle between samples, rad.
+    pi: F4,
+    /// The chord allowed for an arc a is `a · arc_scale + chord_slack` (m).
+    arc_scale: F4,
+    chord_slack: F4,
+}
+
+impl LaneConsts {
+    fn of(c: &Checker) -> LaneConsts {
+        let b = &c.bounds;
+        let [v, a, j] = b.max;
+        LaneConsts {
+            hi: [
+                F4::new([b.hi[0], b.hi[1], b.hi[2], v[0]]),
+                F4::new([v[1], v[2], a[0], a[1]]),
+                F4::new([a[2], j[0], j[1], j[2]]),
+            ],
+            lo: F4::new([b.lo[0], b.lo[1], b.lo[2], f64::NEG_INFINITY]),
+            radius: F4::splat(c.thresholds.radius),
+            elbow: F4::splat(c.thresholds.elbow),
+            pi: F4::splat(std::f64::consts::PI),
+            arc_scale: F4::splat(1.0 + 1e-6),
+            chord_slack: F4::splat(1e-9 * (c.arm.l1 + c.arm.l2)),
+        }
     }
 }
 
@@ -1089,7 +1463,7 @@ mod tests {
             .collect()
     }
 
-    /// `observe_chunk` over chunks of 1, 3, 4, 5 and 4096 samples (so groups of four
+    /// `observe_chunk` over chunks of 1 to 5, 7, 8, 9 and 4096 samples (so groups of four
     /// with every remainder, and chunk boundaries inside and between groups) gives the
     /// report of `observe` sample by sample, bit for bit, with the violations in the
     /// same order. The figures themselves are checked against the library's FK and
@@ -1104,7 +1478,7 @@ mod tests {
                 one.observe(s, s.sd);
             }
             let want = report_bits(one.report());
-            for len in [1, 3, 4, 5, 4096] {
+            for len in [1, 2, 3, 4, 5, 7, 8, 9, 4096] {
                 let mut c = Checker::new(&arm, th);
                 for chunk in samples.chunks(len) {
                     c.observe_chunk(chunk);
@@ -1149,6 +1523,367 @@ mod tests {
         }
     }
 
+    /// A deterministic stream of pseudo-random indices (64-bit LCG, high bits).
+    struct Pick(u64);
+
+    impl Pick {
+        fn next(&mut self) -> usize {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 33) as usize
+        }
+        fn of(&mut self, set: &[f64]) -> f64 {
+            set[self.next() % set.len()]
+        }
+    }
+
+    /// Samples made to tell a lane implementation from the one-at-a-time pass: every
+    /// value drawn from a few, so that equal peaks, equal excesses and equal minima
+    /// fall in different lanes of a group; ±0 among the angles and rates (with
+    /// `angles` all ≥ 0 or all ≤ 0 the range ends on a zero of either sign); values
+    /// exactly at a limit (not broken) and ± the same amount beyond it (equal
+    /// excess, different worst value); repeats of an earlier sample with a later
+    /// time (ties in every figure, and a chord with no arc); a NaN or a huge angle
+    /// now and then. Rates are for [`limited_arm`].
+    fn tricky_samples(arm: &Arm, n: usize, seed: u64, angles: &[f64]) -> Vec<Sample> {
+        const NAN: f64 = f64::NAN;
+        let rates = [
+            0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 4.0, -4.0, 27.0, -27.0, 30.0,
+            -30.0,
+        ];
+        let tool = [0.0, -0.0, 0.1, -0.1, 0.2, 0.2];
+        let mut pick = Pick(seed);
+        let mut out: Vec<Sample> = Vec::with_capacity(n);
+        let mut s = 0.0;
+        for k in 0..n {
+            let t = k as f64 * 1e-3;
+            if k >= 2 && pick.next().is_multiple_of(3) {
+                let mut again = out[k - 1 - pick.next() % 2];
+                again.t = t;
+                out.push(again);
+                continue;
+            }
+            let rare = |pick: &mut Pick, v: f64, odd: f64| {
+                if pick.next().is_multiple_of(61) {
+                    odd
+                } else {
+                    v
+                }
+            };
+            let mut q = Vec3::zeros();
+            for j in 0..3 {
+                let a = pick.of(angles);
+                let odd = if pick.next().is_multiple_of(2) {
+                    NAN
+                } else {
+                    1e7
+                };
+                q[j] = rare(&mut pick, a, odd);
+            }
+            let mut sample = Sample {
+                t,
+                s,
+                sd: pick.of(&tool),
+                u: t,
+                ..Sample::default()
+            };
+            for j in 0..3 {
+                let w = pick.of(&rates);
+                sample.joints.qd[j] = rare(&mut pick, w, NAN);
+                sample.joints.qdd[j] = pick.of(&rates);
+                sample.joints.qddd[j] = pick.of(&rates);
+                let v = pick.of(&tool);
+                sample.cart.v[j] = rare(&mut pick, v, NAN);
+                sample.cart.a[j] = pick.of(&tool);
+            }
+            sample.joints.q = q;
+            let miss = Vec3::new(pick.of(&[0.0, 0.0, 1e-9, -1e-9, 1e-3]), 0.0, 0.0);
+            sample.cart.p = arm.forward(&q) + miss;
+            s += pick.of(&[0.0, 0.0, 1e-3, 0.5, 2.0]);
+            out.push(sample);
+        }
+        out
+    }
+
+    /// Asserts that `observe_chunk` over `samples` cut into chunks of every length
+    /// of `lens` (and into chunks of cycling uneven lengths) gives the report of
+    /// `observe` sample by sample, bit for bit; returns that report.
+    fn assert_chunked_is_one_at_a_time(
+        arm: &Arm,
+        th: SingularityThresholds,
+        samples: &[Sample],
+        lens: &[usize],
+        what: &str,
+    ) -> Report {
+        let mut one = Checker::new(arm, th);
+        for s in samples {
+            one.observe(s, s.sd);
+        }
+        let want = report_bits(one.report());
+        let mut cuts: Vec<Vec<usize>> = lens.iter().map(|&len| vec![len]).collect();
+        cuts.push(vec![1, 4, 3, 7, 2, 8, 5, 4, 6, 9, 11]);
+        for cut in &cuts {
+            let mut c = Checker::new(arm, th);
+            let (mut at, mut k) = (0, 0);
+            while at < samples.len() {
+                let end = (at + cut[k % cut.len()]).min(samples.len());
+                c.observe_chunk(&samples[at..end]);
+                (at, k) = (end, k + 1);
+            }
+            let got = report_bits(c.report());
+            assert_eq!(got.len(), want.len(), "{what}, chunks of {cut:?}");
+            for (g, w) in got.iter().zip(&want) {
+                assert_eq!(g, w, "{what}, chunks of {cut:?}");
+            }
+        }
+        one.finish()
+    }
+
+    /// The lanes of `observe_chunk` against the one-at-a-time pass on samples made to
+    /// differ (see [`tricky_samples`]): ties of peaks, minima and worst values
+    /// across lanes keep the earliest; ±0 at the ends of the angle ranges keep the
+    /// first zero's sign; violations are recorded in the order first broken, with
+    /// the same first and worst places, whatever lane of a group they fall in. The
+    /// samples are checked to contain what the test is about.
+    #[test]
+    fn lanes_keep_ties_signs_and_record_order_of_one_at_a_time() {
+        let mut arm = limited_arm();
+        arm.base = Vec3::new(0.01, -0.02, 0.03);
+        let th = SingularityThresholds {
+            radius: 0.3,
+            elbow: 0.5,
+        };
+        let mixed = [0.0, -0.0, 0.3, -0.4, 0.3, 1.0, 1.2, -1.5, 3.0, -3.0, 0.5];
+        let up = [0.0, -0.0, 0.25, 0.25, 0.7];
+        let down = [0.0, -0.0, -0.25, -0.6];
+        let lens = [1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 64, 4096];
+        let mut kinds = std::collections::HashSet::new();
+        let (mut first_lanes, mut worst_lanes) = ([0; 4], [0; 4]);
+        let mut zero_signs = std::collections::HashSet::new();
+        let (mut worst_ties, mut min_ties) = (0, 0);
+        for seed in 0..24u64 {
+            let angles: &[f64] = [&mixed[..], &up[..], &down[..]][seed as usize % 3];
+            let samples = tricky_samples(&arm, 600, seed, angles);
+            let what = format!("seed {seed}");
+            let r = assert_chunked_is_one_at_a_time(&arm, th, &samples, &lens, &what);
+            for v in &r.violations {
+                kinds.insert(v.kind);
+                // Lane of the sample within its group, for chunks of 4 after the first
+                // sample (taken alone).
+                let lane = |t: f64| ((t * 1e3).round() as usize + 3) % 4;
+                first_lanes[lane(v.first.t)] += 1;
+                worst_lanes[lane(v.worst.t)] += 1;
+            }
+            // The worst θ̇1 (beyond its limit) reached with both signs: a tie of
+            // excess whose worst value tells which sample was kept.
+            let signs: std::collections::HashSet<bool> = samples
+                .iter()
+                .filter(|s| s.joints.qd.x.abs() == r.peak_omega[0])
+                .map(|s| s.joints.qd.x.is_sign_negative())
+                .collect();
+            worst_ties += usize::from(signs.len() == 2);
+            // The nearest approach reached by several samples (a tie of minima).
+            let nearest = samples
+                .iter()
+                .filter(|s| kin_one(&arm, s).radius == r.singularity.radius)
+                .count();
+            min_ties += usize::from(nearest >= 2);
+            for range in r.theta_range {
+                for end in range {
+                    if end == 0.0 {
+                        zero_signs.insert(end.is_sign_negative());
+                    }
+                }
+            }
+        }
+        for kind in [
+            ViolationKind::Position,
+            ViolationKind::Velocity,
+            ViolationKind::Acceleration,
+            ViolationKind::Jerk,
+            ViolationKind::NearYawAxis,
+            ViolationKind::NearStretchedOrFolded,
+            ViolationKind::Jump,
+            ViolationKind::ChordExceedsArc,
+        ] {
+            assert!(kinds.contains(&kind), "no {kind:?} among {kinds:?}");
+        }
+        assert!(first_lanes.iter().all(|&n| n > 0), "{first_lanes:?}");
+        assert!(worst_lanes.iter().all(|&n| n > 0), "{worst_lanes:?}");
+        assert_eq!(zero_signs.len(), 2, "both +0 and -0 should end some range");
+        assert!(worst_ties > 0 && min_ties > 0, "{worst_ties} {min_ties}");
+    }
+
+    /// Each kind of violation alone, in each lane of a group (and in the first
+    /// sample, taken alone): a quiet motion within every limit with one sample
+    /// changed to break one limit. The lane tests must send that group to the
+    /// records by themselves (no other violation nearby to do it), and the report
+    /// is the one-at-a-time report, bit for bit, naming that sample first.
+    #[test]
+    fn a_lone_violation_is_recorded_in_every_lane() {
+        let arm = limited_arm();
+        let th = SingularityThresholds::default();
+        let quiet = |k: usize| {
+            let q = Vec3::new(0.3, -0.4, 0.2 + 1e-3 * k as f64);
+            let mut s = sample_at(&arm, k as f64, q, Vec3::zeros());
+            s.s = k as f64;
+            s
+        };
+        // θ2 with the tool on the yaw axis for θ1 = 1.2: L1 cos θ1 + L2 cos θ2 = 0.
+        let on_axis = (-arm.l1 * 1.2f64.cos() / arm.l2).acos();
+        type Change = fn(&mut Sample, f64);
+        let changes: [(ViolationKind, Change); 10] = [
+            (ViolationKind::Position, |s, _| s.joints.q.z = -1.2),
+            (ViolationKind::Position, |s, _| s.joints.q.z = 1.3),
+            (ViolationKind::Velocity, |s, _| s.joints.qd.x = -1.5),
+            (ViolationKind::Acceleration, |s, _| s.joints.qdd.x = 5.0),
+            (ViolationKind::Jerk, |s, _| s.joints.qddd.y = 30.0),
+            (ViolationKind::NearYawAxis, |s, on_axis| {
+                s.joints.q.x = 1.2;
+                s.joints.q.y = on_axis;
+            }),
+            (ViolationKind::NearStretchedOrFolded, |s, _| {
+                s.joints.q.y = 0.3 + 1e-3
+            }),
+            (ViolationKind::Jump, |s, _| s.joints.q.x += 3.5),
+            (ViolationKind::ChordExceedsArc, |s, _| s.s -= 1.0),
+            (ViolationKind::Velocity, |s, _| s.joints.qd.z = f64::NAN),
+        ];
+        for (kind, change) in changes {
+            for k in 0..10 {
+                let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
+                change(&mut samples[k], on_axis);
+                let p = samples[k].joints.q;
+                samples[k].cart.p = arm.forward(&p);
+                let what = format!("{kind:?} at sample {k}");
+                let r =
+                    assert_chunked_is_one_at_a_time(&arm, th, &samples, &[1, 3, 4, 5, 24], &what);
+                if samples[k].joints.qd.z.is_nan() {
+                    assert!(r.violations.is_empty(), "{what}: {:?}", r.violations);
+                    continue;
+                }
+                // The steps are between samples: the first sample has none before
+                // it (a jump there shows as the jump back; a short arc is no chord).
+                let want = match (kind, k) {
+                    (ViolationKind::Jump, 0) => Some((kind, 1.0, 1)),
+                    (ViolationKind::Jump, _) => Some((kind, k as f64, 2)),
+                    (ViolationKind::ChordExceedsArc, 0) => None,
+                    _ => Some((kind, k as f64, 1)),
+                };
+                let got = r.violations.first().map(|v| (v.kind, v.first.t, v.samples));
+                assert_eq!(got, want, "{what}");
+                assert!(r.violations.len() <= 1, "{what}: {:?}", r.violations);
+            }
+        }
+    }
+
+    /// The records of one group, by hand: in sample order, and within a sample in
+    /// the order of the one-at-a-time checks (per joint: position, then velocity,
+    /// acceleration, jerk; then the singularities; then the steps). Lane 1 breaks
+    /// θ3's range, lane 2 θ̇1's limit and θ3's range again (worse), lane 3 θ̇1's
+    /// limit by as much with the other sign, and jumps θ1 by more than π.
+    #[test]
+    fn records_within_a_group_keep_the_sample_order() {
+        let arm = limited_arm();
+        let th = SingularityThresholds::default();
+        let q = Vec3::new(0.3, -0.4, 0.2);
+        let mut samples: Vec<Sample> = (0..9)
+            .map(|k| sample_at(&arm, k as f64, q, Vec3::zeros()))
+            .collect();
+        for (k, s) in samples.iter_mut().enumerate() {
+            s.s = k as f64;
+        }
+        let at = |k: usize, q: Vec3, w: f64| {
+            let mut s = sample_at(&arm, k as f64, q, Vec3::new(w, 0.0, 0.0));
+            s.s = k as f64;
+            s
+        };
+        // Samples 1..5 are one group after the first sample, taken alone.
+        samples[2] = at(2, Vec3::new(0.3, -0.4, 1.2), 0.0);
+        samples[3] = at(3, Vec3::new(0.3, -0.4, 1.5), 1.5);
+        samples[4] = at(4, Vec3::new(0.3 + 3.5, -0.4, 0.2), -1.5);
+        samples[5] = at(5, Vec3::new(0.3 + 3.5, -0.4, 0.2), 0.0);
+        let want = [
+            (ViolationKind::Position, Some(3), 2.0, 3.0, 1.5),
+            (ViolationKind::Velocity, Some(1), 3.0, 3.0, 1.5),
+            (ViolationKind::Jump, Some(1), 4.0, 4.0, 3.5),
+        ];
+        for len in [1, 4, 9] {
+            let mut c = Checker::new(&arm, th);
+            for chunk in samples.chunks(len) {
+                c.observe_chunk(chunk);
+            }
+            let v = &c.report().violations;
+            let got: Vec<_> = v
+                .iter()
+                .map(|v| (v.kind, v.joint, v.first.t, v.worst.t, v.worst_value))
+                .collect();
+            assert_eq!(got.len(), 3, "chunks of {len}: {got:?}");
+            for (g, w) in got.iter().zip(&want) {
+                assert_eq!(
+                    (g.0, g.1, g.2, g.3),
+                    (w.0, w.1, w.2, w.3),
+                    "chunks of {len}"
+                );
+                assert!((g.4 - w.4).abs() < 1e-12, "chunks of {len}: {g:?}");
+            }
+            assert_eq!(v[1].samples, 2);
+            assert_eq!(v[1].worst_value, 1.5, "the earlier of two equal excesses");
+        }
+    }
+
+    /// `raise4` and `lower4` are `raise` and `lower` in every lane, on the values
+    /// where a max or min instruction could differ: NaN on either side, ties of ±0
+    /// and ±∞.
+    #[test]
+    fn lane_raise_and_lower_are_the_scalar_rules() {
+        let vals = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+        ];
+        for i in 0..vals.len() {
+            let lanes: [f64; 4] = std::array::from_fn(|l| vals[(i + l) % vals.len()]);
+            for &v in &vals {
+                let vs: [f64; 4] = std::array::from_fn(|l| {
+                    if l % 2 == 0 {
+                        v
+                    } else {
+                        vals[(i + 3 * l) % vals.len()]
+                    }
+                });
+                let up = raise4(F4::new(lanes), F4::new(vs)).to_array();
+                let down = lower4(F4::new(lanes), F4::new(vs)).to_array();
+                for l in 0..4 {
+                    let (mut hi, mut lo) = (lanes[l], lanes[l]);
+                    raise(&mut hi, vs[l]);
+                    lower(&mut lo, vs[l]);
+                    assert_eq!(
+                        up[l].to_bits(),
+                        hi.to_bits(),
+                        "raise {} by {}",
+                        lanes[l],
+                        vs[l]
+                    );
+                    assert_eq!(
+                        down[l].to_bits(),
+                        lo.to_bits(),
+                        "lower {} by {}",
+                        lanes[l],
+                        vs[l]
+                    );
+                }
+            }
+        }
+    }
+
     /// A sample's figures do not depend on its neighbours in a group: the same
     /// sample alone (the one-lane arithmetic of `observe`), padded alone in a group
     /// of four, or after 0 to 3 other samples in a group, gives the same FK error and
@@ -1188,6 +1923,53 @@ mod tests {
                 let bits = |k: Kin| [k.err, k.radius, k.elbow].map(f64::to_bits);
                 assert_eq!(bits(kin), bits(solo));
                 assert_eq!(bits(padded), bits(solo));
+                // The whole-vector kernel of `observe_group`, with `s` in each lane.
+                let mut four = [all[0], all[1], all[2], all[3]];
+                four[before] = *s;
+                let at = |f: fn(&Sample) -> f64| lanes_of(&four, f);
+                let q = [
+                    at(|s| s.joints.q.x),
+                    at(|s| s.joints.q.y),
+                    at(|s| s.joints.q.z),
+                ];
+                let p = [at(|s| s.cart.p.x), at(|s| s.cart.p.y), at(|s| s.cart.p.z)];
+                let k = kin_lanes(&arm, &q, &p);
+                let lane = |v: F4| v.to_array()[before];
+                let lanes = Kin {
+                    err: lane(k.err),
+                    radius: lane(k.radius),
+                    elbow: lane(k.elbow),
+                };
+                assert_eq!(bits(lanes), bits(solo));
+            }
+        }
+    }
+
+    /// `norm4` is `Vec3::norm` in every lane, to the bit (the speed, the
+    /// acceleration and the chord of `observe_group` depend on it).
+    #[test]
+    fn lane_norm_is_vec3_norm() {
+        let mut pick = Pick(7);
+        let parts = [
+            0.1,
+            -0.2,
+            0.3,
+            1e-3,
+            7.0,
+            -0.0,
+            1.0 / 3.0,
+            2.0f64.sqrt(),
+            1e150,
+            1e-160,
+        ];
+        for _ in 0..2000 {
+            let v: [[f64; 4]; 3] = std::array::from_fn(|_| {
+                std::array::from_fn(|_| pick.of(&parts) * pick.of(&[1.0, 1.1, 0.7, -3.3]))
+            });
+            let n = norm4(v.map(F4::new)).to_array();
+            for l in 0..4 {
+                let want = Vec3::new(v[0][l], v[1][l], v[2][l]).norm();
+                assert_eq!(n[l].to_bits(), want.to_bits(), "{v:?} lane {l}");
             }
         }
     }
