@@ -85,6 +85,67 @@ fn position_and_tangent_shortcuts_equal_eval_on_every_example() {
     }
 }
 
+/// Lines, arcs and helices invert s = g·(u − u0) in closed form; the same curve
+/// behind a wrapper that does not claim a constant speed goes through the table and
+/// its Hermite/Newton inversion (a second algorithm). Both agree, and the closed
+/// form's speed derivatives are exactly zero.
+#[test]
+fn constant_speed_paths_invert_in_closed_form_as_the_table_does() {
+    let mut seen = Vec::new();
+    for (name, spec) in example_paths() {
+        let fast = Path::new(spec.build_curve().unwrap(), 1e-10).unwrap();
+        let Some(g) = fast.constant_speed() else {
+            continue;
+        };
+        seen.push(name.clone());
+        let general = Path::new(
+            Box::new(Counting {
+                inner: spec.build_curve().unwrap(),
+                n: Arc::new(AtomicUsize::new(0)),
+            }),
+            1e-10,
+        )
+        .unwrap();
+        assert_eq!(general.constant_speed(), None, "{name}");
+        let (u0, u1) = fast.domain();
+        let l = fast.length();
+        assert!(
+            (l - g * (u1 - u0)).abs() <= 1e-12 * l,
+            "{name}: L = {l}, g = {g}"
+        );
+        assert!((l - general.length()).abs() <= 1e-15 * l, "{name}");
+        let (mut cf, mut cg) = (fast.cursor(), general.cursor());
+        for i in 0..=4000 {
+            let s = l * f64::from(i) / 4000.0;
+            let a = fast.locate(s, &mut cf);
+            let b = general.locate(s, &mut cg);
+            assert!(
+                (a.u - b.u).abs() * g <= 2e-12 * l,
+                "{name}: s = {s}: {} vs {}",
+                a.u,
+                b.u
+            );
+            assert!((a.u - (u0 + s / g)).abs() <= 4.0 * f64::EPSILON * u1.abs().max(1.0));
+            assert_eq!(a.speed[1..], [0.0, 0.0], "{name}: s = {s}");
+            assert!(
+                (a.speed[0] - b.speed[0]).abs() <= 1e-12 * g,
+                "{name}: s = {s}"
+            );
+            assert!(
+                b.speed[1].abs() <= 1e-9 * g && b.speed[2].abs() <= 1e-9 * g,
+                "{name}"
+            );
+            assert_eq!(a.point, fast.eval(a.u), "{name}: s = {s}");
+            assert!((fast.s_at(a.u) - s).abs() <= 2e-12 * l, "{name}: s = {s}");
+        }
+        // Cold calls (u_at) take the closed form too.
+        assert_eq!(fast.u_at(0.25 * l), (u0 + 0.25 * l / g).min(u1), "{name}");
+    }
+    for kind in ["line", "arc", "helix"] {
+        assert!(seen.iter().any(|n| n.contains(kind)), "{kind} in {seen:?}");
+    }
+}
+
 #[test]
 fn sequential_locate_equals_cold_and_is_o1_on_every_example() {
     for (name, spec) in example_paths() {

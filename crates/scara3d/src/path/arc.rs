@@ -165,6 +165,11 @@ impl Curve for Arc {
         (self.e2 * c - self.e1 * s) * self.radius
     }
 
+    fn constant_speed(&self) -> Option<f64> {
+        // |C'| = r |e2 cos u − e1 sin u| = r (e1, e2 orthonormal).
+        Some(self.radius)
+    }
+
     fn kind(&self) -> &'static str {
         "arc"
     }

@@ -83,6 +83,10 @@ pub struct Path {
     /// Cumulative arc length at the nodes, s_0 = 0, s_N = L, m.
     s: Vec<f64>,
     error_bound: f64,
+    /// The curve's constant speed |C'| (m per unit of u) when it has one and the
+    /// table confirms it ([`Curve::constant_speed`]): [`Path::locate`] is then
+    /// u = u0 + s/|C'|.
+    uniform: Option<f64>,
 }
 
 /// Warm-start state for sequential [`Path::locate`] calls: the last interval, the
@@ -234,7 +238,15 @@ impl Path {
 
         // First pass: coarse estimate of the length.
         let c: &dyn Curve = curve.as_ref();
-        let mut speed = |v: f64| c.tangent(v).norm();
+        // The range of |C'| over every quadrature node, to check a claimed constant
+        // speed.
+        let (mut slowest, mut fastest) = (f64::INFINITY, 0.0f64);
+        let mut speed = |v: f64| {
+            let g = c.tangent(v).norm();
+            slowest = slowest.min(g);
+            fastest = fastest.max(g);
+            g
+        };
         // Each initial interval with its quadrature, which the second pass reuses.
         let mut initial: Vec<(f64, f64, Gk15)> =
             Vec::with_capacity(INITIAL_SPLIT * (cuts.len() - 1));
@@ -342,12 +354,23 @@ impl Path {
                 ),
             });
         }
+        // A claimed constant speed g is used only if every node's |C'| and the
+        // table's length agree with it to 1e-12 (relative).
+        let agrees = |x: f64, g: f64| (x - g).abs() <= 1e-12 * g;
+        let uniform = curve.constant_speed().filter(|&g| {
+            g.is_finite()
+                && g > 0.0
+                && agrees(slowest, g)
+                && agrees(fastest, g)
+                && agrees(length / (u1 - u0), g)
+        });
         Ok(Path {
             curve,
             tolerance,
             u: us,
             s: ss,
             error_bound: err,
+            uniform,
         })
     }
 
@@ -381,6 +404,14 @@ impl Path {
     #[must_use]
     pub fn error_bound(&self) -> f64 {
         self.error_bound
+    }
+
+    /// The curve's speed |C'| (m per unit of u) when it is constant and the table
+    /// confirmed it, so that [`Path::locate`] inverts s = |C'|·(u − u0) in closed
+    /// form; `None` otherwise ([`Curve::constant_speed`]).
+    #[must_use]
+    pub fn constant_speed(&self) -> Option<f64> {
+        self.uniform
     }
 
     /// Number of table intervals.
@@ -490,7 +521,9 @@ impl Path {
     /// `s` is clamped to [0, L] (NaN counts as 0). `cursor` is read as a warm start and
     /// updated; when s increases in steps of a few table intervals or less, a call
     /// costs O(1): usually one evaluation of C (the Hermite step of the type
-    /// documentation), else one or two Newton steps of 16 evaluations of C'. Result:
+    /// documentation), else one or two Newton steps of 16 evaluations of C'. On a
+    /// curve of constant speed g ([`Curve::constant_speed`]: a line, an arc, a helix)
+    /// it is u = u0 + s/g and one evaluation of C, with g' = g'' = 0. Result:
     /// |s(u) − s| ≤ 1e-12 · L (+ rounding). No allocation.
     #[inline]
     pub fn locate(&self, s: f64, cursor: &mut ArcCursor) -> Located {
@@ -500,6 +533,9 @@ impl Path {
         } else {
             s.clamp(0.0, length)
         };
+        if let Some(g) = self.uniform {
+            return self.locate_uniform(g, s, cursor);
+        }
         let k = self.interval_of_s(s, cursor.k);
         let (lo, hi) = (self.u[k], self.u[k + 1]);
         let (s_lo, s_hi) = (self.s[k], self.s[k + 1]);
@@ -532,6 +568,30 @@ impl Path {
             return done;
         }
         self.newton(k, s, u, tol, cursor)
+    }
+
+    /// [`Path::locate`] on a curve of constant speed `g` (m per unit of u), for `s`
+    /// in [0, L]: s = g·(u − u0) exactly, so u = u0 + s/g (two roundings), and
+    /// g' = g'' = 0. The cursor keeps its interval (the table is not used).
+    #[inline]
+    fn locate_uniform(&self, g: f64, s: f64, cursor: &mut ArcCursor) -> Located {
+        let (u0, u1) = (self.u[0], *self.u.last().unwrap_or(&self.u[0]));
+        let u = (u0 + s / g).min(u1);
+        let point = self.curve.eval(u);
+        *cursor = ArcCursor {
+            u,
+            s,
+            speed: g,
+            dspeed: 0.0,
+            ddspeed: 0.0,
+            drift: 0.0,
+            ..*cursor
+        };
+        Located {
+            u,
+            point,
+            speed: [g, 0.0, 0.0],
+        }
     }
 
     /// The end of [`Path::locate`] at parameter `u` of interval `k` with arc length
@@ -689,6 +749,78 @@ mod tests {
             "test-parabola"
         }
     }
+    /// A curve that claims a constant speed it does not have: the parabola, or a
+    /// helix whose frame is not orthonormal (its fields are public).
+    #[derive(Debug)]
+    struct Claims<C: Curve> {
+        inner: C,
+        speed: f64,
+    }
+    impl<C: Curve> Curve for Claims<C> {
+        fn domain(&self) -> (f64, f64) {
+            self.inner.domain()
+        }
+        fn eval(&self, u: f64) -> CurvePoint {
+            self.inner.eval(u)
+        }
+        fn kind(&self) -> &'static str {
+            "test-claims"
+        }
+        fn constant_speed(&self) -> Option<f64> {
+            Some(self.speed)
+        }
+    }
+
+    #[test]
+    fn a_false_constant_speed_claim_is_refused_and_the_table_inverts() {
+        // The parabola's speed ranges over [1, √5]; claims at both ends and between.
+        let (a, x1) = (1.0, 1.0);
+        for speed in [1.0, 5f64.sqrt(), 1.5, parabola_length(a, x1) / x1] {
+            let path = Path::new(
+                Box::new(Claims {
+                    inner: Parabola { a, x1 },
+                    speed,
+                }),
+                1e-10,
+            )
+            .unwrap();
+            assert_eq!(path.constant_speed(), None, "claimed {speed}");
+            let s = 0.3 * path.length();
+            let u = path.u_at(s);
+            let exact = parabola_length(a, u);
+            assert!(
+                (exact - s).abs() <= 1e-11,
+                "claimed {speed}: {exact} vs {s}"
+            );
+        }
+        // A helix with e1 and e2 not orthogonal: |C'| varies, so the claim (from the
+        // formula for an orthonormal frame) is refused too.
+        let mut helix =
+            crate::path::Helix::new(Vec3::new(0.3, 0.0, 0.1), 0.05, 0.02, 2.0, 0.0, Vec3::z())
+                .unwrap();
+        let good = Path::new(Box::new(helix), 1e-10).unwrap();
+        assert!(good.constant_speed().is_some());
+        helix.e2 = (helix.e2 + helix.e1 * 0.1).normalize();
+        let skewed = Path::new(Box::new(helix), 1e-10).unwrap();
+        assert_eq!(skewed.constant_speed(), None);
+        // A true claim is kept: a line from (0.3, 0.1, 0) to (0.1, 0.3, 0.2) has
+        // |C'| = 0.2·√3 and u = s / |C'|.
+        let from = Vec3::new(0.3, 0.1, 0.0);
+        let line = crate::path::Line::new(from, Vec3::new(0.1, 0.3, 0.2)).unwrap();
+        let g = 0.2 * 3f64.sqrt();
+        let path = Path::new(Box::new(line), 1e-10).unwrap();
+        let claimed = path.constant_speed().unwrap();
+        assert!(
+            (claimed - g).abs() <= 2.0 * f64::EPSILON * g,
+            "{claimed} vs {g}"
+        );
+        for i in 0..=10 {
+            let s = path.length() * f64::from(i) / 10.0;
+            let u = path.u_at(s);
+            assert!((u - s / g).abs() <= 4.0 * f64::EPSILON, "{u} vs {}", s / g);
+        }
+    }
+
     /// Closed form: ∫_0^X sqrt(1 + 4a²x²) dx = X sqrt(1+4a²X²)/2 + asinh(2aX)/(4a).
     fn parabola_length(a: f64, x: f64) -> f64 {
         0.5 * x * (1.0 + 4.0 * a * a * x * x).sqrt() + (2.0 * a * x).asinh() / (4.0 * a)

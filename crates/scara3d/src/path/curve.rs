@@ -65,6 +65,16 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
         self.eval(u).d1
     }
 
+    /// The speed |C'(u)| (m per unit of u) when it is the same at every u of the
+    /// domain, as on a line, an arc or a helix: the arc length is then exactly
+    /// s = |C'|·(u − u0), and [`super::Path::locate`] inverts it in closed form
+    /// instead of by the table. `None` (the default) for every other curve. The
+    /// claim is checked when the path is built (every quadrature node's |C'| must
+    /// agree to 10⁻¹²); a curve that fails the check is inverted by the table.
+    fn constant_speed(&self) -> Option<f64> {
+        None
+    }
+
     /// The smoothness class over the whole domain.
     fn continuity(&self) -> Continuity {
         Continuity::C2

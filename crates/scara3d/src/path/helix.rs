@@ -130,6 +130,12 @@ impl Curve for Helix {
         (self.e2 * c - self.e1 * s) * self.radius + self.e3 * (self.pitch / TAU)
     }
 
+    fn constant_speed(&self) -> Option<f64> {
+        // |C'| = |r (e2 cos − e1 sin) + (pitch/2π) e3| = √(r² + (pitch/2π)²) (e1, e2,
+        // e3 orthonormal).
+        Some(self.radius.hypot(self.pitch / TAU))
+    }
+
     fn kind(&self) -> &'static str {
         "helix"
     }

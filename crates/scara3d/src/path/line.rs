@@ -61,6 +61,10 @@ impl Curve for Line {
         self.to - self.from
     }
 
+    fn constant_speed(&self) -> Option<f64> {
+        Some((self.to - self.from).norm())
+    }
+
     fn kind(&self) -> &'static str {
         "line"
     }
