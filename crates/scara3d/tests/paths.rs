@@ -85,65 +85,123 @@ fn position_and_tangent_shortcuts_equal_eval_on_every_example() {
     }
 }
 
-/// Lines, arcs and helices invert s = g·(u − u0) in closed form; the same curve
-/// behind a wrapper that does not claim a constant speed goes through the table and
-/// its Hermite/Newton inversion (a second algorithm). Both agree, and the closed
+/// Where the curve's speed is constant (lines, arcs, helices, and the lines and
+/// arcs of a composite path) the inversion is in closed form, u = u_k + (s − s_k)/g;
+/// the same curve behind a wrapper that claims no constant speed goes through the
+/// table's Hermite/Newton inversion (a second algorithm). Both agree, and the closed
 /// form's speed derivatives are exactly zero.
 #[test]
 fn constant_speed_paths_invert_in_closed_form_as_the_table_does() {
-    let mut seen = Vec::new();
+    let mut uniform_share = Vec::new();
     for (name, spec) in example_paths() {
-        let fast = Path::new(spec.build_curve().unwrap(), 1e-10).unwrap();
-        let Some(g) = fast.constant_speed() else {
-            continue;
-        };
-        seen.push(name.clone());
-        let general = Path::new(
-            Box::new(Counting {
-                inner: spec.build_curve().unwrap(),
-                n: Arc::new(AtomicUsize::new(0)),
-            }),
-            1e-10,
-        )
-        .unwrap();
-        assert_eq!(general.constant_speed(), None, "{name}");
+        let share = closed_form_against_table(&name, &spec);
+        uniform_share.push((name, share));
+    }
+    // Every sample of the line, arc and helix examples, and the composite's (a line,
+    // an arc, a line), is in closed form; none of the spline's.
+    for (name, share) in &uniform_share {
+        let all = ["line", "arc", "helix", "composite"]
+            .iter()
+            .any(|k| name.contains(k))
+            && !name.contains("spline");
+        let none = ["spline", "bezier", "parametric", "spherical"]
+            .iter()
+            .any(|k| name.contains(k));
+        if all {
+            assert_eq!(*share, 1.0, "{name}");
+        } else if none {
+            assert_eq!(*share, 0.0, "{name}");
+        }
+    }
+    assert!(
+        uniform_share.iter().filter(|(_, x)| *x == 1.0).count() >= 4,
+        "{uniform_share:?}"
+    );
+    // A composite that alternates: a line, a Bézier (not of constant speed), an arc:
+    // the inversion hands over between the closed form and the table's steps.
+    let mixed: Job = toml::from_str(
+        r#"
+        [path]
+        type = "composite"
+        [[path.segments]]
+        type = "line"
+        from = [0.20, 0.20, 0.10]
+        to = [0.20, 0.30, 0.10]
+        [[path.segments]]
+        type = "bezier"
+        points = [[0.20, 0.30, 0.10], [0.20, 0.35, 0.10], [0.15, 0.40, 0.12], [0.10, 0.40, 0.12]]
+        [[path.segments]]
+        type = "arc"
+        center = [0.10, 0.35, 0.12]
+        normal = [0.0, 0.0, 1.0]
+        start = [0.10, 0.40, 0.12]
+        angle_deg = 60
+        "#,
+    )
+    .unwrap();
+    let share = closed_form_against_table("mixed composite", &mixed.path);
+    assert!(share > 0.3 && share < 0.9, "{share}");
+}
+
+/// Locates 4001 evenly spaced arc lengths on `spec`'s path twice, in closed form
+/// where it applies and by the table alone, and checks that they agree; returns the
+/// share of them in closed form.
+fn closed_form_against_table(name: &str, spec: &PathSpec) -> f64 {
+    let fast = Path::new(spec.build_curve().unwrap(), 1e-10).unwrap();
+    let general = Path::new(
+        Box::new(Counting {
+            inner: spec.build_curve().unwrap(),
+            n: Arc::new(AtomicUsize::new(0)),
+        }),
+        1e-10,
+    )
+    .unwrap();
+    assert_eq!(general.constant_speed(), None, "{name}");
+    assert_eq!(
+        general.constant_speed_at(0.5 * general.length()),
+        None,
+        "{name}"
+    );
+    let l = fast.length();
+    assert!((l - general.length()).abs() <= 1e-15 * l, "{name}");
+    if let Some(g) = fast.constant_speed() {
         let (u0, u1) = fast.domain();
-        let l = fast.length();
         assert!(
             (l - g * (u1 - u0)).abs() <= 1e-12 * l,
             "{name}: L = {l}, g = {g}"
         );
-        assert!((l - general.length()).abs() <= 1e-15 * l, "{name}");
-        let (mut cf, mut cg) = (fast.cursor(), general.cursor());
-        for i in 0..=4000 {
-            let s = l * f64::from(i) / 4000.0;
-            let a = fast.locate(s, &mut cf);
-            let b = general.locate(s, &mut cg);
+    }
+    let (mut cf, mut cg) = (fast.cursor(), general.cursor());
+    let mut uniform = 0;
+    let n = 4000;
+    for i in 0..=n {
+        let s = l * f64::from(i) / f64::from(n);
+        let a = fast.locate(s, &mut cf);
+        let b = general.locate(s, &mut cg);
+        let scale = b.speed[0];
+        assert!(
+            (a.u - b.u).abs() * scale <= 2e-12 * l,
+            "{name}: s = {s}: {} vs {}",
+            a.u,
+            b.u
+        );
+        assert!(
+            (a.speed[0] - b.speed[0]).abs() <= 1e-12 * scale,
+            "{name}: s = {s}"
+        );
+        assert_eq!(a.point, fast.eval(a.u), "{name}: s = {s}");
+        assert!((fast.s_at(a.u) - s).abs() <= 2e-12 * l, "{name}: s = {s}");
+        if let Some(g) = fast.constant_speed_at(s) {
+            uniform += 1;
+            assert_eq!(a.speed, [g, 0.0, 0.0], "{name}: s = {s}");
+            let tiny = 1e-9 * g;
             assert!(
-                (a.u - b.u).abs() * g <= 2e-12 * l,
-                "{name}: s = {s}: {} vs {}",
-                a.u,
-                b.u
-            );
-            assert!((a.u - (u0 + s / g)).abs() <= 4.0 * f64::EPSILON * u1.abs().max(1.0));
-            assert_eq!(a.speed[1..], [0.0, 0.0], "{name}: s = {s}");
-            assert!(
-                (a.speed[0] - b.speed[0]).abs() <= 1e-12 * g,
-                "{name}: s = {s}"
-            );
-            assert!(
-                b.speed[1].abs() <= 1e-9 * g && b.speed[2].abs() <= 1e-9 * g,
+                b.speed[1].abs() <= tiny && b.speed[2].abs() <= tiny,
                 "{name}"
             );
-            assert_eq!(a.point, fast.eval(a.u), "{name}: s = {s}");
-            assert!((fast.s_at(a.u) - s).abs() <= 2e-12 * l, "{name}: s = {s}");
         }
-        // Cold calls (u_at) take the closed form too.
-        assert_eq!(fast.u_at(0.25 * l), (u0 + 0.25 * l / g).min(u1), "{name}");
     }
-    for kind in ["line", "arc", "helix"] {
-        assert!(seen.iter().any(|n| n.contains(kind)), "{kind} in {seen:?}");
-    }
+    f64::from(uniform) / f64::from(n + 1)
 }
 
 #[test]

@@ -83,10 +83,11 @@ pub struct Path {
     /// Cumulative arc length at the nodes, s_0 = 0, s_N = L, m.
     s: Vec<f64>,
     error_bound: f64,
-    /// The curve's constant speed |C'| (m per unit of u) when it has one and the
-    /// table confirms it ([`Curve::constant_speed`]): [`Path::locate`] is then
-    /// u = u0 + s/|C'|.
-    uniform: Option<f64>,
+    /// Per table interval k: the curve's constant speed g there (m per unit of u)
+    /// when it claims one and the quadrature confirms it
+    /// ([`Curve::constant_speed_between`]), else 0. On such an interval
+    /// [`Path::locate`] is u = u_k + (s − s_k)/g.
+    uniform: Vec<f64>,
 }
 
 /// Warm-start state for sequential [`Path::locate`] calls: the last interval, the
@@ -238,15 +239,7 @@ impl Path {
 
         // First pass: coarse estimate of the length.
         let c: &dyn Curve = curve.as_ref();
-        // The range of |C'| over every quadrature node, to check a claimed constant
-        // speed.
-        let (mut slowest, mut fastest) = (f64::INFINITY, 0.0f64);
-        let mut speed = |v: f64| {
-            let g = c.tangent(v).norm();
-            slowest = slowest.min(g);
-            fastest = fastest.max(g);
-            g
-        };
+        let mut speed = |v: f64| c.tangent(v).norm();
         // Each initial interval with its quadrature, which the second pass reuses.
         let mut initial: Vec<(f64, f64, Gk15)> =
             Vec::with_capacity(INITIAL_SPLIT * (cuts.len() - 1));
@@ -291,6 +284,22 @@ impl Path {
         us.push(u0);
         let mut ss = Vec::with_capacity(room);
         ss.push(0.0);
+        // Per interval: its constant speed |C'| where the curve claims one and |C'| at
+        // nine points inside (an end may belong to the next piece of a composite) and
+        // the interval's mean speed agree with it to 1e-12 (relative), else 0.
+        let mut uniform = Vec::with_capacity(room);
+        let agrees = |x: f64, g: f64| (x - g).abs() <= 1e-12 * g;
+        let confirmed = |a: f64, b: f64, mean: f64, g: f64| {
+            g.is_finite()
+                && g > 0.0
+                && agrees(mean, g)
+                && (0..9).all(|i| {
+                    agrees(
+                        c.tangent(a + (b - a) * (f64::from(i) + 0.5) / 9.0).norm(),
+                        g,
+                    )
+                })
+        };
         let mut err = 0.0;
         // Intervals still to settle: ends, bisection depth, and the quadrature when
         // the first pass has it already (the same rule on the same interval).
@@ -321,6 +330,10 @@ impl Path {
                 us.push(b);
                 ss.push(last + r.value);
                 err += r.error;
+                let g = c
+                    .constant_speed_between(a, b)
+                    .filter(|&g| confirmed(a, b, r.value / (b - a), g));
+                uniform.push(g.unwrap_or(0.0));
             } else {
                 stack.push((m, b, depth + 1, None));
                 stack.push((a, m, depth + 1, None));
@@ -354,16 +367,6 @@ impl Path {
                 ),
             });
         }
-        // A claimed constant speed g is used only if every node's |C'| and the
-        // table's length agree with it to 1e-12 (relative).
-        let agrees = |x: f64, g: f64| (x - g).abs() <= 1e-12 * g;
-        let uniform = curve.constant_speed().filter(|&g| {
-            g.is_finite()
-                && g > 0.0
-                && agrees(slowest, g)
-                && agrees(fastest, g)
-                && agrees(length / (u1 - u0), g)
-        });
         Ok(Path {
             curve,
             tolerance,
@@ -406,12 +409,28 @@ impl Path {
         self.error_bound
     }
 
-    /// The curve's speed |C'| (m per unit of u) when it is constant and the table
-    /// confirmed it, so that [`Path::locate`] inverts s = |C'|·(u − u0) in closed
-    /// form; `None` otherwise ([`Curve::constant_speed`]).
+    /// The curve's speed |C'| (m per unit of u) when it is constant
+    /// ([`Curve::constant_speed`]) and every table interval confirmed it, so that
+    /// [`Path::locate`] inverts s = |C'|·(u − u0) in closed form; `None` otherwise.
     #[must_use]
     pub fn constant_speed(&self) -> Option<f64> {
-        self.uniform
+        let g = self.curve.constant_speed()?;
+        self.uniform.iter().all(|&x| x == g).then_some(g)
+    }
+
+    /// The constant speed |C'| (m per unit of u) of the table interval that holds
+    /// arc length `s` (m; clamped to [0, L]) when the curve has one there and the
+    /// quadrature confirmed it, e.g. on the lines and arcs of a composite path (where
+    /// [`Path::locate`] is then in closed form); `None` otherwise.
+    #[must_use]
+    pub fn constant_speed_at(&self, s: f64) -> Option<f64> {
+        let s = if s.is_nan() {
+            0.0
+        } else {
+            s.clamp(0.0, self.length())
+        };
+        let g = self.uniform[self.interval_of_s(s, 0)];
+        (g > 0.0).then_some(g)
     }
 
     /// Number of table intervals.
@@ -533,10 +552,11 @@ impl Path {
         } else {
             s.clamp(0.0, length)
         };
-        if let Some(g) = self.uniform {
-            return self.locate_uniform(g, s, cursor);
-        }
         let k = self.interval_of_s(s, cursor.k);
+        let g = self.uniform[k];
+        if g > 0.0 {
+            return self.locate_uniform(k, g, s, cursor);
+        }
         let (lo, hi) = (self.u[k], self.u[k + 1]);
         let (s_lo, s_hi) = (self.s[k], self.s[k + 1]);
         let tol = INVERSION_TOL * length + 8.0 * f64::EPSILON * s.abs().max(length);
@@ -570,22 +590,22 @@ impl Path {
         self.newton(k, s, u, tol, cursor)
     }
 
-    /// [`Path::locate`] on a curve of constant speed `g` (m per unit of u), for `s`
-    /// in [0, L]: s = g·(u − u0) exactly, so u = u0 + s/g (two roundings), and
-    /// g' = g'' = 0. The cursor keeps its interval (the table is not used).
+    /// [`Path::locate`] in table interval `k`, where the curve's speed is the
+    /// constant `g` (m per unit of u), for `s` in it: s = s_k + g·(u − u_k) exactly,
+    /// so u = u_k + (s − s_k)/g, and g' = g'' = 0.
     #[inline]
-    fn locate_uniform(&self, g: f64, s: f64, cursor: &mut ArcCursor) -> Located {
-        let (u0, u1) = (self.u[0], *self.u.last().unwrap_or(&self.u[0]));
-        let u = (u0 + s / g).min(u1);
+    fn locate_uniform(&self, k: usize, g: f64, s: f64, cursor: &mut ArcCursor) -> Located {
+        let (lo, hi) = (self.u[k], self.u[k + 1]);
+        let u = (lo + (s - self.s[k]) / g).clamp(lo, hi);
         let point = self.curve.eval(u);
         *cursor = ArcCursor {
+            k,
             u,
             s,
             speed: g,
             dspeed: 0.0,
             ddspeed: 0.0,
             drift: 0.0,
-            ..*cursor
         };
         Located {
             u,

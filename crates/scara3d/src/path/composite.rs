@@ -203,6 +203,17 @@ impl Curve for Composite {
         self.segments[j].tangent(v)
     }
 
+    fn constant_speed_between(&self, a: f64, b: f64) -> Option<f64> {
+        // The segment of the interval's middle, if the interval lies in it.
+        let (j, _) = self.local(0.5 * (a + b));
+        let (start, end) = (self.offsets[j], self.offsets[j + 1]);
+        if !(a >= start && b <= end) {
+            return None;
+        }
+        let v0 = self.segments[j].domain().0;
+        self.segments[j].constant_speed_between(v0 + (a - start), v0 + (b - start))
+    }
+
     fn continuity(&self) -> Continuity {
         self.continuity
     }

@@ -69,10 +69,20 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     /// domain, as on a line, an arc or a helix: the arc length is then exactly
     /// s = |C'|·(u − u0), and [`super::Path::locate`] inverts it in closed form
     /// instead of by the table. `None` (the default) for every other curve. The
-    /// claim is checked when the path is built (every quadrature node's |C'| must
-    /// agree to 10⁻¹²); a curve that fails the check is inverted by the table.
+    /// claim is checked when the path is built (|C'| at nine points of every table
+    /// interval and each interval's mean speed must agree with it to 10⁻¹²); an
+    /// interval that fails the check is inverted by the table.
     fn constant_speed(&self) -> Option<f64> {
         None
+    }
+
+    /// The speed |C'| (m per unit of u) when it is the same at every u of [a, b]
+    /// (inside the domain, between two consecutive breakpoints at most): as
+    /// [`Curve::constant_speed`] by default; a composite path answers for its
+    /// segment's lines and arcs. Checked like it when the path is built.
+    fn constant_speed_between(&self, a: f64, b: f64) -> Option<f64> {
+        let _ = (a, b);
+        self.constant_speed()
     }
 
     /// The smoothness class over the whole domain.
