@@ -793,9 +793,13 @@ impl Checker {
         if later.report.samples == 0 {
             return;
         }
-        if let (Some(last), Some((first, place))) = (self.last_q, later.first_q) {
-            self.check_step(&last, &first, &place);
-        }
+        // The step into `later`'s first sample is checked after that sample's own
+        // state records and before any later sample's, as sample by sample (a
+        // sample's limits, then its steps), so the records keep that order.
+        let mut boundary = match (self.last_q, later.first_q) {
+            (Some(last), Some((first, place))) => Some((last, first, place)),
+            _ => None,
+        };
         if self.first_q.is_none() {
             self.first_q = later.first_q;
         }
@@ -824,6 +828,12 @@ impl Checker {
             r.singularity.elbow_at = o.singularity.elbow_at;
         }
         for ov in o.violations {
+            if let Some((last, first, place)) = boundary
+                && ov.first != place
+            {
+                self.check_step(&last, &first, &place);
+                boundary = None;
+            }
             let slot = slot_of(ov.kind, ov.joint);
             let idx = self.slots[slot];
             if idx == usize::MAX {
@@ -838,6 +848,9 @@ impl Checker {
                 v.worst_value = ov.worst_value;
                 v.limit = ov.limit;
             }
+        }
+        if let Some((last, first, place)) = boundary {
+            self.check_step(&last, &first, &place);
         }
     }
 
@@ -1989,5 +2002,147 @@ mod tests {
         assert!((r.fit_factor(&arm.limits) - 0.4).abs() < 1e-15);
         r.peak_jerk = [0.0, 27.0 * 1000.0, 0.0];
         assert!((r.fit_factor(&arm.limits) - 0.1).abs() < 1e-15);
+    }
+
+    fn one_at_a_time(arm: &Arm, th: SingularityThresholds, samples: &[Sample]) -> Report {
+        let mut one = Checker::new(arm, th);
+        for s in samples {
+            one.observe(s, s.sd);
+        }
+        one.finish()
+    }
+
+    fn first_diff(got: &Report, want: &Report) -> Option<String> {
+        let (g, w) = (report_bits(got), report_bits(want));
+        if g.len() != w.len() {
+            return Some(format!(
+                "len {} vs {}: {:?}\n vs {:?}",
+                g.len(),
+                w.len(),
+                got.violations
+                    .iter()
+                    .map(|v| (v.kind, v.joint))
+                    .collect::<Vec<_>>(),
+                want.violations
+                    .iter()
+                    .map(|v| (v.kind, v.joint))
+                    .collect::<Vec<_>>()
+            ));
+        }
+        for (a, b) in g.iter().zip(&w) {
+            if a != b {
+                return Some(format!("{a:?} vs {b:?}"));
+            }
+        }
+        None
+    }
+
+    /// As run.rs does: a fresh checker per chunk (`observe_chunk`, and `observe`
+    /// sample by sample), merged in order, against one checker sample by sample over
+    /// the whole motion: the same report, record order included (a sample's limits
+    /// before its steps also at a chunk boundary). From the fifth session's review.
+    #[test]
+    fn per_chunk_checkers_merged_in_order_are_one_at_a_time() {
+        let mut arm = limited_arm();
+        arm.base = Vec3::new(0.01, -0.02, 0.03);
+        let th = SingularityThresholds {
+            radius: 0.3,
+            elbow: 0.5,
+        };
+        let mixed = [0.0, -0.0, 0.3, -0.4, 0.3, 1.0, 1.2, -1.5, 3.0, -3.0, 0.5];
+        let up = [0.0, -0.0, 0.25, 0.25, 0.7];
+        let down = [0.0, -0.0, -0.25, -0.6];
+        let mut new_fail = 0;
+        let mut old_fail = 0;
+        let mut msgs = Vec::new();
+        for seed in 0..48u64 {
+            let angles: &[f64] = [&mixed[..], &up[..], &down[..]][seed as usize % 3];
+            let samples = tricky_samples(&arm, 400, seed, angles);
+            let want = one_at_a_time(&arm, th, &samples);
+            for len in [1usize, 2, 3, 4, 5, 6, 7, 8, 9, 13, 17, 64] {
+                // new path
+                let mut c = Checker::new(&arm, th);
+                let mut o = Checker::new(&arm, th);
+                for chunk in samples.chunks(len) {
+                    let mut k = Checker::new(&arm, th);
+                    k.observe_chunk(chunk);
+                    c.merge(k);
+                    let mut k = Checker::new(&arm, th);
+                    for s in chunk {
+                        k.observe(s, s.sd);
+                    }
+                    o.merge(k);
+                }
+                let (cr, or) = (c.finish(), o.finish());
+                if let Some(d) = first_diff(&cr, &or) {
+                    new_fail += 1;
+                    msgs.push(format!("NEW vs OLD-merge seed {seed} len {len}: {d}"));
+                }
+                if let Some(d) = first_diff(&or, &want) {
+                    old_fail += 1;
+                    if msgs.len() < 12 {
+                        msgs.push(format!("OLD-merge vs one seed {seed} len {len}: {d}"));
+                    }
+                }
+            }
+        }
+        assert_eq!((new_fail, old_fail), (0, 0), "{msgs:#?}");
+    }
+
+    /// Each of the 12 rate limits, each end of each position range and a 2π wrap
+    /// of each joint, alone at each of samples 1–9 of a quiet motion: the lanes
+    /// record it as sample by sample does (a swapped limit in the lane constants is
+    /// caught here; neighbouring violations would hide it). From the fifth
+    /// session's review.
+    #[test]
+    fn every_limit_alone_is_recorded_in_every_lane() {
+        let mut arm = Arm::default();
+        arm.limits.velocity = [Some(1.0), Some(1.0), Some(1.0)];
+        arm.limits.acceleration = [Some(4.0), Some(4.0), Some(4.0)];
+        arm.limits.jerk = [Some(27.0), Some(27.0), Some(27.0)];
+        arm.limits.position = [
+            Some([-10.0, 10.0]),
+            Some([-10.0, 10.0]),
+            Some([-10.0, 10.0]),
+        ];
+        let th = SingularityThresholds::default();
+        let quiet = |k: usize| {
+            let q = Vec3::new(0.3, -0.4, 0.2 + 1e-3 * k as f64);
+            let mut s = sample_at(&arm, k as f64, q, Vec3::zeros());
+            s.s = k as f64;
+            s
+        };
+        let mut missing = Vec::new();
+        for what in 0..(3 * 6) {
+            let (j, kind) = (what % 3, what / 3);
+            for k in 1..10 {
+                let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
+                let s = &mut samples[k];
+                match kind {
+                    0 => s.joints.qd[j] = -1.5,
+                    1 => s.joints.qdd[j] = 5.0,
+                    2 => s.joints.qddd[j] = -30.0,
+                    3 => s.joints.q[j] = 12.5,
+                    4 => s.joints.q[j] = -12.5,
+                    _ => {
+                        for x in &mut samples[k..] {
+                            x.joints.q[j] += 3.5;
+                        }
+                    }
+                }
+                for x in samples.iter_mut() {
+                    let q = x.joints.q;
+                    x.cart.p = arm.forward(&q);
+                }
+                let want = one_at_a_time(&arm, th, &samples);
+                assert!(!want.violations.is_empty(), "{what} {k}");
+                let mut c = Checker::new(&arm, th);
+                c.observe_chunk(&samples);
+                if first_diff(c.report(), &want).is_some() {
+                    missing.push((j, kind, k));
+                }
+            }
+        }
+        assert!(missing.is_empty(), "{missing:?}");
     }
 }
