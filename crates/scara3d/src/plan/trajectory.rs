@@ -17,6 +17,10 @@ const MAX_ANGLE_STEP: f64 = std::f64::consts::FRAC_PI_4;
 const REFERENCE_NODES_MIN: usize = 257;
 const REFERENCE_NODES_MAX: usize = 1 << 20;
 
+/// Nodes of the reference table solved per batch (their points and solutions are
+/// held only for the batch: 48 KiB).
+const REFERENCE_BLOCK: usize = 1024;
+
 /// Below this |C'(u)| (m per unit of u, relative to the path length) the path
 /// parameter is stationary (a cusp of the parametrisation) and u̇ = ṡ/|C'| is undefined.
 const MIN_PARAMETER_SPEED: f64 = 1e-12;
@@ -275,33 +279,37 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
     let (mut points, mut solutions) = (Vec::new(), Vec::new());
     loop {
         let u_at = |k: usize| u0 + (u1 - u0) * k as f64 / (nodes - 1) as f64;
-        points.clear();
-        points.extend((0..nodes).map(|k| curve.position(u_at(k))));
-        // Four nodes at a time in SIMD lanes, each angle `Arm::inverse`'s to the bit;
-        // the error is the first refused node's.
-        free.inverse_many(&points, branch, &mut solutions)
-            .map_err(|e| {
-                let u = u_at(e.index);
-                PlanError::Kinematics {
-                    place: Place::new(f64::NAN, path.s_at(u), u, &points[e.index]),
-                    source: e.error,
-                }
-            })?;
         let mut table: Vec<[f64; 3]> = Vec::with_capacity(nodes);
         let mut worst_step = (0.0f64, 0.0f64);
-        for (k, q) in solutions.iter().enumerate() {
-            let u = u_at(k);
-            let mut q = [q.x, q.y, q.z];
-            if let Some(prev) = table.last() {
-                for i in 0..3 {
-                    q[i] = unwrap_near(q[i], prev[i]);
-                    let step = (q[i] - prev[i]).abs();
-                    if step > worst_step.0 {
-                        worst_step = (step, u);
+        // Blocks of nodes, so that the points and their solutions stay small beside
+        // the table: four at a time in SIMD lanes, each angle `Arm::inverse`'s to the
+        // bit, the error the first refused node's.
+        for start in (0..nodes).step_by(REFERENCE_BLOCK) {
+            let end = (start + REFERENCE_BLOCK).min(nodes);
+            points.clear();
+            points.extend((start..end).map(|k| curve.position(u_at(k))));
+            free.inverse_many(&points, branch, &mut solutions)
+                .map_err(|e| {
+                    let u = u_at(start + e.index);
+                    PlanError::Kinematics {
+                        place: Place::new(f64::NAN, path.s_at(u), u, &points[e.index]),
+                        source: e.error,
+                    }
+                })?;
+            for (n, q) in solutions.iter().enumerate() {
+                let u = u_at(start + n);
+                let mut q = [q.x, q.y, q.z];
+                if let Some(prev) = table.last() {
+                    for i in 0..3 {
+                        q[i] = unwrap_near(q[i], prev[i]);
+                        let step = (q[i] - prev[i]).abs();
+                        if step > worst_step.0 {
+                            worst_step = (step, u);
+                        }
                     }
                 }
+                table.push(q);
             }
-            table.push(q);
         }
         if worst_step.0 <= MAX_ANGLE_STEP {
             for i in 0..3 {
