@@ -996,45 +996,39 @@ fn norm4(v: [F4; 3]) -> F4 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+/// Whether `wide`'s `fast_max`/`fast_min` are x86's `MAXPD`/`MINPD` here, whose
+/// rule on ties, ±0 and NaN is exactly [`raise`]'s and [`lower`]'s (see [`raise4`]).
+const MINMAX_IS_X86: bool = cfg!(all(
+    any(target_arch = "x86", target_arch = "x86_64"),
+    target_feature = "sse2"
+));
+
 /// [`raise`] lane by lane: `v > acc ? v : acc` (keeps `acc` for a NaN `v` and for an
 /// equal one, ±0 included). On x86 that is exactly `MAXPD v, acc` (`wide`'s
 /// `fast_max` there), one instruction where the compare and blend take five;
 /// elsewhere the compare and blend (tested either way).
 #[inline(always)]
 fn raise4(acc: F4, v: F4) -> F4 {
-    #[cfg(all(
-        any(target_arch = "x86", target_arch = "x86_64"),
-        target_feature = "sse2"
-    ))]
-    {
-        v.fast_max(acc)
-    }
-    #[cfg(not(all(
-        any(target_arch = "x86", target_arch = "x86_64"),
-        target_feature = "sse2"
-    )))]
-    {
-        <F4 as crate::kinematics::lanes::Real>::select(v.simd_gt(acc), v, acc)
-    }
+    extreme4::<true, MINMAX_IS_X86>(acc, v)
 }
 
 /// [`lower`] lane by lane: `v < acc ? v : acc` (`MINPD v, acc` on x86, see
 /// [`raise4`]).
 #[inline(always)]
 fn lower4(acc: F4, v: F4) -> F4 {
-    #[cfg(all(
-        any(target_arch = "x86", target_arch = "x86_64"),
-        target_feature = "sse2"
-    ))]
-    {
-        v.fast_min(acc)
-    }
-    #[cfg(not(all(
-        any(target_arch = "x86", target_arch = "x86_64"),
-        target_feature = "sse2"
-    )))]
-    {
-        <F4 as crate::kinematics::lanes::Real>::select(v.simd_lt(acc), v, acc)
+    extreme4::<false, MINMAX_IS_X86>(acc, v)
+}
+
+/// [`raise4`] (`UP`) or [`lower4`], with `fast_max`/`fast_min` (`X86`, only where
+/// [`MINMAX_IS_X86`]) or with the compare and blend.
+#[inline(always)]
+fn extreme4<const UP: bool, const X86: bool>(acc: F4, v: F4) -> F4 {
+    use crate::kinematics::lanes::Real;
+    match (UP, X86) {
+        (true, true) => v.fast_max(acc),
+        (false, true) => v.fast_min(acc),
+        (true, false) => <F4 as Real>::select(v.simd_gt(acc), v, acc),
+        (false, false) => <F4 as Real>::select(v.simd_lt(acc), v, acc),
     }
 }
 
@@ -1524,14 +1518,7 @@ mod tests {
             assert!(r.max_position_error < 1e-12, "{}", r.max_position_error);
             kinds.extend(r.violations.iter().map(|v| v.kind));
         }
-        for kind in [
-            ViolationKind::Position,
-            ViolationKind::Velocity,
-            ViolationKind::Acceleration,
-            ViolationKind::Jerk,
-            ViolationKind::NearYawAxis,
-            ViolationKind::NearStretchedOrFolded,
-        ] {
+        for kind in STATE_KINDS {
             assert!(kinds.contains(&kind), "no {kind:?} among {kinds:?}");
         }
     }
@@ -1654,6 +1641,35 @@ mod tests {
         one.finish()
     }
 
+    /// The kinds of violation of one state on its own (limits and singularities).
+    const STATE_KINDS: [ViolationKind; 6] = [
+        ViolationKind::Position,
+        ViolationKind::Velocity,
+        ViolationKind::Acceleration,
+        ViolationKind::Jerk,
+        ViolationKind::NearYawAxis,
+        ViolationKind::NearStretchedOrFolded,
+    ];
+
+    /// The arm (limits set, base offset) and singularity thresholds of the
+    /// tricky-sample tests.
+    fn tricky_arm() -> (Arm, SingularityThresholds) {
+        let mut arm = limited_arm();
+        arm.base = Vec3::new(0.01, -0.02, 0.03);
+        let th = SingularityThresholds {
+            radius: 0.3,
+            elbow: 0.5,
+        };
+        (arm, th)
+    }
+
+    /// Angle sets for [`tricky_samples`], cycled by seed: mixed, rising, falling.
+    const TRICKY_ANGLES: [&[f64]; 3] = [
+        &[0.0, -0.0, 0.3, -0.4, 0.3, 1.0, 1.2, -1.5, 3.0, -3.0, 0.5],
+        &[0.0, -0.0, 0.25, 0.25, 0.7],
+        &[0.0, -0.0, -0.25, -0.6],
+    ];
+
     /// The lanes of `observe_chunk` against the one-at-a-time pass on samples made to
     /// differ (see [`tricky_samples`]): ties of peaks, minima and worst values
     /// across lanes keep the earliest; ±0 at the ends of the angle ranges keep the
@@ -1662,22 +1678,14 @@ mod tests {
     /// samples are checked to contain what the test is about.
     #[test]
     fn lanes_keep_ties_signs_and_record_order_of_one_at_a_time() {
-        let mut arm = limited_arm();
-        arm.base = Vec3::new(0.01, -0.02, 0.03);
-        let th = SingularityThresholds {
-            radius: 0.3,
-            elbow: 0.5,
-        };
-        let mixed = [0.0, -0.0, 0.3, -0.4, 0.3, 1.0, 1.2, -1.5, 3.0, -3.0, 0.5];
-        let up = [0.0, -0.0, 0.25, 0.25, 0.7];
-        let down = [0.0, -0.0, -0.25, -0.6];
+        let (arm, th) = tricky_arm();
         let lens = [1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 64, 4096];
         let mut kinds = std::collections::HashSet::new();
         let (mut first_lanes, mut worst_lanes) = ([0; 4], [0; 4]);
         let mut zero_signs = std::collections::HashSet::new();
         let (mut worst_ties, mut min_ties) = (0, 0);
         for seed in 0..24u64 {
-            let angles: &[f64] = [&mixed[..], &up[..], &down[..]][seed as usize % 3];
+            let angles = TRICKY_ANGLES[seed as usize % 3];
             let samples = tricky_samples(&arm, 600, seed, angles);
             let what = format!("seed {seed}");
             let r = assert_chunked_is_one_at_a_time(&arm, th, &samples, &lens, &what);
@@ -1711,16 +1719,10 @@ mod tests {
                 }
             }
         }
-        for kind in [
-            ViolationKind::Position,
-            ViolationKind::Velocity,
-            ViolationKind::Acceleration,
-            ViolationKind::Jerk,
-            ViolationKind::NearYawAxis,
-            ViolationKind::NearStretchedOrFolded,
-            ViolationKind::Jump,
-            ViolationKind::ChordExceedsArc,
-        ] {
+        for kind in STATE_KINDS
+            .into_iter()
+            .chain([ViolationKind::Jump, ViolationKind::ChordExceedsArc])
+        {
             assert!(kinds.contains(&kind), "no {kind:?} among {kinds:?}");
         }
         assert!(first_lanes.iter().all(|&n| n > 0), "{first_lanes:?}");
@@ -1874,6 +1876,11 @@ mod tests {
                 });
                 let up = raise4(F4::new(lanes), F4::new(vs)).to_array();
                 let down = lower4(F4::new(lanes), F4::new(vs)).to_array();
+                // The other targets' form gives the same bits (tested here too).
+                let blend_up = extreme4::<true, false>(F4::new(lanes), F4::new(vs)).to_array();
+                let blend_down = extreme4::<false, false>(F4::new(lanes), F4::new(vs)).to_array();
+                assert_eq!(up.map(f64::to_bits), blend_up.map(f64::to_bits));
+                assert_eq!(down.map(f64::to_bits), blend_down.map(f64::to_bits));
                 for l in 0..4 {
                     let (mut hi, mut lo) = (lanes[l], lanes[l]);
                     raise(&mut hi, vs[l]);
@@ -2043,20 +2050,12 @@ mod tests {
     /// before its steps also at a chunk boundary). From the fifth session's review.
     #[test]
     fn per_chunk_checkers_merged_in_order_are_one_at_a_time() {
-        let mut arm = limited_arm();
-        arm.base = Vec3::new(0.01, -0.02, 0.03);
-        let th = SingularityThresholds {
-            radius: 0.3,
-            elbow: 0.5,
-        };
-        let mixed = [0.0, -0.0, 0.3, -0.4, 0.3, 1.0, 1.2, -1.5, 3.0, -3.0, 0.5];
-        let up = [0.0, -0.0, 0.25, 0.25, 0.7];
-        let down = [0.0, -0.0, -0.25, -0.6];
+        let (arm, th) = tricky_arm();
         let mut new_fail = 0;
         let mut old_fail = 0;
         let mut msgs = Vec::new();
         for seed in 0..48u64 {
-            let angles: &[f64] = [&mixed[..], &up[..], &down[..]][seed as usize % 3];
+            let angles = TRICKY_ANGLES[seed as usize % 3];
             let samples = tricky_samples(&arm, 400, seed, angles);
             let want = one_at_a_time(&arm, th, &samples);
             for len in [1usize, 2, 3, 4, 5, 6, 7, 8, 9, 13, 17, 64] {
