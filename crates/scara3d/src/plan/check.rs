@@ -1,7 +1,7 @@
 //! Checks at every sample: joint limits, nearness to singularities, and the
 //! round-trip error |FK(q) − C(u)|.
 
-use crate::kinematics::lanes::F4;
+use crate::kinematics::lanes::{F4, TrigL, point_from};
 use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one, sin_cos_lanes};
 use crate::kinematics::{Arm, JointLimits};
 use crate::math::Vec3;
@@ -962,31 +962,36 @@ struct KinLanes {
 }
 
 /// [`Kin`] of four samples from their joint angles `q[j][lane]` (rad) and tool
-/// positions `p[j][lane]` (m): the arithmetic of `pose_lanes` and [`kin_from`] in
-/// their order, on whole lane vectors (IEEE lane by lane, so each lane has the bits
-/// of [`kin_one`] for its sample; tested).
+/// positions `p[j][lane]` (m): the kinematics' FK and D (`TrigL::from_parts`,
+/// `point_from`: the arithmetic of `pose_lanes`) and [`kin_from`], in their order,
+/// on whole lane vectors (IEEE lane by lane, so each lane has the bits of
+/// [`kin_one`] for its sample; tested).
 #[inline(always)]
 fn kin_lanes(arm: &Arm, q: &[[f64; 4]; 3], p: &[[f64; 4]; 3]) -> KinLanes {
     let t1 = sin_cos_lanes(q[0]);
     let t2 = sin_cos_lanes(q[1]);
     let t3 = sin_cos_lanes(q[2]);
-    let (s1, c1) = (F4::new(t1.sin), F4::new(t1.cos));
-    let (s2, c2) = (F4::new(t2.sin), F4::new(t2.cos));
-    let (s3, c3) = (F4::new(t3.sin), F4::new(t3.cos));
-    let k = F4::splat;
-    let (l1, l2, b, tool) = (k(arm.l1), k(arm.l2), arm.base, arm.tool);
-    let r = l1 * c1 + l2 * c2 + k(tool.d_r);
-    let x = k(b.x) + r * s3;
-    let y = k(b.y) + r * c3;
-    let z = k(b.z) + l1 * s1 + l2 * s2 + k(tool.d_z);
-    let d = s2 * c1 - c2 * s1;
+    // The kinematics' own FK and D, generic over the lane type.
+    let f = F4::new;
+    let t = TrigL::from_parts(
+        arm,
+        [
+            f(t1.sin),
+            f(t1.cos),
+            f(t2.sin),
+            f(t2.cos),
+            f(t3.sin),
+            f(t3.cos),
+        ],
+    );
+    let [x, y, z] = point_from(arm, &t);
     let dx = x - F4::new(p[0]);
     let dy = y - F4::new(p[1]);
     let dz = z - F4::new(p[2]);
     KinLanes {
         err: (dx * dx + dy * dy + dz * dz).sqrt(),
-        radius: r.abs(),
-        elbow: d.abs(),
+        radius: t.r.abs(),
+        elbow: t.d.abs(),
     }
 }
 
