@@ -12,7 +12,7 @@
 
 #![allow(clippy::print_stdout, reason = "this binary's output is its report")]
 
-use scara3d::io::{Job, JobSpec};
+use scara3d::io::{Format, Job, JobSpec};
 use scara3d::kinematics::{Arm, Branch, SingularityGuard};
 use scara3d::path::PathSpec;
 use scara3d::plan::Trajectory;
@@ -240,6 +240,24 @@ fn op_pipeline_stream(traj: &Trajectory, n: usize) {
     }
 }
 
+/// CSV rows of `samples` (the first samples of a trajectory, from index 0), `n`
+/// rows in all, encoded in blocks of up to `samples.len()` into one recycled
+/// buffer, as `plan -o .csv` does per chunk.
+#[inline(never)]
+fn op_encode_csv(samples: &[scara3d::plan::Sample], n: usize) {
+    let mut out = Vec::new();
+    let mut done = 0;
+    while done < n {
+        let len = (n - done).min(samples.len());
+        out.clear();
+        Format::Csv
+            .encode(0, black_box(&samples[..len]), &mut out)
+            .expect("finite");
+        black_box(&out);
+        done += len;
+    }
+}
+
 #[inline(never)]
 fn op_planning(toml: &str, n: usize) {
     for _ in 0..n {
@@ -307,6 +325,11 @@ fn main() {
     let t_helix = trajectory(HELIX);
     let t_spline = trajectory(&spline_trap);
     let job_spec = JobSpec::from_toml(&spline_trap).expect("parses");
+    let mut planned = vec![scara3d::plan::Sample::default(); 4096];
+    t_spline
+        .sampler()
+        .fill(0, 1000.0, &mut planned)
+        .expect("samples");
     let plan_n = (n / 100).max(1);
 
     type Op<'a> = (&'a str, usize, Box<dyn FnMut(usize) + 'a>);
@@ -375,6 +398,11 @@ fn main() {
             "pipeline_stream/spline-trapezoidal",
             n,
             Box::new(|k| op_pipeline_stream(&t_spline, k)),
+        ),
+        (
+            "encode_csv/spline-trapezoidal",
+            n,
+            Box::new(|k| op_encode_csv(&planned, k)),
         ),
         (
             "planning/spline-trapezoidal/build_job",

@@ -80,11 +80,13 @@ fn encode_text<const JSON: bool>(
 ) -> Result<(), IoError> {
     // One reservation for the whole chunk: no regrowth per row.
     out.reserve(samples.len() * LINE_MAX);
-    let mut buf = zmij::Buffer::new();
+    let mut bufs = [zmij::Buffer::new(), zmij::Buffer::new()];
     // The last field's slot may reach SLOT - FIELD_MAX bytes past the row.
     let mut line = [0u8; LINE_MAX + SLOT - FIELD_MAX];
+    let grid = TimeGrid::detect(first, samples);
     for (k, sample) in samples.iter().enumerate() {
         let row = sample.row();
+        let at = (grid, first + k as u64);
         let mut pos = 0;
         if JSON {
             if first + k as u64 > 0 {
@@ -97,9 +99,9 @@ fn encode_text<const JSON: bool>(
         // One test for the whole row: if it passes, every value is below 1e16 in
         // magnitude (hence finite, and printed without an exponent sign).
         pos = if all_small(&row) {
-            put_row::<false>(&row, &mut buf, &mut line, pos)
+            put_row::<false>(&row, at, &mut bufs, &mut line, pos)
         } else if all_finite(&row) {
-            put_row::<true>(&row, &mut buf, &mut line, pos)
+            put_row::<true>(&row, at, &mut bufs, &mut line, pos)
         } else {
             return Err(non_finite(sample, &row));
         };
@@ -112,22 +114,141 @@ fn encode_text<const JSON: bool>(
 
 /// Writes the 27 fields of finite `row`, each followed by a comma, into `line`
 /// from `pos` on, and returns the position after the last comma. `BIG`: some
-/// values may be 1e16 or more in magnitude.
+/// values may be 1e16 or more in magnitude. The time (the first field) of sample
+/// `k` is written from the chunk's time `grid` when it lies on it.
+///
+/// Each text is copied after the next one is formatted (two zmij buffers in
+/// turn): a copy that loaded a text right after zmij stored it would wait for those
+/// stores to reach the cache (its loads span several of zmij's smaller stores,
+/// which the CPU cannot forward), once per field.
 #[inline(always)]
 fn put_row<const BIG: bool>(
     row: &[f64; 27],
-    buf: &mut zmij::Buffer,
+    (grid, k): (Option<TimeGrid>, u64),
+    bufs: &mut [zmij::Buffer; 2],
     line: &mut [u8; LINE_MAX + SLOT - FIELD_MAX],
     mut pos: usize,
 ) -> usize {
-    for &v in row {
-        // pos <= 2 + 26 * FIELD_MAX here, so the slot always fits.
-        let slot: &mut [u8; SLOT] = (&mut line[pos..pos + SLOT])
+    // pos <= 2 + 26 * FIELD_MAX below, so every slot fits.
+    let time: &mut [u8; SLOT] = (&mut line[pos..pos + SLOT])
+        .try_into()
+        .expect("a slice of SLOT bytes");
+    let timed = grid.and_then(|g| g.put(time, k, row[0]));
+    let from = usize::from(timed.is_some());
+    pos += timed.unwrap_or(0);
+    // Two buffers in turn: a field's text is copied after the next one is
+    // formatted.
+    let [a, b] = bufs;
+    let mut put = |pos: &mut usize, text: &[u8], v: f64| {
+        let slot: &mut [u8; SLOT] = (&mut line[*pos..*pos + SLOT])
             .try_into()
             .expect("a slice of SLOT bytes");
-        pos += put_field::<BIG>(slot, buf, v);
+        *pos += put_text::<BIG>(slot, text, v);
+    };
+    let values = &row[from..];
+    let mut pending = (a.format_finite(values[0]).as_bytes(), values[0]);
+    let mut pairs = values[1..].chunks_exact(2);
+    for pair in &mut pairs {
+        let next = b.format_finite(pair[0]).as_bytes();
+        put(&mut pos, pending.0, pending.1);
+        let after = a.format_finite(pair[1]).as_bytes();
+        put(&mut pos, next, pair[0]);
+        pending = (after, pair[1]);
     }
+    if let [v] = *pairs.remainder() {
+        let next = b.format_finite(v).as_bytes();
+        put(&mut pos, pending.0, pending.1);
+        pending = (next, v);
+    }
+    put(&mut pos, pending.0, pending.1);
     pos
+}
+
+/// The planner's time grid t = k / R (s) for sample k, with a rate R (Hz) that
+/// divides 10⁶: then t·10⁶ = k·(10⁶/R) is a whole number, and t's shortest
+/// round-trip text is that decimal (it has at most 15 significant digits for k ≤
+/// 10⁹, and no other decimal of 15 digits or fewer rounds to the same `f64`: two
+/// such decimals are further apart than the `f64` spacing), so it is written with
+/// integer arithmetic instead of a float formatter: the same text.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct TimeGrid {
+    /// R, Hz.
+    rate: f64,
+    /// 10⁶ / R.
+    scale: u64,
+}
+
+impl TimeGrid {
+    /// The grid of a chunk whose first sample has index `first`: R = k/t of its
+    /// first sample with t > 0, rounded, if that is a whole divisor of 10⁶; every
+    /// sample is still checked against it ([`TimeGrid::put`]).
+    fn detect(first: u64, samples: &[Sample]) -> Option<TimeGrid> {
+        let (i, sample) = samples.iter().enumerate().find(|(_, s)| s.t > 0.0)?;
+        let rate = ((first + i as u64) as f64 / sample.t).round();
+        if !(1.0..=1e6).contains(&rate) || 1_000_000 % (rate as u64) != 0 {
+            return None;
+        }
+        Some(TimeGrid {
+            rate,
+            scale: 1_000_000 / rate as u64,
+        })
+    }
+
+    /// Writes the text of `t` followed by a comma at the start of `slot` and
+    /// returns its length, if `t` is sample `k`'s time on the grid (bit for bit the
+    /// planner's `k as f64 / R`), 0 or at least 1e-5 s (zmij's fixed notation) and
+    /// below 10⁸ s; `None` otherwise.
+    #[inline(always)]
+    fn put(self, slot: &mut [u8; SLOT], k: u64, t: f64) -> Option<usize> {
+        if k > 1_000_000_000 || (k as f64 / self.rate).to_bits() != t.to_bits() {
+            return None;
+        }
+        // t·10⁶ ≤ 10¹⁵ (k ≤ 10⁹, 10⁶/R ≤ 10⁶).
+        let micros = k * self.scale;
+        if (micros > 0 && micros < 10) || micros >= 100_000_000_000_000 {
+            return None;
+        }
+        let (whole, frac) = (micros / 1_000_000, micros % 1_000_000);
+        // The whole seconds without leading zeros ("0" for none): the leading
+        // zero digits are the low zero bytes of the digit word.
+        let digits = digits8(whole as u32);
+        let skip = if whole == 0 {
+            7
+        } else {
+            digits.trailing_zeros() / 8
+        };
+        let mut n = (8 - skip) as usize;
+        slot[..8].copy_from_slice(&((digits >> (8 * skip)) | ASCII_ZEROS).to_le_bytes());
+        if frac != 0 {
+            // Six decimals (as eight, the last two 0) less their trailing zeros:
+            // the high zero bytes of the digit word.
+            let digits = digits8(frac as u32 * 100);
+            let places = (8 - digits.leading_zeros() / 8) as usize;
+            slot[n] = b'.';
+            slot[n + 1..n + 9].copy_from_slice(&(digits | ASCII_ZEROS).to_le_bytes());
+            n += 1 + places;
+        }
+        slot[n] = b',';
+        Some(n + 1)
+    }
+}
+
+/// `b'0'` in each byte of a u64.
+const ASCII_ZEROS: u64 = 0x3030_3030_3030_3030;
+
+/// The eight decimal digits of `n` < 10⁸ (leading zeros included) as the bytes of
+/// a u64, the most significant digit in the lowest byte (first in memory when
+/// stored little-endian), each byte 0..=9. Lane arithmetic: n = 10⁴·a + b into two
+/// 32-bit lanes, each of those 100·c + d into 16-bit lanes, each of those 10·e + f
+/// into bytes; x/100 and x/10 as multiply-and-shift (exact for x < 10⁴ and
+/// x < 100), with no carry from one lane into the bits the next keeps.
+#[inline(always)]
+fn digits8(n: u32) -> u64 {
+    let x = u64::from(n / 10_000) | (u64::from(n % 10_000) << 32);
+    let hundreds = ((x * 10_486) >> 20) & 0x0000_007f_0000_007f;
+    let y = hundreds | ((x - hundreds * 100) << 16);
+    let tens = ((y * 103) >> 10) & 0x000f_000f_000f_000f;
+    tens | ((y - tens * 10) << 8)
 }
 
 /// NPY rows of `samples` (little-endian `f64`, [`COLUMNS`] order), appended to
@@ -305,9 +426,14 @@ impl TrajectoryWriter {
 /// ".0", so that files stay compact, and exponents are written as `1e16`, `5e-9`
 /// (no `+`; zmij writes `e+16`, and only from 1e16 up, so only `BIG` rows need the
 /// test). The rest of the slot is overwritten with unspecified bytes.
-#[inline(always)]
+#[cfg(test)]
 fn put_field<const BIG: bool>(slot: &mut [u8; SLOT], buf: &mut zmij::Buffer, v: f64) -> usize {
-    let s = buf.format_finite(v).as_bytes();
+    put_text::<BIG>(slot, buf.format_finite(v).as_bytes(), v)
+}
+
+/// [`put_field`] of `v` whose zmij text is `s`.
+#[inline(always)]
+fn put_text<const BIG: bool>(slot: &mut [u8; SLOT], s: &[u8], v: f64) -> usize {
     let n = s.len();
     let big = BIG && v.abs() >= 1e16;
     if n > 24 || big {
@@ -832,6 +958,149 @@ mod tests {
                 assert!(all_small(&row), "{row:?}");
             }
             assert_eq!(all_finite(&row), row.iter().all(|v| v.is_finite()));
+        }
+    }
+
+    /// The digit words against the standard library's decimal text, on every
+    /// boundary of a lane (10⁴ and 10² multiples ± 1) and a million spread values.
+    #[test]
+    fn digits8_are_the_decimal_digits() {
+        let check = |n: u32| {
+            let text = format!("{n:08}");
+            let got = (digits8(n) | ASCII_ZEROS).to_le_bytes();
+            assert_eq!(&got[..], text.as_bytes(), "{n}");
+        };
+        for base in (0..100_000_000u32).step_by(9_973) {
+            check(base);
+        }
+        for hi in [0u32, 1, 9_999] {
+            for mid in [0u32, 1, 99, 100, 9_900, 9_999] {
+                for lo in [0u32, 1, 9, 10, 99] {
+                    for n in [hi * 10_000 + mid, hi * 10_000 + mid + lo] {
+                        check(n.min(99_999_999));
+                    }
+                }
+            }
+        }
+        check(99_999_999);
+    }
+
+    /// The grid's text of t = k / R against zmij's (the writer's text for any
+    /// value) and the standard library's parser, for every rate that divides 10⁶
+    /// from 1 Hz to 1 MHz, the first 20 000 samples and large indices up to 10⁹.
+    #[test]
+    fn times_on_the_grid_are_the_float_formatters_text() {
+        let mut buf = zmij::Buffer::new();
+        let rates = [
+            1.0, 2.0, 4.0, 5.0, 8.0, 10.0, 16.0, 25.0, 64.0, 100.0, 125.0, 200.0, 250.0, 400.0,
+            500.0, 1000.0, 2000.0, 4000.0, 5000.0, 8000.0, 1e4, 15625.0, 62500.0, 1e5, 5e5, 1e6,
+        ];
+        for rate in rates {
+            let grid = TimeGrid {
+                rate,
+                scale: (1e6 / rate) as u64,
+            };
+            let large = [
+                999_999,
+                1_000_000,
+                3_599_648,
+                123_456_789,
+                999_999_999,
+                1_000_000_000,
+            ];
+            let mut written = 0;
+            for k in (0..20_000u64).chain(large) {
+                let t = k as f64 / rate;
+                let (mut got, mut want) = ([0u8; SLOT], [0u8; SLOT]);
+                let Some(n) = grid.put(&mut got, k, t) else {
+                    // Below 1e-5 s zmij writes an exponent, from 10⁸ s on the grid
+                    // stops: left to zmij.
+                    assert!(
+                        (t > 0.0 && t < 1e-5) || t >= 1e8,
+                        "k {k} at {rate} Hz refused"
+                    );
+                    continue;
+                };
+                written += 1;
+                let m = put_field::<true>(&mut want, &mut buf, t);
+                assert_eq!(got[..n], want[..m], "k {k} at {rate} Hz");
+                let text = std::str::from_utf8(&got[..n - 1]).expect("ASCII");
+                assert_eq!(
+                    text.parse::<f64>().map(f64::to_bits),
+                    Ok(t.to_bits()),
+                    "{text}"
+                );
+            }
+            assert!(written > 19_000, "{rate} Hz: {written}");
+            // Off the grid, past 10⁹, or −0: the float formatter's business.
+            let mut slot = [0u8; SLOT];
+            let t = 7.0 / rate;
+            assert_eq!(
+                grid.put(&mut slot, 7, f64::from_bits(t.to_bits() + 1)),
+                None
+            );
+            assert_eq!(grid.put(&mut slot, 8, t), None);
+            assert_eq!(
+                grid.put(&mut slot, 1_000_000_001, 1_000_000_001.0 / rate),
+                None
+            );
+            assert_eq!(grid.put(&mut slot, 0, -0.0), None);
+        }
+    }
+
+    /// The grid is found only for rates that divide 10⁶, and a chunk's text is the
+    /// same with it, without it and with a wrong guess of it.
+    #[test]
+    fn the_time_grid_is_found_only_where_it_is() {
+        let at = |rate: f64, first: u64| -> Vec<Sample> {
+            (0..8)
+                .map(|i| Sample {
+                    t: (first + i) as f64 / rate,
+                    s: 0.1 * i as f64,
+                    ..Sample::default()
+                })
+                .collect()
+        };
+        let found = |rate, first| TimeGrid::detect(first, &at(rate, first)).map(|g| g.rate);
+        assert_eq!(found(1000.0, 0), Some(1000.0));
+        assert_eq!(found(1000.0, 4096), Some(1000.0));
+        assert_eq!(found(250.0, 3), Some(250.0));
+        assert_eq!(
+            TimeGrid::detect(0, &at(1000.0, 0)).map(|g| g.scale),
+            Some(1000)
+        );
+        // Rates that do not divide 10⁶: no grid.
+        for rate in [997.0, 333.3, 3.0, 1e7] {
+            assert_eq!(found(rate, 0), None, "{rate}");
+        }
+        // Only zeros: nothing to find it from.
+        assert_eq!(TimeGrid::detect(0, &[Sample::default(); 3]), None);
+        // Chunks encoded with their grid (or a wrong guess of it: 0.5 Hz rounds to
+        // 1 Hz, whose times then fail the test of every sample) give the same bytes
+        // as zmij alone.
+        let mut buf = zmij::Buffer::new();
+        for (rate, first) in [
+            (1000.0, 5),
+            (1e5, 0),
+            (5e5, 0),
+            (0.5, 0),
+            (997.0, 9),
+            (333.3, 1),
+        ] {
+            let samples = at(rate, first);
+            let mut with = Vec::new();
+            Format::Csv.encode(first, &samples, &mut with).unwrap();
+            let mut without = Vec::new();
+            for sample in &samples {
+                for (i, v) in sample.row().into_iter().enumerate() {
+                    let mut slot = [0u8; SLOT];
+                    let n = put_field::<true>(&mut slot, &mut buf, v);
+                    without.extend_from_slice(&slot[..n - 1]);
+                    without.push(if i == 26 { b'\n' } else { b',' });
+                }
+            }
+            let (with, without) = (String::from_utf8(with), String::from_utf8(without));
+            assert_eq!(with.unwrap(), without.unwrap(), "{rate} Hz from {first}");
         }
     }
 }
