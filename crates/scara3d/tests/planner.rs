@@ -861,3 +861,117 @@ fn the_sample_stream_is_one_at_a_time_sampling_to_the_bit() {
     assert!(items > 10_000, "{items}");
     assert!(errors > 0, "the guarded line must fail somewhere");
 }
+
+/// A line whose point (`which` = 0) or derivative (1, 2, 3) is NaN on a short
+/// stretch between the points where the arc-length and reference tables sample
+/// it: the tables are built, and sampling reaches the stretch.
+#[derive(Debug)]
+struct PoisonedLine {
+    line: scara3d::path::Line,
+    bad: (f64, f64),
+    which: usize,
+}
+
+impl scara3d::path::Curve for PoisonedLine {
+    fn domain(&self) -> (f64, f64) {
+        self.line.domain()
+    }
+    fn eval(&self, u: f64) -> scara3d::path::CurvePoint {
+        let mut c = self.line.eval(u);
+        if u > self.bad.0 && u < self.bad.1 {
+            [&mut c.p, &mut c.d1, &mut c.d2, &mut c.d3][self.which].y = f64::NAN;
+        }
+        c
+    }
+    fn kind(&self) -> &'static str {
+        "poisoned line"
+    }
+    fn diagnose(&self, u: f64) -> Option<String> {
+        (u > self.bad.0 && u < self.bad.1).then(|| format!("poisoned at u = {u}"))
+    }
+}
+
+/// A path that is NaN between the tables' nodes is refused where sampling meets
+/// it, with the place and the path's own diagnosis, and the same error by every
+/// route: the stream (four samples at a time), one sample at a time, and the
+/// chunked, threaded run. No NaN reaches a sample.
+#[test]
+fn a_nan_between_the_table_nodes_is_an_error_at_its_place_by_every_route() {
+    use scara3d::Vec3;
+    use scara3d::kinematics::{Arm, Branch, SingularityGuard};
+    use scara3d::path::{Line, Path};
+    use scara3d::plan::PlanError;
+    use scara3d::profile::{ProfileKind, ProfileSpec};
+    for which in 0..4 {
+        let line = Line::new(Vec3::new(0.25, 0.2, 0.05), Vec3::new(-0.15, 0.3, 0.1)).unwrap();
+        let curve = PoisonedLine {
+            line,
+            bad: (0.5001, 0.5005),
+            which,
+        };
+        let path = Path::new(Box::new(curve), 1e-10).unwrap();
+        let profile = ProfileSpec {
+            kind: ProfileKind::Trapezoidal,
+            v_max: Some(0.1),
+            a_max: Some(1.0),
+            ..ProfileSpec::default()
+        }
+        .build(path.length())
+        .unwrap();
+        let traj = Trajectory::new(
+            Arm::default(),
+            Branch::default(),
+            path,
+            profile,
+            SingularityGuard::default(),
+        )
+        .unwrap();
+        let rate = 1000.0;
+        let mut first_error = None;
+        for (i, item) in traj.samples(rate).unwrap().enumerate() {
+            match item {
+                Ok(s) => {
+                    assert!(s.row().iter().all(|v| v.is_finite()), "sample {i}");
+                    assert!(!(s.u > 0.5001 && s.u < 0.5005), "sample {i} at u = {}", s.u);
+                }
+                Err(e) => {
+                    first_error = Some((i, e));
+                    break;
+                }
+            }
+        }
+        let (i, streamed) = first_error.unwrap_or_else(|| panic!("C^({which}): no error"));
+        let PlanError::NonFinitePath { place, reason } = &streamed else {
+            panic!("C^({which}), sample {i}: {streamed}");
+        };
+        assert!(place.u > 0.5001 && place.u < 0.5005, "{place:?}");
+        assert_eq!(place.t, i as f64 / rate);
+        assert_eq!(
+            reason.as_deref(),
+            Some(format!("poisoned at u = {}", place.u).as_str())
+        );
+        // One sample at a time from a fresh sampler: the same samples before it, the
+        // same error at it.
+        let mut sampler = traj.sampler();
+        for k in 0..i {
+            sampler.at(k as f64 / rate).unwrap();
+        }
+        let single = sampler.at(i as f64 / rate).unwrap_err();
+        assert_eq!(single.to_string(), streamed.to_string());
+        // The chunked run refuses the motion with the same error.
+        for threads in [1, 2] {
+            let opts = RunOptions {
+                rate,
+                threads,
+                ..RunOptions::default()
+            };
+            let run = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {});
+            let err = run.map(|o| o.samples).expect_err("the run fails");
+            assert_eq!(
+                err.to_string(),
+                streamed.to_string(),
+                "C^({which}): {threads} threads"
+            );
+        }
+    }
+}

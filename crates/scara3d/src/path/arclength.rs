@@ -544,6 +544,11 @@ impl Path {
     /// curve of constant speed g ([`Curve::constant_speed`]: a line, an arc, a helix)
     /// it is u = u0 + s/g and one evaluation of C, with g' = g'' = 0. Result:
     /// |s(u) − s| ≤ 1e-12 · L (+ rounding). No allocation.
+    ///
+    /// Where C' is not finite somewhere between the table's points (which were all
+    /// finite when the path was built) so that s(u) cannot be computed, the result
+    /// is a parameter where C' is not finite, with its point: check
+    /// `point.is_finite()` (the planner does, and names the place).
     #[inline]
     pub fn locate(&self, s: f64, cursor: &mut ArcCursor) -> Located {
         let length = self.length();
@@ -637,6 +642,9 @@ impl Path {
         let c = self.curve.as_ref();
         let mut s_u = self.s_in(k, u);
         for _ in 0..100 {
+            if !s_u.is_finite() {
+                return self.not_finite(k, u);
+            }
             let f = s_u - s;
             if f.abs() <= tol {
                 break;
@@ -647,6 +655,9 @@ impl Path {
                 lo = u;
             }
             let sp = c.tangent(u).norm();
+            if !sp.is_finite() {
+                return self.not_finite(k, u);
+            }
             let mut next = u - f / sp;
             if !(next > lo && next < hi) {
                 next = 0.5 * (lo + hi);
@@ -658,6 +669,31 @@ impl Path {
             s_u = self.s_in(k, u);
         }
         self.settle(k, u, s_u, cursor)
+    }
+
+    /// The result of [`Path::locate`] where s(u) cannot be computed because |C'| is
+    /// not finite somewhere in [u_k, u] (between the table's points, which were all
+    /// finite): a parameter where C' is not finite (`u` itself, else the first K15
+    /// node of [u_k, u] that is not), with its point, whose C' is not finite, so that
+    /// the caller sees a curve that is not finite there instead of a parameter for
+    /// the wrong arc length. The cursor is left as it was.
+    #[cold]
+    #[inline(never)]
+    fn not_finite(&self, k: usize, u: f64) -> Located {
+        let c = self.curve.as_ref();
+        let bad = if c.tangent(u).norm().is_finite() {
+            let q = gk15(&mut |v: f64| c.tangent(v).norm(), self.u[k], u);
+            if q.finite { u } else { q.bad_x }
+        } else {
+            u
+        };
+        let mut point = c.eval(bad);
+        point.d1 = c.tangent(bad);
+        Located {
+            u: bad,
+            point,
+            speed: [0.0; 3],
+        }
     }
 
     /// The warm sequential step of [`Path::locate`]: from the cursor at (u_a, s_a)
