@@ -86,10 +86,14 @@ fn encode_text<const JSON: bool>(
     let grid = TimeGrid::detect(first, samples);
     for (k, sample) in samples.iter().enumerate() {
         let row = sample.row();
-        let at = (grid, first + k as u64);
+        // The grid needs the sample's index; past u64::MAX there is none.
+        let at = match first.checked_add(k as u64) {
+            Some(index) => (grid, index),
+            None => (None, 0),
+        };
         let mut pos = 0;
         if JSON {
-            if first + k as u64 > 0 {
+            if first > 0 || k > 0 {
                 line[0] = b',';
                 pos = 1;
             }
@@ -184,7 +188,7 @@ impl TimeGrid {
     /// sample is still checked against it ([`TimeGrid::put`]).
     fn detect(first: u64, samples: &[Sample]) -> Option<TimeGrid> {
         let (i, sample) = samples.iter().enumerate().find(|(_, s)| s.t > 0.0)?;
-        let rate = ((first + i as u64) as f64 / sample.t).round();
+        let rate = (first.checked_add(i as u64)? as f64 / sample.t).round();
         if !(1.0..=1e6).contains(&rate) || 1_000_000 % (rate as u64) != 0 {
             return None;
         }
@@ -991,11 +995,9 @@ mod tests {
     #[test]
     fn times_on_the_grid_are_the_float_formatters_text() {
         let mut buf = zmij::Buffer::new();
-        let rates = [
-            1.0, 2.0, 4.0, 5.0, 8.0, 10.0, 16.0, 25.0, 64.0, 100.0, 125.0, 200.0, 250.0, 400.0,
-            500.0, 1000.0, 2000.0, 4000.0, 5000.0, 8000.0, 1e4, 15625.0, 62500.0, 1e5, 5e5, 1e6,
-        ];
-        for rate in rates {
+        // All 49 divisors of 10⁶.
+        let rates = (1..=1_000_000u32).filter(|r| 1_000_000 % r == 0);
+        for rate in rates.map(f64::from) {
             let grid = TimeGrid {
                 rate,
                 scale: (1e6 / rate) as u64,
@@ -1075,6 +1077,16 @@ mod tests {
         }
         // Only zeros: nothing to find it from.
         assert_eq!(TimeGrid::detect(0, &[Sample::default(); 3]), None);
+        // Indices past u64::MAX: no grid, and rows as zmij writes them.
+        let near_end = at(1000.0, 0);
+        assert_eq!(TimeGrid::detect(u64::MAX, &near_end), None);
+        for format in [Format::Csv, Format::Json] {
+            let mut late = Vec::new();
+            format.encode(u64::MAX - 2, &near_end, &mut late).unwrap();
+            let mut early = Vec::new();
+            format.encode(5, &near_end, &mut early).unwrap();
+            assert_eq!(late, early, "{format:?}");
+        }
         // Chunks encoded with their grid (or a wrong guess of it: 0.5 Hz rounds to
         // 1 Hz, whose times then fail the test of every sample) give the same bytes
         // as zmij alone.
