@@ -966,7 +966,8 @@ mod tests {
     }
 
     /// The digit words against the standard library's decimal text, on every
-    /// boundary of a lane (10⁴ and 10² multiples ± 1) and a million spread values.
+    /// boundary of a lane (10⁴ and 10² multiples ± 1) and about 10 000 spread values
+    /// (all 10⁸ inputs were checked once, in a release build, by a review).
     #[test]
     fn digits8_are_the_decimal_digits() {
         let check = |n: u32| {
