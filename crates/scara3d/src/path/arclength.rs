@@ -74,6 +74,11 @@ pub const MAX_TABLE_INTERVALS: usize = 1 << 17;
 ///   about 16 with a K15 per sample), about 50 per cold call (two Newton steps).
 /// - The integrand |C'| is smooth inside a piece; at a cusp (|C'| = 0 with a kink)
 ///   the bisection concentrates intervals there and the Newton safeguard bisects.
+/// - Limit: the table knows the curve only at its nodes. A feature of |C'| narrower
+///   than their spacing (a dip or spike between two nodes) is missed, and the
+///   lengths are then off by its size, which neither the error estimate nor the
+///   tolerance accounts for; a kink that the curve does not declare as a
+///   breakpoint is integrated, but is not a joint of the path for the planner.
 #[derive(Debug)]
 pub struct Path {
     curve: Box<dyn Curve>,
@@ -404,6 +409,11 @@ impl Path {
     }
 
     /// Σ |K15 − G7| over the table: an estimated upper bound of |L − L_exact|, m.
+    ///
+    /// An estimate from the curve's values at the quadrature nodes: a feature of
+    /// |C'| narrower than the spacing of the nodes (a dip or spike of the parameter
+    /// speed between them, e.g. a formula with a tanh step 1e-5 wide) is not seen,
+    /// and the true error can then be far larger than this.
     #[must_use]
     pub fn error_bound(&self) -> f64 {
         self.error_bound
