@@ -434,12 +434,7 @@ impl Path {
     /// [`Path::locate`] is then in closed form); `None` otherwise.
     #[must_use]
     pub fn constant_speed_at(&self, s: f64) -> Option<f64> {
-        let s = if s.is_nan() {
-            0.0
-        } else {
-            s.clamp(0.0, self.length())
-        };
-        let g = self.uniform[self.interval_of_s(s, 0)];
+        let g = self.uniform[self.interval_of_s(self.clamp_s(s), 0)];
         (g > 0.0).then_some(g)
     }
 
@@ -516,6 +511,16 @@ impl Path {
         ArcCursor::at(0, u0, 0.0, &self.curve.eval(u0))
     }
 
+    /// `s` clamped to [0, L] (m), NaN as 0.
+    #[inline]
+    fn clamp_s(&self, s: f64) -> f64 {
+        if s.is_nan() {
+            0.0
+        } else {
+            s.clamp(0.0, self.length())
+        }
+    }
+
     /// The interval index k with s_k ≤ s ≤ s_{k+1}, starting from the cursor's.
     #[inline]
     fn interval_of_s(&self, s: f64, hint: usize) -> usize {
@@ -562,11 +567,7 @@ impl Path {
     #[inline]
     pub fn locate(&self, s: f64, cursor: &mut ArcCursor) -> Located {
         let length = self.length();
-        let s = if s.is_nan() {
-            0.0
-        } else {
-            s.clamp(0.0, length)
-        };
+        let s = self.clamp_s(s);
         let k = self.interval_of_s(s, cursor.k);
         let g = self.uniform[k];
         if g > 0.0 {
