@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use scara3d::io::{Format, Job, JobError, TrajectoryWriter, same_file};
-use scara3d::plan::{self, PlanError, RunOptions, Sample, Summary, Trajectory};
+use scara3d::plan::{self, PlanError, RunOptions, Sample, Summary, Trajectory, ViolationKind};
 
 use crate::Failure;
 
@@ -152,7 +152,21 @@ fn violations_failure(summary: &Summary, wrote: Option<&Path>) -> Failure {
         .unwrap_or_default();
     let tail = match wrote {
         Some(p) => format!("{} written anyway (--allow-violations)", p.display()),
-        None => "nothing written; use --fit to slow down to the limits, or --allow-violations to write anyway".into(),
+        // A change between samples beyond a limit is a peak between them (which
+        // fitting cures) or a jump (which it does not).
+        None if summary.fit_scale.is_none()
+            && summary.violations.iter().any(|v| {
+                v.kind.cured_by_slowing()
+                    || matches!(
+                        v.kind,
+                        ViolationKind::AccelerationBetweenSamples
+                            | ViolationKind::JerkBetweenSamples
+                    )
+            }) =>
+        {
+            "nothing written; use --fit to slow down to the limits, or --allow-violations to write anyway".into()
+        }
+        None => "nothing written (slowing down does not cure these); use --allow-violations to write anyway".into(),
     };
     Failure::failed(format!(
         "{} limit violation(s): {first}; {tail}",

@@ -597,3 +597,45 @@ fn an_interrupted_plan_leaves_no_partial_output() {
         let _ = std::fs::remove_dir_all(&d);
     }
 }
+
+/// The hint of a refused plan: `--fit` only where slowing down can cure what broke
+/// (a peak above a limit; a change between samples, which may be one), never for a
+/// corner crossed at speed, nor once fitted.
+#[test]
+fn the_hint_names_fit_only_where_slowing_can_cure() {
+    let d = tmp("hint");
+    let out = d.join("out.csv");
+    let fixable = d.join("fixable.toml");
+    std::fs::write(
+        &fixable,
+        example_text("11-").replace("fit_joint_limits = true", "fit_joint_limits = false"),
+    )
+    .unwrap();
+    let e = one_line_error(&run(&["plan", s(&fixable), "-o", s(&out)]), 1);
+    assert!(e.contains("use --fit"), "{e}");
+    let limits = "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\nalpha = [10.0, 10.0, 15.0]\n";
+    let profile = "[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 1.0\nj_max = 10.0\n";
+    for kink in ["abs(t - 0.44399)", "sqrt((t - 0.44399)*(t - 0.44399))"] {
+        let job = d.join("corner.toml");
+        std::fs::write(
+            &job,
+            format!("{limits}\n[path]\ntype = \"parametric\"\nx = \"0.25 - 0.4*t + 0.3*{kink}\"\ny = \"0.2 + 0.1*t\"\nz = \"0.05 + 0.05*t\"\nt = [0.0, 1.0]\n\n{profile}"),
+        )
+        .unwrap();
+        let fitted = one_line_error(&run(&["plan", s(&job), "-o", s(&out), "--fit"]), 1);
+        assert!(
+            fitted.contains("slowing down does not cure") && !fitted.contains("--fit"),
+            "{fitted}"
+        );
+        let e = one_line_error(&run(&["plan", s(&job), "-o", s(&out)]), 1);
+        if kink.starts_with("abs") {
+            assert!(e.contains("jumps by") && !e.contains("--fit"), "{e}");
+        } else {
+            assert!(
+                e.contains("between consecutive samples") && e.contains("use --fit"),
+                "{e}"
+            );
+        }
+        assert!(!out.exists());
+    }
+}

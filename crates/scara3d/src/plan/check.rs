@@ -5,6 +5,7 @@ use crate::kinematics::lanes::{F4, TrigL, point_from};
 use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one, sin_cos_lanes};
 use crate::kinematics::{Arm, JointLimits};
 use crate::math::Vec3;
+use std::sync::Arc;
 
 use super::Sample;
 
@@ -83,6 +84,22 @@ pub enum ViolationKind {
     /// jump no motor can follow. The planner unwraps every angle, so this is a
     /// backstop that should never fire.
     Jump,
+    /// A joint velocity changes between two consecutive samples by more than its
+    /// acceleration limit allows over their interval: the value is the mean
+    /// acceleration |Δq̇| / Δt (rad/s²). By the mean value theorem the acceleration
+    /// then breaks its limit somewhere between the two samples, or the velocity
+    /// jumps: a corner of the path that the planner was not told of (e.g. a formula
+    /// with a kink written without `abs`, `min` or `max`, such as `sqrt(x*x)`).
+    /// Intervals that hold a profile switch time or a breakpoint of the path are
+    /// left to the checks of both sides of that instant ([`ViolationKind::VelocityJump`]).
+    AccelerationBetweenSamples,
+    /// A joint acceleration changes between two consecutive samples by more than
+    /// its jerk limit allows over their interval: the value is the mean jerk
+    /// |Δq̈| / Δt (rad/s³). The jerk then breaks its limit between the samples, or
+    /// the acceleration jumps (a curvature step the planner was not told of).
+    /// Intervals that hold a profile switch time or a breakpoint of the path are
+    /// left to the checks of both sides of that instant ([`ViolationKind::AccelerationJump`]).
+    JerkBetweenSamples,
 }
 
 impl ViolationKind {
@@ -107,6 +124,8 @@ impl ViolationKind {
             ViolationKind::ChordExceedsArc => "m",
             ViolationKind::VelocityJump => "rad/s",
             ViolationKind::AccelerationJump => "rad/s²",
+            ViolationKind::AccelerationBetweenSamples => "rad/s²",
+            ViolationKind::JerkBetweenSamples => "rad/s³",
         }
     }
 }
@@ -159,6 +178,16 @@ impl std::fmt::Display for Violation {
             (ViolationKind::ChordExceedsArc, _) => write!(
                 f,
                 "the tool moves {:.6} m between consecutive samples while the arc length advances {:.3e} m: the path has a feature finer than its arc-length table (a jump or spike in a formula?)",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::AccelerationBetweenSamples, Some(j)) => write!(
+                f,
+                "omega{j} changes between consecutive samples by a mean |alpha{j}| of {:.6} rad/s², above its limit {} rad/s²: the acceleration breaks its limit between the samples, or the velocity jumps at a corner the path does not declare (a kink in a formula written without abs, min or max?); a higher rate shows which",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::JerkBetweenSamples, Some(j)) => write!(
+                f,
+                "alpha{j} changes between consecutive samples by a mean |jerk{j}| of {:.6} rad/s³, above its limit {} rad/s³: the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; a higher rate shows which",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::Jump, Some(j)) => write!(
@@ -271,8 +300,14 @@ pub struct Report {
 /// What the checks between consecutive samples need of a sample.
 #[derive(Clone, Copy, Debug)]
 struct Edge {
+    /// Time, s.
+    t: f64,
     /// Joint angles, rad.
     q: Vec3,
+    /// Joint velocities, rad/s.
+    qd: Vec3,
+    /// Joint accelerations, rad/s².
+    qdd: Vec3,
     /// Tool position, m.
     p: Vec3,
     /// Arc length, m.
@@ -282,11 +317,31 @@ struct Edge {
 impl Edge {
     fn of(sample: &Sample) -> Edge {
         Edge {
+            t: sample.t,
             q: sample.joints.q,
+            qd: sample.joints.qd,
+            qdd: sample.joints.qdd,
             p: sample.cart.p,
             s: sample.s,
         }
     }
+}
+
+/// The number of (kind, joint) slots of [`slot_of`].
+const SLOTS: usize = 30;
+
+/// The relative slack of the limits in the tests between samples (rounding of the
+/// times and of the rates).
+const BETWEEN_SCALE: f64 = 1.0 + 1e-6;
+
+/// The largest change of a rate (velocity or acceleration, values `a` and `b` at the
+/// two samples) over `dt` seconds that a `limit` on its derivative allows, with the
+/// slack for rounding: `limit · dt · (1 + 1e-6) + 1e-9 (|a| + |b|) + 1e-12`. +∞
+/// without a limit (NaN when dt = 0 too: the comparison `change > allowed` is then
+/// false).
+#[inline(always)]
+fn allowed_change(limit: f64, dt: f64, a: f64, b: f64) -> f64 {
+    limit * dt * BETWEEN_SCALE + 1e-9 * (a.abs() + b.abs()) + 1e-12
 }
 
 /// Accumulates a [`Report`] sample by sample, in constant memory.
@@ -300,8 +355,11 @@ pub struct Checker {
     // jump check (also across chunks, in `merge`).
     first_q: Option<(Edge, Place)>,
     last_q: Option<Edge>,
+    // The instants (s, increasing) whose both sides `observe_instant` checks: the
+    // tests of rates between samples leave the intervals that hold one to it.
+    instants: Arc<[f64]>,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
-    slots: [usize; 24],
+    slots: [usize; SLOTS],
     bounds: Bounds,
 }
 
@@ -362,10 +420,29 @@ impl Checker {
                 max_speed_error: 0.0,
                 violations: Vec::new(),
             },
-            slots: [usize::MAX; 24],
+            slots: [usize::MAX; SLOTS],
             first_q: None,
             last_q: None,
+            instants: Arc::from([]),
         }
+    }
+
+    /// The instants (s, increasing: `Trajectory::critical_times`) where the motion
+    /// may change abruptly and whose both sides [`Checker::observe_instant`] checks.
+    /// An interval between consecutive samples that holds one of them (ends
+    /// included) is left out of the tests of [`ViolationKind::AccelerationBetweenSamples`]
+    /// and [`ViolationKind::JerkBetweenSamples`], so that a step the planner knows of
+    /// is reported once, as a jump at its instant.
+    #[must_use]
+    pub fn with_instants(mut self, instants: Arc<[f64]>) -> Checker {
+        self.instants = instants;
+        self
+    }
+
+    /// Whether an instant of [`Checker::with_instants`] lies in [a, b].
+    fn instant_within(&self, a: f64, b: f64) -> bool {
+        let i = self.instants.partition_point(|&x| x < a);
+        self.instants.get(i).is_some_and(|&x| x <= b)
     }
 
     /// Checks the two one-sided states `before` and `after` an instant where the
@@ -540,9 +617,38 @@ impl Checker {
         let s_now = at(|s| s.s);
         let arc = (F4::new(s_now) - before(&s_now, prev.s)).abs();
         let allowed = arc * c.arc_scale + c.chord_slack;
+        // The changes of the joint rates against what the limits of their
+        // derivatives allow: a test a little looser than `allowed_change` (which
+        // `check_step` applies to what it lets through), +∞ or NaN (never true)
+        // where no limit is set.
+        let mut rates = F4::splat(0.0).simd_gt(F4::splat(1.0));
+        if c.any_rate_limit {
+            let t_now = at(|s| s.t);
+            let dt = F4::new(t_now) - before(&t_now, prev.t);
+            let steep = |now: [f64; 4], last: f64, limit: F4| {
+                (F4::new(now) - before(&now, last))
+                    .abs()
+                    .simd_gt(limit * dt)
+            };
+            let qd = [
+                at(|s| s.joints.qd.x),
+                at(|s| s.joints.qd.y),
+                at(|s| s.joints.qd.z),
+            ];
+            let qdd = [
+                at(|s| s.joints.qdd.x),
+                at(|s| s.joints.qdd.y),
+                at(|s| s.joints.qdd.z),
+            ];
+            for i in 0..3 {
+                rates |= steep(qd[i], prev.qd[i], c.rate_limit[i][0])
+                    | steep(qdd[i], prev.qdd[i], c.rate_limit[i][1]);
+            }
+        }
 
         // Anything to record: the same comparisons as the one-at-a-time tests.
-        let suspect = hi[0].simd_gt(c.hi[0])
+        let suspect = rates
+            | hi[0].simd_gt(c.hi[0])
             | hi[1].simd_gt(c.hi[1])
             | hi[2].simd_gt(c.hi[2])
             | lo.simd_lt(c.lo)
@@ -671,11 +777,53 @@ impl Checker {
         }
     }
 
-    /// The checks between consecutive samples: no joint angle moves by more than π,
-    /// and the tool moves no farther (the chord) than the arc length advances (a
+    /// The checks between consecutive samples: no joint angle moves by more than π;
+    /// the tool moves no farther (the chord) than the arc length advances (a
     /// feature of the path finer than its arc-length table, such as a spike in a
-    /// formula, would make the tool jump between samples).
+    /// formula, would make the tool jump between samples); and no joint velocity
+    /// (acceleration) changes by more than its acceleration (jerk) limit allows
+    /// over the interval, unless an instant of [`Checker::with_instants`] lies in it.
     fn check_step(&mut self, before: &Edge, after: &Edge, place: &Place) {
+        let dt = after.t - before.t;
+        for i in 0..3 {
+            let joint = Some(i as u8 + 1);
+            let (a, b) = (before.qd[i], after.qd[i]);
+            let change = (b - a).abs();
+            if change > allowed_change(self.bounds.max[1][i], dt, a, b)
+                && dt > 0.0
+                && !self.instant_within(before.t, after.t)
+            {
+                let limit = self.bounds.max[1][i];
+                let mean = change / dt;
+                self.record(
+                    24 + i,
+                    ViolationKind::AccelerationBetweenSamples,
+                    joint,
+                    limit,
+                    mean,
+                    mean - limit,
+                    *place,
+                );
+            }
+            let (a, b) = (before.qdd[i], after.qdd[i]);
+            let change = (b - a).abs();
+            if change > allowed_change(self.bounds.max[2][i], dt, a, b)
+                && dt > 0.0
+                && !self.instant_within(before.t, after.t)
+            {
+                let limit = self.bounds.max[2][i];
+                let mean = change / dt;
+                self.record(
+                    27 + i,
+                    ViolationKind::JerkBetweenSamples,
+                    joint,
+                    limit,
+                    mean,
+                    mean - limit,
+                    *place,
+                );
+            }
+        }
         let pi = std::f64::consts::PI;
         for i in 0..3 {
             let step = (after.q[i] - before.q[i]).abs();
@@ -1149,6 +1297,12 @@ struct LaneConsts {
     /// The chord allowed for an arc a is `a · arc_scale + chord_slack` (m).
     arc_scale: F4,
     chord_slack: F4,
+    /// Per joint, the acceleration and jerk limits (rad/s², rad/s³; +∞ where none)
+    /// for the tests of the rates between samples, times (1 + 1e-6)(1 − 1e-9): a
+    /// limit · dt that is never above [`allowed_change`]'s, whatever the rounding.
+    rate_limit: [[F4; 2]; 3],
+    /// Whether any acceleration or jerk limit is set.
+    any_rate_limit: bool,
 }
 
 impl LaneConsts {
@@ -1167,6 +1321,11 @@ impl LaneConsts {
             pi: F4::splat(std::f64::consts::PI),
             arc_scale: F4::splat(1.0 + 1e-6),
             chord_slack: F4::splat(1e-9 * (c.arm.l1 + c.arm.l2)),
+            rate_limit: [0, 1, 2].map(|i| {
+                let looser = |l: f64| F4::splat(l * BETWEEN_SCALE * (1.0 - 1e-9));
+                [looser(a[i]), looser(j[i])]
+            }),
+            any_rate_limit: a.iter().chain(&j).any(|l| l.is_finite()),
         }
     }
 }
@@ -1200,6 +1359,8 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
         ViolationKind::VelocityJump => 17 + j,
         ViolationKind::AccelerationJump => 20 + j,
         ViolationKind::ChordExceedsArc => 23,
+        ViolationKind::AccelerationBetweenSamples => 24 + j,
+        ViolationKind::JerkBetweenSamples => 27 + j,
     }
 }
 
@@ -1264,7 +1425,8 @@ mod tests {
         let arm = limited_arm();
         let mut c = Checker::new(&arm, SingularityThresholds::default());
         let q = Vec3::new(0.3, -0.4, 0.2);
-        for (t, w) in [(0.0, 0.5), (1.0, 1.5), (2.0, -3.0), (3.0, 1.2), (4.0, 0.1)] {
+        // 2 s apart: no velocity change is more than the acceleration limit allows.
+        for (t, w) in [(0.0, 0.5), (2.0, 1.5), (4.0, -3.0), (6.0, 1.2), (8.0, 0.1)] {
             c.observe(&sample_at(&arm, t, q, Vec3::new(w, 0.0, 0.0)), 0.0);
         }
         let r = c.finish();
@@ -1276,12 +1438,12 @@ mod tests {
             (v.kind, v.joint, v.limit),
             (ViolationKind::Velocity, Some(1), 1.0)
         );
-        assert_eq!((v.first.t, v.first_value), (1.0, 1.5));
-        assert_eq!((v.worst.t, v.worst_value), (2.0, -3.0));
+        assert_eq!((v.first.t, v.first_value), (2.0, 1.5));
+        assert_eq!((v.worst.t, v.worst_value), (4.0, -3.0));
         assert_eq!(v.samples, 3);
         let msg = v.to_string();
         assert!(
-            msg.contains("omega1") && msg.contains("t = 2.000000 s"),
+            msg.contains("omega1") && msg.contains("t = 4.000000 s"),
             "{msg}"
         );
     }
@@ -2117,10 +2279,17 @@ mod tests {
             s
         };
         let mut missing = Vec::new();
-        for what in 0..(3 * 6) {
+        for what in 0..(3 * 8) {
             let (j, kind) = (what % 3, what / 3);
             for k in 1..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
+                if kind >= 6 {
+                    // 0.1 s after the sample before it: a rate within its own limit
+                    // that changes faster than the next derivative's limit allows.
+                    for x in &mut samples[k..] {
+                        x.t -= 0.9;
+                    }
+                }
                 let s = &mut samples[k];
                 match kind {
                     0 => s.joints.qd[j] = -1.5,
@@ -2128,11 +2297,13 @@ mod tests {
                     2 => s.joints.qddd[j] = -30.0,
                     3 => s.joints.q[j] = 12.5,
                     4 => s.joints.q[j] = -12.5,
-                    _ => {
+                    5 => {
                         for x in &mut samples[k..] {
                             x.joints.q[j] += 3.5;
                         }
                     }
+                    6 => s.joints.qd[j] = 0.9,
+                    _ => s.joints.qdd[j] = -3.0,
                 }
                 for x in samples.iter_mut() {
                     let q = x.joints.q;
@@ -2140,6 +2311,16 @@ mod tests {
                 }
                 let want = one_at_a_time(&arm, th, &samples);
                 assert!(!want.violations.is_empty(), "{what} {k}");
+                if kind >= 6 {
+                    let between = [
+                        ViolationKind::AccelerationBetweenSamples,
+                        ViolationKind::JerkBetweenSamples,
+                    ][kind - 6];
+                    let v = &want.violations;
+                    assert_eq!(v.len(), 1, "{what} {k} {v:?}");
+                    assert_eq!((v[0].kind, v[0].joint), (between, Some(j as u8 + 1)));
+                    assert_eq!(v[0].first.t, samples[k].t);
+                }
                 let mut c = Checker::new(&arm, th);
                 c.observe_chunk(&samples);
                 if first_diff(c.report(), &want).is_some() {

@@ -3,6 +3,7 @@
 
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
 use crate::io::IoError;
+use std::sync::Arc;
 
 /// Default sampling rate, Hz.
 pub const DEFAULT_RATE: f64 = 1000.0;
@@ -228,8 +229,10 @@ fn process_chunk(
     encoder: Option<Encoder<'_>>,
     (first, end): (u64, u64),
     (mut samples, mut bytes): (Vec<Sample>, Vec<u8>),
+    instants: &Arc<[f64]>,
 ) -> Result<ChunkOut, PlanError> {
-    let mut checker = Checker::new(trajectory.arm(), options.thresholds);
+    let mut checker =
+        Checker::new(trajectory.arm(), options.thresholds).with_instants(Arc::clone(instants));
     let mut sampler = trajectory.sampler();
     // Written in place (no move of each sample out of a Result and into the Vec),
     // four joint states, and four FK checks, at a time. `fill` writes every field
@@ -330,7 +333,11 @@ fn check_pass(
     let chunks = total.div_ceil(CHUNK);
     let threads = resolve_threads(options.threads).min(chunks.max(1) as usize);
     let ahead = window(threads);
-    let mut checker = Checker::new(trajectory.arm(), options.thresholds);
+    // Where the motion may change abruptly: both sides are checked after the pass,
+    // and the tests between samples leave the intervals that hold them to that.
+    let instants: Arc<[f64]> = trajectory.critical_times().into();
+    let mut checker =
+        Checker::new(trajectory.arm(), options.thresholds).with_instants(Arc::clone(&instants));
     let next = AtomicU64::new(0);
     let gate = (
         Mutex::new(Window {
@@ -345,7 +352,7 @@ fn check_pass(
         let (tx, rx) = mpsc::channel::<(u64, Result<ChunkOut, PlanError>)>();
         for _ in 0..threads {
             let tx = tx.clone();
-            let (next, gate, pool) = (&next, &gate, &pool);
+            let (next, gate, pool, instants) = (&next, &gate, &pool, &instants);
             std::thread::Builder::new()
                 .name("scara3d-sampler".into())
                 .spawn_scoped(scope, move || {
@@ -372,7 +379,8 @@ fn check_pass(
                             .unwrap_or_default();
                         let first = k * CHUNK;
                         let bounds = (first, (first + CHUNK).min(total));
-                        let out = process_chunk(trajectory, options, encoder, bounds, buffers);
+                        let out =
+                            process_chunk(trajectory, options, encoder, bounds, buffers, instants);
                         if tx.send((k, out)).is_err() {
                             return;
                         }
@@ -424,7 +432,7 @@ fn check_pass(
     // Both sides of every instant where the motion may change abruptly: a corner
     // or a curvature step of the path, an acceleration step of the profile.
     let delta = 1e-9 * trajectory.duration().max(1e-3);
-    for t in trajectory.critical_times() {
+    for &t in instants.iter() {
         let before = trajectory.sample(t - delta)?;
         let after = trajectory.sample(t + delta)?;
         checker.observe_instant(&before, &after);

@@ -1,0 +1,181 @@
+//! The checks of the joint rates between consecutive samples: a velocity (an
+//! acceleration) may change between two samples by no more than the acceleration
+//! (jerk) limit times their interval (the mean value theorem). They catch corners
+//! and curvature steps that the planner was not told of: found in the sixth
+//! session, a kink written as `sqrt((t - c)*(t - c))` instead of `abs(t - c)` was
+//! planned as "violations none" while ω2 jumped by 0.22 rad/s in one 1 ms step.
+
+use scara3d::io::Job;
+use scara3d::plan::{self, RunOptions, Trajectory, Violation, ViolationKind};
+
+const LIMITS: &str = "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\nomega = [2.0, 2.0, 3.0]\nalpha = [10.0, 10.0, 15.0]\njerk = [200.0, 200.0, 300.0]\n";
+
+const SCURVE: &str = "[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 1.0\nj_max = 10.0\n";
+
+/// The corner's parameter in the formulas below.
+const C: f64 = 0.44399;
+
+/// A parametric line whose x has `kink` added (a function of t).
+fn job(kink: &str) -> String {
+    format!(
+        "{LIMITS}\n[path]\ntype = \"parametric\"\nx = \"0.25 + (-0.4)*t + {kink}\"\ny = \"0.2 + 0.1*t\"\nz = \"0.05 + 0.05*t\"\nt = [0.0, 1.0]\n\n{SCURVE}"
+    )
+}
+
+fn trajectory(text: &str) -> (Trajectory, RunOptions) {
+    Job::from_toml(text)
+        .unwrap_or_else(|e| panic!("job: {e}"))
+        .into_trajectory()
+        .unwrap_or_else(|e| panic!("trajectory: {e}"))
+}
+
+/// The violations of `text` at `rate` with `threads` worker threads.
+fn violations(text: &str, rate: f64, threads: usize) -> Vec<Violation> {
+    let (traj, mut opts) = trajectory(text);
+    opts.rate = rate;
+    opts.threads = threads;
+    plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+        .unwrap()
+        .report
+        .violations
+}
+
+fn of_kind(v: &[Violation], kind: ViolationKind, joint: u8) -> Violation {
+    *v.iter()
+        .find(|v| v.kind == kind && v.joint == Some(joint))
+        .unwrap_or_else(|| panic!("no {kind:?} of joint {joint} in {v:?}"))
+}
+
+/// The corner written without `abs` is refused at the first sample past it, and
+/// its mean acceleration is the jump that the checks of both sides of the declared
+/// corner (the `abs` form, a second route) measure, over the interval.
+#[test]
+fn a_corner_written_without_abs_is_refused_at_its_place() {
+    let hidden = job(&format!("0.3*sqrt((t - {C})*(t - {C}))"));
+    let declared = job(&format!("0.3*abs(t - {C})"));
+    let dt = 1e-3;
+    let jumps = violations(&declared, 1000.0, 1);
+    // The velocity and (jerk limits being set) the acceleration jump there.
+    assert!(
+        jumps.iter().all(|v| matches!(
+            v.kind,
+            ViolationKind::VelocityJump | ViolationKind::AccelerationJump
+        )),
+        "{jumps:?}"
+    );
+    for threads in [1, 2] {
+        let v = violations(&hidden, 1000.0, threads);
+        assert!(
+            v.iter()
+                .all(|v| v.kind == ViolationKind::AccelerationBetweenSamples),
+            "{v:?}"
+        );
+        for joint in 1..=3 {
+            let w = of_kind(&v, ViolationKind::AccelerationBetweenSamples, joint);
+            assert_eq!(w.samples, 1, "{w}");
+            // The first sample past the corner: u̇ ≤ v_max / |C'| = 0.1 / 0.15 after it.
+            assert!(w.worst.u > C && w.worst.u - C < dt * 0.1 / 0.15, "{w}");
+            let jump = of_kind(&jumps, ViolationKind::VelocityJump, joint).worst_value;
+            // Over the interval: the jump plus at most dt · |q̈| (q̈ < 3 rad/s² here).
+            let over = w.worst_value * dt;
+            assert!((over - jump).abs() < 3.0 * dt, "{over} against {jump}");
+        }
+        // Without the corner the same line passes.
+        assert!(violations(&job("0.3*(t - 0.2)"), 1000.0, threads).is_empty());
+    }
+}
+
+/// A curvature step written without `abs` ((t − c)·|t − c| as (t − c)·sqrt((t −
+/// c)²)): the joint accelerations step by about 0.03–0.16 rad/s², less than the
+/// jerk limit times 1 ms, so 1 kHz passes (a drive following those samples sees a
+/// finite jerk within its limit); at 10 kHz and 100 kHz the step is more than the
+/// limit allows per interval and is refused, and its mean jerk times the interval
+/// is the step that the declared form's checks of both sides measure.
+#[test]
+fn a_curvature_step_written_without_abs_is_refused_where_the_rate_resolves_it() {
+    let hidden = job(&format!("0.3*(t - {C})*sqrt((t - {C})*(t - {C}))"));
+    let declared = job(&format!("0.3*(t - {C})*abs(t - {C})"));
+    let steps = violations(&declared, 1000.0, 1);
+    assert!(
+        steps
+            .iter()
+            .all(|v| v.kind == ViolationKind::AccelerationJump),
+        "{steps:?}"
+    );
+    let step = of_kind(&steps, ViolationKind::AccelerationJump, 2).worst_value;
+    assert!(step < 200.0 * 1e-3, "{step}");
+    assert!(violations(&hidden, 1000.0, 2).is_empty());
+    for rate in [1e4, 1e5] {
+        let v = violations(&hidden, rate, 2);
+        assert!(
+            v.iter()
+                .all(|v| v.kind == ViolationKind::JerkBetweenSamples),
+            "{v:?}"
+        );
+        let w = of_kind(&v, ViolationKind::JerkBetweenSamples, 2);
+        let dt = 1.0 / rate;
+        assert!(w.worst.u > C && w.worst.u - C < dt * 0.1 / 0.15, "{w}");
+        // Over the interval: the step plus at most dt · |q⃛| (|q⃛| < 40 rad/s³).
+        let over = w.worst_value * dt;
+        assert!((over - step).abs() < 40.0 * dt, "{over} against {step}");
+    }
+}
+
+/// No false alarm: every bundled example, on an arm whose acceleration limits (then
+/// jerk limits) are 0.7 of the example's own peaks, fitted to them (so that the
+/// motion touches those limits) and sampled from 1 Hz to 20 kHz, has no change of a
+/// rate between samples beyond its limit (fitting samples at least 20,000 instants,
+/// so the continuous peaks hold the limits to about 1e-7 of them).
+#[test]
+fn motions_fitted_to_their_limits_pass_at_every_rate() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 11, "{files:?}");
+    let mut checked = 0;
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        let mut job = Job::from_toml(&text).unwrap();
+        job.arm.limits = Default::default();
+        let (traj, mut opts) = job.into_trajectory().unwrap();
+        opts.rate = 1000.0;
+        let peaks = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+            .unwrap()
+            .report;
+        // Acceleration limits alone, then jerk limits alone: each is then the one
+        // that fitting makes the motion touch.
+        for binding in [1, 2] {
+            let mut job = Job::from_toml(&text).unwrap();
+            let l = &mut job.arm.limits;
+            if binding == 1 {
+                l.acceleration = peaks.peak_alpha.map(|a| Some(0.7 * a));
+            } else {
+                l.jerk = peaks.peak_jerk.map(|j| Some(0.7 * j));
+            }
+            let (traj, mut opts) = job.into_trajectory().unwrap();
+            opts.fit_joint_limits = true;
+            let (traj, _) = plan::fit(traj, &opts).unwrap();
+            for rate in [1.0, 7.0, 50.0, 1000.0, 20_000.0] {
+                opts.rate = rate;
+                let v = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+                    .unwrap()
+                    .report
+                    .violations;
+                let between = v.iter().find(|v| {
+                    matches!(
+                        v.kind,
+                        ViolationKind::AccelerationBetweenSamples
+                            | ViolationKind::JerkBetweenSamples
+                    )
+                });
+                assert!(between.is_none(), "{} at {rate} Hz: {v:?}", file.display());
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 2 * 5 * files.len());
+}
