@@ -170,6 +170,8 @@ fn motions_fitted_to_their_limits_pass_at_every_rate() {
                         v.kind,
                         ViolationKind::AccelerationBetweenSamples
                             | ViolationKind::JerkBetweenSamples
+                            | ViolationKind::SpeedError
+                            | ViolationKind::ChordShortOfArc
                     )
                 });
                 assert!(between.is_none(), "{} at {rate} Hz: {v:?}", file.display());

@@ -1,7 +1,7 @@
 //! Checks at every sample: joint limits, nearness to singularities, and the
 //! round-trip error |FK(q) − C(u)|.
 
-use crate::kinematics::lanes::{F4, TrigL, point_from};
+use crate::kinematics::lanes::{F4, Real, TrigL, point_from};
 use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one, sin_cos_lanes};
 use crate::kinematics::{Arm, JointLimits};
 use crate::math::Vec3;
@@ -100,6 +100,22 @@ pub enum ViolationKind {
     /// Intervals that hold a profile switch time or a breakpoint of the path are
     /// left to the checks of both sides of that instant ([`ViolationKind::AccelerationJump`]).
     JerkBetweenSamples,
+    /// The tool's speed |ṗ| differs from the profile's path speed |ṡ| (m/s) by more
+    /// than 1e-6 of it (plus 1e-12 m/s): the path's arc length is wrong there, so
+    /// the tool does not move as planned (a curve that claims a constant speed it
+    /// does not have?). The value is |ṗ|, the limit |ṡ|.
+    SpeedError,
+    /// Where the path runs nearly straight between consecutive samples (the tool's
+    /// velocities at both and the chord within about 1° of one another), the arc
+    /// length advances farther than the tool moves (the chord, m) by more than a
+    /// path of the curvature seen at the two samples can bend (κ²a³/24 for an arc
+    /// a, with a margin of 100 for the curvature between them, plus 1e-6 of the
+    /// arc): the arc-length table is wrong there (a dip of |C'| narrower than the
+    /// spacing of its nodes), or the path has a feature (a spike, a loop) between
+    /// the samples. The value is the chord, the limit the arc. Intervals that hold a
+    /// profile switch time or a breakpoint of the path (a corner) are left to the
+    /// checks of both sides of that instant.
+    ChordShortOfArc,
 }
 
 impl ViolationKind {
@@ -126,6 +142,8 @@ impl ViolationKind {
             ViolationKind::AccelerationJump => "rad/s²",
             ViolationKind::AccelerationBetweenSamples => "rad/s²",
             ViolationKind::JerkBetweenSamples => "rad/s³",
+            ViolationKind::SpeedError => "m/s",
+            ViolationKind::ChordShortOfArc => "m",
         }
     }
 }
@@ -188,6 +206,16 @@ impl std::fmt::Display for Violation {
             (ViolationKind::JerkBetweenSamples, Some(j)) => write!(
                 f,
                 "alpha{j} changes between consecutive samples by a mean |jerk{j}| of {:.6} rad/s³, above its limit {} rad/s³: the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; a higher rate shows which",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::ChordShortOfArc, _) => write!(
+                f,
+                "the tool moves {:.3e} m between consecutive samples while the arc length advances {:.3e} m, more than the path's curvature there can explain: the arc-length table is wrong there (|C'| with a dip narrower than its spacing?) or the path has a spike or loop between the samples; a higher rate shows which",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::SpeedError, _) => write!(
+                f,
+                "the tool moves at {:.9} m/s where the profile's path speed is {:.9} m/s: the path's arc length is wrong there (does its curve claim a constant speed it does not have?)",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::Jump, Some(j)) => write!(
@@ -312,11 +340,17 @@ struct Edge {
     p: Vec3,
     /// Arc length, m.
     s: f64,
+    /// Tool velocity, m/s.
+    v: Vec3,
+    /// Tool acceleration, m/s².
+    a: Vec3,
 }
 
 impl Edge {
     fn of(sample: &Sample) -> Edge {
         Edge {
+            v: sample.cart.v,
+            a: sample.cart.a,
             t: sample.t,
             q: sample.joints.q,
             qd: sample.joints.qd,
@@ -327,8 +361,70 @@ impl Edge {
     }
 }
 
+/// The largest | |ṗ| − |ṡ| | (m/s) allowed at a path speed |ṡ| = `sd` (m/s): 1e-6 of
+/// it plus 1e-12 m/s (the sampled tool speed agrees with it to about 1e-16).
+#[inline(always)]
+fn speed_slack<R: Real>(sd: R) -> R {
+    sd * R::splat(1e-6) + R::splat(1e-12)
+}
+
+/// The curvature |v × a| / |v|³ (1/m) of a path travelled at velocity `v` (m/s) with
+/// acceleration `a` (m/s²); NaN at rest. The same operations for `f64` and lanes.
+#[inline(always)]
+fn curvature<R: Real>(v: [R; 3], a: [R; 3]) -> R {
+    let c = [
+        v[1] * a[2] - v[2] * a[1],
+        v[2] * a[0] - v[0] * a[2],
+        v[0] * a[1] - v[1] * a[0],
+    ];
+    let cross = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    cross / (speed * speed * speed)
+}
+
+/// Whether the chord between two samples can be shorter than the arc `arc` (m)
+/// between them by more than [`short_of_arc`] allows: whether it is shorter by
+/// more than 1e-6 of the arc plus `slack` (m), the part of that allowance that
+/// does not depend on the path's curvature. The same operations for `f64` and lanes.
+#[inline(always)]
+fn maybe_short<R: Real>(chord: R, arc: R, slack: R) -> R::Mask {
+    Real::gt(arc - chord, arc * R::splat(1e-6) + slack)
+}
+
+/// Whether the chord `chord` (m, the vector `d`) between two samples is shorter than
+/// the arc `arc` (m) between them by more than the path can bend there: where the
+/// tool's velocities `va`, `vb` (m/s) at the two samples and the chord all point
+/// within about 1° of one another (the path runs nearly straight, as far as the
+/// samples show), the arc may exceed the chord by 100 κ²a³/24 (the bend of a
+/// circle of the larger curvature κ at the two samples, from the velocities and
+/// the accelerations `aa`, `ab` (m/s²), is κ²a³/24 to leading order; the margin
+/// lets the curvature between the samples be ten times that at them), plus 1e-6 of
+/// the arc, plus `slack` (m). No test at rest (a zero velocity), nor where the
+/// direction turns more between the samples (a bend whose size the samples do not
+/// show). Implies [`maybe_short`]. The same operations for `f64` and lanes.
+#[inline(always)]
+fn short_of_arc<R: Real>(
+    chord: R,
+    arc: R,
+    d: [R; 3],
+    (va, aa): ([R; 3], [R; 3]),
+    (vb, ab): ([R; 3], [R; 3]),
+    slack: R,
+) -> R::Mask {
+    let dot = |x: [R; 3], y: [R; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    let (na, nb) = (dot(va, va).sqrt(), dot(vb, vb).sqrt());
+    let cos = R::splat(1.0 - 1.5e-4);
+    let aligned = Real::gt(dot(va, vb), cos * na * nb)
+        & Real::gt(dot(va, d), cos * na * chord)
+        & Real::gt(dot(vb, d), cos * nb * chord);
+    let bend = curvature(va, aa).max(curvature(vb, ab)) * arc;
+    // (x + arc·1e-6) + slack ≥ arc·1e-6 + slack for x ≥ 0: implies `maybe_short`.
+    let room = arc * bend * bend * R::splat(100.0 / 24.0) + arc * R::splat(1e-6) + slack;
+    aligned & Real::gt(arc - chord, room)
+}
+
 /// The number of (kind, joint) slots of [`slot_of`].
-const SLOTS: usize = 30;
+const SLOTS: usize = 32;
 
 /// The relative slack of the limits in the tests between samples (rounding of the
 /// times and of the rates).
@@ -586,7 +682,8 @@ impl Checker {
         let speed = norm4(v);
         run.speed = raise4(run.speed, speed);
         run.acceleration = raise4(run.acceleration, norm4(a));
-        run.speed_error = raise4(run.speed_error, (speed - sd.abs()).abs());
+        let speed_error = (speed - sd.abs()).abs();
+        run.speed_error = raise4(run.speed_error, speed_error);
         run.position_error = raise4(run.position_error, kin.err);
 
         // The nearest approaches, with their places: the first lane of the smallest.
@@ -617,6 +714,14 @@ impl Checker {
         let s_now = at(|s| s.s);
         let arc = (F4::new(s_now) - before(&s_now, prev.s)).abs();
         let allowed = arc * c.arc_scale + c.chord_slack;
+        // The chord shorter than the arc by more than the curvature explains (the
+        // curvatures and directions only where the chord is short at all).
+        let mut short = maybe_short(chord, arc, c.chord_slack);
+        if short.any() {
+            let va = [0, 1, 2].map(|j| before(&v[j].to_array(), prev.v[j]));
+            let aa = [0, 1, 2].map(|j| before(&a[j].to_array(), prev.a[j]));
+            short = short_of_arc(chord, arc, d, (va, aa), (v, a), c.chord_slack);
+        }
         // The changes of the joint rates against what the limits of their
         // derivatives allow: a test a little looser than `allowed_change` (which
         // `check_step` applies to what it lets through), +∞ or NaN (never true)
@@ -648,6 +753,7 @@ impl Checker {
 
         // Anything to record: the same comparisons as the one-at-a-time tests.
         let suspect = rates
+            | speed_error.simd_gt(speed_slack(sd.abs()))
             | hi[0].simd_gt(c.hi[0])
             | hi[1].simd_gt(c.hi[1])
             | hi[2].simd_gt(c.hi[2])
@@ -655,7 +761,8 @@ impl Checker {
             | kin.radius.simd_lt(c.radius)
             | kin.elbow.simd_lt(c.elbow)
             | jump
-            | chord.simd_gt(allowed);
+            | chord.simd_gt(allowed)
+            | short;
         if suspect.any() {
             self.record_group(g, &kin, &prev);
         }
@@ -680,7 +787,7 @@ impl Checker {
                 radius: radius[l],
                 elbow: elbow[l],
             };
-            self.record_state(sample, &k);
+            self.record_state(sample, sample.sd, &k);
             let edge = Edge::of(sample);
             self.check_step(&last, &edge, &Place::of(sample));
             last = edge;
@@ -731,13 +838,13 @@ impl Checker {
             r.singularity.elbow = sing.elbow;
             r.singularity.elbow_at = Place::of(sample);
         }
-        self.record_state(sample, kin);
+        self.record_state(sample, path_speed, kin);
     }
 
     /// The violations of one state on its own: joint limits and singularity nearness
     /// (the part of [`Checker::observe_state`] that records).
     #[inline]
-    fn record_state(&mut self, sample: &Sample, sing: &Kin) {
+    fn record_state(&mut self, sample: &Sample, path_speed: f64, sing: &Kin) {
         let js = &sample.joints;
         // Plain comparisons against ±∞ where no limit is set; the records are cold.
         for i in 0..3 {
@@ -772,6 +879,18 @@ impl Checker {
                 th,
                 sing.elbow,
                 th - sing.elbow,
+                Place::of(sample),
+            );
+        }
+        let (speed, sd) = (sample.cart.v.norm(), path_speed.abs());
+        if (speed - sd).abs() > speed_slack(sd) {
+            self.record(
+                30,
+                ViolationKind::SpeedError,
+                None,
+                sd,
+                speed,
+                (speed - sd).abs(),
                 Place::of(sample),
             );
         }
@@ -851,6 +970,29 @@ impl Checker {
                 arc,
                 chord,
                 chord - arc,
+                *place,
+            );
+        }
+        let slack = 1e-9 * (self.arm.l1 + self.arm.l2);
+        let xyz = |v: Vec3| [v.x, v.y, v.z];
+        if maybe_short(chord, arc, slack)
+            && short_of_arc(
+                chord,
+                arc,
+                xyz(after.p - before.p),
+                (xyz(before.v), xyz(before.a)),
+                (xyz(after.v), xyz(after.a)),
+                slack,
+            )
+            && !self.instant_within(before.t, after.t)
+        {
+            self.record(
+                31,
+                ViolationKind::ChordShortOfArc,
+                None,
+                arc,
+                chord,
+                arc - chord,
                 *place,
             );
         }
@@ -1339,6 +1481,8 @@ fn excess_of(v: &Violation) -> f64 {
         }
         ViolationKind::VelocityJump | ViolationKind::AccelerationJump => v.worst_value,
         ViolationKind::ChordExceedsArc => v.worst_value - v.limit,
+        ViolationKind::SpeedError => (v.worst_value - v.limit).abs(),
+        ViolationKind::ChordShortOfArc => v.limit - v.worst_value,
         _ => v.worst_value.abs() - v.limit,
     }
 }
@@ -1361,6 +1505,8 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
         ViolationKind::ChordExceedsArc => 23,
         ViolationKind::AccelerationBetweenSamples => 24 + j,
         ViolationKind::JerkBetweenSamples => 27 + j,
+        ViolationKind::SpeedError => 30,
+        ViolationKind::ChordShortOfArc => 31,
     }
 }
 
@@ -1916,7 +2062,7 @@ mod tests {
         // θ2 with the tool on the yaw axis for θ1 = 1.2: L1 cos θ1 + L2 cos θ2 = 0.
         let on_axis = (-arm.l1 * 1.2f64.cos() / arm.l2).acos();
         type Change = fn(&mut Sample, f64);
-        let changes: [(ViolationKind, Change); 10] = [
+        let changes: [(ViolationKind, Change); 11] = [
             (ViolationKind::Position, |s, _| s.joints.q.z = -1.2),
             (ViolationKind::Position, |s, _| s.joints.q.z = 1.3),
             (ViolationKind::Velocity, |s, _| s.joints.qd.x = -1.5),
@@ -1931,11 +2077,31 @@ mod tests {
             }),
             (ViolationKind::Jump, |s, _| s.joints.q.x += 3.5),
             (ViolationKind::ChordExceedsArc, |s, _| s.s -= 1.0),
+            // On the moving motion below: the arcs to and from it are longer than
+            // the chords by 0.5 m.
+            (ViolationKind::ChordShortOfArc, |s, _| s.s -= 0.5),
             (ViolationKind::Velocity, |s, _| s.joints.qd.z = f64::NAN),
         ];
         for (kind, change) in changes {
             for k in 0..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
+                if kind == ViolationKind::ChordShortOfArc {
+                    // Moving: the tool's velocity along the motion (a central
+                    // difference per second), its speed the path's, s the sum of
+                    // the chords.
+                    let p: Vec<Vec3> = samples.iter().map(|s| s.cart.p).collect();
+                    let mut s = 0.0;
+                    for (i, x) in samples.iter_mut().enumerate() {
+                        let (lo, hi) = (i.saturating_sub(1), (i + 1).min(p.len() - 1));
+                        x.cart.v = (p[hi] - p[lo]) / (hi - lo) as f64;
+                        x.sd = x.cart.v.norm();
+                        if i > 0 {
+                            s += (p[i] - p[i - 1]).norm();
+                        }
+                        x.s = s;
+                    }
+                    assert!(one_at_a_time(&arm, th, &samples).violations.is_empty());
+                }
                 change(&mut samples[k], on_axis);
                 let p = samples[k].joints.q;
                 samples[k].cart.p = arm.forward(&p);
@@ -1952,6 +2118,8 @@ mod tests {
                     (ViolationKind::Jump, 0) => Some((kind, 1.0, 1)),
                     (ViolationKind::Jump, _) => Some((kind, k as f64, 2)),
                     (ViolationKind::ChordExceedsArc, 0) => None,
+                    (ViolationKind::ChordShortOfArc, 0) => Some((kind, 1.0, 1)),
+                    (ViolationKind::ChordShortOfArc, _) => Some((kind, k as f64, 2)),
                     _ => Some((kind, k as f64, 1)),
                 };
                 let got = r.violations.first().map(|v| (v.kind, v.first.t, v.samples));
@@ -2279,11 +2447,11 @@ mod tests {
             s
         };
         let mut missing = Vec::new();
-        for what in 0..(3 * 8) {
+        for what in 0..(3 * 9) {
             let (j, kind) = (what % 3, what / 3);
             for k in 1..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
-                if kind >= 6 {
+                if kind == 6 || kind == 7 {
                     // 0.1 s after the sample before it: a rate within its own limit
                     // that changes faster than the next derivative's limit allows.
                     for x in &mut samples[k..] {
@@ -2303,7 +2471,9 @@ mod tests {
                         }
                     }
                     6 => s.joints.qd[j] = 0.9,
-                    _ => s.joints.qdd[j] = -3.0,
+                    7 => s.joints.qdd[j] = -3.0,
+                    // A path speed with the tool at rest.
+                    _ => s.sd = [1e-9, -0.5, 2.0][j],
                 }
                 for x in samples.iter_mut() {
                     let q = x.joints.q;
@@ -2312,13 +2482,14 @@ mod tests {
                 let want = one_at_a_time(&arm, th, &samples);
                 assert!(!want.violations.is_empty(), "{what} {k}");
                 if kind >= 6 {
-                    let between = [
-                        ViolationKind::AccelerationBetweenSamples,
-                        ViolationKind::JerkBetweenSamples,
+                    let (alone, joint) = [
+                        (ViolationKind::AccelerationBetweenSamples, Some(j as u8 + 1)),
+                        (ViolationKind::JerkBetweenSamples, Some(j as u8 + 1)),
+                        (ViolationKind::SpeedError, None),
                     ][kind - 6];
                     let v = &want.violations;
                     assert_eq!(v.len(), 1, "{what} {k} {v:?}");
-                    assert_eq!((v[0].kind, v[0].joint), (between, Some(j as u8 + 1)));
+                    assert_eq!((v[0].kind, v[0].joint), (alone, joint));
                     assert_eq!(v[0].first.t, samples[k].t);
                 }
                 let mut c = Checker::new(&arm, th);
