@@ -150,21 +150,26 @@ fn violations_failure(summary: &Summary, wrote: Option<&Path>) -> Failure {
         .first()
         .map(|v| v.to_string())
         .unwrap_or_default();
+    let curable = |k: ViolationKind| k.cured_by_slowing();
+    // A change between samples beyond a limit is a peak between them (which
+    // fitting cures) or a jump (which it does not).
+    let between = |k: ViolationKind| {
+        matches!(
+            k,
+            ViolationKind::AccelerationBetweenSamples | ViolationKind::JerkBetweenSamples
+        )
+    };
+    let any = |f: &dyn Fn(ViolationKind) -> bool| summary.violations.iter().any(|v| f(v.kind));
     let tail = match wrote {
         Some(p) => format!("{} written anyway (--allow-violations)", p.display()),
-        // A change between samples beyond a limit is a peak between them (which
-        // fitting cures) or a jump (which it does not).
-        None if summary.fit_scale.is_none()
-            && summary.violations.iter().any(|v| {
-                v.kind.cured_by_slowing()
-                    || matches!(
-                        v.kind,
-                        ViolationKind::AccelerationBetweenSamples
-                            | ViolationKind::JerkBetweenSamples
-                    )
-            }) =>
-        {
+        None if summary.fit_scale.is_some() => {
+            "nothing written (the fitted motion still breaks these at this rate); use --allow-violations to write anyway".into()
+        }
+        None if any(&curable) => {
             "nothing written; use --fit to slow down to the limits, or --allow-violations to write anyway".into()
+        }
+        None if any(&between) => {
+            "nothing written; --fit slows down to the limits if it is a peak between samples (not a corner), or use --allow-violations to write anyway".into()
         }
         None => "nothing written (slowing down does not cure these); use --allow-violations to write anyway".into(),
     };

@@ -598,8 +598,8 @@ fn an_interrupted_plan_leaves_no_partial_output() {
     }
 }
 
-/// The hint of a refused plan: `--fit` only where slowing down can cure what broke
-/// (a peak above a limit; a change between samples, which may be one), never for a
+/// The hint of a refused plan: `--fit` where slowing down can cure what broke (a
+/// peak above a limit; a change between samples if it is a peak), never for a
 /// corner crossed at speed, nor once fitted.
 #[test]
 fn the_hint_names_fit_only_where_slowing_can_cure() {
@@ -624,15 +624,21 @@ fn the_hint_names_fit_only_where_slowing_can_cure() {
         .unwrap();
         let fitted = one_line_error(&run(&["plan", s(&job), "-o", s(&out), "--fit"]), 1);
         assert!(
-            fitted.contains("slowing down does not cure") && !fitted.contains("--fit"),
+            fitted.contains("the fitted motion still breaks these") && !fitted.contains("--fit"),
             "{fitted}"
         );
         let e = one_line_error(&run(&["plan", s(&job), "-o", s(&out)]), 1);
         if kink.starts_with("abs") {
-            assert!(e.contains("jumps by") && !e.contains("--fit"), "{e}");
+            assert!(
+                e.contains("jumps by")
+                    && e.contains("slowing down does not cure")
+                    && !e.contains("--fit"),
+                "{e}"
+            );
         } else {
             assert!(
-                e.contains("between consecutive samples") && e.contains("use --fit"),
+                e.contains("between consecutive samples")
+                    && e.contains("--fit slows down to the limits if it is a peak"),
                 "{e}"
             );
         }

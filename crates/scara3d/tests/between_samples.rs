@@ -181,3 +181,51 @@ fn motions_fitted_to_their_limits_pass_at_every_rate() {
     }
     assert_eq!(checked, 2 * 5 * files.len());
 }
+
+/// Found by review: an undeclared kink in the same sample interval as a profile
+/// switch time (0.3 ms after the end of a trapezoidal acceleration phase, at
+/// t = 0.1 s) was "violations none" at 1 kHz, because every interval holding any
+/// critical time was skipped. A velocity never steps at a switch time (only s̈
+/// does), so only path breakpoints skip the velocity test.
+#[test]
+fn a_hidden_kink_next_to_a_profile_switch_is_still_refused() {
+    let text = format!(
+        "{LIMITS}\n[path]\ntype = \"parametric\"\nx = \"0.25 - 0.4*t + 0.3*sqrt((t - 0.00709578)*(t - 0.00709578))\"\ny = \"0.2 + 0.1*t\"\nz = \"0.05 + 0.05*t\"\nt = [0.0, 1.0]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.1\na_max = 1.0\n"
+    )
+    .replace("jerk = [200.0, 200.0, 300.0]\n", "");
+    let (traj, _) = trajectory(&text);
+    let switches = traj.switch_times();
+    assert!(
+        switches.iter().any(|t| (t - 0.1).abs() < 1e-12),
+        "{switches:?}"
+    );
+    for threads in [1, 2] {
+        let v = violations(&text, 1000.0, threads);
+        let w = of_kind(&v, ViolationKind::AccelerationBetweenSamples, 2);
+        // The sample just after the switch and the kink (t = 0.1003 s).
+        assert_eq!(w.worst.t, 0.101, "{w}");
+        assert!(w.worst_value > 100.0, "{w}");
+    }
+}
+
+/// Found by review: a corner written with `min` whose parameter is a node of the
+/// arc-length table was reported twice, as a jump at its instant and as a change
+/// between samples "at a corner the path does not declare": the sample on the node
+/// is already past the corner, while the instant found by bisection lies a hair
+/// after that sample. Intervals within the instant checks' margin (1e-9 of the
+/// duration) of a breakpoint are left to those checks.
+#[test]
+fn a_declared_corner_on_a_sample_is_reported_once() {
+    let text = job("0.3*min(t, 0.5)");
+    for rate in [1000.0, 1e5] {
+        let v = violations(&text, rate, 2);
+        assert!(!v.is_empty());
+        assert!(
+            v.iter().all(|v| matches!(
+                v.kind,
+                ViolationKind::VelocityJump | ViolationKind::AccelerationJump
+            )),
+            "at {rate} Hz: {v:?}"
+        );
+    }
+}

@@ -200,12 +200,12 @@ impl std::fmt::Display for Violation {
             )?,
             (ViolationKind::AccelerationBetweenSamples, Some(j)) => write!(
                 f,
-                "omega{j} changes between consecutive samples by a mean |alpha{j}| of {:.6} rad/s², above its limit {} rad/s²: the acceleration breaks its limit between the samples, or the velocity jumps at a corner the path does not declare (a kink in a formula written without abs, min or max?); a higher rate shows which",
+                "omega{j} changes between consecutive samples faster than alpha{j}'s limit allows: a mean |alpha{j}| of {:.6} rad/s² over the interval, against the limit {} rad/s²; the acceleration breaks its limit between the samples, or the velocity jumps at a corner the path does not declare (a kink in a formula written without abs, min or max?); a higher rate shows which",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::JerkBetweenSamples, Some(j)) => write!(
                 f,
-                "alpha{j} changes between consecutive samples by a mean |jerk{j}| of {:.6} rad/s³, above its limit {} rad/s³: the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; a higher rate shows which",
+                "alpha{j} changes between consecutive samples faster than jerk{j}'s limit allows: a mean |jerk{j}| of {:.6} rad/s³ over the interval, against the limit {} rad/s³; the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; a higher rate shows which",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::ChordShortOfArc, _) => write!(
@@ -423,6 +423,31 @@ fn short_of_arc<R: Real>(
     aligned & Real::gt(arc - chord, room)
 }
 
+/// The instants of [`Checker::with_instants`].
+#[derive(Clone, Debug)]
+struct Instants {
+    breakpoints: Arc<[f64]>,
+    switches: Arc<[f64]>,
+    margin: f64,
+}
+
+impl Instants {
+    /// Whether a breakpoint lies in [a − margin, b + margin].
+    fn breakpoint_within(&self, a: f64, b: f64) -> bool {
+        self.within(&self.breakpoints, a, b)
+    }
+
+    /// Whether a breakpoint or a switch time lies in [a − margin, b + margin].
+    fn any_within(&self, a: f64, b: f64) -> bool {
+        self.breakpoint_within(a, b) || self.within(&self.switches, a, b)
+    }
+
+    fn within(&self, times: &[f64], a: f64, b: f64) -> bool {
+        let i = times.partition_point(|&x| x < a - self.margin);
+        times.get(i).is_some_and(|&x| x <= b + self.margin)
+    }
+}
+
 /// The number of (kind, joint) slots of [`slot_of`].
 const SLOTS: usize = 32;
 
@@ -451,9 +476,10 @@ pub struct Checker {
     // jump check (also across chunks, in `merge`).
     first_q: Option<(Edge, Place)>,
     last_q: Option<Edge>,
-    // The instants (s, increasing) whose both sides `observe_instant` checks: the
-    // tests of rates between samples leave the intervals that hold one to it.
-    instants: Arc<[f64]>,
+    // The instants (s, increasing) whose both sides `observe_instant` checks, and
+    // the margin (s) by which an interval between samples holds one: the tests
+    // between samples leave the steps there to those checks.
+    instants: Instants,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
     slots: [usize; SLOTS],
     bounds: Bounds,
@@ -519,26 +545,38 @@ impl Checker {
             slots: [usize::MAX; SLOTS],
             first_q: None,
             last_q: None,
-            instants: Arc::from([]),
+            instants: Instants {
+                breakpoints: Arc::from([]),
+                switches: Arc::from([]),
+                margin: 0.0,
+            },
         }
     }
 
-    /// The instants (s, increasing: `Trajectory::critical_times`) where the motion
-    /// may change abruptly and whose both sides [`Checker::observe_instant`] checks.
-    /// An interval between consecutive samples that holds one of them (ends
-    /// included) is left out of the tests of [`ViolationKind::AccelerationBetweenSamples`]
-    /// and [`ViolationKind::JerkBetweenSamples`], so that a step the planner knows of
-    /// is reported once, as a jump at its instant.
+    /// The instants where the motion may change abruptly, whose both sides
+    /// [`Checker::observe_instant`] checks (s, increasing): `breakpoints`, where the
+    /// tool crosses a breakpoint of the path (`Trajectory::breakpoint_times`: a
+    /// corner or a curvature step), and `switches`, the profile's switch times
+    /// (`Trajectory::switch_times`: where s̈, never ṡ, may step). An interval between
+    /// consecutive samples that holds one of them, widened by `margin` (s) on both
+    /// sides, is left out of the tests between samples of what may step there, so
+    /// that a step the planner knows of is reported once, as a jump at its instant:
+    /// [`ViolationKind::AccelerationBetweenSamples`] and
+    /// [`ViolationKind::ChordShortOfArc`] at breakpoints,
+    /// [`ViolationKind::JerkBetweenSamples`] at both.
     #[must_use]
-    pub fn with_instants(mut self, instants: Arc<[f64]>) -> Checker {
-        self.instants = instants;
+    pub fn with_instants(
+        mut self,
+        breakpoints: Arc<[f64]>,
+        switches: Arc<[f64]>,
+        margin: f64,
+    ) -> Checker {
+        self.instants = Instants {
+            breakpoints,
+            switches,
+            margin,
+        };
         self
-    }
-
-    /// Whether an instant of [`Checker::with_instants`] lies in [a, b].
-    fn instant_within(&self, a: f64, b: f64) -> bool {
-        let i = self.instants.partition_point(|&x| x < a);
-        self.instants.get(i).is_some_and(|&x| x <= b)
     }
 
     /// Checks the two one-sided states `before` and `after` an instant where the
@@ -901,7 +939,8 @@ impl Checker {
     /// feature of the path finer than its arc-length table, such as a spike in a
     /// formula, would make the tool jump between samples); and no joint velocity
     /// (acceleration) changes by more than its acceleration (jerk) limit allows
-    /// over the interval, unless an instant of [`Checker::with_instants`] lies in it.
+    /// over the interval, unless an instant of [`Checker::with_instants`] where it
+    /// may step lies in it.
     fn check_step(&mut self, before: &Edge, after: &Edge, place: &Place) {
         let dt = after.t - before.t;
         for i in 0..3 {
@@ -910,7 +949,7 @@ impl Checker {
             let change = (b - a).abs();
             if change > allowed_change(self.bounds.max[1][i], dt, a, b)
                 && dt > 0.0
-                && !self.instant_within(before.t, after.t)
+                && !self.instants.breakpoint_within(before.t, after.t)
             {
                 let limit = self.bounds.max[1][i];
                 let mean = change / dt;
@@ -928,7 +967,7 @@ impl Checker {
             let change = (b - a).abs();
             if change > allowed_change(self.bounds.max[2][i], dt, a, b)
                 && dt > 0.0
-                && !self.instant_within(before.t, after.t)
+                && !self.instants.any_within(before.t, after.t)
             {
                 let limit = self.bounds.max[2][i];
                 let mean = change / dt;
@@ -984,7 +1023,7 @@ impl Checker {
                 (xyz(after.v), xyz(after.a)),
                 slack,
             )
-            && !self.instant_within(before.t, after.t)
+            && !self.instants.breakpoint_within(before.t, after.t)
         {
             self.record(
                 31,
@@ -1440,8 +1479,9 @@ struct LaneConsts {
     arc_scale: F4,
     chord_slack: F4,
     /// Per joint, the acceleration and jerk limits (rad/s², rad/s³; +∞ where none)
-    /// for the tests of the rates between samples, times (1 + 1e-6)(1 − 1e-9): a
-    /// limit · dt that is never above [`allowed_change`]'s, whatever the rounding.
+    /// for the tests of the rates between samples: limit · dt is never above
+    /// [`allowed_change`]'s (limit · dt) · (1 + 1e-6) + (terms ≥ 0), rounding being
+    /// monotone, so the lane test lets through all that `check_step` records.
     rate_limit: [[F4; 2]; 3],
     /// Whether any acceleration or jerk limit is set.
     any_rate_limit: bool,
@@ -1463,10 +1503,7 @@ impl LaneConsts {
             pi: F4::splat(std::f64::consts::PI),
             arc_scale: F4::splat(1.0 + 1e-6),
             chord_slack: F4::splat(1e-9 * (c.arm.l1 + c.arm.l2)),
-            rate_limit: [0, 1, 2].map(|i| {
-                let looser = |l: f64| F4::splat(l * BETWEEN_SCALE * (1.0 - 1e-9));
-                [looser(a[i]), looser(j[i])]
-            }),
+            rate_limit: [0, 1, 2].map(|i| [F4::splat(a[i]), F4::splat(j[i])]),
             any_rate_limit: a.iter().chain(&j).any(|l| l.is_finite()),
         }
     }

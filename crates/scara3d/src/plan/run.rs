@@ -213,6 +213,37 @@ pub fn guard_count(trajectory: &Trajectory, options: &RunOptions) -> Result<(), 
 /// on the number of threads.
 const CHUNK: u64 = 4096;
 
+/// The instants where the motion may change abruptly, for the checkers.
+struct Instants {
+    /// `Trajectory::breakpoint_times`, s.
+    breakpoints: Arc<[f64]>,
+    /// `Trajectory::switch_times`, s.
+    switches: Arc<[f64]>,
+    /// How far from an instant its two sides are checked, s: 1e-9 of the duration
+    /// (at least of 1 ms). The checks between samples leave the intervals within
+    /// it of an instant to those of its sides.
+    margin: f64,
+}
+
+impl Instants {
+    fn of(trajectory: &Trajectory) -> Instants {
+        Instants {
+            breakpoints: trajectory.breakpoint_times().into(),
+            switches: trajectory.switch_times().into(),
+            margin: 1e-9 * trajectory.duration().max(1e-3),
+        }
+    }
+
+    /// A checker for `trajectory` that knows these instants.
+    fn checker(&self, trajectory: &Trajectory, options: &RunOptions) -> Checker {
+        Checker::new(trajectory.arm(), options.thresholds).with_instants(
+            Arc::clone(&self.breakpoints),
+            Arc::clone(&self.switches),
+            self.margin,
+        )
+    }
+}
+
 /// What one chunk produced.
 struct ChunkOut {
     samples: Vec<Sample>,
@@ -229,10 +260,9 @@ fn process_chunk(
     encoder: Option<Encoder<'_>>,
     (first, end): (u64, u64),
     (mut samples, mut bytes): (Vec<Sample>, Vec<u8>),
-    instants: &Arc<[f64]>,
+    instants: &Instants,
 ) -> Result<ChunkOut, PlanError> {
-    let mut checker =
-        Checker::new(trajectory.arm(), options.thresholds).with_instants(Arc::clone(instants));
+    let mut checker = instants.checker(trajectory, options);
     let mut sampler = trajectory.sampler();
     // Written in place (no move of each sample out of a Result and into the Vec),
     // four joint states, and four FK checks, at a time. `fill` writes every field
@@ -335,9 +365,8 @@ fn check_pass(
     let ahead = window(threads);
     // Where the motion may change abruptly: both sides are checked after the pass,
     // and the tests between samples leave the intervals that hold them to that.
-    let instants: Arc<[f64]> = trajectory.critical_times().into();
-    let mut checker =
-        Checker::new(trajectory.arm(), options.thresholds).with_instants(Arc::clone(&instants));
+    let instants = Instants::of(trajectory);
+    let mut checker = instants.checker(trajectory, options);
     let next = AtomicU64::new(0);
     let gate = (
         Mutex::new(Window {
@@ -431,8 +460,8 @@ fn check_pass(
     delivered?;
     // Both sides of every instant where the motion may change abruptly: a corner
     // or a curvature step of the path, an acceleration step of the profile.
-    let delta = 1e-9 * trajectory.duration().max(1e-3);
-    for &t in instants.iter() {
+    let delta = instants.margin;
+    for t in trajectory.critical_times() {
         let before = trajectory.sample(t - delta)?;
         let after = trajectory.sample(t + delta)?;
         checker.observe_instant(&before, &after);

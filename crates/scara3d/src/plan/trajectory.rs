@@ -190,13 +190,37 @@ impl Trajectory {
     /// of a composite). The checks sample both sides of each.
     #[must_use]
     pub fn critical_times(&self) -> Vec<f64> {
+        let mut times = self.switch_times();
+        times.extend(self.breakpoint_times());
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        times
+    }
+
+    /// The profile's switch times after time scaling (s, increasing): where s̈ may
+    /// step (the path speed ṡ never does).
+    #[must_use]
+    pub fn switch_times(&self) -> Vec<f64> {
         let lambda = self.scale;
         let mut times: Vec<f64> = self
             .profile
             .switch_times()
             .iter()
             .map(|&t| t / lambda)
+            .filter(|t| t.is_finite())
             .collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        times
+    }
+
+    /// The times (s, increasing) at which the tool crosses a breakpoint of the path
+    /// inside it (a corner or a curvature step: a composite's joints, a kink of
+    /// `abs`, `min` or `max` in a formula).
+    #[must_use]
+    pub fn breakpoint_times(&self) -> Vec<f64> {
+        let lambda = self.scale;
+        let mut times = Vec::new();
         let (t_end, length) = (self.profile.duration(), self.path.length());
         for u in self.path.curve().breakpoints() {
             let s = self.path.s_at(u);
