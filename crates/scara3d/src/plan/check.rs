@@ -945,41 +945,35 @@ impl Checker {
         let dt = after.t - before.t;
         for i in 0..3 {
             let joint = Some(i as u8 + 1);
-            let (a, b) = (before.qd[i], after.qd[i]);
-            let change = (b - a).abs();
-            if change > allowed_change(self.bounds.max[1][i], dt, a, b)
-                && dt > 0.0
-                && !self.instants.breakpoint_within(before.t, after.t)
-            {
-                let limit = self.bounds.max[1][i];
-                let mean = change / dt;
-                self.record(
-                    24 + i,
+            let rates = [
+                (
                     ViolationKind::AccelerationBetweenSamples,
-                    joint,
-                    limit,
-                    mean,
-                    mean - limit,
-                    *place,
-                );
-            }
-            let (a, b) = (before.qdd[i], after.qdd[i]);
-            let change = (b - a).abs();
-            if change > allowed_change(self.bounds.max[2][i], dt, a, b)
-                && dt > 0.0
-                && !self.instants.any_within(before.t, after.t)
-            {
-                let limit = self.bounds.max[2][i];
-                let mean = change / dt;
-                self.record(
-                    27 + i,
+                    before.qd[i],
+                    after.qd[i],
+                ),
+                (
                     ViolationKind::JerkBetweenSamples,
-                    joint,
-                    limit,
-                    mean,
-                    mean - limit,
-                    *place,
-                );
+                    before.qdd[i],
+                    after.qdd[i],
+                ),
+            ];
+            for (k, (kind, a, b)) in rates.into_iter().enumerate() {
+                let limit = self.bounds.max[k + 1][i];
+                let change = (b - a).abs();
+                if change > allowed_change(limit, dt, a, b) && dt > 0.0 {
+                    // A velocity may step only at a breakpoint of the path, an
+                    // acceleration at a switch time of the profile too.
+                    let known = if k == 0 {
+                        self.instants.breakpoint_within(before.t, after.t)
+                    } else {
+                        self.instants.any_within(before.t, after.t)
+                    };
+                    if !known {
+                        let mean = change / dt;
+                        let slot = 24 + 3 * k + i;
+                        self.record(slot, kind, joint, limit, mean, mean - limit, *place);
+                    }
+                }
             }
         }
         let pi = std::f64::consts::PI;
