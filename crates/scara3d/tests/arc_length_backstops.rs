@@ -144,9 +144,10 @@ fn a_false_constant_speed_claim_is_a_speed_error_at_the_dip() {
 /// table's length is then too long (the quadrature does not see the dip), and the
 /// tool lags s by the difference from the dip on. Swept over widths and places: each
 /// job whose table length is off from the closed form by more than 1e-9 m is refused
-/// at the dip, by the chord against the arc (longer: `ChordExceedsArc`; shorter:
-/// `ChordShortOfArc`, which a straight line cannot explain). Before the two-sided
-/// check, 2 of 12 such jobs passed with "violations none".
+/// at the dip, by the chord against the arc (longer: `ChordExceedsArc`) or by the
+/// arc against its length integrated afresh where a straight line cannot explain
+/// a chord shorter than it (`ArcLengthError`). Before, 2 of 12 such jobs passed
+/// with "violations none".
 #[test]
 fn a_dip_the_table_misses_is_refused_at_the_dip() {
     let (a, b) = DipLine::ends();
@@ -184,7 +185,7 @@ fn a_dip_the_table_misses_is_refused_at_the_dip() {
                     .find(|v| {
                         matches!(
                             v.kind,
-                            ViolationKind::ChordShortOfArc | ViolationKind::ChordExceedsArc
+                            ViolationKind::ArcLengthError | ViolationKind::ChordExceedsArc
                         )
                     })
                     .unwrap_or_else(|| {
@@ -206,8 +207,9 @@ fn a_dip_the_table_misses_is_refused_at_the_dip() {
 
 /// No false alarm: random splines, Béziers and wavy formulas (whose arc-length
 /// tables are right), sampled from 1 Hz to 1 kHz, have no `SpeedError` and no
-/// `ChordShortOfArc`, however coarsely a sample interval spans their bends (near-cusps
-/// of random splines included: 1800 such CLI runs were clean before this test).
+/// `ArcLengthError`, however coarsely a sample interval spans their bends (near-cusps
+/// of random splines included: 1800 such CLI runs were clean before this test; it
+/// failed on a first version of the chord test without its 1° gate).
 #[test]
 fn smooth_random_paths_pass_at_every_rate() {
     let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
@@ -262,7 +264,7 @@ fn smooth_random_paths_pass_at_every_rate() {
             assert!(
                 v.iter().all(|v| !matches!(
                     v.kind,
-                    ViolationKind::SpeedError | ViolationKind::ChordShortOfArc
+                    ViolationKind::SpeedError | ViolationKind::ArcLengthError
                 )),
                 "{text}\nat {rate} Hz: {v:?}"
             );
@@ -270,4 +272,125 @@ fn smooth_random_paths_pass_at_every_rate() {
         }
     }
     assert!(runs >= 24 * 6, "only {} of 36 paths in reach", runs / 6);
+}
+
+/// The parametric job of a line A → B run with `phi` as its parameter (a formula in
+/// t), with an S-curve profile.
+fn line_job(phi: &str) -> String {
+    let coord = |i: usize| format!("{} + ({})*({phi})", A[i], B[i] - A[i]);
+    format!(
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"{}\"\ny = \"{}\"\nz = \"{}\"\nt = [0.0, 1.0]\n[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 1.0\nj_max = 10.0\n",
+        coord(0),
+        coord(1),
+        coord(2)
+    )
+}
+
+fn planned(text: &str) -> Trajectory {
+    scara3d::io::Job::from_toml(text)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_trajectory()
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+}
+
+/// Found by review: a straight line with a 10 µm ripple of 10 mm period (a right
+/// table: its length is the closed form) was refused at 5–40 Hz, because samples on
+/// the ripple's inflection points (curvature 0) with the velocities within 1° made
+/// the chord look too short for the curvature seen. Such a suspicion is now settled
+/// by integrating the length between the two samples afresh.
+#[test]
+fn a_fine_ripple_on_a_line_passes_at_every_rate() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"-0.2 + 0.4*t\"\ny = \"0.35 + 0.00001*sin(251.32741228718345*t)\"\nz = \"0.1\"\nt = [0.0, 1.0]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+    let traj = planned(text);
+    for rate in [5.0, 8.0, 10.0, 17.0, 20.0, 37.0, 38.0, 40.0, 1012.0, 1055.0] {
+        let v = violations(&traj, rate, 2);
+        assert!(v.is_empty(), "at {rate} Hz: {v:?}");
+    }
+}
+
+/// Found by review: a dip right after the start (c = 3 µ in u, from rest) makes the
+/// table 12 µm too long; at 10 kHz the tool then moved back 2.3 µm in the step where
+/// the sampler re-anchors on the table, with both velocities forward, which neither
+/// chord test looked at. The step is now an `ArcLengthError` whose disagreement is
+/// the table's error (the closed form).
+#[test]
+fn a_step_back_of_the_tool_is_an_arc_length_error() {
+    let phi = "t - 2.7e-5*tanh((t - 3e-6)/3e-5)";
+    let traj = planned(&line_job(phi));
+    let curve = DipLine {
+        c: 3e-6,
+        w: 3e-5,
+        depth: 0.9,
+        claim: false,
+    };
+    let (a, b) = DipLine::ends();
+    let truth = (b - a).norm() * (curve.phi(1.0)[0] - curve.phi(0.0)[0]);
+    let table_error = traj.length() - truth;
+    assert!(table_error > 1e-5, "{table_error}");
+    for threads in [1, 2] {
+        let v = violations(&traj, 10_000.0, threads);
+        let e = v
+            .iter()
+            .find(|v| v.kind == ViolationKind::ArcLengthError)
+            .unwrap_or_else(|| panic!("{v:?}"));
+        assert!(e.limit < 0.0, "the tool moved back: {e}");
+        let off = e.worst_value - e.limit;
+        assert!(
+            (off - table_error).abs() < 1e-7,
+            "{off} against {table_error}"
+        );
+    }
+}
+
+/// Found by review: a 2000 m path (2500 strokes of a thin ellipse, 67 minutes) was
+/// refused at 1 kHz by both chord tests on the arc-length inversion's tolerance
+/// alone (1e-12 of the length: 2e-9 m, above the fixed slack of 5.5e-10 m). The chord
+/// tests now allow twice that tolerance.
+#[test]
+fn a_long_path_passes_the_chord_tests() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"0.2*sin(t)\"\ny = \"0.35 + 0.001*cos(t)\"\nz = \"0.1\"\nt = [0.0, 15708.0]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.5\na_max = 1.0\n";
+    let traj = planned(text);
+    assert!(traj.length() > 1999.0, "{}", traj.length());
+    let v = violations(&traj, 1000.0, 2);
+    assert!(v.is_empty(), "{v:?}");
+}
+
+/// `Path::arc_between`, the second algorithm of the arc-length check, against the
+/// closed form |B − A| (φ(b) − φ(a)) across a dip the table misses (w = 1e-5) and
+/// away from it, over a sample's span and less.
+#[test]
+fn arc_between_is_the_closed_form_across_a_dip() {
+    let curve = DipLine {
+        c: 0.44399,
+        w: 1e-5,
+        depth: 0.9,
+        claim: false,
+    };
+    let (a, b) = DipLine::ends();
+    let len = (b - a).norm();
+    let path = Path::new(Box::new(curve), 1e-10).unwrap();
+    let curve = DipLine {
+        c: 0.44399,
+        w: 1e-5,
+        depth: 0.9,
+        claim: false,
+    };
+    let truth = |x: f64, y: f64| len * (curve.phi(y)[0] - curve.phi(x)[0]);
+    // The table does miss it.
+    assert!((path.length() - truth(0.0, 1.0)).abs() > 1e-6);
+    for (x, y) in [
+        (0.4439, 0.4442),
+        (0.44398, 0.44400),
+        (0.44, 0.45),
+        (0.1, 0.1003),
+        (0.44399, 0.44399),
+    ] {
+        let got = path.arc_between(x, y);
+        assert!(
+            (got - truth(x, y)).abs() < 1e-13,
+            "[{x}, {y}]: {got} against {}",
+            truth(x, y)
+        );
+    }
 }

@@ -171,7 +171,7 @@ fn motions_fitted_to_their_limits_pass_at_every_rate() {
                         ViolationKind::AccelerationBetweenSamples
                             | ViolationKind::JerkBetweenSamples
                             | ViolationKind::SpeedError
-                            | ViolationKind::ChordShortOfArc
+                            | ViolationKind::ArcLengthError
                     )
                 });
                 assert!(between.is_none(), "{} at {rate} Hz: {v:?}", file.display());

@@ -504,6 +504,46 @@ impl Path {
         self.s_in(k, u)
     }
 
+    /// The arc length from `a` to `b` (a ≤ b, both in the domain), m, integrated
+    /// afresh without the table: |C'| by adaptive G7–K15 from 16 equal pieces of
+    /// [a, b], each bisected until its error estimate is below 1e-10 of its value
+    /// (at most 24 levels deep and 2000 G7–K15 rules in all). A second algorithm for the table's `s_at(b) − s_at(a)`,
+    /// finer than the table's nodes across a short stretch (e.g. between two
+    /// samples): the checks use it where the motion suggests the table is wrong.
+    /// NaN where |C'| is not finite. No allocation.
+    #[must_use]
+    pub fn arc_between(&self, a: f64, b: f64) -> f64 {
+        let c = self.curve.as_ref();
+        let mut speed = |v: f64| c.tangent(v).norm();
+        fn rec<F: FnMut(f64) -> f64>(
+            f: &mut F,
+            a: f64,
+            b: f64,
+            depth: u32,
+            budget: &mut u32,
+        ) -> f64 {
+            let r = gk15(f, a, b);
+            if !r.finite {
+                return f64::NAN;
+            }
+            *budget = budget.saturating_sub(1);
+            if r.error <= 1e-10 * r.value.abs() || depth >= 24 || *budget == 0 {
+                return r.value;
+            }
+            let m = 0.5 * (a + b);
+            rec(f, a, m, depth + 1, budget) + rec(f, m, b, depth + 1, budget)
+        }
+        let (pieces, mut budget) = (16, 2000);
+        let h = (b - a) / f64::from(pieces);
+        (0..pieces)
+            .map(|i| {
+                let lo = a + h * f64::from(i);
+                let hi = if i + 1 == pieces { b } else { lo + h };
+                rec(&mut speed, lo, hi, 0, &mut budget)
+            })
+            .sum()
+    }
+
     /// A cursor at the start of the path, for sequential [`Path::locate`] calls.
     #[must_use]
     pub fn cursor(&self) -> ArcCursor {

@@ -5,6 +5,7 @@ use crate::kinematics::lanes::{F4, Real, TrigL, point_from};
 use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one, sin_cos_lanes};
 use crate::kinematics::{Arm, JointLimits};
 use crate::math::Vec3;
+use crate::path::{INVERSION_TOL, Path};
 use std::sync::Arc;
 
 use super::Sample;
@@ -105,17 +106,20 @@ pub enum ViolationKind {
     /// the tool does not move as planned (a curve that claims a constant speed it
     /// does not have?). The value is |ṗ|, the limit |ṡ|.
     SpeedError,
-    /// Where the path runs nearly straight between consecutive samples (the tool's
-    /// velocities at both and the chord within about 1° of one another), the arc
-    /// length advances farther than the tool moves (the chord, m) by more than a
-    /// path of the curvature seen at the two samples can bend (κ²a³/24 for an arc
-    /// a, with a margin of 100 for the curvature between them, plus 1e-6 of the
-    /// arc): the arc-length table is wrong there (a dip of |C'| narrower than the
-    /// spacing of its nodes), or the path has a feature (a spike, a loop) between
-    /// the samples. The value is the chord, the limit the arc. Intervals that hold a
-    /// profile switch time or a breakpoint of the path (a corner) are left to the
-    /// checks of both sides of that instant.
-    ChordShortOfArc,
+    /// The arc length advances between consecutive samples by a different amount
+    /// than the path is long between their curve parameters, integrated afresh
+    /// (m): the arc-length table is wrong there (a dip of |C'| narrower than the
+    /// spacing of its nodes), so the tool lags or leads its planned place. Looked
+    /// for where the motion suggests it: the tool's velocities at the two samples
+    /// within about 1° of each other, the chord along them (or against them: the
+    /// tool moved back), and the arc longer than the chord by more than the
+    /// curvature at the samples explains (100 κ²a³/24 for an arc a, plus 1e-6 of
+    /// it); it counts when the two lengths differ by more than 1e-6 of the arc
+    /// (plus the inversion's tolerance). The value is the table's advance, the
+    /// limit the integrated length. Intervals that hold a breakpoint of the path
+    /// are left to the checks of both sides of it. A checker without the path
+    /// ([`Checker::with_path`]) reports the suspicion itself.
+    ArcLengthError,
 }
 
 impl ViolationKind {
@@ -143,7 +147,7 @@ impl ViolationKind {
             ViolationKind::AccelerationBetweenSamples => "rad/s²",
             ViolationKind::JerkBetweenSamples => "rad/s³",
             ViolationKind::SpeedError => "m/s",
-            ViolationKind::ChordShortOfArc => "m",
+            ViolationKind::ArcLengthError => "m",
         }
     }
 }
@@ -208,9 +212,9 @@ impl std::fmt::Display for Violation {
                 "alpha{j} changes between consecutive samples faster than jerk{j}'s limit allows: a mean |jerk{j}| of {:.6} rad/s³ over the interval, against the limit {} rad/s³; the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; a higher rate shows which",
                 self.worst_value, self.limit
             )?,
-            (ViolationKind::ChordShortOfArc, _) => write!(
+            (ViolationKind::ArcLengthError, _) => write!(
                 f,
-                "the tool moves {:.3e} m between consecutive samples while the arc length advances {:.3e} m, more than the path's curvature there can explain: the arc-length table is wrong there (|C'| with a dip narrower than its spacing?) or the path has a spike or loop between the samples; a higher rate shows which",
+                "the arc length advances {:.9e} m between consecutive samples where the path between them is {:.9e} m long (integrated afresh): the arc-length table is wrong there (|C'| with a dip narrower than its spacing?), so the tool is not where the profile puts it",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::SpeedError, _) => write!(
@@ -340,6 +344,8 @@ struct Edge {
     p: Vec3,
     /// Arc length, m.
     s: f64,
+    /// Curve parameter.
+    u: f64,
     /// Tool velocity, m/s.
     v: Vec3,
     /// Tool acceleration, m/s².
@@ -349,6 +355,7 @@ struct Edge {
 impl Edge {
     fn of(sample: &Sample) -> Edge {
         Edge {
+            u: sample.u,
             v: sample.cart.v,
             a: sample.cart.a,
             t: sample.t,
@@ -393,9 +400,9 @@ fn maybe_short<R: Real>(chord: R, arc: R, slack: R) -> R::Mask {
 
 /// Whether the chord `chord` (m, the vector `d`) between two samples is shorter than
 /// the arc `arc` (m) between them by more than the path can bend there: where the
-/// tool's velocities `va`, `vb` (m/s) at the two samples and the chord all point
-/// within about 1° of one another (the path runs nearly straight, as far as the
-/// samples show), the arc may exceed the chord by 100 κ²a³/24 (the bend of a
+/// tool's velocities `va`, `vb` (m/s) at the two samples point within about 1° of
+/// each other and the chord along them or against them (the path runs nearly
+/// straight, as far as the samples show; against: the tool moved back), the arc may exceed the chord by 100 κ²a³/24 (the bend of a
 /// circle of the larger curvature κ at the two samples, from the velocities and
 /// the accelerations `aa`, `ab` (m/s²), is κ²a³/24 to leading order; the margin
 /// lets the curvature between the samples be ten times that at them), plus 1e-6 of
@@ -414,9 +421,10 @@ fn short_of_arc<R: Real>(
     let dot = |x: [R; 3], y: [R; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
     let (na, nb) = (dot(va, va).sqrt(), dot(vb, vb).sqrt());
     let cos = R::splat(1.0 - 1.5e-4);
-    let aligned = Real::gt(dot(va, vb), cos * na * nb)
-        & Real::gt(dot(va, d), cos * na * chord)
-        & Real::gt(dot(vb, d), cos * nb * chord);
+    let (da, db) = (dot(va, d), dot(vb, d));
+    let forward = Real::gt(da, cos * na * chord) & Real::gt(db, cos * nb * chord);
+    let back = Real::lt(da, -(cos * na * chord)) & Real::lt(db, -(cos * nb * chord));
+    let aligned = Real::gt(dot(va, vb), cos * na * nb) & (forward | back);
     let bend = curvature(va, aa).max(curvature(vb, ab)) * arc;
     // (x + arc·1e-6) + slack ≥ arc·1e-6 + slack for x ≥ 0: implies `maybe_short`.
     let room = arc * bend * bend * R::splat(100.0 / 24.0) + arc * R::splat(1e-6) + slack;
@@ -480,6 +488,11 @@ pub struct Checker {
     // the margin (s) by which an interval between samples holds one: the tests
     // between samples leave the steps there to those checks.
     instants: Instants,
+    // The path, to integrate its arc length afresh where the table looks wrong.
+    path: Option<Arc<Path>>,
+    // The slack of the chord tests, m: 1e-9 of the arm's reach, plus twice the
+    // arc-length inversion's tolerance when the path is known.
+    arc_slack: f64,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
     slots: [usize; SLOTS],
     bounds: Bounds,
@@ -550,7 +563,21 @@ impl Checker {
                 switches: Arc::from([]),
                 margin: 0.0,
             },
+            path: None,
+            arc_slack: 1e-9 * (arm.l1 + arm.l2),
         }
+    }
+
+    /// The path the samples follow: where the motion suggests that the arc-length
+    /// table is wrong between two samples, the checks integrate its length there
+    /// afresh and report only a real disagreement
+    /// ([`ViolationKind::ArcLengthError`]); and the chord tests allow for the arc
+    /// length's inversion tolerance (`INVERSION_TOL` of its length, twice).
+    #[must_use]
+    pub fn with_path(mut self, path: Arc<Path>) -> Checker {
+        self.arc_slack += 2.0 * INVERSION_TOL * path.length();
+        self.path = Some(path);
+        self
     }
 
     /// The instants where the motion may change abruptly, whose both sides
@@ -562,7 +589,7 @@ impl Checker {
     /// sides, is left out of the tests between samples of what may step there, so
     /// that a step the planner knows of is reported once, as a jump at its instant:
     /// [`ViolationKind::AccelerationBetweenSamples`] and
-    /// [`ViolationKind::ChordShortOfArc`] at breakpoints,
+    /// [`ViolationKind::ArcLengthError`] at breakpoints,
     /// [`ViolationKind::JerkBetweenSamples`] at both.
     #[must_use]
     pub fn with_instants(
@@ -994,7 +1021,7 @@ impl Checker {
         }
         let chord = (after.p - before.p).norm();
         let arc = (after.s - before.s).abs();
-        let allowed = arc * (1.0 + 1e-6) + 1e-9 * (self.arm.l1 + self.arm.l2);
+        let allowed = arc * (1.0 + 1e-6) + self.arc_slack;
         if chord > allowed {
             self.record(
                 23,
@@ -1006,7 +1033,7 @@ impl Checker {
                 *place,
             );
         }
-        let slack = 1e-9 * (self.arm.l1 + self.arm.l2);
+        let slack = self.arc_slack;
         let xyz = |v: Vec3| [v.x, v.y, v.z];
         if maybe_short(chord, arc, slack)
             && short_of_arc(
@@ -1019,13 +1046,36 @@ impl Checker {
             )
             && !self.instants.breakpoint_within(before.t, after.t)
         {
+            self.check_arc(before, after, place);
+        }
+    }
+
+    /// Where the motion suggests the arc-length table is wrong between two samples:
+    /// their advance of s against the path's length between their parameters,
+    /// integrated afresh ([`Path::arc_between`]), signed by the direction of u. A
+    /// [`ViolationKind::ArcLengthError`] when they differ by more than 1e-6 of the
+    /// advance plus the slack of the chord tests; without the path, the suspicion
+    /// itself is one (with the chord as the length).
+    #[cold]
+    #[inline(never)]
+    fn check_arc(&mut self, before: &Edge, after: &Edge, place: &Place) {
+        let advance = after.s - before.s;
+        let length = match &self.path {
+            Some(path) => {
+                let (a, b) = (before.u.min(after.u), before.u.max(after.u));
+                path.arc_between(a, b).copysign(after.u - before.u)
+            }
+            None => (after.p - before.p).norm(),
+        };
+        let off = (advance - length).abs();
+        if off > advance.abs() * 1e-6 + self.arc_slack {
             self.record(
                 31,
-                ViolationKind::ChordShortOfArc,
+                ViolationKind::ArcLengthError,
                 None,
-                arc,
-                chord,
-                arc - chord,
+                length,
+                advance,
+                off,
                 *place,
             );
         }
@@ -1496,7 +1546,7 @@ impl LaneConsts {
             elbow: F4::splat(c.thresholds.elbow),
             pi: F4::splat(std::f64::consts::PI),
             arc_scale: F4::splat(1.0 + 1e-6),
-            chord_slack: F4::splat(1e-9 * (c.arm.l1 + c.arm.l2)),
+            chord_slack: F4::splat(c.arc_slack),
             rate_limit: [0, 1, 2].map(|i| [F4::splat(a[i]), F4::splat(j[i])]),
             any_rate_limit: a.iter().chain(&j).any(|l| l.is_finite()),
         }
@@ -1513,7 +1563,7 @@ fn excess_of(v: &Violation) -> f64 {
         ViolationKind::VelocityJump | ViolationKind::AccelerationJump => v.worst_value,
         ViolationKind::ChordExceedsArc => v.worst_value - v.limit,
         ViolationKind::SpeedError => (v.worst_value - v.limit).abs(),
-        ViolationKind::ChordShortOfArc => v.limit - v.worst_value,
+        ViolationKind::ArcLengthError => (v.worst_value - v.limit).abs(),
         _ => v.worst_value.abs() - v.limit,
     }
 }
@@ -1537,7 +1587,7 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
         ViolationKind::AccelerationBetweenSamples => 24 + j,
         ViolationKind::JerkBetweenSamples => 27 + j,
         ViolationKind::SpeedError => 30,
-        ViolationKind::ChordShortOfArc => 31,
+        ViolationKind::ArcLengthError => 31,
     }
 }
 
@@ -2110,13 +2160,13 @@ mod tests {
             (ViolationKind::ChordExceedsArc, |s, _| s.s -= 1.0),
             // On the moving motion below: the arcs to and from it are longer than
             // the chords by 0.5 m.
-            (ViolationKind::ChordShortOfArc, |s, _| s.s -= 0.5),
+            (ViolationKind::ArcLengthError, |s, _| s.s -= 0.5),
             (ViolationKind::Velocity, |s, _| s.joints.qd.z = f64::NAN),
         ];
         for (kind, change) in changes {
             for k in 0..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
-                if kind == ViolationKind::ChordShortOfArc {
+                if kind == ViolationKind::ArcLengthError {
                     // Moving: the tool's velocity along the motion (a central
                     // difference per second), its speed the path's, s the sum of
                     // the chords.
@@ -2149,8 +2199,8 @@ mod tests {
                     (ViolationKind::Jump, 0) => Some((kind, 1.0, 1)),
                     (ViolationKind::Jump, _) => Some((kind, k as f64, 2)),
                     (ViolationKind::ChordExceedsArc, 0) => None,
-                    (ViolationKind::ChordShortOfArc, 0) => Some((kind, 1.0, 1)),
-                    (ViolationKind::ChordShortOfArc, _) => Some((kind, k as f64, 2)),
+                    (ViolationKind::ArcLengthError, 0) => Some((kind, 1.0, 1)),
+                    (ViolationKind::ArcLengthError, _) => Some((kind, k as f64, 2)),
                     _ => Some((kind, k as f64, 1)),
                 };
                 let got = r.violations.first().map(|v| (v.kind, v.first.t, v.samples));

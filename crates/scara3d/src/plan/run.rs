@@ -236,11 +236,13 @@ impl Instants {
 
     /// A checker for `trajectory` that knows these instants.
     fn checker(&self, trajectory: &Trajectory, options: &RunOptions) -> Checker {
-        Checker::new(trajectory.arm(), options.thresholds).with_instants(
-            Arc::clone(&self.breakpoints),
-            Arc::clone(&self.switches),
-            self.margin,
-        )
+        Checker::new(trajectory.arm(), options.thresholds)
+            .with_instants(
+                Arc::clone(&self.breakpoints),
+                Arc::clone(&self.switches),
+                self.margin,
+            )
+            .with_path(trajectory.shared_path())
     }
 }
 

@@ -32,7 +32,7 @@ const MIN_PARAMETER_SPEED: f64 = 1e-12;
 pub struct Trajectory {
     arm: Arm,
     branch: Branch,
-    path: Path,
+    path: std::sync::Arc<Path>,
     profile: Box<dyn Profile>,
     guard: SingularityGuard,
     /// Time scale λ ∈ (0, 1e6]: this trajectory runs the profile as s(λ t).
@@ -74,7 +74,7 @@ impl Trajectory {
         Ok(Trajectory {
             arm,
             branch,
-            path,
+            path: std::sync::Arc::new(path),
             profile,
             guard,
             scale: 1.0,
@@ -109,6 +109,11 @@ impl Trajectory {
     #[must_use]
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// The path, shared (for the checks that integrate its arc length afresh).
+    pub(crate) fn shared_path(&self) -> std::sync::Arc<Path> {
+        std::sync::Arc::clone(&self.path)
     }
     /// The profile (before time scaling).
     #[must_use]
