@@ -252,12 +252,15 @@ fn smooth_random_paths_pass_at_every_rate() {
             2.0 + 50.0 * next()
         );
         let text = format!("[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\n{path}\n[profile]\n{profile}");
-        // A random path may leave the arm's reach: not what this test is about.
-        let Ok((traj, _)) = scara3d::io::Job::from_toml(&text)
+        // A random path may leave the arm's reach: not what this test is about
+        // (but no other refusal: a stationary parameter, say, would be a false one).
+        let traj = match scara3d::io::Job::from_toml(&text)
             .unwrap_or_else(|e| panic!("{e}\n{text}"))
             .into_trajectory()
-        else {
-            continue;
+        {
+            Ok((traj, _)) => traj,
+            Err(scara3d::io::JobError::Plan(plan::PlanError::Kinematics { .. })) => continue,
+            Err(e) => panic!("{e}\n{text}"),
         };
         for rate in [1.0, 3.0, 10.0, 30.0, 100.0, 1000.0] {
             let v = violations(&traj, rate, 1);
@@ -393,4 +396,51 @@ fn arc_between_is_the_closed_form_across_a_dip() {
             truth(x, y)
         );
     }
+}
+
+/// Found by the seventh session's hunt: where the path's parameter stops inside its
+/// domain (|C'| = 0), the tool either turns back — a cubic Bézier's cusp, or a
+/// spherical path that touches its pole with a stationary polar angle — with its
+/// velocity flipping between two samples, an infinite acceleration no sample shows
+/// ("violations none" at any rate), or u̇ = ṡ/|C'| blows up (a line run as t³: one
+/// sample had a jerk of 2e8 m/s³). Each is refused before sampling, at the place of
+/// the zero (closed forms: B'(1/2) = 0; θ' = 0 at t = 0.5013; (t³)' = 0 at 0), while
+/// a zero at an end of the domain (repeated end control points) still plans.
+#[test]
+fn a_stationary_parameter_inside_the_path_is_refused_at_its_place() {
+    let arm = "[arm]\nl1 = 0.30\nl2 = 0.25\n";
+    let profile = "[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 1.0\nj_max = 10.0\n";
+    let cases = [
+        (
+            "type = \"bezier\"\npoints = [[0.15, 0.25, 0.10], [0.25, 0.35, 0.10], [0.15, 0.35, 0.10], [0.25, 0.25, 0.10]]\n",
+            0.5,
+        ),
+        (
+            "type = \"spherical\"\ncenter = [0.0, 0.3, 0.0]\nrho = \"0.2\"\nphi = \"1.0 + 0.5*t\"\ntheta = \"1.5707963267948966 - 2*(t-0.5013)^2\"\nt = [0.0, 1.0]\n",
+            0.5013,
+        ),
+        (
+            "type = \"parametric\"\nx = \"0.2 + 0.05*t^3\"\ny = \"0.3\"\nz = \"0.1\"\nt = [-1.0, 0.9]\n",
+            0.0,
+        ),
+    ];
+    for (path, at) in cases {
+        let text = format!("{arm}[path]\n{path}{profile}");
+        match scara3d::io::Job::from_toml(&text)
+            .unwrap()
+            .into_trajectory()
+        {
+            Err(scara3d::io::JobError::Plan(plan::PlanError::StationaryParameter { place })) => {
+                assert!((place.u - at).abs() < 1e-6, "u = {} against {at}", place.u);
+            }
+            Err(e) => panic!("{e}\n{text}"),
+            Ok(_) => panic!("planned through a stationary parameter:\n{text}"),
+        }
+    }
+    // Repeated control points at the start: C'(0) = 0, at rest there; it plans.
+    let text = format!(
+        "{arm}[path]\ntype = \"bezier\"\npoints = [[0.15, 0.25, 0.10], [0.15, 0.25, 0.10], [0.25, 0.35, 0.10], [0.25, 0.30, 0.10]]\n{profile}"
+    );
+    let traj = planned(&text);
+    assert!(violations(&traj, 1000.0, 2).is_empty());
 }

@@ -68,6 +68,12 @@ impl Trajectory {
                 profile: lp,
             });
         }
+        if let Some(u) = stationary_point(&path) {
+            let p = path.curve().position(u);
+            return Err(PlanError::StationaryParameter {
+                place: Place::new(f64::NAN, path.s_at(u), u, &p),
+            });
+        }
         let reference = reference_table(&arm, branch, &path)?;
         let domain = path.domain();
         let reference_scale = (reference.len() - 1) as f64 / (domain.1 - domain.0);
@@ -354,6 +360,67 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
         }
         nodes = ((nodes - 1) * 4 + 1).min(REFERENCE_NODES_MAX);
     }
+}
+
+/// Where the path's parameter stops inside its domain: a u (not within 1e-9 of the
+/// domain's length from its ends) with |C'(u)| ≤ 1e-9 of the largest |C'| seen.
+/// There the tool either turns back (a cusp: the velocity flips between two
+/// samples, an infinite acceleration that no sample shows) or u̇ = ṡ/|C'| and its
+/// derivatives blow up; neither can be planned at speed. Found from |C'| at
+/// [`REFERENCE_NODES_MIN`] equally spaced parameters: every local minimum below half
+/// its larger neighbour (a zero between nodes makes one: |C'| rises at least
+/// linearly from it) is refined by safeguarded Newton steps on (|C'|²)'/2 = C'·C''
+/// (with C''' for its derivative) within its neighbours.
+fn stationary_point(path: &Path) -> Option<f64> {
+    let (u0, u1) = path.domain();
+    let curve = path.curve();
+    let n = REFERENCE_NODES_MIN;
+    let u_at = |k: usize| u0 + (u1 - u0) * k as f64 / (n - 1) as f64;
+    let speed: Vec<f64> = (0..n).map(|k| curve.tangent(u_at(k)).norm()).collect();
+    let top = speed.iter().copied().fold(0.0, f64::max);
+    let edge = 1e-9 * (u1 - u0);
+    for k in 0..n {
+        let (lo, hi) = (k.saturating_sub(1), (k + 1).min(n - 1));
+        let v = speed[k];
+        if !(v <= speed[lo] && v <= speed[hi] && v < 0.5 * speed[lo].max(speed[hi])) {
+            continue;
+        }
+        // Newton on g = C'·C'' in [a, b], bisecting where a step leaves it.
+        let (mut a, mut b) = (u_at(lo), u_at(hi));
+        let g = |u: f64| {
+            let c = curve.eval(u);
+            (c.d1.dot(&c.d2), c.d2.norm_squared() + c.d1.dot(&c.d3))
+        };
+        let (ga, gb) = (g(a).0, g(b).0);
+        let mut u = u_at(k);
+        if ga < 0.0 && gb > 0.0 {
+            for _ in 0..200 {
+                let (gu, dg) = g(u);
+                if gu == 0.0 {
+                    break;
+                }
+                if gu < 0.0 {
+                    a = u;
+                } else {
+                    b = u;
+                }
+                let step = u - gu / dg;
+                u = if step > a && step < b {
+                    step
+                } else {
+                    0.5 * (a + b)
+                };
+                if b - a <= 1e-15 * (u1 - u0) {
+                    break;
+                }
+            }
+        }
+        let at = curve.tangent(u).norm();
+        if at <= 1e-9 * top && u - u0 > edge && u1 - u > edge {
+            return Some(u);
+        }
+    }
+    None
 }
 
 /// `angle` shifted by the multiple of 2π that brings it nearest to `near`.
