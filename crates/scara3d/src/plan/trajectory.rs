@@ -47,6 +47,9 @@ pub struct Trajectory {
     domain: (f64, f64),
     /// (nodes − 1)/(u1 − u0): reference-table intervals per unit of u.
     reference_scale: f64,
+    /// The parameters of the sharp local minima of |C'| inside the path (see
+    /// [`speed_minima`]): where a near-cusp bends the path hardest.
+    speed_minima: Vec<f64>,
 }
 
 impl Trajectory {
@@ -68,12 +71,15 @@ impl Trajectory {
                 profile: lp,
             });
         }
-        if let Some(u) = stationary_point(&path) {
-            let p = path.curve().position(u);
-            return Err(PlanError::StationaryParameter {
-                place: Place::new(f64::NAN, path.s_at(u), u, &p),
-            });
-        }
+        let speed_minima = match speed_minima(&path) {
+            Ok(minima) => minima,
+            Err(u) => {
+                let p = path.curve().position(u);
+                return Err(PlanError::StationaryParameter {
+                    place: Place::new(f64::NAN, path.s_at(u), u, &p),
+                });
+            }
+        };
         let reference = reference_table(&arm, branch, &path)?;
         let domain = path.domain();
         let reference_scale = (reference.len() - 1) as f64 / (domain.1 - domain.0);
@@ -87,6 +93,7 @@ impl Trajectory {
             reference,
             domain,
             reference_scale,
+            speed_minima,
         })
     }
 
@@ -196,13 +203,16 @@ impl Trajectory {
     }
 
     /// The instants (s, increasing) where the motion may change abruptly: the
-    /// profile's switch times (where s̈ may step, e.g. trapezoidal) and the times at
+    /// profile's switch times (where s̈ may step, e.g. trapezoidal), the times at
     /// which the tool crosses a breakpoint of the path (a corner or a curvature step
-    /// of a composite). The checks sample both sides of each.
+    /// of a composite), and those at which it passes a sharp minimum of |C'| (a
+    /// near-cusp, whose bend may lie between two samples). The checks sample both
+    /// sides of each.
     #[must_use]
     pub fn critical_times(&self) -> Vec<f64> {
         let mut times = self.switch_times();
         times.extend(self.breakpoint_times());
+        times.extend(self.times_at(self.speed_minima.iter().copied()));
         times.sort_by(f64::total_cmp);
         times.dedup();
         times
@@ -230,10 +240,16 @@ impl Trajectory {
     /// `abs`, `min` or `max` in a formula).
     #[must_use]
     pub fn breakpoint_times(&self) -> Vec<f64> {
+        self.times_at(self.path.curve().breakpoints().into_iter())
+    }
+
+    /// The times (s, increasing) at which the tool passes the parameters `us` inside
+    /// the path.
+    fn times_at(&self, us: impl Iterator<Item = f64>) -> Vec<f64> {
         let lambda = self.scale;
         let mut times = Vec::new();
         let (t_end, length) = (self.profile.duration(), self.path.length());
-        for u in self.path.curve().breakpoints() {
+        for u in us {
             let s = self.path.s_at(u);
             if !(s > 0.0 && s < length) {
                 continue;
@@ -362,16 +378,19 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
     }
 }
 
-/// Where the path's parameter stops inside its domain: a u (not within 1e-9 of the
-/// domain's length from its ends) with |C'(u)| ≤ 1e-9 of the largest |C'| seen.
+/// The sharp local minima of |C'| inside the path (their parameters, increasing), or
+/// the error's parameter where the path's parameter stops inside its domain: a u
+/// (not within 1e-9 of the domain's length from its ends) with |C'(u)| ≤ 1e-9 of the
+/// largest |C'| seen.
 /// There the tool either turns back (a cusp: the velocity flips between two
 /// samples, an infinite acceleration that no sample shows) or u̇ = ṡ/|C'| and its
 /// derivatives blow up; neither can be planned at speed. Found from |C'| at
 /// [`REFERENCE_NODES_MIN`] equally spaced parameters: every local minimum below half
 /// its larger neighbour (a zero between nodes makes one: |C'| rises at least
 /// linearly from it) is refined by safeguarded Newton steps on (|C'|²)'/2 = C'·C''
-/// (with C''' for its derivative) within its neighbours.
-fn stationary_point(path: &Path) -> Option<f64> {
+/// (with C''' for its derivative) within its neighbours. Those that are not zeros
+/// are where a near-cusp bends hardest: the checks sample the motion there.
+fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
     let (u0, u1) = path.domain();
     let curve = path.curve();
     let n = REFERENCE_NODES_MIN;
@@ -379,6 +398,7 @@ fn stationary_point(path: &Path) -> Option<f64> {
     let speed: Vec<f64> = (0..n).map(|k| curve.tangent(u_at(k)).norm()).collect();
     let top = speed.iter().copied().fold(0.0, f64::max);
     let edge = 1e-9 * (u1 - u0);
+    let mut minima = Vec::new();
     for k in 0..n {
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(n - 1));
         let v = speed[k];
@@ -415,12 +435,15 @@ fn stationary_point(path: &Path) -> Option<f64> {
                 }
             }
         }
-        let at = curve.tangent(u).norm();
-        if at <= 1e-9 * top && u - u0 > edge && u1 - u > edge {
-            return Some(u);
+        let inside = u - u0 > edge && u1 - u > edge;
+        if inside && curve.tangent(u).norm() <= 1e-9 * top {
+            return Err(u);
+        }
+        if inside && minima.last().is_none_or(|&m| m < u) {
+            minima.push(u);
         }
     }
-    None
+    Ok(minima)
 }
 
 /// `angle` shifted by the multiple of 2π that brings it nearest to `near`.
