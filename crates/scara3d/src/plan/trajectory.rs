@@ -391,6 +391,10 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
 /// (with C''' for its derivative) within its neighbours. Those that are not zeros
 /// are where a near-cusp bends hardest: the checks sample the motion there.
 fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
+    if path.constant_speed().is_some_and(|g| g > 0.0) {
+        // A line, an arc, a helix: |C'| is the same everywhere.
+        return Ok(Vec::new());
+    }
     let (u0, u1) = path.domain();
     let curve = path.curve();
     let n = REFERENCE_NODES_MIN;
