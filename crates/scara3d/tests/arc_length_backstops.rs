@@ -481,3 +481,36 @@ fn a_near_cusp_is_checked_where_it_bends() {
         r.peak_acceleration
     );
 }
+
+/// Found by review: the scan of |C'| covered a composite's whole domain with one
+/// grid, so a Bézier cusp after a 40-turn helix (its whole parameter span between
+/// two nodes) was planned through, and a monotone cubic line after a tiny fast
+/// segment was refused (its |C'| compared with the other segment's). Each piece
+/// between breakpoints is now scanned on its own.
+#[test]
+fn each_segment_of_a_composite_is_scanned_on_its_own() {
+    let arm = "[arm]\nl1 = 0.30\nl2 = 0.25\n";
+    let profile = "[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 0.5\nj_max = 5.0\n";
+    let helix_then_cusp = format!(
+        "{arm}[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"helix\"\ncenter = [0.1, 0.3, 0.0]\nradius = 0.05\npitch = 0.002\nturns = 40\nstart_angle = 0\n[[path.segments]]\ntype = \"bezier\"\npoints = [[0.15, 0.3, 0.08], [0.35, 0.4, 0.08], [0.15, 0.4, 0.08], [0.35, 0.3, 0.08]]\n{profile}"
+    );
+    match scara3d::io::Job::from_toml(&helix_then_cusp)
+        .unwrap()
+        .into_trajectory()
+    {
+        Err(scara3d::io::JobError::Plan(plan::PlanError::StationaryParameter { place })) => {
+            // The Bézier's middle: B'(1/2) = 0, the point (0.25, 0.375, 0.08).
+            let want = [0.25, 0.375, 0.08];
+            for (got, want) in place.p.iter().zip(want) {
+                assert!((got - want).abs() < 1e-9, "{place}");
+            }
+        }
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("planned through the cusp"),
+    }
+    let fast_then_cubic = format!(
+        "{arm}[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"parametric\"\nx = \"0.1 + 100000000*t\"\ny = \"0.3\"\nz = \"0.1\"\nt = [0, 1e-9]\n[[path.segments]]\ntype = \"parametric\"\nx = \"0.2 + 0.1*(t^3 + 0.01*t)\"\ny = \"0.3\"\nz = \"0.1\"\nt = [0, 1]\n{profile}"
+    );
+    let traj = planned(&fast_then_cubic);
+    assert!(violations(&traj, 1000.0, 2).is_empty());
+}

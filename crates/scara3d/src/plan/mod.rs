@@ -48,7 +48,7 @@ pub enum PlanError {
     /// |C'(u)| = 0 while moving: the path parameter is stationary (a cusp of the
     /// parametrisation, e.g. repeated Bézier control points).
     #[error(
-        "the path's parameter speed |C'(u)| is zero at {place} while the tool moves; remove repeated control points or reparametrise the path"
+        "the path's parameter speed |C'(u)| is zero or nearly zero at {place} while the tool moves: a cusp, or a parametrisation that stops there; remove repeated control points, split the path there, or reparametrise it"
     )]
     StationaryParameter {
         /// Where.

@@ -387,7 +387,8 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
 /// derivatives blow up; neither can be planned at speed. Found from |C'| at
 /// [`REFERENCE_NODES_MIN`] equally spaced parameters: every local minimum below half
 /// its larger neighbour (a zero between nodes makes one: |C'| rises at least
-/// linearly from it) is refined by safeguarded Newton steps on (|C'|²)'/2 = C'·C''
+/// linearly from it), each piece between breakpoints scanned on its own (the
+/// largest |C'| being the piece's), is refined by safeguarded Newton steps on (|C'|²)'/2 = C'·C''
 /// (with C''' for its derivative) within its neighbours. Those that are not zeros
 /// are where a near-cusp bends hardest: the checks sample the motion there.
 fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
@@ -397,12 +398,39 @@ fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
     }
     let (u0, u1) = path.domain();
     let curve = path.curve();
-    let n = REFERENCE_NODES_MIN;
-    let u_at = |k: usize| u0 + (u1 - u0) * k as f64 / (n - 1) as f64;
+    // Each piece between breakpoints (a composite's segments, a spline's knots) on
+    // its own: its share of the nodes, at least 33, and its own largest |C'|.
+    let mut cuts = vec![u0];
+    cuts.extend(
+        curve
+            .breakpoints()
+            .into_iter()
+            .filter(|&b| b > u0 && b < u1),
+    );
+    cuts.push(u1);
+    cuts.dedup();
+    let mut minima = Vec::new();
+    for w in cuts.windows(2) {
+        let (p0, p1) = (w[0], w[1]);
+        let share = (REFERENCE_NODES_MIN as f64 * (p1 - p0) / (u1 - u0)).ceil();
+        let n = (share as usize).clamp(33, REFERENCE_NODES_MIN);
+        piece_minima(curve, (p0, p1), n, &mut minima)?;
+    }
+    Ok(minima)
+}
+
+/// [`speed_minima`] on the piece [p0, p1] of the path with `n` nodes, appending the
+/// sharp minima to `minima`; `Err(u)` where the parameter stops.
+fn piece_minima(
+    curve: &dyn crate::path::Curve,
+    (p0, p1): (f64, f64),
+    n: usize,
+    minima: &mut Vec<f64>,
+) -> Result<(), f64> {
+    let u_at = |k: usize| p0 + (p1 - p0) * k as f64 / (n - 1) as f64;
     let speed: Vec<f64> = (0..n).map(|k| curve.tangent(u_at(k)).norm()).collect();
     let top = speed.iter().copied().fold(0.0, f64::max);
-    let edge = 1e-9 * (u1 - u0);
-    let mut minima = Vec::new();
+    let edge = 1e-9 * (p1 - p0);
     for k in 0..n {
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(n - 1));
         let v = speed[k];
@@ -434,12 +462,12 @@ fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
                 } else {
                     0.5 * (a + b)
                 };
-                if b - a <= 1e-15 * (u1 - u0) {
+                if b - a <= 1e-15 * (p1 - p0) {
                     break;
                 }
             }
         }
-        let inside = u - u0 > edge && u1 - u > edge;
+        let inside = u - p0 > edge && p1 - u > edge;
         if inside && curve.tangent(u).norm() <= 1e-9 * top {
             return Err(u);
         }
@@ -447,7 +475,7 @@ fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
             minima.push(u);
         }
     }
-    Ok(minima)
+    Ok(())
 }
 
 /// `angle` shifted by the multiple of 2π that brings it nearest to `near`.
