@@ -70,6 +70,10 @@ impl Format {
     }
 }
 
+/// A value on a 64-byte boundary (a cache line).
+#[repr(align(64))]
+struct Aligned<T>(T);
+
 /// CSV (`JSON = false`) or JSON (`JSON = true`) rows of `samples`, appended to
 /// `out`. Each row is formatted into one stack buffer (fixed-size copies, no
 /// capacity check per field) and appended with a single copy.
@@ -80,9 +84,15 @@ fn encode_text<const JSON: bool>(
 ) -> Result<(), IoError> {
     // One reservation for the whole chunk: no regrowth per row.
     out.reserve(samples.len() * LINE_MAX);
-    let mut bufs = [zmij::Buffer::new(), zmij::Buffer::new()];
+    // On cache lines of their own: where the frame put them used to decide whether
+    // zmij's stores and the copies of its texts split across two lines (one layout
+    // of this function's callers made every CSV row 10–20% slower, the same
+    // instructions).
+    let mut bufs = Aligned([zmij::Buffer::new(), zmij::Buffer::new()]);
+    let bufs = &mut bufs.0;
     // The last field's slot may reach SLOT - FIELD_MAX bytes past the row.
-    let mut line = [0u8; LINE_MAX + SLOT - FIELD_MAX];
+    let mut line = Aligned([0u8; LINE_MAX + SLOT - FIELD_MAX]);
+    let line = &mut line.0;
     let grid = TimeGrid::detect(first, samples);
     for (k, sample) in samples.iter().enumerate() {
         let row = sample.row();
@@ -103,9 +113,9 @@ fn encode_text<const JSON: bool>(
         // One test for the whole row: if it passes, every value is below 1e16 in
         // magnitude (hence finite, and printed without an exponent sign).
         pos = if all_small(&row) {
-            put_row::<false>(&row, at, &mut bufs, &mut line, pos)
+            put_row::<false>(&row, at, bufs, line, pos)
         } else if all_finite(&row) {
-            put_row::<true>(&row, at, &mut bufs, &mut line, pos)
+            put_row::<true>(&row, at, bufs, line, pos)
         } else {
             return Err(non_finite(sample, &row));
         };
