@@ -514,3 +514,30 @@ fn each_segment_of_a_composite_is_scanned_on_its_own() {
     let traj = planned(&fast_then_cubic);
     assert!(violations(&traj, 1000.0, 2).is_empty());
 }
+
+/// Found by review: a line run back and forth, x = 0.2 + 0.05 sin t over 128 or 256
+/// periods, has its cusps (|C'| = 0 at t = π/2 + kπ) exactly between the scan's
+/// nodes, where |C'| is largest; it was planned at 1–7 Hz. The scan now also looks
+/// between two nodes whose directions point apart, and the first cusp is refused at
+/// its place.
+#[test]
+fn cusps_aliased_with_the_scan_are_refused() {
+    for periods in [128.0, 256.0] {
+        let end = periods * 2.0 * std::f64::consts::PI;
+        let text = format!(
+            "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"0.2 + 0.05*sin(t)\"\ny = \"0.3\"\nz = \"0.1\"\nt = [0.0, {end}]\n[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 0.5\nj_max = 5.0\n"
+        );
+        match scara3d::io::Job::from_toml(&text)
+            .unwrap()
+            .into_trajectory()
+        {
+            Err(scara3d::io::JobError::Plan(plan::PlanError::StationaryParameter { place })) => {
+                let k = ((place.u - std::f64::consts::FRAC_PI_2) / std::f64::consts::PI).round();
+                let cusp = std::f64::consts::FRAC_PI_2 + k * std::f64::consts::PI;
+                assert!((place.u - cusp).abs() < 1e-6, "u = {}", place.u);
+            }
+            Err(e) => panic!("{e}"),
+            Ok(_) => panic!("planned through {periods} periods of cusps"),
+        }
+    }
+}

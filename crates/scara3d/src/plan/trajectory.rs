@@ -419,6 +419,41 @@ fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
     Ok(minima)
 }
 
+/// The minimum of |C'| in [a, b] by safeguarded Newton steps on g = C'·C'' (with
+/// C''' for g'), bisecting where a step leaves the bracket, when g goes from − at a
+/// to + at b; `None` otherwise. `span` (the piece's length in u) scales the stop.
+fn stationary_in(curve: &dyn crate::path::Curve, mut a: f64, mut b: f64, span: f64) -> Option<f64> {
+    let g = |u: f64| {
+        let c = curve.eval(u);
+        (c.d1.dot(&c.d2), c.d2.norm_squared() + c.d1.dot(&c.d3))
+    };
+    if !(g(a).0 < 0.0 && g(b).0 > 0.0) {
+        return None;
+    }
+    let mut u = 0.5 * (a + b);
+    for _ in 0..200 {
+        let (gu, dg) = g(u);
+        if gu == 0.0 {
+            break;
+        }
+        if gu < 0.0 {
+            a = u;
+        } else {
+            b = u;
+        }
+        let step = u - gu / dg;
+        u = if step > a && step < b {
+            step
+        } else {
+            0.5 * (a + b)
+        };
+        if b - a <= 1e-15 * span {
+            break;
+        }
+    }
+    Some(u)
+}
+
 /// [`speed_minima`] on the piece [p0, p1] of the path with `n` nodes, appending the
 /// sharp minima to `minima`; `Err(u)` where the parameter stops.
 fn piece_minima(
@@ -427,43 +462,69 @@ fn piece_minima(
     n: usize,
     minima: &mut Vec<f64>,
 ) -> Result<(), f64> {
-    let u_at = |k: usize| p0 + (p1 - p0) * k as f64 / (n - 1) as f64;
-    let speed: Vec<f64> = (0..n).map(|k| curve.tangent(u_at(k)).norm()).collect();
+    // Inner nodes jittered by up to a quarter of their spacing (a golden-ratio
+    // sequence), so that no periodic feature lines up with the grid: cusps spaced
+    // exactly like the nodes would all fall between them.
+    let u_at = |k: usize| {
+        let jitter = if k == 0 || k == n - 1 {
+            0.0
+        } else {
+            0.5 * ((k as f64 * 0.618_033_988_749_894_9).fract() - 0.5)
+        };
+        p0 + (p1 - p0) * (k as f64 + jitter) / (n - 1) as f64
+    };
+    let tangent: Vec<crate::math::Vec3> = (0..n).map(|k| curve.tangent(u_at(k))).collect();
+    let speed: Vec<f64> = tangent.iter().map(|t| t.norm()).collect();
     let top = speed.iter().copied().fold(0.0, f64::max);
     let edge = 1e-9 * (p1 - p0);
+    // Where the direction turns back between two nodes, a zero of C' may lie
+    // between them though no node shows a small |C'| (zeros aliased with the grid).
+    for k in 0..n - 1 {
+        if tangent[k].dot(&tangent[k + 1]) < 0.0 {
+            let (a, b) = (u_at(k), u_at(k + 1));
+            for e in 0..8 {
+                let (ea, eb) = (
+                    a + (b - a) * f64::from(e) / 8.0,
+                    a + (b - a) * f64::from(e + 1) / 8.0,
+                );
+                if let Some(u) = stationary_in(curve, ea, eb, p1 - p0)
+                    && u - p0 > edge
+                    && p1 - u > edge
+                    && curve.tangent(u).norm() <= 1e-9 * top
+                {
+                    return Err(u);
+                }
+            }
+        }
+    }
     for k in 0..n {
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(n - 1));
         let v = speed[k];
         if !(v <= speed[lo] && v <= speed[hi] && v < 0.5 * speed[lo].max(speed[hi])) {
             continue;
         }
-        // Newton on g = C'·C'' in [a, b], bisecting where a step leaves it.
-        let (mut a, mut b) = (u_at(lo), u_at(hi));
-        let g = |u: f64| {
-            let c = curve.eval(u);
-            (c.d1.dot(&c.d2), c.d2.norm_squared() + c.d1.dot(&c.d3))
-        };
-        let (ga, gb) = (g(a).0, g(b).0);
+        // Newton on g = C'·C'' in [a, b] (or, when g does not go from − to + across
+        // it, in each eighth of it that does: two zeros may share a node spacing),
+        // keeping the parameter of the smallest |C'| found.
+        let (a, b) = (u_at(lo), u_at(hi));
         let mut u = u_at(k);
-        if ga < 0.0 && gb > 0.0 {
-            for _ in 0..200 {
-                let (gu, dg) = g(u);
-                if gu == 0.0 {
-                    break;
-                }
-                if gu < 0.0 {
-                    a = u;
-                } else {
-                    b = u;
-                }
-                let step = u - gu / dg;
-                u = if step > a && step < b {
-                    step
-                } else {
-                    0.5 * (a + b)
-                };
-                if b - a <= 1e-15 * (p1 - p0) {
-                    break;
+        let mut best = v;
+        let mut keep = |x: f64| {
+            let at = curve.tangent(x).norm();
+            if at < best {
+                (u, best) = (x, at);
+            }
+        };
+        if let Some(x) = stationary_in(curve, a, b, p1 - p0) {
+            keep(x);
+        } else {
+            for e in 0..8 {
+                let (ea, eb) = (
+                    a + (b - a) * f64::from(e) / 8.0,
+                    a + (b - a) * f64::from(e + 1) / 8.0,
+                );
+                if let Some(x) = stationary_in(curve, ea, eb, p1 - p0) {
+                    keep(x);
                 }
             }
         }
