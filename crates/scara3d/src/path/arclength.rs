@@ -507,10 +507,10 @@ impl Path {
     /// The arc length from `a` to `b` (a ≤ b, both in the domain), m, integrated
     /// afresh without the table: |C'| by adaptive G7–K15 from 16 equal pieces of
     /// [a, b], each bisected until its error estimate is below 1e-10 of its value
-    /// (at most 24 levels deep and 2000 G7–K15 rules in all). A second algorithm for the table's `s_at(b) − s_at(a)`,
-    /// finer than the table's nodes across a short stretch (e.g. between two
-    /// samples): the checks use it where the motion suggests the table is wrong.
-    /// NaN where |C'| is not finite. No allocation.
+    /// (at most 24 levels deep and 2000 G7–K15 rules in all). A second algorithm
+    /// for the table's `s_at(b) − s_at(a)`, finer than the table's nodes across a
+    /// short stretch (e.g. between two samples): the checks use it where the motion
+    /// suggests the table is wrong. NaN where |C'| is not finite. No allocation.
     #[must_use]
     pub fn arc_between(&self, a: f64, b: f64) -> f64 {
         let c = self.curve.as_ref();

@@ -91,15 +91,17 @@ pub enum ViolationKind {
     /// then breaks its limit somewhere between the two samples, or the velocity
     /// jumps: a corner of the path that the planner was not told of (e.g. a formula
     /// with a kink written without `abs`, `min` or `max`, such as `sqrt(x*x)`).
-    /// Intervals that hold a profile switch time or a breakpoint of the path are
-    /// left to the checks of both sides of that instant ([`ViolationKind::VelocityJump`]).
+    /// Intervals that hold a breakpoint of the path (a velocity never steps at a
+    /// profile switch time) are left to the checks of both sides of that instant
+    /// ([`ViolationKind::VelocityJump`]).
     AccelerationBetweenSamples,
     /// A joint acceleration changes between two consecutive samples by more than
     /// its jerk limit allows over their interval: the value is the mean jerk
     /// |Δq̈| / Δt (rad/s³). The jerk then breaks its limit between the samples, or
     /// the acceleration jumps (a curvature step the planner was not told of).
     /// Intervals that hold a profile switch time or a breakpoint of the path are
-    /// left to the checks of both sides of that instant ([`ViolationKind::AccelerationJump`]).
+    /// left to the checks of both sides of that instant
+    /// ([`ViolationKind::AccelerationJump`]).
     JerkBetweenSamples,
     /// The tool's speed |ṗ| differs from the profile's path speed |ṡ| (m/s) by more
     /// than 1e-6 of it (plus 1e-12 m/s): the path's arc length is wrong there, so
@@ -399,16 +401,18 @@ fn maybe_short<R: Real>(chord: R, arc: R, slack: R) -> R::Mask {
 }
 
 /// Whether the chord `chord` (m, the vector `d`) between two samples is shorter than
-/// the arc `arc` (m) between them by more than the path can bend there: where the
-/// tool's velocities `va`, `vb` (m/s) at the two samples point within about 1° of
-/// each other and the chord along them or against them (the path runs nearly
-/// straight, as far as the samples show; against: the tool moved back), the arc may exceed the chord by 100 κ²a³/24 (the bend of a
-/// circle of the larger curvature κ at the two samples, from the velocities and
-/// the accelerations `aa`, `ab` (m/s²), is κ²a³/24 to leading order; the margin
-/// lets the curvature between the samples be ten times that at them), plus 1e-6 of
-/// the arc, plus `slack` (m). No test at rest (a zero velocity), nor where the
-/// direction turns more between the samples (a bend whose size the samples do not
-/// show). Implies [`maybe_short`]. The same operations for `f64` and lanes.
+/// the arc `arc` (m) between them by more than the path can bend there, which makes
+/// the arc-length table suspect there. Where the tool's velocities `va`, `vb` (m/s)
+/// at the two samples point within about 1° of each other and the chord runs along
+/// them or against them (the path runs nearly straight, as far as the samples
+/// show; against: the tool moved back), the arc may exceed the chord by 100 κ²a³/24
+/// (the bend of a circle of the larger curvature κ at the two samples, from the
+/// velocities and the accelerations `aa`, `ab` (m/s²), is κ²a³/24 to leading order;
+/// the margin lets the curvature between the samples be ten times that at them),
+/// plus 1e-6 of the arc, plus `slack` (m). No test at rest (a zero velocity), nor
+/// where the direction turns more between the samples (a bend whose size the
+/// samples do not show). Implies [`maybe_short`]. The same operations for `f64`
+/// and lanes.
 #[inline(always)]
 fn short_of_arc<R: Real>(
     chord: R,

@@ -461,7 +461,8 @@ fn check_pass(
     });
     delivered?;
     // Both sides of every instant where the motion may change abruptly: a corner
-    // or a curvature step of the path, an acceleration step of the profile.
+    // or a curvature step of the path, an acceleration step of the profile, the
+    // sharpest bend of a near-cusp.
     let delta = instants.margin;
     for t in trajectory.critical_times() {
         let before = trajectory.sample(t - delta)?;
