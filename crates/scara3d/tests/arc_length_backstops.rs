@@ -541,3 +541,30 @@ fn cusps_aliased_with_the_scan_are_refused() {
         }
     }
 }
+
+/// Found by the seventh session's hunt: a smooth path (radius 0.25 m) that turns
+/// the heading θ3 a full 2π within 1e-3 of its parameter lay between two nodes of
+/// the heading reference, whose ends coincide, so no step of the angles showed it:
+/// the samples then jumped by 2π ("theta3 jumps by 6.28 rad", refused). The
+/// reference is now refined until the polyline through its nodes is within 1% of
+/// the path's length; the motion plans with θ3 turning once, continuously.
+#[test]
+fn a_full_turn_between_reference_nodes_plans() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"0.25*sin(pi*(1+tanh((t-0.501)/0.0002)))\"\ny = \"0.25*cos(pi*(1+tanh((t-0.501)/0.0002)))\"\nz = \"0.1 + 0.1*t\"\nt = [0.0, 1.0]\n[profile]\ntype = \"polynomial-345\"\nduration = 10.0\n";
+    let traj = planned(text);
+    let opts = RunOptions {
+        rate: 1000.0,
+        threads: 2,
+        ..RunOptions::default()
+    };
+    let r = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+        .unwrap()
+        .report;
+    assert!(r.violations.is_empty(), "{:?}", r.violations);
+    // θ3 = atan2(x, y) runs from π to 3π (one turn), unwrapped.
+    let [lo, hi] = r.theta_range[2];
+    assert!(
+        (hi - lo - 2.0 * std::f64::consts::PI).abs() < 1e-6,
+        "[{lo}, {hi}]"
+    );
+}

@@ -314,7 +314,9 @@ impl Trajectory {
 
 /// Builds the joint-angle references: IK on `branch` at uniformly spaced u (no
 /// arc-length inversion needed: the sampler knows u), each angle unwrapped along the
-/// path, refined until no step exceeds [`MAX_ANGLE_STEP`], then each joint shifted
+/// path, refined until no step exceeds [`MAX_ANGLE_STEP`] and the polyline through
+/// the nodes is within 1% of the path's length (a loop between two nodes, whose
+/// ends coincide, shows in no step of the angles), then each joint shifted
 /// by the 2π turn that fits its position limit. This also proves every node
 /// reachable, so a path that leaves the workspace is refused before any sampling,
 /// with the first place where it does.
@@ -332,6 +334,10 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
         let u_at = |k: usize| u0 + (u1 - u0) * k as f64 / (nodes - 1) as f64;
         let mut table: Vec<[f64; 3]> = Vec::with_capacity(nodes);
         let mut worst_step = (0.0f64, 0.0f64);
+        // The polyline through the nodes, against the path's length: a motion the
+        // nodes do not see (a loop between two of them whose ends coincide) makes
+        // the path far longer than the polyline.
+        let (mut chords, mut last) = (0.0, None::<crate::math::Vec3>);
         // Blocks of nodes, so that the points and their solutions stay small beside
         // the table: four at a time in SIMD lanes, each angle `Arm::inverse`'s to the
         // bit, the error the first refused node's.
@@ -339,6 +345,12 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
             let end = (start + REFERENCE_BLOCK).min(nodes);
             points.clear();
             points.extend((start..end).map(|k| curve.position(u_at(k))));
+            for p in &points {
+                if let Some(l) = last {
+                    chords += (p - l).norm();
+                }
+                last = Some(*p);
+            }
             free.inverse_many(&points, branch, &mut solutions)
                 .map_err(|e| {
                     let u = u_at(start + e.index);
@@ -362,7 +374,9 @@ fn reference_table(arm: &Arm, branch: Branch, path: &Path) -> Result<Vec<[f64; 3
                 table.push(q);
             }
         }
-        if worst_step.0 <= MAX_ANGLE_STEP {
+        let hidden = path.length() > 1.01 * chords + 1e-9 * path.length();
+        let done = worst_step.0 <= MAX_ANGLE_STEP && !(hidden && nodes < REFERENCE_NODES_MAX);
+        if done {
             for i in 0..3 {
                 shift_into_limits(&mut table, i, arm.limits.position[i]);
             }
