@@ -7,11 +7,11 @@
 //! φ'(u) = 1 − D sech²((u − c)/w), a dip of depth D and width w; its arc length is
 //! |B − A| φ(u) with φ(u) = u − D w tanh((u − c)/w) (a closed form).
 
+mod common;
+
 use scara3d::Vec3;
-use scara3d::kinematics::{Arm, Branch, SingularityGuard};
 use scara3d::path::{Curve, CurvePoint, Path};
 use scara3d::plan::{self, RunOptions, Trajectory, Violation, ViolationKind};
-use scara3d::profile::{ProfileKind, ProfileSpec};
 
 const A: [f64; 3] = [0.25, 0.2, 0.05];
 const B: [f64; 3] = [-0.15, 0.3, 0.1];
@@ -75,23 +75,7 @@ impl Curve for DipLine {
 }
 
 fn trajectory(curve: DipLine) -> Trajectory {
-    let path = Path::new(Box::new(curve), 1e-10).unwrap();
-    let profile = ProfileSpec {
-        kind: ProfileKind::Trapezoidal,
-        v_max: Some(0.1),
-        a_max: Some(1.0),
-        ..ProfileSpec::default()
-    }
-    .build(path.length())
-    .unwrap();
-    Trajectory::new(
-        Arm::default(),
-        Branch::default(),
-        path,
-        profile,
-        SingularityGuard::default(),
-    )
-    .unwrap()
+    common::trapezoidal_trajectory(Box::new(curve))
 }
 
 fn violations(traj: &Trajectory, rate: f64, threads: usize) -> Vec<Violation> {
@@ -398,6 +382,16 @@ fn arc_between_is_the_closed_form_across_a_dip() {
     }
 }
 
+/// The place where planning `text` is refused for a stationary parameter (panics on
+/// any other outcome).
+fn stationary_place(text: &str) -> scara3d::plan::Place {
+    match scara3d::io::Job::from_toml(text).unwrap().into_trajectory() {
+        Err(scara3d::io::JobError::Plan(plan::PlanError::StationaryParameter { place })) => place,
+        Err(e) => panic!("{e}\n{text}"),
+        Ok(_) => panic!("planned through a stationary parameter:\n{text}"),
+    }
+}
+
 /// Found by the seventh session's hunt: where the path's parameter stops inside its
 /// domain (|C'| = 0), the tool either turns back — a cubic Bézier's cusp, or a
 /// spherical path that touches its pole with a stationary polar angle — with its
@@ -425,17 +419,8 @@ fn a_stationary_parameter_inside_the_path_is_refused_at_its_place() {
         ),
     ];
     for (path, at) in cases {
-        let text = format!("{arm}[path]\n{path}{profile}");
-        match scara3d::io::Job::from_toml(&text)
-            .unwrap()
-            .into_trajectory()
-        {
-            Err(scara3d::io::JobError::Plan(plan::PlanError::StationaryParameter { place })) => {
-                assert!((place.u - at).abs() < 1e-6, "u = {} against {at}", place.u);
-            }
-            Err(e) => panic!("{e}\n{text}"),
-            Ok(_) => panic!("planned through a stationary parameter:\n{text}"),
-        }
+        let place = stationary_place(&format!("{arm}[path]\n{path}{profile}"));
+        assert!((place.u - at).abs() < 1e-6, "u = {} against {at}", place.u);
     }
     // Repeated control points at the start: C'(0) = 0, at rest there; it plans.
     let text = format!(
@@ -494,19 +479,11 @@ fn each_segment_of_a_composite_is_scanned_on_its_own() {
     let helix_then_cusp = format!(
         "{arm}[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"helix\"\ncenter = [0.1, 0.3, 0.0]\nradius = 0.05\npitch = 0.002\nturns = 40\nstart_angle = 0\n[[path.segments]]\ntype = \"bezier\"\npoints = [[0.15, 0.3, 0.08], [0.35, 0.4, 0.08], [0.15, 0.4, 0.08], [0.35, 0.3, 0.08]]\n{profile}"
     );
-    match scara3d::io::Job::from_toml(&helix_then_cusp)
-        .unwrap()
-        .into_trajectory()
-    {
-        Err(scara3d::io::JobError::Plan(plan::PlanError::StationaryParameter { place })) => {
-            // The Bézier's middle: B'(1/2) = 0, the point (0.25, 0.375, 0.08).
-            let want = [0.25, 0.375, 0.08];
-            for (got, want) in place.p.iter().zip(want) {
-                assert!((got - want).abs() < 1e-9, "{place}");
-            }
-        }
-        Err(e) => panic!("{e}"),
-        Ok(_) => panic!("planned through the cusp"),
+    let place = stationary_place(&helix_then_cusp);
+    // The Bézier's middle: B'(1/2) = 0, the point (0.25, 0.375, 0.08).
+    let want = [0.25, 0.375, 0.08];
+    for (got, want) in place.p.iter().zip(want) {
+        assert!((got - want).abs() < 1e-9, "{place}");
     }
     let fast_then_cubic = format!(
         "{arm}[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"parametric\"\nx = \"0.1 + 100000000*t\"\ny = \"0.3\"\nz = \"0.1\"\nt = [0, 1e-9]\n[[path.segments]]\ntype = \"parametric\"\nx = \"0.2 + 0.1*(t^3 + 0.01*t)\"\ny = \"0.3\"\nz = \"0.1\"\nt = [0, 1]\n{profile}"
@@ -527,18 +504,14 @@ fn cusps_aliased_with_the_scan_are_refused() {
         let text = format!(
             "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"0.2 + 0.05*sin(t)\"\ny = \"0.3\"\nz = \"0.1\"\nt = [0.0, {end}]\n[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 0.5\nj_max = 5.0\n"
         );
-        match scara3d::io::Job::from_toml(&text)
-            .unwrap()
-            .into_trajectory()
-        {
-            Err(scara3d::io::JobError::Plan(plan::PlanError::StationaryParameter { place })) => {
-                let k = ((place.u - std::f64::consts::FRAC_PI_2) / std::f64::consts::PI).round();
-                let cusp = std::f64::consts::FRAC_PI_2 + k * std::f64::consts::PI;
-                assert!((place.u - cusp).abs() < 1e-6, "u = {}", place.u);
-            }
-            Err(e) => panic!("{e}"),
-            Ok(_) => panic!("planned through {periods} periods of cusps"),
-        }
+        let place = stationary_place(&text);
+        let k = ((place.u - std::f64::consts::FRAC_PI_2) / std::f64::consts::PI).round();
+        let cusp = std::f64::consts::FRAC_PI_2 + k * std::f64::consts::PI;
+        assert!(
+            (place.u - cusp).abs() < 1e-6,
+            "{periods} periods: u = {}",
+            place.u
+        );
     }
 }
 

@@ -2,6 +2,8 @@
 //! invariant, finite differences of the sampled trajectory itself, closed forms
 //! (v²/R on a circle), and the contract of every bundled example.
 
+mod common;
+
 use scara3d::io::Job;
 use scara3d::plan::{self, RunOptions, Sample, Trajectory, ViolationKind};
 
@@ -898,10 +900,8 @@ impl scara3d::path::Curve for PoisonedLine {
 #[test]
 fn a_nan_between_the_table_nodes_is_an_error_at_its_place_by_every_route() {
     use scara3d::Vec3;
-    use scara3d::kinematics::{Arm, Branch, SingularityGuard};
-    use scara3d::path::{Line, Path};
+    use scara3d::path::Line;
     use scara3d::plan::PlanError;
-    use scara3d::profile::{ProfileKind, ProfileSpec};
     for which in 0..4 {
         let line = Line::new(Vec3::new(0.25, 0.2, 0.05), Vec3::new(-0.15, 0.3, 0.1)).unwrap();
         let curve = PoisonedLine {
@@ -909,23 +909,7 @@ fn a_nan_between_the_table_nodes_is_an_error_at_its_place_by_every_route() {
             bad: (0.5001, 0.5005),
             which,
         };
-        let path = Path::new(Box::new(curve), 1e-10).unwrap();
-        let profile = ProfileSpec {
-            kind: ProfileKind::Trapezoidal,
-            v_max: Some(0.1),
-            a_max: Some(1.0),
-            ..ProfileSpec::default()
-        }
-        .build(path.length())
-        .unwrap();
-        let traj = Trajectory::new(
-            Arm::default(),
-            Branch::default(),
-            path,
-            profile,
-            SingularityGuard::default(),
-        )
-        .unwrap();
+        let traj = common::trapezoidal_trajectory(Box::new(curve));
         let rate = 1000.0;
         let mut first_error = None;
         for (i, item) in traj.samples(rate).unwrap().enumerate() {
