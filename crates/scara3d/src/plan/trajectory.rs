@@ -468,6 +468,26 @@ fn stationary_in(curve: &dyn crate::path::Curve, mut a: f64, mut b: f64, span: f
     Some(u)
 }
 
+/// The smallest of the minima of |C'| that [`stationary_in`] finds in the eighths of
+/// [a, b], with |C'| there; `None` when none of them brackets one.
+fn smallest_in_eighths(
+    curve: &dyn crate::path::Curve,
+    a: f64,
+    b: f64,
+    span: f64,
+) -> Option<(f64, f64)> {
+    (0..8)
+        .filter_map(|e| {
+            let (ea, eb) = (
+                a + (b - a) * f64::from(e) / 8.0,
+                a + (b - a) * f64::from(e + 1) / 8.0,
+            );
+            stationary_in(curve, ea, eb, span)
+        })
+        .map(|u| (u, curve.tangent(u).norm()))
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+}
+
 /// [`speed_minima`] on the piece [p0, p1] of the path with `n` nodes, appending the
 /// sharp minima to `minima`; `Err(u)` where the parameter stops.
 fn piece_minima(
@@ -494,21 +514,13 @@ fn piece_minima(
     // Where the direction turns back between two nodes, a zero of C' may lie
     // between them though no node shows a small |C'| (zeros aliased with the grid).
     for k in 0..n - 1 {
-        if tangent[k].dot(&tangent[k + 1]) < 0.0 {
-            let (a, b) = (u_at(k), u_at(k + 1));
-            for e in 0..8 {
-                let (ea, eb) = (
-                    a + (b - a) * f64::from(e) / 8.0,
-                    a + (b - a) * f64::from(e + 1) / 8.0,
-                );
-                if let Some(u) = stationary_in(curve, ea, eb, p1 - p0)
-                    && u - p0 > edge
-                    && p1 - u > edge
-                    && curve.tangent(u).norm() <= 1e-9 * top
-                {
-                    return Err(u);
-                }
-            }
+        if tangent[k].dot(&tangent[k + 1]) < 0.0
+            && let Some((u, at)) = smallest_in_eighths(curve, u_at(k), u_at(k + 1), p1 - p0)
+            && u - p0 > edge
+            && p1 - u > edge
+            && at <= 1e-9 * top
+        {
+            return Err(u);
         }
     }
     for k in 0..n {
@@ -521,27 +533,14 @@ fn piece_minima(
         // it, in each eighth of it that does: two zeros may share a node spacing),
         // keeping the parameter of the smallest |C'| found.
         let (a, b) = (u_at(lo), u_at(hi));
-        let mut u = u_at(k);
-        let mut best = v;
-        let mut keep = |x: f64| {
-            let at = curve.tangent(x).norm();
-            if at < best {
-                (u, best) = (x, at);
-            }
+        let found = match stationary_in(curve, a, b, p1 - p0) {
+            Some(x) => Some((x, curve.tangent(x).norm())),
+            None => smallest_in_eighths(curve, a, b, p1 - p0),
         };
-        if let Some(x) = stationary_in(curve, a, b, p1 - p0) {
-            keep(x);
-        } else {
-            for e in 0..8 {
-                let (ea, eb) = (
-                    a + (b - a) * f64::from(e) / 8.0,
-                    a + (b - a) * f64::from(e + 1) / 8.0,
-                );
-                if let Some(x) = stationary_in(curve, ea, eb, p1 - p0) {
-                    keep(x);
-                }
-            }
-        }
+        let u = match found {
+            Some((x, at)) if at < v => x,
+            _ => u_at(k),
+        };
         let inside = u - p0 > edge && p1 - u > edge;
         if inside && curve.tangent(u).norm() <= 1e-9 * top {
             return Err(u);
