@@ -219,6 +219,9 @@ struct Instants {
     breakpoints: Arc<[f64]>,
     /// `Trajectory::switch_times`, s.
     switches: Arc<[f64]>,
+    /// All the instants whose two sides are checked (`Trajectory::critical_times`:
+    /// these two and `Trajectory::bend_times`), s, increasing.
+    all: Vec<f64>,
     /// How far from an instant its two sides are checked, s: 1e-9 of the duration
     /// (at least of 1 ms). The checks between samples leave the intervals within
     /// it of an instant to those of its sides.
@@ -227,9 +230,14 @@ struct Instants {
 
 impl Instants {
     fn of(trajectory: &Trajectory) -> Instants {
+        let (breakpoints, switches) = (trajectory.breakpoint_times(), trajectory.switch_times());
+        let mut all = [&breakpoints[..], &switches, &trajectory.bend_times()].concat();
+        all.sort_by(f64::total_cmp);
+        all.dedup();
         Instants {
-            breakpoints: trajectory.breakpoint_times().into(),
-            switches: trajectory.switch_times().into(),
+            breakpoints: breakpoints.into(),
+            switches: switches.into(),
+            all,
             margin: 1e-9 * trajectory.duration().max(1e-3),
         }
     }
@@ -464,7 +472,7 @@ fn check_pass(
     // or a curvature step of the path, an acceleration step of the profile, the
     // sharpest bend of a near-cusp.
     let delta = instants.margin;
-    for t in trajectory.critical_times() {
+    for &t in &instants.all {
         let before = trajectory.sample(t - delta)?;
         let after = trajectory.sample(t + delta)?;
         checker.observe_instant(&before, &after);

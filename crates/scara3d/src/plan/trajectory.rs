@@ -212,7 +212,7 @@ impl Trajectory {
     pub fn critical_times(&self) -> Vec<f64> {
         let mut times = self.switch_times();
         times.extend(self.breakpoint_times());
-        times.extend(self.times_at(self.speed_minima.iter().copied()));
+        times.extend(self.bend_times());
         times.sort_by(f64::total_cmp);
         times.dedup();
         times
@@ -241,6 +241,13 @@ impl Trajectory {
     #[must_use]
     pub fn breakpoint_times(&self) -> Vec<f64> {
         self.times_at(self.path.curve().breakpoints().into_iter())
+    }
+
+    /// The times (s, increasing) at which the tool passes a sharp minimum of |C'|
+    /// inside the path: where a near-cusp bends it hardest.
+    #[must_use]
+    pub fn bend_times(&self) -> Vec<f64> {
+        self.times_at(self.speed_minima.iter().copied())
     }
 
     /// The times (s, increasing) at which the tool passes the parameters `us` inside
