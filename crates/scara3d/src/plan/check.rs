@@ -2387,6 +2387,49 @@ mod tests {
 
     /// `norm4` is `Vec3::norm` in every lane, to the bit (the speed, the
     /// acceleration and the chord of `observe_group` depend on it).
+    /// κ = |v × a| / |v|³ against closed forms: a circle of radius R run at any
+    /// speed with any tangential acceleration (κ = 1/R), and a helix of radius r and
+    /// pitch 2πc (κ = r / (r² + c²)); in lanes, the bits of each lane's scalar value;
+    /// NaN at rest.
+    #[test]
+    fn curvature_is_the_closed_form() {
+        for (r, w, tangential) in [(0.08, 2.0, 0.0), (0.3, 0.5, 1.5), (1e-3, 40.0, -3.0)] {
+            // At angle 0 on x² + y² = r²: v = r w ŷ, a = −r w² x̂ + tangential ŷ.
+            let v = [0.0, r * w, 0.0];
+            let a = [-r * w * w, tangential, 0.0];
+            let k = curvature(v, a);
+            assert!((k * r - 1.0).abs() < 1e-14, "{k} against {}", 1.0 / r);
+        }
+        let (r, c, w) = (0.05, 0.01, 3.0);
+        // p = (r cos wt, r sin wt, c w t) at t = 0.
+        let v = [0.0, r * w, c * w];
+        let a = [-r * w * w, 0.0, 0.0];
+        let want = r / (r * r + c * c);
+        assert!((curvature(v, a) / want - 1.0).abs() < 1e-14);
+        let lanes = curvature(
+            [
+                F4::new([0.0, 0.0, 1.0, 0.0]),
+                F4::new([0.3, 0.15, 0.0, 0.0]),
+                F4::splat(0.0),
+            ],
+            [
+                F4::new([-0.9, -0.3, 0.0, 1.0]),
+                F4::new([0.0, 2.0, 5.0, 0.0]),
+                F4::splat(0.0),
+            ],
+        )
+        .to_array();
+        let one = [
+            curvature([0.0, 0.3, 0.0], [-0.9, 0.0, 0.0]),
+            curvature([0.0, 0.15, 0.0], [-0.3, 2.0, 0.0]),
+            curvature([1.0, 0.0, 0.0], [0.0, 5.0, 0.0]),
+        ];
+        for l in 0..3 {
+            assert_eq!(lanes[l].to_bits(), one[l].to_bits());
+        }
+        assert!(lanes[3].is_nan() && curvature([0.0; 3], [1.0, 0.0, 0.0]).is_nan());
+    }
+
     #[test]
     fn lane_norm_is_vec3_norm() {
         let mut pick = Pick(7);
