@@ -233,3 +233,38 @@ fn plan_with_plot_writes_a_png() {
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
 }
+
+/// A velocity peak between coarse output samples (the spline's |ω1| peaks at
+/// 0.3929 rad/s, between the 10 Hz samples) is refused, said to lie between the
+/// samples, and nothing is written; the summary names the denser grid.
+#[test]
+fn a_peak_between_coarse_samples_is_refused() {
+    let d = tmp("coarse");
+    let job = std::fs::read_to_string(examples().join("07-spline.toml"))
+        .unwrap()
+        .replace(
+            "l2 = 0.25\n",
+            "l2 = 0.25\n[arm.limits]\nomega = [0.39, 5.0, 5.0]\n",
+        );
+    let path = d.join("coarse.toml");
+    std::fs::write(&path, job).unwrap();
+    let out = d.join("coarse.csv");
+    let args = ["plan", path.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    let o = run(&[&args[..], &["--rate", "10"]].concat());
+    let e = one_line_error(&o, 1);
+    assert!(
+        e.contains("|omega1| = 0.3929") && e.contains("only between the output samples"),
+        "{e}"
+    );
+    assert!(e.contains("--fit"), "{e}");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("samples     37 at 10 Hz; also checked on a denser grid of"),
+        "{stdout}"
+    );
+    assert!(!out.exists());
+    // Fitted, it passes at the same rate.
+    let o = run(&[&args[..], &["--rate", "10", "--fit"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.exists());
+}

@@ -40,6 +40,13 @@ fn violations(text: &str, rate: f64, threads: usize) -> Vec<Violation> {
         .violations
 }
 
+/// The spacing of the grid that a run of `text` at `rate` is checked on, s (finer
+/// than the output's when that has fewer than 20,000 samples).
+fn check_spacing(text: &str, rate: f64) -> f64 {
+    let (traj, opts) = trajectory(text);
+    1.0 / plan::check_rate(&traj, &RunOptions { rate, ..opts }).unwrap()
+}
+
 fn of_kind(v: &[Violation], kind: ViolationKind, joint: u8) -> Violation {
     *v.iter()
         .find(|v| v.kind == kind && v.joint == Some(joint))
@@ -48,12 +55,14 @@ fn of_kind(v: &[Violation], kind: ViolationKind, joint: u8) -> Violation {
 
 /// The corner written without `abs` is refused at the first sample past it, and
 /// its mean acceleration is the jump that the checks of both sides of the declared
-/// corner (the `abs` form, a second route) measure, over the interval.
+/// corner (the `abs` form, a second route) measure, over the interval of the grid
+/// that the 1 kHz output (3,300 samples) is checked on.
 #[test]
 fn a_corner_written_without_abs_is_refused_at_its_place() {
     let hidden = job(&format!("0.3*sqrt((t - {C})*(t - {C}))"));
     let declared = job(&format!("0.3*abs(t - {C})"));
-    let dt = 1e-3;
+    let dt = check_spacing(&hidden, 1000.0);
+    assert!(dt <= 1e-3 / 5.0, "{dt}");
     let jumps = violations(&declared, 1000.0, 1);
     // The velocity and (jerk limits being set) the acceleration jump there.
     assert!(
@@ -65,15 +74,22 @@ fn a_corner_written_without_abs_is_refused_at_its_place() {
     );
     for threads in [1, 2] {
         let v = violations(&hidden, 1000.0, threads);
+        // The jump steps the accelerations of the grid's intervals on its two sides
+        // as well: their mean jerks break the jerk limits.
         assert!(
-            v.iter()
-                .all(|v| v.kind == ViolationKind::AccelerationBetweenSamples),
+            v.iter().all(|v| matches!(
+                v.kind,
+                ViolationKind::AccelerationBetweenSamples | ViolationKind::JerkBetweenSamples
+            )),
             "{v:?}"
         );
         for joint in 1..=3 {
             let w = of_kind(&v, ViolationKind::AccelerationBetweenSamples, joint);
+            // One output sample: the first past the corner; the worst is the first
+            // instant of the denser grid past it (u̇ ≤ v_max / |C'| = 0.1 / 0.15).
             assert_eq!(w.samples, 1, "{w}");
-            // The first sample past the corner: u̇ ≤ v_max / |C'| = 0.1 / 0.15 after it.
+            assert!(w.first.u > C && w.first.u - C < 1e-3 * 0.1 / 0.15, "{w}");
+            assert!(w.between_samples, "{w}");
             assert!(w.worst.u > C && w.worst.u - C < dt * 0.1 / 0.15, "{w}");
             let jump = of_kind(&jumps, ViolationKind::VelocityJump, joint).worst_value;
             // Over the interval: the jump plus at most dt · |q̈| (q̈ < 3 rad/s² here).
@@ -87,9 +103,10 @@ fn a_corner_written_without_abs_is_refused_at_its_place() {
 
 /// A curvature step written without `abs` ((t − c)·|t − c| as (t − c)·sqrt((t −
 /// c)²)): the joint accelerations step by about 0.03–0.16 rad/s², less than the
-/// jerk limit times 1 ms, so 1 kHz passes (a drive following those samples sees a
-/// finite jerk within its limit); at 10 kHz and 100 kHz the step is more than the
-/// limit allows per interval and is refused, and its mean jerk times the interval
+/// jerk limit times 1 ms. Before the eighth session 1 kHz passed (the checks ran at
+/// the output's samples only). Now every rate is checked on a grid of at least
+/// 20,000 instants (about 6 kHz here), where the step is more than the limit allows
+/// per interval: refused at every rate, and its mean jerk times the grid's interval
 /// is the step that the declared form's checks of both sides measure.
 #[test]
 fn a_curvature_step_written_without_abs_is_refused_where_the_rate_resolves_it() {
@@ -104,8 +121,7 @@ fn a_curvature_step_written_without_abs_is_refused_where_the_rate_resolves_it() 
     );
     let step = of_kind(&steps, ViolationKind::AccelerationJump, 2).worst_value;
     assert!(step < 200.0 * 1e-3, "{step}");
-    assert!(violations(&hidden, 1000.0, 2).is_empty());
-    for rate in [1e4, 1e5] {
+    for rate in [1.0, 100.0, 1000.0, 1e4, 1e5] {
         let v = violations(&hidden, rate, 2);
         assert!(
             v.iter()
@@ -113,7 +129,9 @@ fn a_curvature_step_written_without_abs_is_refused_where_the_rate_resolves_it() 
             "{v:?}"
         );
         let w = of_kind(&v, ViolationKind::JerkBetweenSamples, 2);
-        let dt = 1.0 / rate;
+        assert_eq!(w.between_samples, rate < 1e4, "{w}");
+        let dt = check_spacing(&hidden, rate);
+        assert!(dt <= 1.0 / rate && dt < 200.0 / step, "{dt}");
         assert!(w.worst.u > C && w.worst.u - C < dt * 0.1 / 0.15, "{w}");
         // Over the interval: the step plus at most dt · |q⃛| (|q⃛| < 40 rad/s³).
         let over = w.worst_value * dt;
@@ -202,8 +220,11 @@ fn a_hidden_kink_next_to_a_profile_switch_is_still_refused() {
     for threads in [1, 2] {
         let v = violations(&text, 1000.0, threads);
         let w = of_kind(&v, ViolationKind::AccelerationBetweenSamples, 2);
-        // The sample just after the switch and the kink (t = 0.1003 s).
-        assert_eq!(w.worst.t, 0.101, "{w}");
+        // The sample just after the switch and the kink (t = 0.1003 s), and the
+        // first instant past it on the denser grid the 1 kHz output is checked on.
+        assert_eq!(w.first.t, 0.101, "{w}");
+        let dt = check_spacing(&text, 1000.0);
+        assert!(w.worst.t > 0.1003 && w.worst.t < 0.1003 + dt, "{w}");
         assert!(w.worst_value > 100.0, "{w}");
     }
 }

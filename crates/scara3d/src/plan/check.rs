@@ -171,8 +171,13 @@ pub struct Violation {
     pub worst: Place,
     /// The value there.
     pub worst_value: f64,
-    /// Samples that broke it.
+    /// Output samples that broke it (0 when only instants between them did).
     pub samples: u64,
+    /// Whether the worst place is an instant between the output samples, on the
+    /// denser grid that a coarse output is also checked on ([`Report::dense_instants`]),
+    /// rather than an output sample. With `samples == 0` the first place is such an
+    /// instant too: the limit breaks only between the output samples.
+    pub between_samples: bool,
 }
 
 impl std::fmt::Display for Violation {
@@ -250,11 +255,23 @@ impl std::fmt::Display for Violation {
                 )?
             }
         }
-        write!(
-            f,
-            "; worst at {}; first at {} ({} samples)",
-            self.worst, self.first, self.samples
-        )
+        match (self.between_samples, self.samples) {
+            (true, 0) => write!(
+                f,
+                "; worst at {}; first at {}: only between the output samples (found on the denser grid of instants a coarse output is checked on; no output sample breaks it)",
+                self.worst, self.first
+            ),
+            (true, n) => write!(
+                f,
+                "; worst at {}, between the output samples; first at {} ({n} samples)",
+                self.worst, self.first
+            ),
+            (false, n) => write!(
+                f,
+                "; worst at {}; first at {} ({n} samples)",
+                self.worst, self.first
+            ),
+        }
     }
 }
 
@@ -327,7 +344,15 @@ pub struct Report {
     /// max | |ṗ| − ṡ | over the samples, m/s: the speed along the path is the
     /// profile's.
     pub max_speed_error: f64,
-    /// Every limit broken, in the order first broken.
+    /// Instants checked besides the output samples: a coarse output (fewer than
+    /// 20,000 samples over the motion) is also checked on a grid of at least 20,000
+    /// instants, so that a peak between its samples is found too (0 for a dense
+    /// output, and for a checker's own report).
+    pub dense_instants: u64,
+    /// Every limit broken: in the order first broken at the samples, then those
+    /// broken first at the two sides of an instant where the motion may change
+    /// abruptly (a corner, a curvature or acceleration step), then those broken only
+    /// between the output samples ([`Violation::between_samples`]).
     pub violations: Vec<Violation>,
 }
 
@@ -557,6 +582,7 @@ impl Checker {
                 },
                 max_position_error: 0.0,
                 max_speed_error: 0.0,
+                dense_instants: 0,
                 violations: Vec::new(),
             },
             slots: [usize::MAX; SLOTS],
@@ -1150,6 +1176,7 @@ impl Checker {
                 worst: place,
                 worst_value: value,
                 samples: 1,
+                between_samples: false,
             });
             return;
         }
@@ -1596,6 +1623,55 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
 }
 
 impl Report {
+    /// Folds in `dense`, the report of a check pass over the same motion on a
+    /// denser grid of instants (a coarse output's check between its samples): the
+    /// peaks, ranges and errors become those of both, the singularity margins the
+    /// smaller (ties keep this report's place), and a limit broken on the grid is
+    /// added, or raises this report's worst value of it, marked
+    /// [`Violation::between_samples`]. The samples and first places stay this
+    /// report's where it has them.
+    pub fn absorb_dense(&mut self, dense: Report) {
+        self.dense_instants += dense.samples;
+        for i in 0..3 {
+            raise(&mut self.peak_omega[i], dense.peak_omega[i]);
+            raise(&mut self.peak_alpha[i], dense.peak_alpha[i]);
+            raise(&mut self.peak_jerk[i], dense.peak_jerk[i]);
+            lower(&mut self.theta_range[i][0], dense.theta_range[i][0]);
+            raise(&mut self.theta_range[i][1], dense.theta_range[i][1]);
+        }
+        raise(&mut self.peak_speed, dense.peak_speed);
+        raise(&mut self.peak_acceleration, dense.peak_acceleration);
+        raise(&mut self.max_position_error, dense.max_position_error);
+        raise(&mut self.max_speed_error, dense.max_speed_error);
+        let s = &mut self.singularity;
+        if dense.singularity.radius < s.radius {
+            s.radius = dense.singularity.radius;
+            s.radius_at = dense.singularity.radius_at;
+        }
+        if dense.singularity.elbow < s.elbow {
+            s.elbow = dense.singularity.elbow;
+            s.elbow_at = dense.singularity.elbow_at;
+        }
+        for dv in dense.violations {
+            let same = |v: &&mut Violation| v.kind == dv.kind && v.joint == dv.joint;
+            match self.violations.iter_mut().find(same) {
+                Some(v) => {
+                    if excess_of(&dv) > excess_of(v) {
+                        v.worst = dv.worst;
+                        v.worst_value = dv.worst_value;
+                        v.limit = dv.limit;
+                        v.between_samples = true;
+                    }
+                }
+                None => self.violations.push(Violation {
+                    samples: 0,
+                    between_samples: true,
+                    ..dv
+                }),
+            }
+        }
+    }
+
     /// The uniform time scale factor (≤ 1) that brings every velocity, acceleration and
     /// jerk peak within `limits`, given that slowing by λ scales them by λ, λ², λ³.
     /// 1 when every peak is already within its limit.

@@ -15,8 +15,8 @@ pub use check::{
     Checker, Place, Report, SingularityMargin, SingularityThresholds, Violation, ViolationKind,
 };
 pub use run::{
-    DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome, RunOptions, Sink, fit,
-    guard_count, run,
+    CHECK_INSTANTS, DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome,
+    RunOptions, Sink, check_rate, fit, guard_count, run,
 };
 pub use sample::{COLUMNS, Sample};
 pub use summary::{JointSummary, Summary};

@@ -19,10 +19,12 @@ pub const MAX_RATE: f64 = 1e7;
 /// more must be asked for explicitly with [`RunOptions::max_samples`].
 pub const DEFAULT_MAX_SAMPLES: u64 = 20_000_000;
 
-/// Fewest instants a fitting pass samples over the motion, so that peaks between
-/// coarse output samples are found too (the excess between samples then falls as
-/// the square of the spacing: about 1e-7 of the limit, within [`FIT_MARGIN`]).
-const FIT_SAMPLES: f64 = 20_000.0;
+/// Fewest instants the checks (and the fitting) sample over the motion: an output
+/// with fewer samples is also checked on a grid [`check_rate`] times denser, so that
+/// peaks between its samples are found too (the excess between the grid's
+/// instants then falls as the square of the spacing: about 1e-7 of the limit,
+/// within [`FIT_MARGIN`]).
+pub const CHECK_INSTANTS: u64 = 20_000;
 
 /// How far below the limits (relative) fitting aims, to cover peaks between the
 /// instants of its grid.
@@ -124,14 +126,10 @@ pub fn fit(
     }
     loop {
         guard_count(&trajectory, options)?;
-        // Peaks between the output samples count too: fit on a grid of at least
-        // FIT_SAMPLES instants, denser than the output when that is coarse.
+        // Peaks between the output samples count too: fit on the grid of at least
+        // CHECK_INSTANTS instants that the checks use, denser than a coarse output.
         let dense = RunOptions {
-            rate: options
-                .rate
-                .max(FIT_SAMPLES / trajectory.duration().max(1e-9))
-                .min(MAX_RATE),
-            max_samples: options.max_samples.max(FIT_SAMPLES as u64 + 2),
+            rate: check_rate(&trajectory, options)?,
             ..*options
         };
         let report = check_pass(
@@ -183,7 +181,19 @@ pub fn run(
 ) -> Result<Outcome, PlanError> {
     options.validate()?;
     guard_count(trajectory, options)?;
-    let report = check_pass(trajectory, options, encoder, sink, progress)?;
+    let mut report = check_pass(trajectory, options, encoder, sink, progress)?;
+    // A coarse output is checked between its samples too, on a denser grid.
+    let rate = check_rate(trajectory, options)?;
+    if rate > options.rate {
+        let dense = RunOptions { rate, ..*options };
+        report.absorb_dense(check_pass(
+            trajectory,
+            &dense,
+            None,
+            &mut |_, _| Ok(()),
+            &mut |_, _| {},
+        )?);
+    }
     Ok(Outcome {
         length: trajectory.length(),
         duration: trajectory.duration(),
@@ -191,6 +201,26 @@ pub fn run(
         time_scale: trajectory.time_scale(),
         fit_passes: 0,
         report,
+    })
+}
+
+/// The rate (Hz) of the grid the checks run on: `options.rate` when the output has
+/// at least [`CHECK_INSTANTS`] samples, otherwise the smallest whole multiple of it
+/// that gives that many instants over the motion (at most [`MAX_RATE`]), so that
+/// every output sample is (to rounding) an instant of the grid and a peak between
+/// coarse output samples is found.
+pub fn check_rate(trajectory: &Trajectory, options: &RunOptions) -> Result<f64, PlanError> {
+    if trajectory.sample_count(options.rate)? >= CHECK_INSTANTS {
+        return Ok(options.rate);
+    }
+    // Whole multiples m of the rate with m · (duration · rate) ≥ CHECK_INSTANTS.
+    let intervals = trajectory.duration() * options.rate;
+    let m = (CHECK_INSTANTS as f64 / intervals).ceil().max(2.0);
+    let rate = m * options.rate;
+    Ok(if rate.is_finite() {
+        rate.min(MAX_RATE)
+    } else {
+        MAX_RATE
     })
 }
 

@@ -7,7 +7,7 @@ use super::{Outcome, Place, Trajectory, Violation};
 /// Peak and limit of one joint quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct JointSummary {
-    /// Largest magnitude over the samples.
+    /// Largest magnitude over the samples (and the instants between coarse samples).
     pub peak: f64,
     /// The limit, if any.
     pub limit: Option<f64>,
@@ -41,10 +41,14 @@ pub struct Summary {
     pub length: f64,
     /// Duration, s.
     pub duration: f64,
-    /// Samples checked.
+    /// Output samples (each one checked).
     pub samples: u64,
     /// Sampling rate, Hz.
     pub rate: f64,
+    /// Instants checked between the output samples, on a denser grid (a coarse
+    /// output: see [`crate::plan::check_rate`]); 0 when the output has at least
+    /// 20,000 samples.
+    pub dense_instants: u64,
     /// Time scale of the motion (1 = the profile as given).
     pub time_scale: f64,
     /// The scale chosen by fitting to the joint limits (present only when fitting).
@@ -111,6 +115,7 @@ impl Summary {
             duration: outcome.duration,
             samples: outcome.samples,
             rate,
+            dense_instants: r.dense_instants,
             time_scale: outcome.time_scale,
             fit_scale: fitted.then_some(outcome.time_scale),
             peak_omega: r.peak_omega,
@@ -161,7 +166,11 @@ impl std::fmt::Display for Summary {
             Some(_) => writeln!(f, " (already within the joint limits: time scale 1)")?,
             None => writeln!(f)?,
         }
-        writeln!(f, "samples     {} at {} Hz", self.samples, self.rate)?;
+        write!(f, "samples     {} at {} Hz", self.samples, self.rate)?;
+        match self.dense_instants {
+            0 => writeln!(f)?,
+            n => writeln!(f, "; also checked on a denser grid of {n} instants")?,
+        }
         writeln!(
             f,
             "tool        peak speed {:.6} m/s, peak acceleration {:.6} m/s²",

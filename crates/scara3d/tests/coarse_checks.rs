@@ -1,0 +1,184 @@
+//! The checks of a coarse output between its samples. Found in the seventh
+//! session's notes and shown in the eighth: the spline example with an ω1 limit of
+//! 0.39 rad/s (its peak is 0.3929 rad/s) planned at 10 Hz as "violations none",
+//! because no 10 Hz sample lands near the peak; at 1 kHz it is refused. An output
+//! with fewer than 20,000 samples is now also checked on a grid a whole multiple
+//! of its rate denser ([`plan::check_rate`]), and what breaks only between the
+//! output samples is reported as such.
+
+use scara3d::io::Job;
+use scara3d::plan::{self, Report, RunOptions, Trajectory, ViolationKind};
+
+const OMEGA1_LIMIT: f64 = 0.39;
+
+fn examples() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn trajectory(text: &str) -> (Trajectory, RunOptions) {
+    Job::from_toml(text)
+        .unwrap_or_else(|e| panic!("job: {e}"))
+        .into_trajectory()
+        .unwrap_or_else(|e| panic!("trajectory: {e}"))
+}
+
+fn report(traj: &Trajectory, opts: &RunOptions, rate: f64) -> Report {
+    let opts = RunOptions { rate, ..*opts };
+    plan::run(traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+        .unwrap()
+        .report
+}
+
+/// The spline example with a velocity limit on joint 1 just below its peak.
+fn limited_spline() -> (Trajectory, RunOptions) {
+    let text = std::fs::read_to_string(examples().join("07-spline.toml")).unwrap();
+    let text = text.replace(
+        "l2 = 0.25\n",
+        &format!("l2 = 0.25\n[arm.limits]\nomega = [{OMEGA1_LIMIT}, 5.0, 5.0]\n"),
+    );
+    trajectory(&text)
+}
+
+/// |ω1| at `t`.
+fn omega1(traj: &Trajectory, t: f64) -> f64 {
+    traj.sample(t).unwrap().joints.qd.x.abs()
+}
+
+/// The largest |ω1| over the motion, independently of the checker: the best of
+/// 100,000 instants, then a golden-section search between its neighbours.
+fn true_peak_omega1(traj: &Trajectory) -> (f64, f64) {
+    let n = 100_000;
+    let h = traj.duration() / n as f64;
+    let best = (0..=n)
+        .map(|k| k as f64 * h)
+        .max_by(|&a, &b| omega1(traj, a).total_cmp(&omega1(traj, b)))
+        .unwrap();
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = ((best - h).max(0.0), (best + h).min(traj.duration()));
+    while b - a > 1e-12 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if omega1(traj, c) > omega1(traj, d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let t = 0.5 * (a + b);
+    (t, omega1(traj, t))
+}
+
+#[test]
+fn a_velocity_peak_between_coarse_samples_is_found_and_said_to_be_between_them() {
+    let (traj, opts) = limited_spline();
+    let (t_peak, peak) = true_peak_omega1(&traj);
+    assert!(peak > OMEGA1_LIMIT, "the job must break its limit: {peak}");
+    for rate in [0.5, 1.0, 3.0, 10.0, 100.0, 1000.0] {
+        let r = report(&traj, &opts, rate);
+        let v = r
+            .violations
+            .iter()
+            .find(|v| v.kind == ViolationKind::Velocity && v.joint == Some(1))
+            .unwrap_or_else(|| panic!("{rate} Hz: no omega1 violation in {:?}", r.violations));
+        // The grid's peak is within the square of its spacing of the true one.
+        let rel = (v.worst_value.abs() - peak) / peak;
+        assert!((-1e-6..=1e-12).contains(&rel), "{rate} Hz: {rel:e}");
+        assert!(
+            (v.worst.t - t_peak).abs() < 1e-3,
+            "{rate} Hz: {}",
+            v.worst.t
+        );
+        assert!((r.peak_omega[0] - peak).abs() <= 1e-6 * peak, "{rate} Hz");
+        // The output samples that break it, counted independently.
+        let over = traj
+            .samples(rate)
+            .unwrap()
+            .filter(|s| s.as_ref().unwrap().joints.qd.x.abs() > OMEGA1_LIMIT)
+            .count() as u64;
+        assert_eq!(v.samples, over, "{rate} Hz");
+        assert!(v.samples > 0 || v.between_samples, "{rate} Hz");
+        if over == 0 {
+            let text = v.to_string();
+            assert!(text.contains("only between the output samples"), "{text}");
+        }
+        assert!(r.dense_instants >= plan::CHECK_INSTANTS, "{rate} Hz");
+        assert_eq!(r.samples, traj.sample_count(rate).unwrap(), "{rate} Hz");
+    }
+    // 10 Hz and 1 Hz have no sample near the peak: only the grid between them sees it.
+    for rate in [1.0, 10.0] {
+        let r = report(&traj, &opts, rate);
+        assert!(
+            r.violations
+                .iter()
+                .all(|v| v.samples == 0 && v.between_samples)
+        );
+    }
+}
+
+#[test]
+fn a_dense_output_is_checked_at_its_samples_only() {
+    let (traj, opts) = limited_spline();
+    let rate = 2.0 * plan::CHECK_INSTANTS as f64 / traj.duration();
+    assert_eq!(plan::check_rate(&traj, &opts).unwrap(), 6000.0);
+    let opts = RunOptions { rate, ..opts };
+    assert_eq!(plan::check_rate(&traj, &opts).unwrap(), rate);
+    let r = report(&traj, &opts, rate);
+    assert_eq!(r.dense_instants, 0);
+    assert!(
+        r.violations
+            .iter()
+            .all(|v| !v.between_samples && v.samples > 0)
+    );
+}
+
+/// The largest |q̇|, |q̈|, |q⃛| per joint over 100,001 instants and both sides of
+/// every instant where the motion may change abruptly.
+fn scanned_peaks(traj: &Trajectory) -> [[f64; 3]; 3] {
+    let n = 100_000;
+    let h = traj.duration() / n as f64;
+    let margin = 1e-9 * traj.duration().max(1e-3);
+    let mut times: Vec<f64> = (0..=n).map(|k| k as f64 * h).collect();
+    for t in traj.critical_times() {
+        times.extend([t - margin, t + margin]);
+    }
+    let mut peaks = [[0.0f64; 3]; 3];
+    for t in times {
+        let j = traj.sample(t.clamp(0.0, traj.duration())).unwrap().joints;
+        for (k, v) in [j.qd, j.qdd, j.qddd].iter().enumerate() {
+            for i in 0..3 {
+                peaks[k][i] = peaks[k][i].max(v[i].abs());
+            }
+        }
+    }
+    peaks
+}
+
+#[test]
+fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
+    let mut files: Vec<_> = std::fs::read_dir(examples())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 11);
+    for file in files {
+        let (traj, opts) = trajectory(&std::fs::read_to_string(&file).unwrap());
+        let scan = scanned_peaks(&traj);
+        for rate in [0.7, 10.0] {
+            let r = report(&traj, &opts, rate);
+            for (k, got) in [r.peak_omega, r.peak_alpha, r.peak_jerk].iter().enumerate() {
+                for i in 0..3 {
+                    let want = scan[k][i];
+                    assert!(
+                        (got[i] - want).abs() <= 1e-4 * want + 1e-12,
+                        "{}, {rate} Hz, derivative {} of joint {}: {} against the scan's {want}",
+                        file.display(),
+                        k + 1,
+                        i + 1,
+                        got[i]
+                    );
+                }
+            }
+        }
+    }
+}
