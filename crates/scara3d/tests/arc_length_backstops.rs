@@ -434,9 +434,11 @@ fn a_stationary_parameter_inside_the_path_is_refused_at_its_place() {
 /// more but a loop about 1e-8 m across that the tool runs at 0.1 m/s between two
 /// samples ("violations none" and a peak tool acceleration of 3.9 m/s² before). The
 /// sharp minimum of |C'| is now a critical instant: its sides (1e-9 of the duration
-/// from it) show the velocity turning (a jump at that scale) and a tool acceleration
-/// above 1e4 m/s², below the bend's v²κ at the minimum (κ = |C' × C''| / |C'|³
-/// from the curve, about 1e12 m/s²: the sides are 2e-10 m from the tip).
+/// from it) show the velocity turning (a jump at that scale). Since the eighth
+/// session the search for the joint rates' peaks between samples lands on the tip
+/// itself (the sides are 2e-10 m from it), so the summary's tool acceleration is the
+/// bend's v²κ at the minimum (κ = |C' × C''| / |C'|³ from the curve, about 1e12
+/// m/s²) where before it was about 1e5 m/s².
 #[test]
 fn a_near_cusp_is_checked_where_it_bends() {
     let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"bezier\"\npoints = [[0.15, 0.25, 0.10], [0.25, 0.35, 0.10], [0.15, 0.35, 0.10], [0.2500001, 0.25, 0.10]]\n[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 1.0\nj_max = 10.0\n";
@@ -461,7 +463,7 @@ fn a_near_cusp_is_checked_where_it_bends() {
     let kappa = c.d1.cross(&c.d2).norm() / c.d1.norm().powi(3);
     let bend = 0.1f64.powi(2) * kappa;
     assert!(
-        r.peak_acceleration > 1e4 && r.peak_acceleration < bend,
+        (r.peak_acceleration - bend).abs() < 1e-6 * bend,
         "{} against {bend}",
         r.peak_acceleration
     );

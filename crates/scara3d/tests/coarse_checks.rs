@@ -79,15 +79,16 @@ fn a_velocity_peak_between_coarse_samples_is_found_and_said_to_be_between_them()
             .iter()
             .find(|v| v.kind == ViolationKind::Velocity && v.joint == Some(1))
             .unwrap_or_else(|| panic!("{rate} Hz: no omega1 violation in {:?}", r.violations));
-        // The grid's peak is within the square of its spacing of the true one.
+        // The search between the samples finds the true peak.
         let rel = (v.worst_value.abs() - peak) / peak;
-        assert!((-1e-6..=1e-12).contains(&rel), "{rate} Hz: {rel:e}");
+        assert!(rel.abs() <= 1e-11, "{rate} Hz: {rel:e}");
         assert!(
             (v.worst.t - t_peak).abs() < 1e-3,
             "{rate} Hz: {}",
             v.worst.t
         );
-        assert!((r.peak_omega[0] - peak).abs() <= 1e-6 * peak, "{rate} Hz");
+        assert_eq!(r.peak_omega[0], v.worst_value.abs(), "{rate} Hz");
+        assert!(v.between_samples, "{rate} Hz");
         // The output samples that break it, counted independently.
         let over = traj
             .samples(rate)
@@ -114,6 +115,8 @@ fn a_velocity_peak_between_coarse_samples_is_found_and_said_to_be_between_them()
     }
 }
 
+/// A dense output is checked at its samples, with no grid besides; its peak is
+/// still the true one, found between the samples near the largest sampled value.
 #[test]
 fn a_dense_output_is_checked_at_its_samples_only() {
     let (traj, opts) = limited_spline();
@@ -123,15 +126,16 @@ fn a_dense_output_is_checked_at_its_samples_only() {
     assert_eq!(plan::check_rate(&traj, &opts).unwrap(), rate);
     let r = report(&traj, &opts, rate);
     assert_eq!(r.dense_instants, 0);
-    assert!(
-        r.violations
-            .iter()
-            .all(|v| !v.between_samples && v.samples > 0)
-    );
+    let (_, peak) = true_peak_omega1(&traj);
+    assert_eq!(r.violations.len(), 1, "{:?}", r.violations);
+    let v = &r.violations[0];
+    assert!(v.samples > 0 && v.between_samples, "{v}");
+    assert!((v.worst_value.abs() - peak).abs() <= 1e-11 * peak, "{v}");
 }
 
 /// The largest |q̇|, |q̈|, |q⃛| per joint over 100,001 instants and both sides of
-/// every instant where the motion may change abruptly.
+/// every instant where the motion may change abruptly: a reference that the
+/// checks' peaks (searched for between their grid's instants) must not fall below.
 fn scanned_peaks(traj: &Trajectory) -> [[f64; 3]; 3] {
     let n = 100_000;
     let h = traj.duration() / n as f64;
@@ -152,6 +156,10 @@ fn scanned_peaks(traj: &Trajectory) -> [[f64; 3]; 3] {
     peaks
 }
 
+/// Every example at coarse rates and at 1 kHz: the same joint-rate peaks from
+/// every grid (the maxima of the motion, not of its samples), never below those of
+/// a scan five times denser than the checks' grid, and above them by no more than
+/// the scan misses between its instants.
 #[test]
 fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
     let mut files: Vec<_> = std::fs::read_dir(examples())
@@ -164,19 +172,24 @@ fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
     for file in files {
         let (traj, opts) = trajectory(&std::fs::read_to_string(&file).unwrap());
         let scan = scanned_peaks(&traj);
-        for rate in [0.7, 10.0] {
+        let mut first = None;
+        for rate in [0.7, 10.0, 1000.0] {
             let r = report(&traj, &opts, rate);
-            for (k, got) in [r.peak_omega, r.peak_alpha, r.peak_jerk].iter().enumerate() {
+            let got = [r.peak_omega, r.peak_alpha, r.peak_jerk];
+            let first = *first.get_or_insert(got);
+            for k in 0..3 {
                 for i in 0..3 {
-                    let want = scan[k][i];
-                    assert!(
-                        (got[i] - want).abs() <= 1e-4 * want + 1e-12,
-                        "{}, {rate} Hz, derivative {} of joint {}: {} against the scan's {want}",
+                    let (got, want, was) = (got[k][i], scan[k][i], first[k][i]);
+                    let what = format!(
+                        "{}, {rate} Hz, derivative {} of joint {}: {got} against the scan's {want} and {was} at 0.7 Hz",
                         file.display(),
                         k + 1,
-                        i + 1,
-                        got[i]
+                        i + 1
                     );
+                    assert!((got - was).abs() <= 1e-10 * was, "{what}");
+                    // 1e-12: a fresh sample's rounding.
+                    assert!(got >= want * (1.0 - 1e-12), "{what}");
+                    assert!(got <= want * (1.0 + 1e-4) + 1e-12, "{what}");
                 }
             }
         }

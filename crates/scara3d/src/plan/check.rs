@@ -171,12 +171,15 @@ pub struct Violation {
     pub worst: Place,
     /// The value there.
     pub worst_value: f64,
-    /// Output samples that broke it (0 when only instants between them did).
+    /// Output samples (and sides of instants where the motion may change abruptly)
+    /// that broke it; 0 when only instants between the output samples did.
     pub samples: u64,
-    /// Whether the worst place is an instant between the output samples, on the
-    /// denser grid that a coarse output is also checked on ([`Report::dense_instants`]),
-    /// rather than an output sample. With `samples == 0` the first place is such an
-    /// instant too: the limit breaks only between the output samples.
+    /// Whether the worst place is an instant between the output samples rather than
+    /// an output sample: an instant of the denser grid that a coarse output is also
+    /// checked on ([`Report::dense_instants`]), or the place of a joint rate's peak
+    /// found between the samples ([`Checker::observe_peak`]). With `samples == 0`
+    /// the first place is such an instant too: the limit breaks only between the
+    /// output samples.
     pub between_samples: bool,
 }
 
@@ -258,7 +261,7 @@ impl std::fmt::Display for Violation {
         match (self.between_samples, self.samples) {
             (true, 0) => write!(
                 f,
-                "; worst at {}; first at {}: only between the output samples (found on the denser grid of instants a coarse output is checked on; no output sample breaks it)",
+                "; worst at {}; first at {}: only between the output samples (no output sample breaks it)",
                 self.worst, self.first
             ),
             (true, n) => write!(
@@ -525,6 +528,9 @@ pub struct Checker {
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
     slots: [usize; SLOTS],
     bounds: Bounds,
+    // Whether the state being recorded is an instant between the output samples
+    // (`observe_peak`): its records count no sample and mark their worst place.
+    between: bool,
 }
 
 /// The joint limits as plain numbers for the per-sample comparisons, ±∞ where no
@@ -586,6 +592,7 @@ impl Checker {
                 violations: Vec::new(),
             },
             slots: [usize::MAX; SLOTS],
+            between: false,
             first_q: None,
             last_q: None,
             instants: Instants {
@@ -686,6 +693,18 @@ impl Checker {
                 }
             }
         }
+    }
+
+    /// Checks the state of `sample`, an instant between the output samples where a
+    /// search found a joint rate larger than at any sample (`plan::run` looks near
+    /// the largest sampled value of each): its limits and peaks, as for a sample,
+    /// but a violation it records counts no sample and, where it is the worst,
+    /// is marked [`Violation::between_samples`].
+    pub fn observe_peak(&mut self, sample: &Sample) {
+        let kin = kin_one(&self.arm, sample);
+        self.between = true;
+        self.observe_state(sample, sample.sd, &kin);
+        self.between = false;
     }
 
     /// Checks one sample; `path_speed` is the profile's ṡ at it (m/s).
@@ -1175,16 +1194,17 @@ impl Checker {
                 first_value: value,
                 worst: place,
                 worst_value: value,
-                samples: 1,
-                between_samples: false,
+                samples: u64::from(!self.between),
+                between_samples: self.between,
             });
             return;
         }
         let v = &mut self.report.violations[idx];
-        v.samples += 1;
+        v.samples += u64::from(!self.between);
         if excess > excess_of(v) {
             v.worst = place;
             v.worst_value = value;
+            v.between_samples = self.between;
             // A position limit can be crossed on either side: keep the bound crossed.
             v.limit = limit;
         }

@@ -6,6 +6,7 @@
 //! profile, never by proportion (the paper's eq. 18 holds only at constant speed).
 
 mod check;
+mod peaks;
 mod run;
 mod sample;
 mod summary;

@@ -1,6 +1,7 @@
 //! One planning run: optional fitting to the joint limits, then a final pass that
 //! streams every sample to a sink while checking it.
 
+use super::peaks::{PeakSources, SharedPeaks};
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
 use crate::io::IoError;
 use std::sync::Arc;
@@ -20,14 +21,17 @@ pub const MAX_RATE: f64 = 1e7;
 pub const DEFAULT_MAX_SAMPLES: u64 = 20_000_000;
 
 /// Fewest instants the checks (and the fitting) sample over the motion: an output
-/// with fewer samples is also checked on a grid [`check_rate`] times denser, so that
-/// peaks between its samples are found too (the excess between the grid's
-/// instants then falls as the square of the spacing: about 1e-7 of the limit,
-/// within [`FIT_MARGIN`]).
+/// with fewer samples is also checked on a grid a whole multiple of its rate denser
+/// ([`check_rate`]), so that what happens between its samples (a peak, a corner)
+/// is found too. Each joint rate's peak is then searched for between the grid's
+/// instants, around its largest sampled value.
 pub const CHECK_INSTANTS: u64 = 20_000;
 
-/// How far below the limits (relative) fitting aims, to cover peaks between the
-/// instants of its grid.
+/// How far below the limits (relative) fitting aims. The peaks it scales by are
+/// the motion's (searched for between the grid's instants), but only around each
+/// rate's largest sampled value: a second local maximum within the grid's miss of
+/// it (about the square of the spacing, up to 1e-5 of the value on the bundled
+/// examples) could still be the larger one.
 const FIT_MARGIN: f64 = 1e-5;
 
 /// Most passes the fitting may take before it gives up.
@@ -138,6 +142,7 @@ pub fn fit(
             None,
             &mut |_, _| Ok(()),
             &mut |_, _| {},
+            true,
         )?;
         passes += 1;
         let f = report.fit_factor(trajectory.limits());
@@ -150,9 +155,9 @@ pub fn fit(
                 scale: trajectory.time_scale(),
             });
         }
-        // A sliver (1e-5) below the exact factor: the grid misses peaks between its
-        // instants by about 1e-7 of the limit (the square of the spacing), and the
-        // slower motion is sampled at other instants.
+        // A sliver (FIT_MARGIN) below the exact factor of the peaks found: a second
+        // local maximum nearly as high may lie elsewhere, and the slower motion is
+        // sampled at other instants.
         let scale = trajectory.time_scale() * f * (1.0 - FIT_MARGIN);
         trajectory = trajectory.with_time_scale(scale)?;
     }
@@ -181,10 +186,12 @@ pub fn run(
 ) -> Result<Outcome, PlanError> {
     options.validate()?;
     guard_count(trajectory, options)?;
-    let mut report = check_pass(trajectory, options, encoder, sink, progress)?;
-    // A coarse output is checked between its samples too, on a denser grid.
+    // A coarse output is checked between its samples too, on a denser grid (where
+    // the peaks are searched for between its instants).
     let rate = check_rate(trajectory, options)?;
-    if rate > options.rate {
+    let coarse = rate > options.rate;
+    let mut report = check_pass(trajectory, options, encoder, sink, progress, !coarse)?;
+    if coarse {
         let dense = RunOptions { rate, ..*options };
         report.absorb_dense(check_pass(
             trajectory,
@@ -192,6 +199,7 @@ pub fn run(
             None,
             &mut |_, _| Ok(()),
             &mut |_, _| {},
+            true,
         )?);
     }
     Ok(Outcome {
@@ -289,6 +297,8 @@ struct ChunkOut {
     samples: Vec<Sample>,
     bytes: Vec<u8>,
     checker: Checker,
+    /// The time of each of its largest joint rates that may be the pass's.
+    peak_at: [[Option<f64>; 3]; 3],
 }
 
 /// Samples, checks and encodes samples `first..end` into the (recycled) buffers
@@ -300,7 +310,7 @@ fn process_chunk(
     encoder: Option<Encoder<'_>>,
     (first, end): (u64, u64),
     (mut samples, mut bytes): (Vec<Sample>, Vec<u8>),
-    instants: &Instants,
+    (instants, maxima): (&Instants, &SharedPeaks),
 ) -> Result<ChunkOut, PlanError> {
     let mut checker = instants.checker(trajectory, options);
     let mut sampler = trajectory.sampler();
@@ -315,6 +325,7 @@ fn process_chunk(
     }
     sampler.fill(first, options.rate, &mut samples)?;
     checker.observe_chunk(&samples);
+    let peak_at = maxima.locate(&samples, checker.report());
     bytes.clear();
     if let Some(encode) = encoder {
         encode(first, &samples, &mut bytes)?;
@@ -323,6 +334,7 @@ fn process_chunk(
         samples,
         bytes,
         checker,
+        peak_at,
     })
 }
 
@@ -388,13 +400,16 @@ impl Drop for StopOnDrop<'_> {
 /// the workers go on. A worker waits before starting a chunk more than
 /// [`window`] chunks ahead of delivery, and finished buffers are recycled, so
 /// memory stays bounded and no page is faulted in twice. The first error in time
-/// order is the one returned, whatever the number of threads.
+/// order is the one returned, whatever the number of threads. With
+/// `search_peaks`, each joint rate's peak is then searched for between the
+/// samples, around its largest sampled value (`peaks.rs`).
 fn check_pass(
     trajectory: &Trajectory,
     options: &RunOptions,
     encoder: Option<Encoder<'_>>,
     sink: &mut Sink<'_>,
     progress: &mut dyn FnMut(u64, u64),
+    search_peaks: bool,
 ) -> Result<Report, PlanError> {
     use std::sync::atomic::{AtomicU64, Ordering};
     use std::sync::{Condvar, Mutex, PoisonError, mpsc};
@@ -407,6 +422,9 @@ fn check_pass(
     // and the tests between samples leave the intervals that hold them to that.
     let instants = Instants::of(trajectory);
     let mut checker = instants.checker(trajectory, options);
+    // Where each joint rate's largest sampled value is, to search around it after.
+    let mut sources = PeakSources::new();
+    let maxima = SharedPeaks::new();
     let next = AtomicU64::new(0);
     let gate = (
         Mutex::new(Window {
@@ -421,7 +439,7 @@ fn check_pass(
         let (tx, rx) = mpsc::channel::<(u64, Result<ChunkOut, PlanError>)>();
         for _ in 0..threads {
             let tx = tx.clone();
-            let (next, gate, pool, instants) = (&next, &gate, &pool, &instants);
+            let (next, gate, pool, shared) = (&next, &gate, &pool, (&instants, &maxima));
             std::thread::Builder::new()
                 .name("scara3d-sampler".into())
                 .spawn_scoped(scope, move || {
@@ -449,7 +467,7 @@ fn check_pass(
                         let first = k * CHUNK;
                         let bounds = (first, (first + CHUNK).min(total));
                         let out =
-                            process_chunk(trajectory, options, encoder, bounds, buffers, instants);
+                            process_chunk(trajectory, options, encoder, bounds, buffers, shared);
                         if tx.send((k, out)).is_err() {
                             return;
                         }
@@ -477,6 +495,7 @@ fn check_pass(
                     slots[(i % ahead) as usize] = Some(out);
                 }
                 let out = slots[slot].take().expect("slot filled above")?;
+                sources.chunk(checker.report(), out.checker.report(), &out.peak_at);
                 checker.merge(out.checker);
                 sink(&out.samples, &out.bytes)?;
                 pool.lock()
@@ -505,7 +524,12 @@ fn check_pass(
     for &t in &instants.all {
         let before = trajectory.sample(t - delta)?;
         let after = trajectory.sample(t + delta)?;
+        sources.instant(checker.report(), [&before, &after]);
         checker.observe_instant(&before, &after);
+    }
+    // The peaks between the samples, near the largest sampled values.
+    if search_peaks {
+        sources.refine(trajectory, &mut checker, 1.0 / options.rate)?;
     }
     Ok(checker.finish())
 }
