@@ -163,7 +163,7 @@ fn violations_failure(summary: &Summary, wrote: Option<&Path>) -> Failure {
     let tail = match wrote {
         Some(p) => format!("{} written anyway (--allow-violations)", p.display()),
         None if summary.fit_scale.is_some() => {
-            "nothing written (the fitted motion still breaks these at this rate); use --allow-violations to write anyway".into()
+            "nothing written (the fitted motion still breaks these); use --allow-violations to write anyway".into()
         }
         None if any(&curable) => {
             "nothing written; use --fit to slow down to the limits, or --allow-violations to write anyway".into()

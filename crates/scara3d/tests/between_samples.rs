@@ -220,11 +220,14 @@ fn a_hidden_kink_next_to_a_profile_switch_is_still_refused() {
     for threads in [1, 2] {
         let v = violations(&text, 1000.0, threads);
         let w = of_kind(&v, ViolationKind::AccelerationBetweenSamples, 2);
-        // The sample just after the switch and the kink (t = 0.1003 s), and the
-        // first instant past it on the denser grid the 1 kHz output is checked on.
-        assert_eq!(w.first.t, 0.101, "{w}");
+        // One output sample breaks it: the one just after the switch and the kink
+        // (t = 0.1003 s); first and worst are the first instant past the kink on
+        // the denser grid the 1 kHz output is checked on.
+        assert_eq!(w.samples, 1, "{w}");
         let dt = check_spacing(&text, 1000.0);
-        assert!(w.worst.t > 0.1003 && w.worst.t < 0.1003 + dt, "{w}");
+        for t in [w.first.t, w.worst.t] {
+            assert!(t > 0.1003 && t < 0.1003 + dt, "{w}");
+        }
         assert!(w.worst_value > 100.0, "{w}");
     }
 }

@@ -195,3 +195,66 @@ fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
         }
     }
 }
+
+/// The number of output samples at `rate` whose rate `d` (0 = velocity, 1 =
+/// acceleration, 2 = jerk) of joint `i` exceeds `limit`, counted independently.
+fn samples_over(traj: &Trajectory, rate: f64, d: usize, i: usize, limit: f64) -> u64 {
+    traj.samples(rate)
+        .unwrap()
+        .filter(|s| {
+            let j = s.as_ref().unwrap().joints;
+            [j.qd, j.qdd, j.qddd][d][i].abs() > limit
+        })
+        .count() as u64
+}
+
+/// Found by review: the two sides of an instant (a profile switch, the end) were
+/// counted as output samples, and the worst place could come before the first.
+/// The line with acceleration limits just below its peaks, at 1 Hz (samples at 0,
+/// 1, 2 s and the end): each count is that of the output samples over the limit,
+/// and no first place is after its worst.
+#[test]
+fn only_output_samples_are_counted_and_the_first_place_is_never_after_the_worst() {
+    let text = std::fs::read_to_string(examples().join("01-line.toml"))
+        .unwrap()
+        .replace("[path]", "[arm.limits]\nalpha = [2.0, 2.4, 3.3]\n\n[path]");
+    let (traj, opts) = trajectory(&text);
+    for rate in [1.0, 10.0, 1000.0] {
+        let r = report(&traj, &opts, rate);
+        assert!(!r.violations.is_empty(), "{rate} Hz");
+        for v in &r.violations {
+            assert!(v.first.t <= v.worst.t, "{rate} Hz: {v}");
+            if v.kind == ViolationKind::Acceleration {
+                let i = usize::from(v.joint.unwrap() - 1);
+                let over = samples_over(&traj, rate, 1, i, v.limit);
+                assert_eq!(v.samples, over, "{rate} Hz: {v}");
+                assert!(v.between_samples || over > 0, "{rate} Hz: {v}");
+            }
+        }
+    }
+}
+
+/// Found by review: on an arc about the yaw axis, ω3 is constant over the cruise,
+/// and a limit a hair below it is broken at every sample there; the denser grid's
+/// values, equal to rounding, took the worst place between the samples. The worst
+/// stays at an output sample.
+#[test]
+fn a_plateau_broken_at_every_sample_keeps_its_worst_at_a_sample() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\nomega = [5.0, 5.0, 0.4999999999]\n[path]\ntype = \"arc\"\ncenter = [0.0, 0.0, 0.1]\nnormal = [0.0, 0.0, 1.0]\nstart = [0.4, 0.0, 0.1]\nangle_deg = 90\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+    let (traj, opts) = trajectory(text);
+    for rate in [1.0, 7.0] {
+        let r = report(&traj, &opts, rate);
+        let v = r
+            .violations
+            .iter()
+            .find(|v| v.kind == ViolationKind::Velocity && v.joint == Some(3))
+            .unwrap();
+        assert!(!v.between_samples, "{rate} Hz: {v}");
+        assert_eq!(
+            v.samples,
+            samples_over(&traj, rate, 0, 2, v.limit),
+            "{rate} Hz"
+        );
+        assert!(v.first.t <= v.worst.t, "{rate} Hz: {v}");
+    }
+}

@@ -171,15 +171,17 @@ pub struct Violation {
     pub worst: Place,
     /// The value there.
     pub worst_value: f64,
-    /// Output samples (and sides of instants where the motion may change abruptly)
-    /// that broke it; 0 when only instants between the output samples did.
+    /// Output samples that broke it; 0 when only instants between them did (the
+    /// denser grid of a coarse output, a peak found between the samples, the two
+    /// sides of an instant where the motion may change abruptly).
     pub samples: u64,
     /// Whether the worst place is an instant between the output samples rather than
     /// an output sample: an instant of the denser grid that a coarse output is also
-    /// checked on ([`Report::dense_instants`]), or the place of a joint rate's peak
-    /// found between the samples ([`Checker::observe_peak`]). With `samples == 0`
-    /// the first place is such an instant too: the limit breaks only between the
-    /// output samples.
+    /// checked on ([`Report::dense_instants`]), the place of a joint rate's peak
+    /// found between the samples ([`Checker::observe_peak`]), or a side of an
+    /// instant ([`Checker::observe_instant`]); such a place becomes the worst only
+    /// when it is worse by more than rounding (1e-12). With `samples == 0` the
+    /// limit breaks only between the output samples.
     pub between_samples: bool,
 }
 
@@ -347,10 +349,11 @@ pub struct Report {
     /// max | |ṗ| − ṡ | over the samples, m/s: the speed along the path is the
     /// profile's.
     pub max_speed_error: f64,
-    /// Instants checked besides the output samples: a coarse output (fewer than
-    /// 20,000 samples over the motion) is also checked on a grid of at least 20,000
-    /// instants, so that a peak between its samples is found too (0 for a dense
-    /// output, and for a checker's own report).
+    /// Instants of the denser grid that a coarse output (fewer than 20,000 samples
+    /// over the motion) is also checked on, those that coincide with output
+    /// samples included: at least 20,000, unless the grid's rate is capped at
+    /// `plan::MAX_RATE` (a motion shorter than 2 ms). 0 for a dense output, and for
+    /// a checker's own report.
     pub dense_instants: u64,
     /// Every limit broken: in the order first broken at the samples, then those
     /// broken first at the two sides of an instant where the motion may change
@@ -652,7 +655,14 @@ impl Checker {
     /// 1e-6 of the values on its two sides, plus 1e-12. Does not count as samples.
     pub fn observe_instant(&mut self, before: &Sample, after: &Sample) {
         // Limits and peaks of both sides; the checks between consecutive samples
-        // are for the sample stream, which these two are not part of.
+        // are for the sample stream, which these two are not part of. They are not
+        // output samples: their records count none.
+        self.between = true;
+        self.observe_instant_sides(before, after);
+        self.between = false;
+    }
+
+    fn observe_instant_sides(&mut self, before: &Sample, after: &Sample) {
         let kb = kin_one(&self.arm, before);
         let ka = kin_one(&self.arm, after);
         self.observe_state(before, before.sd, &kb);
@@ -1200,11 +1210,15 @@ impl Checker {
             return;
         }
         let v = &mut self.report.violations[idx];
-        v.samples += u64::from(!self.between);
+        if self.between {
+            fold_between(v, (place, value), (place, value, limit, excess));
+            return;
+        }
+        v.samples += 1;
         if excess > excess_of(v) {
             v.worst = place;
             v.worst_value = value;
-            v.between_samples = self.between;
+            v.between_samples = false;
             // A position limit can be crossed on either side: keep the bound crossed.
             v.limit = limit;
         }
@@ -1232,25 +1246,7 @@ impl Checker {
         let r = &mut self.report;
         r.samples += o.samples;
         r.last_t = o.last_t;
-        for i in 0..3 {
-            raise(&mut r.peak_omega[i], o.peak_omega[i]);
-            raise(&mut r.peak_alpha[i], o.peak_alpha[i]);
-            raise(&mut r.peak_jerk[i], o.peak_jerk[i]);
-            lower(&mut r.theta_range[i][0], o.theta_range[i][0]);
-            raise(&mut r.theta_range[i][1], o.theta_range[i][1]);
-        }
-        raise(&mut r.peak_speed, o.peak_speed);
-        raise(&mut r.peak_acceleration, o.peak_acceleration);
-        raise(&mut r.max_position_error, o.max_position_error);
-        raise(&mut r.max_speed_error, o.max_speed_error);
-        if o.singularity.radius < r.singularity.radius {
-            r.singularity.radius = o.singularity.radius;
-            r.singularity.radius_at = o.singularity.radius_at;
-        }
-        if o.singularity.elbow < r.singularity.elbow {
-            r.singularity.elbow = o.singularity.elbow;
-            r.singularity.elbow_at = o.singularity.elbow_at;
-        }
+        r.fold_extrema(&o);
         for ov in o.violations {
             if let Some((last, first, place)) = boundary
                 && ov.first != place
@@ -1605,6 +1601,30 @@ impl LaneConsts {
 }
 
 /// How far past its limit a violation's worst value is (larger is worse).
+/// Whether `excess` is worse than `old` by more than rounding (1e-12 of the value
+/// or limit): a place between the samples takes the worst only then, so that a
+/// plateau broken at every sample keeps its worst at a sample.
+fn beats(excess: f64, old: f64, value: f64, limit: f64) -> bool {
+    excess > old + 1e-12 * value.abs().max(limit.abs())
+}
+
+/// Folds a place between the output samples into `v`: the first place moves to
+/// `first` when earlier (so that the first is never after the worst), the worst to
+/// `worst` (place, value, limit crossed, excess) when it [`beats`] it, marked
+/// [`Violation::between_samples`]; no sample is counted.
+fn fold_between(v: &mut Violation, first: (Place, f64), worst: (Place, f64, f64, f64)) {
+    if first.0.t < v.first.t {
+        (v.first, v.first_value) = first;
+    }
+    let (place, value, limit, excess) = worst;
+    if beats(excess, excess_of(v), value, limit) {
+        v.worst = place;
+        v.worst_value = value;
+        v.limit = limit;
+        v.between_samples = true;
+    }
+}
+
 fn excess_of(v: &Violation) -> f64 {
     match v.kind {
         ViolationKind::Position => (v.worst_value - v.limit).abs(),
@@ -1652,36 +1672,13 @@ impl Report {
     /// report's where it has them.
     pub fn absorb_dense(&mut self, dense: Report) {
         self.dense_instants += dense.samples;
-        for i in 0..3 {
-            raise(&mut self.peak_omega[i], dense.peak_omega[i]);
-            raise(&mut self.peak_alpha[i], dense.peak_alpha[i]);
-            raise(&mut self.peak_jerk[i], dense.peak_jerk[i]);
-            lower(&mut self.theta_range[i][0], dense.theta_range[i][0]);
-            raise(&mut self.theta_range[i][1], dense.theta_range[i][1]);
-        }
-        raise(&mut self.peak_speed, dense.peak_speed);
-        raise(&mut self.peak_acceleration, dense.peak_acceleration);
-        raise(&mut self.max_position_error, dense.max_position_error);
-        raise(&mut self.max_speed_error, dense.max_speed_error);
-        let s = &mut self.singularity;
-        if dense.singularity.radius < s.radius {
-            s.radius = dense.singularity.radius;
-            s.radius_at = dense.singularity.radius_at;
-        }
-        if dense.singularity.elbow < s.elbow {
-            s.elbow = dense.singularity.elbow;
-            s.elbow_at = dense.singularity.elbow_at;
-        }
+        self.fold_extrema(&dense);
         for dv in dense.violations {
             let same = |v: &&mut Violation| v.kind == dv.kind && v.joint == dv.joint;
             match self.violations.iter_mut().find(same) {
                 Some(v) => {
-                    if excess_of(&dv) > excess_of(v) {
-                        v.worst = dv.worst;
-                        v.worst_value = dv.worst_value;
-                        v.limit = dv.limit;
-                        v.between_samples = true;
-                    }
+                    let worst = (dv.worst, dv.worst_value, dv.limit, excess_of(&dv));
+                    fold_between(v, (dv.first, dv.first_value), worst);
                 }
                 None => self.violations.push(Violation {
                     samples: 0,
@@ -1689,6 +1686,32 @@ impl Report {
                     ..dv
                 }),
             }
+        }
+    }
+
+    /// Folds in the peaks, ranges, errors and singularity margins of `o` (of other
+    /// samples or instants of the same motion): the larger peaks and errors, the
+    /// wider ranges, the smaller margins (ties keep this report's place).
+    fn fold_extrema(&mut self, o: &Report) {
+        for i in 0..3 {
+            raise(&mut self.peak_omega[i], o.peak_omega[i]);
+            raise(&mut self.peak_alpha[i], o.peak_alpha[i]);
+            raise(&mut self.peak_jerk[i], o.peak_jerk[i]);
+            lower(&mut self.theta_range[i][0], o.theta_range[i][0]);
+            raise(&mut self.theta_range[i][1], o.theta_range[i][1]);
+        }
+        raise(&mut self.peak_speed, o.peak_speed);
+        raise(&mut self.peak_acceleration, o.peak_acceleration);
+        raise(&mut self.max_position_error, o.max_position_error);
+        raise(&mut self.max_speed_error, o.max_speed_error);
+        let s = &mut self.singularity;
+        if o.singularity.radius < s.radius {
+            s.radius = o.singularity.radius;
+            s.radius_at = o.singularity.radius_at;
+        }
+        if o.singularity.elbow < s.elbow {
+            s.elbow = o.singularity.elbow;
+            s.elbow_at = o.singularity.elbow_at;
         }
     }
 

@@ -214,9 +214,10 @@ pub fn run(
 
 /// The rate (Hz) of the grid the checks run on: `options.rate` when the output has
 /// at least [`CHECK_INSTANTS`] samples, otherwise the smallest whole multiple of it
-/// that gives that many instants over the motion (at most [`MAX_RATE`]), so that
-/// every output sample is (to rounding) an instant of the grid and a peak between
-/// coarse output samples is found.
+/// (at least 2) that gives that many instants over the motion, so that every output
+/// sample is (to rounding) an instant of the grid. Capped at [`MAX_RATE`]: for a
+/// motion shorter than 2 ms the grid has fewer instants and need not hold the
+/// output samples.
 pub fn check_rate(trajectory: &Trajectory, options: &RunOptions) -> Result<f64, PlanError> {
     if trajectory.sample_count(options.rate)? >= CHECK_INSTANTS {
         return Ok(options.rate);

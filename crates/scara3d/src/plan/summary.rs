@@ -45,8 +45,8 @@ pub struct Summary {
     pub samples: u64,
     /// Sampling rate, Hz.
     pub rate: f64,
-    /// Instants checked between the output samples, on a denser grid (a coarse
-    /// output: see [`crate::plan::check_rate`]); 0 when the output has at least
+    /// Instants of the denser grid that a coarse output is also checked on
+    /// ([`crate::plan::Report::dense_instants`]); 0 when the output has at least
     /// 20,000 samples.
     pub dense_instants: u64,
     /// Time scale of the motion (1 = the profile as given).
