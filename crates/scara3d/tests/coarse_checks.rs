@@ -221,7 +221,10 @@ fn only_output_samples_are_counted_and_the_first_place_is_never_after_the_worst(
     let (traj, opts) = trajectory(&text);
     for rate in [1.0, 10.0, 1000.0] {
         let r = report(&traj, &opts, rate);
-        assert!(!r.violations.is_empty(), "{rate} Hz");
+        // The three accelerations over their limits, each once: the changes of ω
+        // between samples that their peaks explain (found by review as twins of
+        // each, "only between the output samples") are not reported.
+        assert_eq!(r.violations.len(), 3, "{rate} Hz: {:?}", r.violations);
         for v in &r.violations {
             assert!(v.first.t <= v.worst.t, "{rate} Hz: {v}");
             if v.kind == ViolationKind::Acceleration {

@@ -93,7 +93,8 @@ pub enum ViolationKind {
     /// with a kink written without `abs`, `min` or `max`, such as `sqrt(x*x)`).
     /// Intervals that hold a breakpoint of the path (a velocity never steps at a
     /// profile switch time) are left to the checks of both sides of that instant
-    /// ([`ViolationKind::VelocityJump`]).
+    /// ([`ViolationKind::VelocityJump`]). Not reported by `plan::run` where the
+    /// joint's peak acceleration is as large ([`Report::drop_explained_rate_changes`]).
     AccelerationBetweenSamples,
     /// A joint acceleration changes between two consecutive samples by more than
     /// its jerk limit allows over their interval: the value is the mean jerk
@@ -101,7 +102,8 @@ pub enum ViolationKind {
     /// the acceleration jumps (a curvature step the planner was not told of).
     /// Intervals that hold a profile switch time or a breakpoint of the path are
     /// left to the checks of both sides of that instant
-    /// ([`ViolationKind::AccelerationJump`]).
+    /// ([`ViolationKind::AccelerationJump`]). Not reported by `plan::run` where the
+    /// joint's peak jerk is as large ([`Report::drop_explained_rate_changes`]).
     JerkBetweenSamples,
     /// The tool's speed |ṗ| differs from the profile's path speed |ṡ| (m/s) by more
     /// than 1e-6 of it (plus 1e-12 m/s): the path's arc length is wrong there, so
@@ -216,12 +218,12 @@ impl std::fmt::Display for Violation {
             )?,
             (ViolationKind::AccelerationBetweenSamples, Some(j)) => write!(
                 f,
-                "omega{j} changes between consecutive samples faster than alpha{j}'s limit allows: a mean |alpha{j}| of {:.6} rad/s² over the interval, against the limit {} rad/s²; the acceleration breaks its limit between the samples, or the velocity jumps at a corner the path does not declare (a kink in a formula written without abs, min or max?); a higher rate shows which",
+                "omega{j} changes between consecutive samples faster than alpha{j}'s limit allows: a mean |alpha{j}| of {:.6} rad/s² over the interval, against the limit {} rad/s²; the acceleration breaks its limit between the samples, or the velocity jumps at a corner the path does not declare (a kink in a formula written without abs, min or max?); sampling more densely shows which",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::JerkBetweenSamples, Some(j)) => write!(
                 f,
-                "alpha{j} changes between consecutive samples faster than jerk{j}'s limit allows: a mean |jerk{j}| of {:.6} rad/s³ over the interval, against the limit {} rad/s³; the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; a higher rate shows which",
+                "alpha{j} changes between consecutive samples faster than jerk{j}'s limit allows: a mean |jerk{j}| of {:.6} rad/s³ over the interval, against the limit {} rad/s³; the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; sampling more densely shows which",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::ArcLengthError, _) => write!(
@@ -1687,6 +1689,26 @@ impl Report {
                 }),
             }
         }
+    }
+
+    /// Drops the changes of a joint rate between samples
+    /// ([`ViolationKind::AccelerationBetweenSamples`],
+    /// [`ViolationKind::JerkBetweenSamples`]) that the rate's own peak explains: a
+    /// mean acceleration (jerk) over an interval no larger than the joint's peak
+    /// acceleration (jerk), which then breaks the limit itself and is reported as
+    /// such. What remains is a change no peak found accounts for: a jump, or a
+    /// peak between the samples larger than any found. `plan::run` calls it last,
+    /// after the peaks were searched for between the samples.
+    pub fn drop_explained_rate_changes(&mut self) {
+        let (alpha, jerk) = (self.peak_alpha, self.peak_jerk);
+        self.violations.retain(|v| {
+            let peak = match (v.kind, v.joint) {
+                (ViolationKind::AccelerationBetweenSamples, Some(j)) => alpha[usize::from(j) - 1],
+                (ViolationKind::JerkBetweenSamples, Some(j)) => jerk[usize::from(j) - 1],
+                _ => return true,
+            };
+            v.worst_value > peak
+        });
     }
 
     /// Folds in the peaks, ranges, errors and singularity margins of `o` (of other

@@ -202,6 +202,7 @@ pub fn run(
             true,
         )?);
     }
+    report.drop_explained_rate_changes();
     Ok(Outcome {
         length: trajectory.length(),
         duration: trajectory.duration(),
