@@ -261,3 +261,80 @@ fn a_plateau_broken_at_every_sample_keeps_its_worst_at_a_sample() {
         assert!(v.first.t <= v.worst.t, "{rate} Hz: {v}");
     }
 }
+
+/// Found by this session's hunt: a sphere whose radius ripples, where |q⃛1| has
+/// two local maxima 7.9 ms apart whose values differ by 6.4e-5; the grid of a
+/// coarse output sampled the lower one higher, and the search around it alone
+/// reported a peak 6.4e-5 short, "violations none" at 0.5–7 Hz and a violation
+/// from 10 Hz. Every local maximum that may be the largest is now searched around.
+#[test]
+fn near_equal_maxima_give_the_same_peak_at_every_rate() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"spherical\"\ncenter = [0.0, 0.0, 0.0]\nrho = \"0.40 + 0.01*sin(40*t + 1.1)\"\nphi = \"t\"\ntheta = \"0.1\"\nt = [0.0, 3.0]\n[profile]\ntype = \"polynomial-345\"\nduration = 3.0\n";
+    let (traj, opts) = trajectory(text);
+    let scan = scanned_peaks(&traj);
+    let mut first = None;
+    for rate in [0.5, 1.0, 7.0, 10.0, 100.0] {
+        let r = report(&traj, &opts, rate);
+        let got = [r.peak_omega, r.peak_alpha, r.peak_jerk];
+        let first = *first.get_or_insert(got);
+        for k in 0..3 {
+            for i in 0..3 {
+                let (got, want, was) = (got[k][i], scan[k][i], first[k][i]);
+                let what = format!("{rate} Hz, derivative {} of joint {}", k + 1, i + 1);
+                assert!(
+                    (got - was).abs() <= 1e-10 * was,
+                    "{what}: {got} against {was}"
+                );
+                assert!(got >= want * (1.0 - 1e-12), "{what}: {got} against {want}");
+                assert!(got <= want * (1.0 + 1e-4), "{what}: {got} against {want}");
+            }
+        }
+    }
+}
+
+/// Found by this session's hunt: two Gaussian bumps of a line, the second 0.5%
+/// lower, fitted to an α3 limit of 0.01 rad/s² at 10 Hz: the grid's largest |α3|
+/// was on the lower bump, and the fitted motion broke the limit by 1.1e-3 (a scan
+/// of it shows 0.0100108). The fitted motion now keeps the limit at every rate it
+/// is fitted at, on a scan 5 times denser than the checks' grid.
+#[test]
+fn a_motion_fitted_at_a_coarse_rate_keeps_its_limit_between_the_samples() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\nalpha = [1000.0, 1000.0, 0.01]\n[path]\ntype = \"parametric\"\nx = \"0.2*t - 0.1\"\ny = \"0.35 + 1e-6*exp(-((t-0.3)/5e-4)^2) + 0.995e-6*exp(-((t-0.7)/5e-4)^2)\"\nz = \"0.10\"\nt = [0.0, 1.0]\n[profile]\ntype = \"polynomial-345\"\nduration = 20.0\nfit_joint_limits = true\n";
+    for rate in [1.0, 10.0] {
+        let (traj, opts) = trajectory(text);
+        let opts = RunOptions { rate, ..opts };
+        let (fitted, _) = plan::fit(traj, &opts).unwrap();
+        let alpha3 = scanned_peaks(&fitted)[1][2];
+        assert!(alpha3 <= 0.01, "{rate} Hz: {alpha3}");
+        assert!(
+            report(&fitted, &opts, rate).violations.is_empty(),
+            "{rate} Hz"
+        );
+    }
+}
+
+/// Found by this session's hunt: the smallest θ1 of the parametric example lies
+/// between the samples, 1.6e-8 rad below a limit that 0.5, 1 and 1 kHz outputs
+/// passed. The angles' extremes are searched for between the samples too.
+#[test]
+fn an_angle_limit_broken_between_the_samples_is_found_at_every_rate() {
+    let text = std::fs::read_to_string(examples().join("04-parametric.toml"))
+        .unwrap()
+        .replace(
+            "[path]",
+            "[arm.limits]\ntheta1 = [0.78189516, 2.0]\n\n[path]",
+        );
+    let (traj, opts) = trajectory(&text);
+    let mut lowest = None;
+    for rate in [0.5, 1.0, 7.0, 1000.0] {
+        let r = report(&traj, &opts, rate);
+        let v = r
+            .violations
+            .iter()
+            .find(|v| v.kind == ViolationKind::Position && v.joint == Some(1))
+            .unwrap_or_else(|| panic!("{rate} Hz: {:?}", r.violations));
+        assert!(v.worst_value < 0.78189516, "{rate} Hz: {v}");
+        let low = *lowest.get_or_insert(r.theta_range[0][0]);
+        assert!((r.theta_range[0][0] - low).abs() < 1e-12, "{rate} Hz");
+    }
+}

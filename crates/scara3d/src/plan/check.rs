@@ -252,13 +252,19 @@ impl std::fmt::Display for Violation {
                     ViolationKind::Acceleration => "alpha",
                     _ => "jerk",
                 };
+                let by = 100.0 * (self.worst_value.abs() / self.limit - 1.0);
+                // Significant digits where one decimal would print 0.0%.
+                let by = if by < 0.05 {
+                    format!("{by:.2e}")
+                } else {
+                    format!("{by:.1}")
+                };
                 write!(
                     f,
-                    "|{name}{}| = {:.6} {unit} exceeds its limit {} {unit} (by {:.1}%)",
+                    "|{name}{}| = {:.6} {unit} exceeds its limit {} {unit} (by {by}%)",
                     j.unwrap_or(0),
                     self.worst_value.abs(),
                     self.limit,
-                    100.0 * (self.worst_value.abs() / self.limit - 1.0)
                 )?
             }
         }
@@ -708,8 +714,8 @@ impl Checker {
     }
 
     /// Checks the state of `sample`, an instant between the output samples where a
-    /// search found a joint rate larger than at any sample (`plan::run` looks near
-    /// the largest sampled value of each): its limits and peaks, as for a sample,
+    /// search found a joint rate larger, or an angle beyond, than at any sample
+    /// (`plan::run` looks near the largest sampled values): its limits and peaks, as for a sample,
     /// but a violation it records counts no sample and, where it is the worst,
     /// is marked [`Violation::between_samples`].
     pub fn observe_peak(&mut self, sample: &Sample) {
@@ -1695,8 +1701,8 @@ impl Report {
     /// ([`ViolationKind::AccelerationBetweenSamples`],
     /// [`ViolationKind::JerkBetweenSamples`]) that the rate's own peak explains: a
     /// mean acceleration (jerk) over an interval no larger than the joint's peak
-    /// acceleration (jerk), which then breaks the limit itself and is reported as
-    /// such. What remains is a change no peak found accounts for: a jump, or a
+    /// acceleration (jerk) to 1e-6, which then breaks the limit itself and is
+    /// reported as such. What remains is a change no peak found accounts for: a jump, or a
     /// peak between the samples larger than any found. `plan::run` calls it last,
     /// after the peaks were searched for between the samples.
     pub fn drop_explained_rate_changes(&mut self) {
@@ -1707,7 +1713,9 @@ impl Report {
                 (ViolationKind::JerkBetweenSamples, Some(j)) => jerk[usize::from(j) - 1],
                 _ => return true,
             };
-            v.worst_value > peak
+            // 1e-6: the rounding of a change over a short interval (a twin of
+            // +7e-11 at 500 kHz, found by this session's hunt).
+            v.worst_value > peak * (1.0 + 1e-6)
         });
     }
 
@@ -1781,6 +1789,54 @@ mod tests {
         s.joints.qd = qd;
         s.cart.p = arm.forward(&q);
         s
+    }
+
+    /// A change between samples explained by the joint's peak (to 1e-6: the
+    /// rounding of a change over a short interval) is dropped; one beyond it, a
+    /// jump, stays.
+    #[test]
+    fn rate_changes_explained_by_the_peak_are_dropped() {
+        let mut c = Checker::new(&Arm::default(), SingularityThresholds::default());
+        c.report.peak_alpha = [2.0, 3.0, 4.0];
+        c.report.peak_jerk = [20.0, 30.0, 40.0];
+        let place = Place::new(0.5, 0.5, 0.5, &Vec3::zeros());
+        let kinds = [
+            (
+                ViolationKind::AccelerationBetweenSamples,
+                1,
+                2.0 * (1.0 + 7e-11),
+            ),
+            (
+                ViolationKind::AccelerationBetweenSamples,
+                2,
+                3.0 * (1.0 + 1e-5),
+            ),
+            (ViolationKind::JerkBetweenSamples, 3, 40.0),
+            (ViolationKind::JerkBetweenSamples, 1, 20.0 * 1.5),
+            (ViolationKind::Acceleration, 1, 2.0),
+        ];
+        for (k, joint, value) in kinds {
+            c.record(
+                slot_of(k, Some(joint)),
+                k,
+                Some(joint),
+                1.0,
+                value,
+                value,
+                place,
+            );
+        }
+        let mut r = c.finish();
+        r.drop_explained_rate_changes();
+        let left: Vec<_> = r.violations.iter().map(|v| (v.kind, v.joint)).collect();
+        assert_eq!(
+            left,
+            [
+                (ViolationKind::AccelerationBetweenSamples, Some(2)),
+                (ViolationKind::JerkBetweenSamples, Some(1)),
+                (ViolationKind::Acceleration, Some(1)),
+            ]
+        );
     }
 
     fn limited_arm() -> Arm {

@@ -1,114 +1,239 @@
-//! The peaks of the joint rates between the samples.
+//! The extremes of the joint motion between the samples.
 //!
-//! A pass over samples sees each |q̇i|, |q̈i|, |q⃛i| only at its instants, so its
-//! largest value falls short of the motion's by up to about the square of the
-//! spacing times the rate's curvature (found on the bundled parametric example:
-//! 1e-5 of the jerk at a 3 kHz grid, as much as fitting's margin). The worker
-//! threads note where each chunk's largest values are (only those that may be the
-//! pass's largest); after the pass a golden-section search over the sampling
-//! interval on either side of each of the nine largest finds the local maximum
-//! there, and where it is larger, that instant is checked too
-//! ([`Checker::observe_peak`]). Every value
-//! found is one of the motion's own (a sample at some instant), so the search can
-//! raise a peak to the motion's but never past it.
+//! A pass over samples sees each joint rate |q̇i|, |q̈i|, |q⃛i| and each angle θi
+//! only at its instants, so its largest (smallest) value falls short of the
+//! motion's by up to about the square of the spacing times the curvature (found on
+//! the bundled parametric example: 1e-5 of the jerk at a 3 kHz grid, as much as
+//! fitting's margin; 2.6e-3 on a narrow `tanh` step). After a pass, a
+//! golden-section search over the sampling interval on either side of each
+//! candidate finds the local extreme there; where it is beyond any value seen, that
+//! instant is checked too ([`Checker::observe_peak`]). Every value found is one of
+//! the motion's own (a sample at some instant), so the search can move an extreme
+//! to the motion's but never past it.
+//!
+//! The candidates. On a pass of at most [`THOROUGH`] samples (the denser grid of a
+//! coarse output, and fitting on it), where the spacing may be coarse for the
+//! motion, every local maximum of each quantity whose bound (its value plus a
+//! quarter of its second difference, twice what a parabola through the three
+//! samples can rise between them) reaches the largest sampled value, at most
+//! [`CANDIDATES`] of them by bound: two maxima of nearly equal sampled value may
+//! differ more between the samples (found by this session's hunt: a rippled
+//! sphere, 6.4e-5 of the jerk; two Gaussian bumps, 1.1e-3 of an acceleration, and
+//! `--fit` on the lower one). On a longer pass, whose spacing is fine, the first
+//! sample with each chunk's largest value where it may be the pass's (the worker
+//! threads share the largest so far).
 
 use super::{Checker, PlanError, Report, Sample, Trajectory};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// |q̇i|, |q̈i|, |q⃛i| of a report's peaks, by derivative then joint.
-fn peaks(r: &Report) -> [[f64; 3]; 3] {
-    [r.peak_omega, r.peak_alpha, r.peak_jerk]
+/// Most candidates searched around per quantity and pass.
+const CANDIDATES: usize = 8;
+
+/// Passes of at most this many samples note every local maximum near the largest
+/// (see the module's documentation).
+pub(super) const THOROUGH: u64 = 40_000;
+
+/// The quantities searched: |q̇i|, |q̈i|, |q⃛i| (0–8, by derivative then joint),
+/// θi (9–11) and −θi (12–14), each for its largest value.
+const QUANTITIES: usize = 15;
+
+/// The largest value of each quantity in a report (−min for the −θi).
+fn extremes(r: &Report) -> [f64; QUANTITIES] {
+    let mut x = [0.0; QUANTITIES];
+    for i in 0..3 {
+        x[i] = r.peak_omega[i];
+        x[3 + i] = r.peak_alpha[i];
+        x[6 + i] = r.peak_jerk[i];
+        x[9 + i] = r.theta_range[i][1];
+        x[12 + i] = -r.theta_range[i][0];
+    }
+    x
 }
 
-/// |q̇i|, |q̈i|, |q⃛i| of one sample, by derivative then joint.
-fn rates(s: &Sample) -> [[f64; 3]; 3] {
-    let j = &s.joints;
-    [j.qd, j.qdd, j.qddd].map(|v| [v.x.abs(), v.y.abs(), v.z.abs()])
+/// The quantities of one sample.
+fn values(s: &Sample) -> [f64; QUANTITIES] {
+    std::array::from_fn(|q| value(s, q))
 }
 
-/// The largest value of each joint rate over the chunks of a pass finished so far
-/// (the bits of a non-negative double, which order as the values do), shared by
-/// the worker threads so that a chunk looks for the place of its own largest
-/// values only where they may be the pass's.
-pub(super) struct SharedPeaks([[AtomicU64; 3]; 3]);
+/// Quantity `q` of one sample.
+#[inline(always)]
+fn value(s: &Sample, q: usize) -> f64 {
+    let (j, i) = (&s.joints, q % 3);
+    match q / 3 {
+        0 => j.qd[i].abs(),
+        1 => j.qdd[i].abs(),
+        2 => j.qddd[i].abs(),
+        3 => j.q[i],
+        _ => -j.q[i],
+    }
+}
+
+/// Whether quantity `q` is a joint rate's magnitude (0 throughout means nothing to
+/// search for).
+fn is_rate(q: usize) -> bool {
+    q < 9
+}
+
+/// A key that orders as the doubles do (negative ones too), for `fetch_max`.
+fn key(v: f64) -> u64 {
+    let b = v.to_bits();
+    if b >> 63 == 1 { !b } else { b | 1 << 63 }
+}
+
+/// The [`CANDIDATES`] largest bounds of one quantity seen so far with their times
+/// (bound, s), largest first; of equal bounds the earliest noted first.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Top {
+    len: usize,
+    items: [(f64, f64); CANDIDATES],
+}
+
+impl Default for Top {
+    fn default() -> Top {
+        Top {
+            len: 0,
+            items: [(0.0, 0.0); CANDIDATES],
+        }
+    }
+}
+
+impl Top {
+    fn insert(&mut self, bound: f64, t: f64) {
+        let at = self.items[..self.len]
+            .iter()
+            .position(|&(b, _)| bound > b)
+            .unwrap_or(self.len);
+        if at == CANDIDATES {
+            return;
+        }
+        self.len = (self.len + 1).min(CANDIDATES);
+        self.items.copy_within(at..self.len - 1, at + 1);
+        self.items[at] = (bound, t);
+    }
+
+    fn merge(&mut self, other: &Top) {
+        for &(b, t) in &other.items[..other.len] {
+            self.insert(b, t);
+        }
+    }
+}
+
+/// The candidates of a chunk, or of a pass, per quantity.
+pub(super) type Candidates = [Top; QUANTITIES];
+
+/// The largest value of each quantity over the chunks of a pass finished so far
+/// (as [`key`]s), shared by the worker threads so that on a long pass a chunk notes
+/// the place of its largest value only where it may be the pass's.
+pub(super) struct SharedPeaks {
+    largest: [AtomicU64; QUANTITIES],
+    /// Note every local maximum near the largest ([`THOROUGH`]).
+    thorough: bool,
+}
 
 impl SharedPeaks {
-    pub(super) fn new() -> SharedPeaks {
-        SharedPeaks(Default::default())
+    /// For a pass of `total` samples.
+    pub(super) fn new(total: u64) -> SharedPeaks {
+        SharedPeaks {
+            largest: std::array::from_fn(|_| AtomicU64::new(0)),
+            thorough: total <= THOROUGH,
+        }
     }
 
-    /// The time of the first sample of `samples` with each of `chunk`'s largest
-    /// values (its checks), for each value not below the largest of the chunks
-    /// finished so far (which it then becomes); `None` for the others.
-    pub(super) fn locate(&self, samples: &[Sample], chunk: &Report) -> [[Option<f64>; 3]; 3] {
-        let want = peaks(chunk);
-        let mut at = [[None; 3]; 3];
-        for d in 0..3 {
-            for i in 0..3 {
-                let v = want[d][i];
-                if v > 0.0 && v.to_bits() >= self.0[d][i].fetch_max(v.to_bits(), Ordering::Relaxed)
-                {
-                    at[d][i] = samples.iter().find(|s| rates(s)[d][i] == v).map(|s| s.t);
-                }
+    /// The candidates of `samples`, a chunk whose checks are `chunk`.
+    pub(super) fn locate(&self, samples: &[Sample], chunk: &Report) -> Candidates {
+        let want = extremes(chunk);
+        let mut found = Candidates::default();
+        let mut any = [false; QUANTITIES];
+        for (q, any) in any.iter_mut().enumerate() {
+            let v = want[q];
+            let before = self.largest[q].fetch_max(key(v), Ordering::Relaxed);
+            if is_rate(q) && v == 0.0 {
+                continue;
+            }
+            if self.thorough {
+                *any = true;
+            } else if key(v) >= before
+                && let Some(s) = samples.iter().find(|s| value(s, q) == v)
+            {
+                found[q].insert(v, s.t);
             }
         }
-        at
+        if !self.thorough {
+            return found;
+        }
+        // Local maxima (the first of a plateau; a chunk's ends count), by their
+        // bounds, in one pass over the chunk.
+        let (mut prev, mut here) = ([f64::NEG_INFINITY; QUANTITIES], [0.0; QUANTITIES]);
+        if let Some(first) = samples.first() {
+            here = values(first);
+        }
+        for (k, s) in samples.iter().enumerate() {
+            let next = samples
+                .get(k + 1)
+                .map_or([f64::NEG_INFINITY; QUANTITIES], values);
+            for q in 0..QUANTITIES {
+                let (p, x, n) = (prev[q], here[q], next[q]);
+                if any[q] && p < x && x >= n {
+                    let curve = if p.is_finite() && n.is_finite() {
+                        (p - 2.0 * x + n).abs()
+                    } else {
+                        (x - p.max(n)).abs()
+                    };
+                    found[q].insert(x + 0.25 * curve, s.t);
+                }
+            }
+            (prev, here) = (here, next);
+        }
+        found
     }
 }
 
-/// The time of each joint rate's largest value in a pass, kept as the pass folds in
-/// its chunks (in time order) and instants; `None` while that rate is zero.
-pub(super) struct PeakSources([[Option<f64>; 3]; 3]);
+/// The candidates of a pass, gathered as it folds in its chunks and instants.
+pub(super) struct PeakSources(Candidates);
 
 impl PeakSources {
     pub(super) fn new() -> PeakSources {
-        PeakSources([[None; 3]; 3])
+        PeakSources(Candidates::default())
     }
 
-    /// Notes a chunk, whose checks are `chunk` and the places of whose largest
-    /// values are `at` ([`SharedPeaks::locate`]), before it is merged into
-    /// `current` (ties keep the earlier place, as the merge keeps the earlier value).
-    pub(super) fn chunk(&mut self, current: &Report, chunk: &Report, at: &[[Option<f64>; 3]; 3]) {
-        let (now, new) = (peaks(current), peaks(chunk));
-        for d in 0..3 {
-            for i in 0..3 {
-                if new[d][i] > now[d][i] {
-                    self.0[d][i] = at[d][i];
-                }
-            }
+    /// Notes a chunk's candidates ([`SharedPeaks::locate`]).
+    pub(super) fn chunk(&mut self, found: &Candidates) {
+        for (mine, theirs) in self.0.iter_mut().zip(found) {
+            mine.merge(theirs);
         }
     }
 
-    /// Notes the two sides of an instant before `current` observes them.
-    pub(super) fn instant(&mut self, current: &Report, sides: [&Sample; 2]) {
-        let mut now = peaks(current);
+    /// Notes the two sides of an instant.
+    pub(super) fn instant(&mut self, sides: [&Sample; 2]) {
         for side in sides {
-            let v = rates(side);
-            for d in 0..3 {
-                for i in 0..3 {
-                    if v[d][i] > now[d][i] {
-                        now[d][i] = v[d][i];
-                        self.0[d][i] = Some(side.t);
-                    }
+            for (q, (top, v)) in self.0.iter_mut().zip(values(side)).enumerate() {
+                if !(is_rate(q) && v == 0.0) {
+                    top.insert(v, side.t);
                 }
             }
         }
     }
 
-    /// Searches `h` s (the sampling interval) on either side of each largest
-    /// sampled value for a larger one, and checks the instant of each larger one
-    /// found with `checker` ([`Checker::observe_peak`]).
+    /// Searches `h` s (the sampling interval) on either side of each candidate whose
+    /// bound reaches its quantity's largest sampled value (in `checker`) for a
+    /// larger value, and checks the instant of each one beyond all seen with
+    /// `checker` ([`Checker::observe_peak`]).
     pub(super) fn refine(
         &self,
         trajectory: &Trajectory,
         checker: &mut Checker,
         h: f64,
     ) -> Result<(), PlanError> {
-        for (d, times) in self.0.iter().enumerate() {
-            for (i, &t) in times.iter().enumerate() {
-                let Some(t) = t else { continue };
-                let best = peak_near(trajectory, t, h, |s| rates(s)[d][i])?;
-                if rates(&best)[d][i] > peaks(checker.report())[d][i] {
+        let sampled = extremes(checker.report());
+        for (q, top) in self.0.iter().enumerate() {
+            for &(bound, t) in &top.items[..top.len] {
+                if bound < sampled[q] {
+                    break;
+                }
+                let best = peak_near(trajectory, t, h, |s| value(s, q))?;
+                if let Some(best) = best
+                    && value(&best, q) > extremes(checker.report())[q]
+                {
                     checker.observe_peak(&best);
                 }
             }
@@ -116,42 +241,53 @@ impl PeakSources {
         Ok(())
     }
 }
+
 /// Golden-section steps of [`peak_near`]: the bracket shrinks by 0.618 a step, so
 /// 2h to below 1e-9 of it in 44.
 const SEARCH_STEPS: usize = 44;
 
-/// The sample with the largest `f` seen by a golden-section search for a maximum of
-/// `f` over [t0 − h, t0 + h] (within the motion), t0 included.
+/// The sample with the largest `f` seen (if any) by a golden-section search for a maximum of
+/// `f` over [t0 − h, t0 + h] (within the motion), t0 included. An instant where
+/// the motion cannot be sampled because the path's parameter rests there (just
+/// after a start on a Bézier's repeated first control point, where the output's
+/// samples do not fall either) counts as no value; any other failure is the
+/// motion's and is returned.
 fn peak_near(
     trajectory: &Trajectory,
     t0: f64,
     h: f64,
     f: impl Fn(&Sample) -> f64,
-) -> Result<Sample, PlanError> {
+) -> Result<Option<Sample>, PlanError> {
     const G: f64 = 0.618_033_988_749_894_8; // (√5 − 1) / 2
     let end = trajectory.duration();
+    let probe = |t: f64| match trajectory.sample(t) {
+        Ok(s) => Ok(Some(s)),
+        Err(PlanError::StationaryParameter { .. }) => Ok(None),
+        Err(e) => Err(e),
+    };
+    let value = |s: &Option<Sample>| s.as_ref().map_or(f64::NEG_INFINITY, &f);
     let (mut lo, mut hi) = ((t0 - h).max(0.0), (t0 + h).min(end));
-    let mut best = trajectory.sample(t0.clamp(0.0, end))?;
+    let mut best = probe(t0.clamp(0.0, end))?;
     let (mut c, mut d) = (hi - G * (hi - lo), lo + G * (hi - lo));
-    let (mut sc, mut sd) = (trajectory.sample(c)?, trajectory.sample(d)?);
+    let (mut sc, mut sd) = (probe(c)?, probe(d)?);
     for _ in 0..SEARCH_STEPS {
         for s in [&sc, &sd] {
-            if f(s) > f(&best) {
+            if value(s) > value(&best) {
                 best = *s;
             }
         }
-        if f(&sc) >= f(&sd) {
+        if value(&sc) >= value(&sd) {
             (hi, d, sd) = (d, c, sc);
             c = hi - G * (hi - lo);
-            sc = trajectory.sample(c)?;
+            sc = probe(c)?;
         } else {
             (lo, c, sc) = (c, d, sd);
             d = lo + G * (hi - lo);
-            sd = trajectory.sample(d)?;
+            sd = probe(d)?;
         }
     }
     for s in [&sc, &sd] {
-        if f(s) > f(&best) {
+        if value(s) > value(&best) {
             best = *s;
         }
     }

@@ -1,7 +1,7 @@
 //! One planning run: optional fitting to the joint limits, then a final pass that
 //! streams every sample to a sink while checking it.
 
-use super::peaks::{PeakSources, SharedPeaks};
+use super::peaks::{Candidates, PeakSources, SharedPeaks};
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
 use crate::io::IoError;
 use std::sync::Arc;
@@ -299,8 +299,8 @@ struct ChunkOut {
     samples: Vec<Sample>,
     bytes: Vec<u8>,
     checker: Checker,
-    /// The time of each of its largest joint rates that may be the pass's.
-    peak_at: [[Option<f64>; 3]; 3],
+    /// Where its largest joint rates are, for the search between the samples.
+    candidates: Candidates,
 }
 
 /// Samples, checks and encodes samples `first..end` into the (recycled) buffers
@@ -327,7 +327,7 @@ fn process_chunk(
     }
     sampler.fill(first, options.rate, &mut samples)?;
     checker.observe_chunk(&samples);
-    let peak_at = maxima.locate(&samples, checker.report());
+    let candidates = maxima.locate(&samples, checker.report());
     bytes.clear();
     if let Some(encode) = encoder {
         encode(first, &samples, &mut bytes)?;
@@ -336,7 +336,7 @@ fn process_chunk(
         samples,
         bytes,
         checker,
-        peak_at,
+        candidates,
     })
 }
 
@@ -426,7 +426,7 @@ fn check_pass(
     let mut checker = instants.checker(trajectory, options);
     // Where each joint rate's largest sampled value is, to search around it after.
     let mut sources = PeakSources::new();
-    let maxima = SharedPeaks::new();
+    let maxima = SharedPeaks::new(total);
     let next = AtomicU64::new(0);
     let gate = (
         Mutex::new(Window {
@@ -497,7 +497,7 @@ fn check_pass(
                     slots[(i % ahead) as usize] = Some(out);
                 }
                 let out = slots[slot].take().expect("slot filled above")?;
-                sources.chunk(checker.report(), out.checker.report(), &out.peak_at);
+                sources.chunk(&out.candidates);
                 checker.merge(out.checker);
                 sink(&out.samples, &out.bytes)?;
                 pool.lock()
@@ -526,7 +526,7 @@ fn check_pass(
     for &t in &instants.all {
         let before = trajectory.sample(t - delta)?;
         let after = trajectory.sample(t + delta)?;
-        sources.instant(checker.report(), [&before, &after]);
+        sources.instant([&before, &after]);
         checker.observe_instant(&before, &after);
     }
     // The peaks between the samples, near the largest sampled values.
