@@ -259,6 +259,15 @@ fn a_plateau_broken_at_every_sample_keeps_its_worst_at_a_sample() {
             "{rate} Hz"
         );
         assert!(v.first.t <= v.worst.t, "{rate} Hz: {v}");
+        // An excess of 2e-10 is printed with significant digits, not as 0.0%, in
+        // the violation and in the summary's table (the hunt found "(by 0.0%)" and
+        // "0.01 (-0.0000)").
+        let text = v.to_string();
+        assert!(text.contains("(by 2.00e-8%)"), "{text}");
+        let opts = RunOptions { rate, ..opts };
+        let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
+        let summary = plan::Summary::new(&traj, &out, rate, false).to_string();
+        assert!(summary.contains("0.4999999999 (-1.00e-10)"), "{summary}");
     }
 }
 

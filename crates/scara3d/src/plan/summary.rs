@@ -183,6 +183,10 @@ impl std::fmt::Display for Summary {
         )?;
         for i in 0..3 {
             let cell = |j: &JointSummary| match (j.limit, j.margin) {
+                // Significant digits where four decimals would print ±0.0000.
+                (Some(l), Some(m)) if m != 0.0 && m.abs() < 5e-5 => {
+                    format!("{:.4} / {} ({:+.2e})", j.peak, l, m)
+                }
                 (Some(l), Some(m)) => format!("{:.4} / {} ({:+.4})", j.peak, l, m),
                 _ => format!("{:.4}", j.peak),
             };
