@@ -7,7 +7,7 @@
 //! output samples is reported as such.
 
 use scara3d::io::Job;
-use scara3d::plan::{self, Report, RunOptions, Trajectory, ViolationKind};
+use scara3d::plan::{self, Report, RunOptions, Trajectory, Violation, ViolationKind};
 
 const OMEGA1_LIMIT: f64 = 0.39;
 
@@ -27,6 +27,19 @@ fn report(traj: &Trajectory, opts: &RunOptions, rate: f64) -> Report {
     plan::run(traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
         .unwrap()
         .report
+}
+
+/// The violation of `kind` of joint `joint` in `r`, a run at `rate` Hz.
+fn violation(r: &Report, kind: ViolationKind, joint: u8, rate: f64) -> &Violation {
+    r.violations
+        .iter()
+        .find(|v| v.kind == kind && v.joint == Some(joint))
+        .unwrap_or_else(|| {
+            panic!(
+                "{rate} Hz: no {kind:?} of joint {joint} in {:?}",
+                r.violations
+            )
+        })
 }
 
 /// The spline example with a velocity limit on joint 1 just below its peak.
@@ -74,11 +87,7 @@ fn a_velocity_peak_between_coarse_samples_is_found_and_said_to_be_between_them()
     assert!(peak > OMEGA1_LIMIT, "the job must break its limit: {peak}");
     for rate in [0.5, 1.0, 3.0, 10.0, 100.0, 1000.0] {
         let r = report(&traj, &opts, rate);
-        let v = r
-            .violations
-            .iter()
-            .find(|v| v.kind == ViolationKind::Velocity && v.joint == Some(1))
-            .unwrap_or_else(|| panic!("{rate} Hz: no omega1 violation in {:?}", r.violations));
+        let v = violation(&r, ViolationKind::Velocity, 1, rate);
         // The search between the samples finds the true peak.
         let rel = (v.worst_value.abs() - peak) / peak;
         assert!(rel.abs() <= 1e-11, "{rate} Hz: {rel:e}");
@@ -247,11 +256,7 @@ fn a_plateau_broken_at_every_sample_keeps_its_worst_at_a_sample() {
     let (traj, opts) = trajectory(text);
     for rate in [1.0, 7.0] {
         let r = report(&traj, &opts, rate);
-        let v = r
-            .violations
-            .iter()
-            .find(|v| v.kind == ViolationKind::Velocity && v.joint == Some(3))
-            .unwrap();
+        let v = violation(&r, ViolationKind::Velocity, 3, rate);
         assert!(!v.between_samples, "{rate} Hz: {v}");
         assert_eq!(
             v.samples,
@@ -337,11 +342,7 @@ fn an_angle_limit_broken_between_the_samples_is_found_at_every_rate() {
     let mut lowest = None;
     for rate in [0.5, 1.0, 7.0, 1000.0] {
         let r = report(&traj, &opts, rate);
-        let v = r
-            .violations
-            .iter()
-            .find(|v| v.kind == ViolationKind::Position && v.joint == Some(1))
-            .unwrap_or_else(|| panic!("{rate} Hz: {:?}", r.violations));
+        let v = violation(&r, ViolationKind::Position, 1, rate);
         assert!(v.worst_value < 0.78189516, "{rate} Hz: {v}");
         let low = *lowest.get_or_insert(r.theta_range[0][0]);
         assert!((r.theta_range[0][0] - low).abs() < 1e-12, "{rate} Hz");
