@@ -166,9 +166,7 @@ fn scanned_peaks(traj: &Trajectory) -> [[f64; 3]; 3] {
 }
 
 /// Every example at coarse rates and at 1 kHz: the same joint-rate peaks from
-/// every grid (the maxima of the motion, not of its samples), never below those of
-/// a scan five times denser than the checks' grid, and above them by no more than
-/// the scan misses between its instants.
+/// every grid (the maxima of the motion, not of its samples).
 #[test]
 fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
     let mut files: Vec<_> = std::fs::read_dir(examples())
@@ -180,26 +178,38 @@ fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
     assert!(files.len() >= 11);
     for file in files {
         let (traj, opts) = trajectory(&std::fs::read_to_string(&file).unwrap());
-        let scan = scanned_peaks(&traj);
-        let mut first = None;
-        for rate in [0.7, 10.0, 1000.0] {
-            let r = report(&traj, &opts, rate);
-            let got = [r.peak_omega, r.peak_alpha, r.peak_jerk];
-            let first = *first.get_or_insert(got);
-            for k in 0..3 {
-                for i in 0..3 {
-                    let (got, want, was) = (got[k][i], scan[k][i], first[k][i]);
-                    let what = format!(
-                        "{}, {rate} Hz, derivative {} of joint {}: {got} against the scan's {want} and {was} at 0.7 Hz",
-                        file.display(),
-                        k + 1,
-                        i + 1
-                    );
-                    assert!((got - was).abs() <= 1e-10 * was, "{what}");
-                    // 1e-12: a fresh sample's rounding.
-                    assert!(got >= want * (1.0 - 1e-12), "{what}");
-                    assert!(got <= want * (1.0 + 1e-4) + 1e-12, "{what}");
-                }
+        same_peaks_at_every_rate(&traj, &opts, &[0.7, 10.0, 1000.0], &file.display());
+    }
+}
+
+/// The joint rates' peaks of `traj` at each of `rates`: the same at every rate (to
+/// 1e-10), never below a scan five times denser than the checks' grid (1e-12: a
+/// fresh sample's rounding), and above it by no more than the scan misses between
+/// its instants (1e-4).
+fn same_peaks_at_every_rate(
+    traj: &Trajectory,
+    opts: &RunOptions,
+    rates: &[f64],
+    name: &dyn std::fmt::Display,
+) {
+    let scan = scanned_peaks(traj);
+    let mut first = None;
+    for &rate in rates {
+        let r = report(traj, opts, rate);
+        let got = [r.peak_omega, r.peak_alpha, r.peak_jerk];
+        let first = *first.get_or_insert(got);
+        for k in 0..3 {
+            for i in 0..3 {
+                let (got, want, was) = (got[k][i], scan[k][i], first[k][i]);
+                let what = format!(
+                    "{name}, {rate} Hz, derivative {} of joint {}: {got} against the scan's {want} and {was} at {} Hz",
+                    k + 1,
+                    i + 1,
+                    rates[0]
+                );
+                assert!((got - was).abs() <= 1e-10 * was, "{what}");
+                assert!(got >= want * (1.0 - 1e-12), "{what}");
+                assert!(got <= want * (1.0 + 1e-4) + 1e-12, "{what}");
             }
         }
     }
@@ -285,25 +295,12 @@ fn a_plateau_broken_at_every_sample_keeps_its_worst_at_a_sample() {
 fn near_equal_maxima_give_the_same_peak_at_every_rate() {
     let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"spherical\"\ncenter = [0.0, 0.0, 0.0]\nrho = \"0.40 + 0.01*sin(40*t + 1.1)\"\nphi = \"t\"\ntheta = \"0.1\"\nt = [0.0, 3.0]\n[profile]\ntype = \"polynomial-345\"\nduration = 3.0\n";
     let (traj, opts) = trajectory(text);
-    let scan = scanned_peaks(&traj);
-    let mut first = None;
-    for rate in [0.5, 1.0, 7.0, 10.0, 100.0] {
-        let r = report(&traj, &opts, rate);
-        let got = [r.peak_omega, r.peak_alpha, r.peak_jerk];
-        let first = *first.get_or_insert(got);
-        for k in 0..3 {
-            for i in 0..3 {
-                let (got, want, was) = (got[k][i], scan[k][i], first[k][i]);
-                let what = format!("{rate} Hz, derivative {} of joint {}", k + 1, i + 1);
-                assert!(
-                    (got - was).abs() <= 1e-10 * was,
-                    "{what}: {got} against {was}"
-                );
-                assert!(got >= want * (1.0 - 1e-12), "{what}: {got} against {want}");
-                assert!(got <= want * (1.0 + 1e-4), "{what}: {got} against {want}");
-            }
-        }
-    }
+    same_peaks_at_every_rate(
+        &traj,
+        &opts,
+        &[0.5, 1.0, 7.0, 10.0, 100.0],
+        &"the rippled sphere",
+    );
 }
 
 /// Found by this session's hunt: two Gaussian bumps of a line, the second 0.5%
