@@ -657,6 +657,45 @@ fn a_bezier_with_a_repeated_first_control_point_plans() {
     opts.rate = 200.0;
     let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
     assert!(out.report.violations.is_empty() && out.report.max_position_error < 1e-9);
+    // Found in the eighth session: within the arc-length inversion's tolerance of
+    // the start (s ≤ 1e-12 of the length, t up to about 1 µs here) u is not
+    // resolved, and the samples of a rate above 1 MHz were refused as "the tool
+    // moves through a stationary parameter". There the state is the tangent's:
+    // ṗ = a t T and p̈ = a T (the trapezoid's closed form, a = 1 m/s²), to 1e-5.
+    let (traj, _) = trajectory(&text);
+    for t in [1e-7, 3e-7, 8.47e-7, 1.2e-6, 2e-6, 1e-5] {
+        let s = traj.sample(t).unwrap_or_else(|e| panic!("t = {t}: {e}"));
+        assert!(
+            (s.cart.v - dir * t).norm() <= 1e-5 * t,
+            "v at t = {t}: {:?}",
+            s.cart.v
+        );
+        assert!(
+            (s.cart.a - dir).norm() <= 1e-5,
+            "a at t = {t}: {:?}",
+            s.cart.a
+        );
+    }
+    // The same path backwards, arriving on its repeated last control point:
+    // ṗ = a (T_end − t) T and p̈ = −a T, with T the direction it arrives along.
+    let back = text.replace(
+        "[[0.20, 0.20, 0.05], [0.20, 0.20, 0.05], [0.10, 0.45, 0.15], [-0.05, 0.40, 0.20]]",
+        "[[-0.05, 0.40, 0.20], [0.10, 0.45, 0.15], [0.20, 0.20, 0.05], [0.20, 0.20, 0.05]]",
+    );
+    let (traj, _) = trajectory(&back);
+    let end = traj.duration();
+    for left in [1e-7, 3e-7, 8.47e-7, 1.2e-6, 2e-6, 1e-5] {
+        let what = format!("{left} s before the end");
+        let s = traj
+            .sample(end - left)
+            .unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert!(
+            (s.cart.v + dir * left).norm() <= 1e-5 * left,
+            "v {what}: {:?}",
+            s.cart.v
+        );
+        assert!((s.cart.a - dir).norm() <= 1e-5, "a {what}: {:?}", s.cart.a);
+    }
 }
 
 /// Found by the robustness tests: x = 0.05 t^1e6 rises 5 cm in the last 1e-5 of the

@@ -2,7 +2,7 @@
 
 use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, LANES, SingularityGuard};
 use crate::math::{CartesianState, JointState, Vec3};
-use crate::path::{ArcCursor, Path};
+use crate::path::{ArcCursor, INVERSION_TOL, Path};
 use crate::profile::Profile;
 
 use super::{Place, PlanError, Sample};
@@ -735,12 +735,24 @@ impl Sampler<'_> {
             // direction of the first non-zero derivative: ṗ = ṡ T, p̈ = s̈ T + ṡ² κ N,
             // p⃛ = s⃛ T + O(ṡ s̈ κ, ṡ³); near rest (ṡ ≤ 1e-6 of the peak speed) the
             // terms in ṡ² and beyond are below rounding and T-only states are exact
-            // to that order. Moving through such a point at speed is refused.
-            let dir = [c.d2, c.d3]
+            // to that order. Moving through such a point at speed is refused. Within
+            // the inversion's tolerance of a stationary end (INVERSION_TOL of the
+            // length: u is not resolved there, and the output samples of a rate above
+            // 1 MHz fall there), the tool has moved less than that tolerance: the
+            // state is the T-only one too (its error, ṡ²κ with κ ~ 1/u, is about 1e-6
+            // of s̈ there).
+            // Near the point C − C(u0) ≈ C⁽ᵏ⁾ (u − u0)ᵏ / k!: leaving it (the start) the
+            // tool moves along C⁽ᵏ⁾; arriving (the end, u < u0) along (−1)ᵏ⁻¹ C⁽ᵏ⁾,
+            // so against C'' (found in the eighth session: the end's T-only states
+            // had ṗ and p̈ of the wrong sign).
+            let length = tr.path.length();
+            let arriving = ps.s > 0.5 * length;
+            let dir = [(c.d2, -1.0), (c.d3, 1.0)]
                 .into_iter()
-                .find(|d| d.norm() > 0.0)
-                .map(|d| d.normalize());
-            let slow = v.abs() <= 1e-6 * lambda * tr.profile.peaks().v;
+                .find(|(d, _)| d.norm() > 0.0)
+                .map(|(d, sign)| d.normalize() * if arriving { sign } else { 1.0 });
+            let unresolved = ps.s.min(length - ps.s) <= INVERSION_TOL * length;
+            let slow = unresolved || v.abs() <= 1e-6 * lambda * tr.profile.peaks().v;
             *out = match dir {
                 Some(dir) if slow => {
                     at_rest(tr, t, ps.s, loc.u, c.p, [dir * v, dir * a, dir * j], place)?
