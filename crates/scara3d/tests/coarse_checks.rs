@@ -345,3 +345,30 @@ fn an_angle_limit_broken_between_the_samples_is_found_at_every_rate() {
         assert!((r.theta_range[0][0] - low).abs() < 1e-12, "{rate} Hz");
     }
 }
+
+/// Found by this session's second hunt: a line with a z ripple whose |q⃛2| peaks at
+/// 65.1239 rad/s³ near t = 66.34 s, a sharp maximum that the 1 kHz samples see
+/// 0.2% low, below another maximum's 64.9753. On a pass this long (133,000
+/// samples) only the chunk holding the largest sampled value was searched, so the
+/// peak came out 2.3e-3 short. Every chunk within 1% of the largest so far is now
+/// scanned for its local maxima. Reference: the largest |q⃛2| of a 10 µs scan
+/// around the peak.
+#[test]
+fn a_long_pass_finds_a_maximum_its_samples_see_low() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"-0.15 + 0.3*t\"\ny = \"0.35\"\nz = \"0.10 + 0.0001*(1 + 0.0001*sin(3.141592653589793*t))*sin(3000*t)\"\nt = [0.0, 1.0]\n[profile]\ntype = \"s-curve\"\nv_max = 0.0055\na_max = 0.05\nj_max = 0.5\n";
+    let (traj, opts) = trajectory(text);
+    let want = (0..=30_000)
+        .map(|k| 66.2 + 1e-5 * f64::from(k))
+        .map(|t| traj.sample(t).unwrap().joints.qddd.y.abs())
+        .fold(0.0, f64::max);
+    assert!(want > 65.12, "{want}");
+    for rate in [1000.0, 700.0] {
+        let r = report(&traj, &opts, rate);
+        assert!(traj.sample_count(rate).unwrap() > 40_000);
+        let got = r.peak_jerk[1];
+        assert!(
+            got >= want * (1.0 - 1e-9) && got <= want * (1.0 + 1e-6),
+            "{rate} Hz: {got} against {want}"
+        );
+    }
+}

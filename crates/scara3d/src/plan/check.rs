@@ -193,8 +193,10 @@ impl std::fmt::Display for Violation {
         match (self.kind, self.joint) {
             (ViolationKind::Position, Some(j)) => write!(
                 f,
-                "theta{j} = {:.6} {unit} crosses its limit {:.6} {unit}",
-                self.worst_value, self.limit
+                "theta{j} = {:.6} {unit} crosses its limit {:.6} {unit} (by {:.3e} {unit})",
+                self.worst_value,
+                self.limit,
+                (self.worst_value - self.limit).abs()
             )?,
             (ViolationKind::NearYawAxis, _) => write!(
                 f,

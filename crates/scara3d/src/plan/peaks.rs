@@ -12,22 +12,31 @@
 //! to the motion's but never past it.
 //!
 //! The candidates. On a pass of at most [`THOROUGH`] samples (the denser grid of a
-//! coarse output, and fitting on it), where the spacing may be coarse for the
-//! motion, every local maximum of each quantity whose bound (its value plus a
+//! coarse output, and fitting on it) every chunk is scanned; on a longer pass, a
+//! chunk is scanned for a joint rate whose largest value there is within [`NEAR`]
+//! of the largest of the chunks finished so far (the worker threads share it), and
+//! for an angle whose extreme there is the largest so far. A scan notes, per
+//! quantity, each local maximum of the samples by its bound (its value plus a
 //! quarter of its second difference, twice what a parabola through the three
-//! samples can rise between them) reaches the largest sampled value, at most
-//! [`CANDIDATES`] of them by bound: two maxima of nearly equal sampled value may
-//! differ more between the samples (found by this session's hunt: a rippled
-//! sphere, 6.4e-5 of the jerk; two Gaussian bumps, 1.1e-3 of an acceleration, and
-//! `--fit` on the lower one). On a longer pass, whose spacing is fine, the first
-//! sample with each chunk's largest value where it may be the pass's (the worker
-//! threads share the largest so far).
+//! samples can rise between them), and for the joint rates each interval whose
+//! mean rate (the change of the quantity below it over the interval) is above both
+//! ends: by the mean value theorem the rate reaches that mean inside, a maximum
+//! narrower than the spacing. The largest [`CANDIDATES`] of each kind are kept, and
+//! searched around from the largest bound down until the bounds fall below the
+//! value found (branch and bound). Found by this session's hunts: a rippled sphere
+//! whose |q⃛1| has two maxima 7.9 ms apart (6.4e-5 short when only the largest
+//! sample was searched around), two Gaussian bumps (`--fit` on the lower one broke
+//! α3 by 1.1e-3), a line with a z ripple whose sharpest |q⃛2| maximum the 1 kHz
+//! samples see 0.2% low (2.3e-3 short on a long pass). The bounds are heuristic:
+//! on jobs with hundreds of near-equal maxima the peaks found still differ between
+//! rates by up to about 1e-5, and a maximum much narrower than the spacing can be
+//! missed (fitting keeps a margin of 1e-4 for that).
 
 use super::{Checker, PlanError, Report, Sample, Trajectory};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Most candidates searched around per quantity and pass.
-const CANDIDATES: usize = 8;
+const CANDIDATES: usize = 64;
 
 /// Passes of at most this many samples note every local maximum near the largest
 /// (see the module's documentation).
@@ -51,8 +60,36 @@ fn extremes(r: &Report) -> [f64; QUANTITIES] {
 }
 
 /// The quantities of one sample.
+#[inline(always)]
 fn values(s: &Sample) -> [f64; QUANTITIES] {
-    std::array::from_fn(|q| value(s, q))
+    let j = &s.joints;
+    let (q, w, a, k) = (j.q, j.qd, j.qdd, j.qddd);
+    [
+        w.x.abs(),
+        w.y.abs(),
+        w.z.abs(),
+        a.x.abs(),
+        a.y.abs(),
+        a.z.abs(),
+        k.x.abs(),
+        k.y.abs(),
+        k.z.abs(),
+        q.x,
+        q.y,
+        q.z,
+        -q.x,
+        -q.y,
+        -q.z,
+    ]
+}
+
+/// For each joint rate q < 9, the signed quantity whose time derivative it is: θi
+/// for q̇i, q̇i for q̈i, q̈i for q⃛i.
+#[inline(always)]
+fn belows(s: &Sample) -> [f64; 9] {
+    let j = &s.joints;
+    let (q, w, a) = (j.q, j.qd, j.qdd);
+    [q.x, q.y, q.z, w.x, w.y, w.z, a.x, a.y, a.z]
 }
 
 /// Quantity `q` of one sample.
@@ -80,6 +117,19 @@ fn key(v: f64) -> u64 {
     if b >> 63 == 1 { !b } else { b | 1 << 63 }
 }
 
+/// The double of a [`key`] (0 for the key 0 of "none yet": −∞).
+fn unkey(k: u64) -> f64 {
+    match k {
+        0 => f64::NEG_INFINITY,
+        k if k >> 63 == 1 => f64::from_bits(k & !(1 << 63)),
+        k => f64::from_bits(!k),
+    }
+}
+
+/// How far (relative) below the largest value so far a chunk's largest value is
+/// still looked at on a long pass.
+const NEAR: f64 = 1e-2;
+
 /// The [`CANDIDATES`] largest bounds of one quantity seen so far with their times
 /// (bound, s), largest first; of equal bounds the earliest noted first.
 #[derive(Clone, Copy, Debug)]
@@ -98,7 +148,17 @@ impl Default for Top {
 }
 
 impl Top {
+    #[inline(always)]
     fn insert(&mut self, bound: f64, t: f64) {
+        // Most local maxima are below the kept ones: one comparison.
+        if self.len == CANDIDATES && bound <= self.items[CANDIDATES - 1].0 {
+            return;
+        }
+        self.insert_slow(bound, t);
+    }
+
+    #[inline(never)]
+    fn insert_slow(&mut self, bound: f64, t: f64) {
         let at = self.items[..self.len]
             .iter()
             .position(|&(b, _)| bound > b)
@@ -118,8 +178,18 @@ impl Top {
     }
 }
 
-/// The candidates of a chunk, or of a pass, per quantity.
-pub(super) type Candidates = [Top; QUANTITIES];
+/// The candidates of a chunk, or of a pass: per quantity, the local maxima of the
+/// samples by their bounds, and (for the joint rates) the intervals whose mean of
+/// the rate, the change of the quantity below it over the interval, is above both
+/// ends (by the mean value theorem the rate reaches that mean inside: a peak
+/// narrower than the spacing), by that mean. Kept apart, so that the intervals
+/// over a corner (a mean as large as the jump over the interval) do not crowd out
+/// the local maxima.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Candidates {
+    maxima: [Top; QUANTITIES],
+    means: [Top; 9],
+}
 
 /// The largest value of each quantity over the chunks of a pass finished so far
 /// (as [`key`]s), shared by the worker threads so that on a long pass a chunk notes
@@ -139,52 +209,100 @@ impl SharedPeaks {
         }
     }
 
-    /// The candidates of `samples`, a chunk whose checks are `chunk`.
+    /// The candidates of `samples`, a chunk whose checks are `chunk`: on a
+    /// thorough pass all of them; otherwise, for each quantity whose largest
+    /// value here may be the pass's, the first sample with it.
     pub(super) fn locate(&self, samples: &[Sample], chunk: &Report) -> Candidates {
         let want = extremes(chunk);
         let mut found = Candidates::default();
         let mut any = [false; QUANTITIES];
         for (q, any) in any.iter_mut().enumerate() {
             let v = want[q];
-            let before = self.largest[q].fetch_max(key(v), Ordering::Relaxed);
+            let before = unkey(self.largest[q].fetch_max(key(v), Ordering::Relaxed));
             if is_rate(q) && v == 0.0 {
                 continue;
             }
-            if self.thorough {
-                *any = true;
-            } else if key(v) >= before
-                && let Some(s) = samples.iter().find(|s| value(s, q) == v)
-            {
-                found[q].insert(v, s.t);
-            }
+            // On a long pass, only a chunk whose largest rate is within NEAR of the
+            // largest so far is looked at, or whose largest (smallest) angle is the
+            // largest (smallest) so far: the angles' extremes are flat.
+            let near = if is_rate(q) { NEAR * before } else { 0.0 };
+            *any = self.thorough || before == f64::NEG_INFINITY || v >= before - near;
         }
         if !self.thorough {
+            for q in (0..QUANTITIES).filter(|&q| any[q]) {
+                if is_rate(q) {
+                    scan_one(samples, q, &mut found);
+                } else if let Some(s) = samples.iter().find(|s| value(s, q) == want[q]) {
+                    found.maxima[q].insert(want[q], s.t);
+                }
+            }
             return found;
         }
-        // Local maxima (the first of a plateau; a chunk's ends count), by their
-        // bounds, in one pass over the chunk.
+        // One pass over the chunk: local maxima (the first of a plateau; a chunk's
+        // ends count) by their bounds, and intervals by their means.
         let (mut prev, mut here) = ([f64::NEG_INFINITY; QUANTITIES], [0.0; QUANTITIES]);
+        let mut low = [0.0; 9];
         if let Some(first) = samples.first() {
-            here = values(first);
+            (here, low) = (values(first), belows(first));
         }
         for (k, s) in samples.iter().enumerate() {
-            let next = samples
-                .get(k + 1)
-                .map_or([f64::NEG_INFINITY; QUANTITIES], values);
+            let after = samples.get(k + 1);
+            let next = after.map_or([f64::NEG_INFINITY; QUANTITIES], values);
             for q in 0..QUANTITIES {
                 let (p, x, n) = (prev[q], here[q], next[q]);
-                if any[q] && p < x && x >= n {
+                if p < x && x >= n && any[q] {
                     let curve = if p.is_finite() && n.is_finite() {
                         (p - 2.0 * x + n).abs()
                     } else {
                         (x - p.max(n)).abs()
                     };
-                    found[q].insert(x + 0.25 * curve, s.t);
+                    found.maxima[q].insert(x + 0.25 * curve, s.t);
                 }
+            }
+            if let Some(a) = after {
+                let dt = a.t - s.t;
+                let per = 1.0 / dt;
+                let high = belows(a);
+                for q in 0..9 {
+                    let mean = (high[q] - low[q]).abs() * per;
+                    if mean > here[q].max(next[q]) && any[q] {
+                        found.means[q].insert(mean, s.t + 0.5 * dt);
+                    }
+                }
+                low = high;
             }
             (prev, here) = (here, next);
         }
         found
+    }
+}
+
+/// The local maxima and the intervals of large mean of rate `q` (< 9) in `samples`
+/// (as the full scan of [`SharedPeaks::locate`], for one rate).
+fn scan_one(samples: &[Sample], q: usize, found: &mut Candidates) {
+    let x = |s: &Sample| value(s, q);
+    let low = |s: &Sample| belows(s)[q];
+    let mut prev = f64::NEG_INFINITY;
+    for (k, s) in samples.iter().enumerate() {
+        let here = x(s);
+        let after = samples.get(k + 1);
+        let next = after.map_or(f64::NEG_INFINITY, x);
+        if prev < here && here >= next {
+            let curve = if prev.is_finite() && next.is_finite() {
+                (prev - 2.0 * here + next).abs()
+            } else {
+                (here - prev.max(next)).abs()
+            };
+            found.maxima[q].insert(here + 0.25 * curve, s.t);
+        }
+        if let Some(a) = after {
+            let dt = a.t - s.t;
+            let mean = (low(a) - low(s)).abs() / dt;
+            if mean > here.max(next) {
+                found.means[q].insert(mean, s.t + 0.5 * dt);
+            }
+        }
+        prev = here;
     }
 }
 
@@ -198,7 +316,10 @@ impl PeakSources {
 
     /// Notes a chunk's candidates ([`SharedPeaks::locate`]).
     pub(super) fn chunk(&mut self, found: &Candidates) {
-        for (mine, theirs) in self.0.iter_mut().zip(found) {
+        for (mine, theirs) in self.0.maxima.iter_mut().zip(&found.maxima) {
+            mine.merge(theirs);
+        }
+        for (mine, theirs) in self.0.means.iter_mut().zip(&found.means) {
             mine.merge(theirs);
         }
     }
@@ -206,7 +327,7 @@ impl PeakSources {
     /// Notes the two sides of an instant.
     pub(super) fn instant(&mut self, sides: [&Sample; 2]) {
         for side in sides {
-            for (q, (top, v)) in self.0.iter_mut().zip(values(side)).enumerate() {
+            for (q, (top, v)) in self.0.maxima.iter_mut().zip(values(side)).enumerate() {
                 if !(is_rate(q) && v == 0.0) {
                     top.insert(v, side.t);
                 }
@@ -224,10 +345,13 @@ impl PeakSources {
         checker: &mut Checker,
         h: f64,
     ) -> Result<(), PlanError> {
-        let sampled = extremes(checker.report());
-        for (q, top) in self.0.iter().enumerate() {
+        // Largest bound first, until the bounds fall below the value found so far
+        // (branch and bound: each bound is about twice what its maximum can rise
+        // above its samples).
+        let tops = self.0.maxima.iter().enumerate();
+        for (q, top) in tops.chain(self.0.means.iter().enumerate()) {
             for &(bound, t) in &top.items[..top.len] {
-                if bound < sampled[q] {
+                if bound < extremes(checker.report())[q] {
                     break;
                 }
                 let best = peak_near(trajectory, t, h, |s| value(s, q))?;

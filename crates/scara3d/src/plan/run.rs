@@ -28,11 +28,12 @@ pub const DEFAULT_MAX_SAMPLES: u64 = 20_000_000;
 pub const CHECK_INSTANTS: u64 = 20_000;
 
 /// How far below the limits (relative) fitting aims. The peaks it scales by are
-/// the motion's (searched for between the grid's instants), but only around each
-/// rate's largest sampled value: a second local maximum within the grid's miss of
-/// it (about the square of the spacing, up to 1e-5 of the value on the bundled
-/// examples) could still be the larger one.
-const FIT_MARGIN: f64 = 1e-5;
+/// searched for between the grid's instants around the candidates (`peaks.rs`),
+/// but the candidates are chosen by heuristic bounds: on the hunts' adversarial
+/// jobs (hundreds of near-equal maxima) the peaks found still differ between rates
+/// by up to about 1e-5, and a maximum narrower than the grid's spacing can be
+/// missed by more (2.3e-3 on one).
+const FIT_MARGIN: f64 = 1e-4;
 
 /// Most passes the fitting may take before it gives up.
 const MAX_FIT_PASSES: u32 = 12;
