@@ -300,8 +300,10 @@ struct ChunkOut {
     samples: Vec<Sample>,
     bytes: Vec<u8>,
     checker: Checker,
-    /// Where its largest joint rates are, for the search between the samples.
-    candidates: Candidates,
+    /// Where its largest joint rates are, for the search between the samples
+    /// (boxed: 25 KB, which every slot of the delivery window and of the channel
+    /// would otherwise hold, 4 MB in all).
+    candidates: Box<Candidates>,
 }
 
 /// Samples, checks and encodes samples `first..end` into the (recycled) buffers
@@ -328,7 +330,7 @@ fn process_chunk(
     }
     sampler.fill(first, options.rate, &mut samples)?;
     checker.observe_chunk(&samples);
-    let candidates = maxima.locate(&samples, checker.report());
+    let candidates = Box::new(maxima.locate(&samples, checker.report()));
     bytes.clear();
     if let Some(encode) = encoder {
         encode(first, &samples, &mut bytes)?;
