@@ -365,6 +365,16 @@ fn a_long_pass_finds_a_maximum_its_samples_see_low() {
     for rate in [1000.0, 700.0] {
         let r = report(&traj, &opts, rate);
         assert!(traj.sample_count(rate).unwrap() > 40_000);
+        // Which chunks are searched depends on the chunks' figures alone, not on
+        // which thread finished first (found by review).
+        for threads in [1, 3] {
+            let other = RunOptions { threads, ..opts };
+            assert_eq!(
+                report(&traj, &other, rate),
+                r,
+                "{rate} Hz, {threads} threads"
+            );
+        }
         let got = r.peak_jerk[1];
         assert!(
             got >= want * (1.0 - 1e-9) && got <= want * (1.0 + 1e-6),

@@ -676,6 +676,12 @@ fn a_bezier_with_a_repeated_first_control_point_plans() {
             s.cart.a
         );
     }
+    // Found by review: between the tolerance `Path::locate` stops at (which adds
+    // 8 ulps of the length) and the window above, samples were refused; with
+    // a_max = 0.76346173599 the 1 MHz sample at 1 µs fell there.
+    let gap = text.replace("a_max = 1.0", "a_max = 0.76346173599");
+    let (traj, _) = trajectory(&gap);
+    traj.sample(1e-6).unwrap();
     // The same path backwards, arriving on its repeated last control point:
     // ṗ = a (T_end − t) T and p̈ = −a T, with T the direction it arrives along.
     let back = text.replace(

@@ -12,10 +12,13 @@
 //! to the motion's but never past it.
 //!
 //! The candidates. On a pass of at most [`THOROUGH`] samples (the denser grid of a
-//! coarse output, and fitting on it) every chunk is scanned; on a longer pass, a
-//! chunk is scanned for a joint rate whose largest value there is within [`NEAR`]
-//! of the largest of the chunks finished so far (the worker threads share it), and
-//! for an angle whose extreme there is the largest so far. A scan notes, per
+//! coarse output, and fitting on it) every chunk is scanned as it is made; on a
+//! longer pass, each chunk notes where its angles' extremes are, and after the pass
+//! the [`RESCANNED`] chunks whose largest rates come nearest the pass's (within
+//! [`NEAR`]) are sampled again and scanned for those rates. What is scanned depends
+//! on the chunks' figures alone, so the result is the same for any number of
+//! threads (found by review: a first version let the workers share the largest
+//! rate so far, which made it depend on which chunk finished first). A scan notes, per
 //! quantity, each local maximum of the samples by its bound (its value plus a
 //! quarter of its second difference, twice what a parabola through the three
 //! samples can rise between them), and for the joint rates each interval whose
@@ -33,7 +36,6 @@
 //! missed (fitting keeps a margin of 1e-4 for that).
 
 use super::{Checker, PlanError, Report, Sample, Trajectory};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Most candidates searched around per quantity and pass.
 const CANDIDATES: usize = 64;
@@ -111,23 +113,8 @@ fn is_rate(q: usize) -> bool {
     q < 9
 }
 
-/// A key that orders as the doubles do (negative ones too), for `fetch_max`.
-fn key(v: f64) -> u64 {
-    let b = v.to_bits();
-    if b >> 63 == 1 { !b } else { b | 1 << 63 }
-}
-
-/// The double of a [`key`] (0 for the key 0 of "none yet": −∞).
-fn unkey(k: u64) -> f64 {
-    match k {
-        0 => f64::NEG_INFINITY,
-        k if k >> 63 == 1 => f64::from_bits(k & !(1 << 63)),
-        k => f64::from_bits(!k),
-    }
-}
-
-/// How far (relative) below the largest value so far a chunk's largest value is
-/// still looked at on a long pass.
+/// How far (relative) below a long pass's largest rate a chunk's largest is still
+/// scanned after the pass.
 const NEAR: f64 = 1e-2;
 
 /// The [`CANDIDATES`] largest bounds of one quantity seen so far with their times
@@ -191,119 +178,88 @@ pub(super) struct Candidates {
     means: [Top; 9],
 }
 
-/// The largest value of each quantity over the chunks of a pass finished so far
-/// (as [`key`]s), shared by the worker threads so that on a long pass a chunk notes
-/// the place of its largest value only where it may be the pass's.
-pub(super) struct SharedPeaks {
-    largest: [AtomicU64; QUANTITIES],
-    /// Note every local maximum near the largest ([`THOROUGH`]).
+/// Where a pass's workers look for candidates: on a pass of at most [`THOROUGH`]
+/// samples every chunk is scanned as it is made; on a longer one a chunk notes
+/// only where its angles' extremes are, and the chunks near the largest rates are
+/// scanned after the pass ([`PeakSources::rescan`]), so that what is scanned
+/// depends on the chunks' figures alone, never on which thread finished first.
+pub(super) struct Scan {
     thorough: bool,
 }
 
-impl SharedPeaks {
+impl Scan {
     /// For a pass of `total` samples.
-    pub(super) fn new(total: u64) -> SharedPeaks {
-        SharedPeaks {
-            largest: std::array::from_fn(|_| AtomicU64::new(0)),
+    pub(super) fn new(total: u64) -> Scan {
+        Scan {
             thorough: total <= THOROUGH,
         }
     }
 
-    /// The candidates of `samples`, a chunk whose checks are `chunk`: on a
-    /// thorough pass all of them; otherwise, for each quantity whose largest
-    /// value here may be the pass's, the first sample with it.
+    /// The candidates of `samples`, a chunk whose checks are `chunk`.
     pub(super) fn locate(&self, samples: &[Sample], chunk: &Report) -> Candidates {
         let want = extremes(chunk);
         let mut found = Candidates::default();
-        let mut any = [false; QUANTITIES];
-        for (q, any) in any.iter_mut().enumerate() {
-            let v = want[q];
-            let before = unkey(self.largest[q].fetch_max(key(v), Ordering::Relaxed));
-            if is_rate(q) && v == 0.0 {
-                continue;
-            }
-            // On a long pass, only a chunk whose largest rate is within NEAR of the
-            // largest so far is looked at, or whose largest (smallest) angle is the
-            // largest (smallest) so far: the angles' extremes are flat.
-            let near = if is_rate(q) { NEAR * before } else { 0.0 };
-            *any = self.thorough || before == f64::NEG_INFINITY || v >= before - near;
-        }
-        if !self.thorough {
-            for q in (0..QUANTITIES).filter(|&q| any[q]) {
-                if is_rate(q) {
-                    scan_one(samples, q, &mut found);
-                } else if let Some(s) = samples.iter().find(|s| value(s, q) == want[q]) {
-                    found.maxima[q].insert(want[q], s.t);
-                }
-            }
+        if self.thorough {
+            let any = std::array::from_fn(|q| !(is_rate(q) && want[q] == 0.0));
+            scan(samples, &any, &mut found);
             return found;
         }
-        // One pass over the chunk: local maxima (the first of a plateau; a chunk's
-        // ends count) by their bounds, and intervals by their means.
-        let (mut prev, mut here) = ([f64::NEG_INFINITY; QUANTITIES], [0.0; QUANTITIES]);
-        let mut low = [0.0; 9];
-        if let Some(first) = samples.first() {
-            (here, low) = (values(first), belows(first));
-        }
-        for (k, s) in samples.iter().enumerate() {
-            let after = samples.get(k + 1);
-            let next = after.map_or([f64::NEG_INFINITY; QUANTITIES], values);
-            for q in 0..QUANTITIES {
-                let (p, x, n) = (prev[q], here[q], next[q]);
-                if p < x && x >= n && any[q] {
-                    let curve = if p.is_finite() && n.is_finite() {
-                        (p - 2.0 * x + n).abs()
-                    } else {
-                        (x - p.max(n)).abs()
-                    };
-                    found.maxima[q].insert(x + 0.25 * curve, s.t);
-                }
+        for q in (0..QUANTITIES).filter(|&q| !is_rate(q)) {
+            if let Some(s) = samples.iter().find(|s| value(s, q) == want[q]) {
+                found.maxima[q].insert(want[q], s.t);
             }
-            if let Some(a) = after {
-                let dt = a.t - s.t;
-                let per = 1.0 / dt;
-                let high = belows(a);
-                for q in 0..9 {
-                    let mean = (high[q] - low[q]).abs() * per;
-                    if mean > here[q].max(next[q]) && any[q] {
-                        found.means[q].insert(mean, s.t + 0.5 * dt);
-                    }
-                }
-                low = high;
-            }
-            (prev, here) = (here, next);
         }
         found
     }
 }
 
-/// The local maxima and the intervals of large mean of rate `q` (< 9) in `samples`
-/// (as the full scan of [`SharedPeaks::locate`], for one rate).
-fn scan_one(samples: &[Sample], q: usize, found: &mut Candidates) {
-    let x = |s: &Sample| value(s, q);
-    let low = |s: &Sample| belows(s)[q];
-    let mut prev = f64::NEG_INFINITY;
+/// Notes in `found` the local maxima of `samples` (the first of a plateau; the
+/// ends count) by their bounds, and the intervals by their mean rates, of each
+/// quantity `q` with `any[q]`, in one pass.
+fn scan(samples: &[Sample], any: &[bool; QUANTITIES], found: &mut Candidates) {
+    let (mut prev, mut here) = ([f64::NEG_INFINITY; QUANTITIES], [0.0; QUANTITIES]);
+    let mut low = [0.0; 9];
+    if let Some(first) = samples.first() {
+        (here, low) = (values(first), belows(first));
+    }
     for (k, s) in samples.iter().enumerate() {
-        let here = x(s);
         let after = samples.get(k + 1);
-        let next = after.map_or(f64::NEG_INFINITY, x);
-        if prev < here && here >= next {
-            let curve = if prev.is_finite() && next.is_finite() {
-                (prev - 2.0 * here + next).abs()
-            } else {
-                (here - prev.max(next)).abs()
-            };
-            found.maxima[q].insert(here + 0.25 * curve, s.t);
+        let next = after.map_or([f64::NEG_INFINITY; QUANTITIES], values);
+        for q in 0..QUANTITIES {
+            let (p, x, n) = (prev[q], here[q], next[q]);
+            if p < x && x >= n && any[q] {
+                let curve = if p.is_finite() && n.is_finite() {
+                    (p - 2.0 * x + n).abs()
+                } else {
+                    (x - p.max(n)).abs()
+                };
+                found.maxima[q].insert(x + 0.25 * curve, s.t);
+            }
         }
         if let Some(a) = after {
             let dt = a.t - s.t;
-            let mean = (low(a) - low(s)).abs() / dt;
-            if mean > here.max(next) {
-                found.means[q].insert(mean, s.t + 0.5 * dt);
+            let per = 1.0 / dt;
+            let high = belows(a);
+            for q in 0..9 {
+                let mean = (high[q] - low[q]).abs() * per;
+                if mean > here[q].max(next[q]) && any[q] {
+                    found.means[q].insert(mean, s.t + 0.5 * dt);
+                }
             }
+            low = high;
         }
-        prev = here;
+        (prev, here) = (here, next);
     }
+}
+
+/// Most chunks of a long pass sampled again and scanned after it
+/// ([`PeakSources::rescan`]): those whose largest rates come nearest the pass's.
+const RESCANNED: usize = 4;
+
+/// The joint rates' largest values of a chunk's checks (for [`PeakSources::rescan`]).
+pub(super) fn rate_peaks(chunk: &Report) -> [f64; 9] {
+    let x = extremes(chunk);
+    std::array::from_fn(|q| x[q])
 }
 
 /// The candidates of a pass, gathered as it folds in its chunks and instants.
@@ -322,6 +278,61 @@ impl PeakSources {
         for (mine, theirs) in self.0.means.iter_mut().zip(&found.means) {
             mine.merge(theirs);
         }
+    }
+
+    /// After a long pass (not [`Scan`]'s thorough kind), whose chunks of
+    /// `chunk_len` samples at `rate` Hz had the rate peaks `chunk_peaks` (in
+    /// order): samples again, bit for bit, the [`RESCANNED`] chunks whose largest
+    /// rate is nearest (relative) the pass's, where it is within [`NEAR`] of it,
+    /// and scans them for those rates.
+    pub(super) fn rescan(
+        &mut self,
+        trajectory: &Trajectory,
+        scan_kind: &Scan,
+        (rate, chunk_len, total): (f64, u64, u64),
+        chunk_peaks: &[[f64; 9]],
+    ) -> Result<(), PlanError> {
+        if scan_kind.thorough {
+            return Ok(());
+        }
+        let mut largest = [0.0f64; 9];
+        for p in chunk_peaks {
+            for (l, &v) in largest.iter_mut().zip(p) {
+                *l = l.max(v);
+            }
+        }
+        // Each chunk by how near its nearest rate comes (its peak / the pass's).
+        let near = |p: &[f64; 9]| -> f64 {
+            (0..9)
+                .filter(|&q| largest[q] > 0.0)
+                .map(|q| p[q] / largest[q])
+                .fold(0.0, f64::max)
+        };
+        let mut chosen: Vec<(usize, f64)> = chunk_peaks
+            .iter()
+            .map(near)
+            .enumerate()
+            .filter(|&(_, n)| n >= 1.0 - NEAR)
+            .collect();
+        // Nearest first, then the earlier chunk; the RESCANNED nearest, in order.
+        chosen.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        chosen.truncate(RESCANNED);
+        chosen.sort_by_key(|&(k, _)| k);
+        let mut buffer = Vec::new();
+        for (k, _) in chosen {
+            let p = &chunk_peaks[k];
+            let any: [bool; QUANTITIES] = std::array::from_fn(|q| {
+                is_rate(q) && largest[q] > 0.0 && p[q] >= (1.0 - NEAR) * largest[q]
+            });
+            let first = k as u64 * chunk_len;
+            buffer.clear();
+            buffer.resize(chunk_len.min(total - first) as usize, Sample::default());
+            trajectory.sampler().fill(first, rate, &mut buffer)?;
+            let mut found = Candidates::default();
+            scan(&buffer, &any, &mut found);
+            self.chunk(&found);
+        }
+        Ok(())
     }
 
     /// Notes the two sides of an instant.

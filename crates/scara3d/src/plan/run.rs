@@ -1,7 +1,7 @@
 //! One planning run: optional fitting to the joint limits, then a final pass that
 //! streams every sample to a sink while checking it.
 
-use super::peaks::{Candidates, PeakSources, SharedPeaks};
+use super::peaks::{Candidates, PeakSources, Scan, rate_peaks};
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
 use crate::io::IoError;
 use std::sync::Arc;
@@ -315,7 +315,7 @@ fn process_chunk(
     encoder: Option<Encoder<'_>>,
     (first, end): (u64, u64),
     (mut samples, mut bytes): (Vec<Sample>, Vec<u8>),
-    (instants, maxima): (&Instants, &SharedPeaks),
+    (instants, scan): (&Instants, &Scan),
 ) -> Result<ChunkOut, PlanError> {
     let mut checker = instants.checker(trajectory, options);
     let mut sampler = trajectory.sampler();
@@ -330,7 +330,7 @@ fn process_chunk(
     }
     sampler.fill(first, options.rate, &mut samples)?;
     checker.observe_chunk(&samples);
-    let candidates = Box::new(maxima.locate(&samples, checker.report()));
+    let candidates = Box::new(scan.locate(&samples, checker.report()));
     bytes.clear();
     if let Some(encode) = encoder {
         encode(first, &samples, &mut bytes)?;
@@ -429,7 +429,8 @@ fn check_pass(
     let mut checker = instants.checker(trajectory, options);
     // Where each joint rate's largest sampled value is, to search around it after.
     let mut sources = PeakSources::new();
-    let maxima = SharedPeaks::new(total);
+    let scan = Scan::new(total);
+    let mut chunk_peaks = Vec::new();
     let next = AtomicU64::new(0);
     let gate = (
         Mutex::new(Window {
@@ -444,7 +445,7 @@ fn check_pass(
         let (tx, rx) = mpsc::channel::<(u64, Result<ChunkOut, PlanError>)>();
         for _ in 0..threads {
             let tx = tx.clone();
-            let (next, gate, pool, shared) = (&next, &gate, &pool, (&instants, &maxima));
+            let (next, gate, pool, shared) = (&next, &gate, &pool, (&instants, &scan));
             std::thread::Builder::new()
                 .name("scara3d-sampler".into())
                 .spawn_scoped(scope, move || {
@@ -501,6 +502,7 @@ fn check_pass(
                 }
                 let out = slots[slot].take().expect("slot filled above")?;
                 sources.chunk(&out.candidates);
+                chunk_peaks.push(rate_peaks(out.checker.report()));
                 checker.merge(out.checker);
                 sink(&out.samples, &out.bytes)?;
                 pool.lock()
@@ -522,6 +524,12 @@ fn check_pass(
         r
     });
     delivered?;
+    sources.rescan(
+        trajectory,
+        &scan,
+        (options.rate, CHUNK, total),
+        &chunk_peaks,
+    )?;
     // Both sides of every instant where the motion may change abruptly: a corner
     // or a curvature step of the path, an acceleration step of the profile, the
     // sharpest bend of a near-cusp.

@@ -740,18 +740,27 @@ impl Sampler<'_> {
             // length: u is not resolved there, and the output samples of a rate above
             // 1 MHz fall there), the tool has moved less than that tolerance: the
             // state is the T-only one too (its error, ṡ²κ with κ ~ 1/u, is about 1e-6
-            // of s̈ there).
+            // of s̈ there). Not so its jerk: where s̈ ≠ 0 at rest (a trapezoid), ṡκ
+            // tends to a constant at such an end, and the T-only p⃛ lacks the term
+            // 3 ṡ s̈ κ N, of order 1 (found by review: q⃛1 about 1 rad/s³ just outside
+            // the window, 1e-6 inside it, over less than 1 µs); the jerks there are
+            // underestimated, never overstated.
             // Near the point C − C(u0) ≈ C⁽ᵏ⁾ (u − u0)ᵏ / k!: leaving it (the start) the
             // tool moves along C⁽ᵏ⁾; arriving (the end, u < u0) along (−1)ᵏ⁻¹ C⁽ᵏ⁾,
             // so against C'' (found in the eighth session: the end's T-only states
             // had ṗ and p̈ of the wrong sign).
             let length = tr.path.length();
             let arriving = ps.s > 0.5 * length;
+            // The window in which `Path::locate` leaves u at the end (its stopping
+            // tolerance), twice: a narrower one refused the samples between the two
+            // (found by review).
+            let window =
+                2.0 * (INVERSION_TOL * length + 8.0 * f64::EPSILON * ps.s.abs().max(length));
             let dir = [(c.d2, -1.0), (c.d3, 1.0)]
                 .into_iter()
                 .find(|(d, _)| d.norm() > 0.0)
                 .map(|(d, sign)| d.normalize() * if arriving { sign } else { 1.0 });
-            let unresolved = ps.s.min(length - ps.s) <= INVERSION_TOL * length;
+            let unresolved = ps.s.min(length - ps.s) <= window;
             let slow = unresolved || v.abs() <= 1e-6 * lambda * tr.profile.peaks().v;
             *out = match dir {
                 Some(dir) if slow => {
