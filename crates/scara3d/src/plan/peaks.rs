@@ -205,7 +205,13 @@ impl Scan {
             return found;
         }
         for q in (0..QUANTITIES).filter(|&q| !is_rate(q)) {
-            if let Some(s) = samples.iter().find(|s| value(s, q) == want[q]) {
+            // An angle that rises through the chunk has its extreme at the end: one
+            // look there instead of a search (unless a plateau ends there).
+            let at = match samples {
+                [.., a, b] if value(b, q) == want[q] && value(a, q) != want[q] => Some(b),
+                _ => samples.iter().find(|s| value(s, q) == want[q]),
+            };
+            if let Some(s) = at {
                 found.maxima[q].insert(want[q], s.t);
             }
         }
