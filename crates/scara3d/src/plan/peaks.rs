@@ -64,25 +64,7 @@ fn extremes(r: &Report) -> [f64; QUANTITIES] {
 /// The quantities of one sample.
 #[inline(always)]
 fn values(s: &Sample) -> [f64; QUANTITIES] {
-    let j = &s.joints;
-    let (q, w, a, k) = (j.q, j.qd, j.qdd, j.qddd);
-    [
-        w.x.abs(),
-        w.y.abs(),
-        w.z.abs(),
-        a.x.abs(),
-        a.y.abs(),
-        a.z.abs(),
-        k.x.abs(),
-        k.y.abs(),
-        k.z.abs(),
-        q.x,
-        q.y,
-        q.z,
-        -q.x,
-        -q.y,
-        -q.z,
-    ]
+    std::array::from_fn(|q| value(s, q))
 }
 
 /// For each joint rate q < 9, the signed quantity whose time derivative it is: θi
