@@ -11,7 +11,7 @@ mod common;
 
 use scara3d::Vec3;
 use scara3d::path::{Curve, CurvePoint, Path};
-use scara3d::plan::{self, RunOptions, Trajectory, Violation, ViolationKind};
+use scara3d::plan::{self, Report, RunOptions, Trajectory, Violation, ViolationKind};
 
 const A: [f64; 3] = [0.25, 0.2, 0.05];
 const B: [f64; 3] = [-0.15, 0.3, 0.1];
@@ -78,7 +78,8 @@ fn trajectory(curve: DipLine) -> Trajectory {
     common::trapezoidal_trajectory(Box::new(curve))
 }
 
-fn violations(traj: &Trajectory, rate: f64, threads: usize) -> Vec<Violation> {
+/// The checks of `traj` run at `rate` Hz on `threads` threads.
+fn report(traj: &Trajectory, rate: f64, threads: usize) -> Report {
     let opts = RunOptions {
         rate,
         threads,
@@ -87,7 +88,10 @@ fn violations(traj: &Trajectory, rate: f64, threads: usize) -> Vec<Violation> {
     plan::run(traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
         .unwrap()
         .report
-        .violations
+}
+
+fn violations(traj: &Trajectory, rate: f64, threads: usize) -> Vec<Violation> {
+    report(traj, rate, threads).violations
 }
 
 /// A false claim of constant speed: the planner maps s to u = s / |B − A|, so in
@@ -443,14 +447,7 @@ fn a_stationary_parameter_inside_the_path_is_refused_at_its_place() {
 fn a_near_cusp_is_checked_where_it_bends() {
     let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"bezier\"\npoints = [[0.15, 0.25, 0.10], [0.25, 0.35, 0.10], [0.15, 0.35, 0.10], [0.2500001, 0.25, 0.10]]\n[profile]\ntype = \"s-curve\"\nv_max = 0.1\na_max = 1.0\nj_max = 10.0\n";
     let traj = planned(text);
-    let opts = RunOptions {
-        rate: 1000.0,
-        threads: 2,
-        ..RunOptions::default()
-    };
-    let r = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
-        .unwrap()
-        .report;
+    let r = report(&traj, 1000.0, 2);
     assert!(
         r.violations
             .iter()
