@@ -166,21 +166,28 @@ pub(super) struct Candidates {
 /// scanned after the pass ([`PeakSources::rescan`]), so that what is scanned
 /// depends on the chunks' figures alone, never on which thread finished first.
 pub(super) struct Scan {
+    /// Whether the pass searches for extremes at all.
+    on: bool,
     thorough: bool,
 }
 
 impl Scan {
-    /// For a pass of `total` samples.
-    pub(super) fn new(total: u64) -> Scan {
+    /// For a pass of `total` samples that searches for extremes (`on`) or not.
+    pub(super) fn new(total: u64, on: bool) -> Scan {
         Scan {
+            on,
             thorough: total <= THOROUGH,
         }
     }
 
-    /// The candidates of `samples`, a chunk whose checks are `chunk`.
+    /// The candidates of `samples`, a chunk whose checks are `chunk` (none when the
+    /// pass does not search).
     pub(super) fn locate(&self, samples: &[Sample], chunk: &Report) -> Candidates {
         let want = extremes(chunk);
         let mut found = Candidates::default();
+        if !self.on {
+            return found;
+        }
         if self.thorough {
             let any = std::array::from_fn(|q| !(is_rate(q) && want[q] == 0.0));
             scan(samples, &any, &mut found);
@@ -280,7 +287,7 @@ impl PeakSources {
         (rate, chunk_len, total): (f64, u64, u64),
         chunk_peaks: &[[f64; 9]],
     ) -> Result<(), PlanError> {
-        if scan_kind.thorough {
+        if scan_kind.thorough || !scan_kind.on {
             return Ok(());
         }
         let mut largest = [0.0f64; 9];

@@ -23,8 +23,8 @@ pub const DEFAULT_MAX_SAMPLES: u64 = 20_000_000;
 /// Fewest instants the checks (and the fitting) sample over the motion: an output
 /// with fewer samples is also checked on a grid a whole multiple of its rate denser
 /// ([`check_rate`]), so that what happens between its samples (a peak, a corner)
-/// is found too. Each joint rate's peak is then searched for between the grid's
-/// instants, around its largest sampled value.
+/// is found too. The extremes of the joint rates and angles are then searched for
+/// between the grid's instants (`peaks.rs`).
 pub const CHECK_INSTANTS: u64 = 20_000;
 
 /// How far below the limits (relative) fitting aims. The peaks it scales by are
@@ -406,8 +406,8 @@ impl Drop for StopOnDrop<'_> {
 /// [`window`] chunks ahead of delivery, and finished buffers are recycled, so
 /// memory stays bounded and no page is faulted in twice. The first error in time
 /// order is the one returned, whatever the number of threads. With
-/// `search_peaks`, each joint rate's peak is then searched for between the
-/// samples, around its largest sampled value (`peaks.rs`).
+/// `search_peaks`, the extremes of the joint rates and angles are then searched
+/// for between the samples, around the candidates the pass noted (`peaks.rs`).
 fn check_pass(
     trajectory: &Trajectory,
     options: &RunOptions,
@@ -427,9 +427,9 @@ fn check_pass(
     // and the tests between samples leave the intervals that hold them to that.
     let instants = Instants::of(trajectory);
     let mut checker = instants.checker(trajectory, options);
-    // Where each joint rate's largest sampled value is, to search around it after.
+    // Where the joint rates' and angles' extremes may lie, to search around after.
     let mut sources = PeakSources::new();
-    let scan = Scan::new(total);
+    let scan = Scan::new(total, search_peaks);
     let mut chunk_peaks = Vec::new();
     let next = AtomicU64::new(0);
     let gate = (
@@ -540,7 +540,7 @@ fn check_pass(
         sources.instant([&before, &after]);
         checker.observe_instant(&before, &after);
     }
-    // The peaks between the samples, near the largest sampled values.
+    // The extremes between the samples, around the candidates.
     if search_peaks {
         sources.refine(trajectory, &mut checker, 1.0 / options.rate)?;
     }
