@@ -74,7 +74,9 @@ impl ArmArgs {
 /// Output options.
 #[derive(Debug, clap::Args)]
 pub(crate) struct FormatArgs {
-    /// Angles in degrees (and joint rates in deg/s) instead of radians, in and out.
+    /// Angles in degrees instead of radians, in and out (`jacobian`: its --qdot in
+    /// deg/s too). JSON keeps radians under "theta1".."theta3" and adds the degrees
+    /// as "theta1_deg".."theta3_deg".
     #[arg(long)]
     pub(crate) deg: bool,
     /// Print one JSON value instead of text.
@@ -91,6 +93,25 @@ impl FormatArgs {
     /// A user angle (degrees when `--deg`) from radians.
     pub(crate) fn angle_out(&self, v: f64) -> f64 {
         if self.deg { v.to_degrees() } else { v }
+    }
+
+    /// The JSON object of joint angles `q` (rad): "theta1".."theta3" in radians
+    /// (the contract of `ik --json`), and with `--deg` also "theta1_deg"..
+    /// "theta3_deg" in degrees.
+    pub(crate) fn angles_json(
+        &self,
+        q: &scara3d::Joints,
+    ) -> serde_json::Map<String, serde_json::Value> {
+        let mut m = serde_json::Map::new();
+        for (i, v) in [q.x, q.y, q.z].into_iter().enumerate() {
+            m.insert(format!("theta{}", i + 1), v.into());
+        }
+        if self.deg {
+            for (i, v) in [q.x, q.y, q.z].into_iter().enumerate() {
+                m.insert(format!("theta{}_deg", i + 1), v.to_degrees().into());
+            }
+        }
+        m
     }
 
     /// The angle unit: `rad` or `deg`.

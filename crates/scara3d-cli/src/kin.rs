@@ -74,7 +74,7 @@ pub(crate) struct JacobianArgs {
 }
 
 fn print_json(v: &Value) {
-    println!("{v}");
+    outln!("{v}");
 }
 
 fn rows(m: &Mat3) -> Value {
@@ -86,9 +86,9 @@ fn rows(m: &Mat3) -> Value {
 }
 
 fn print_matrix(title: &str, m: &Mat3) {
-    println!("{title}:");
+    outln!("{title}:");
     for i in 0..3 {
-        println!(
+        outln!(
             "  [{:>14} {:>14} {:>14}]",
             Num(m[(i, 0)]).to_string(),
             Num(m[(i, 1)]).to_string(),
@@ -112,13 +112,9 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
     if !a.all {
         let q = arm.inverse(&p, branch).map_err(Failure::failed)?;
         if f.json {
-            print_json(&json!({
-                "theta1": f.angle_out(q.x),
-                "theta2": f.angle_out(q.y),
-                "theta3": f.angle_out(q.z),
-            }));
+            print_json(&Value::Object(f.angles_json(&q)));
         } else {
-            println!(
+            outln!(
                 "theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}  ({branch})",
                 Num(f.angle_out(q.x)),
                 Num(f.angle_out(q.y)),
@@ -142,16 +138,13 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
             Err(e) => (s.q, Some(e.to_string())),
         };
         if f.json {
-            list.push(json!({
-                "theta1": f.angle_out(q.x),
-                "theta2": f.angle_out(q.y),
-                "theta3": f.angle_out(q.z),
-                "elbow": s.branch.elbow.to_string(),
-                "reach": s.branch.reach.to_string(),
-                "within_limits": limit_error.is_none(),
-            }));
+            let mut m = f.angles_json(&q);
+            m.insert("elbow".into(), s.branch.elbow.to_string().into());
+            m.insert("reach".into(), s.branch.reach.to_string().into());
+            m.insert("within_limits".into(), limit_error.is_none().into());
+            list.push(Value::Object(m));
         } else {
-            println!(
+            outln!(
                 "{:<25} theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}{}",
                 format!("{}:", s.branch),
                 Num(f.angle_out(q.x)),
@@ -179,7 +172,7 @@ pub(crate) fn fk(a: FkArgs) -> Result<(), Failure> {
     if a.fmt.json {
         print_json(&json!({"x": p.x, "y": p.y, "z": p.z}));
     } else {
-        println!("x = {} m, y = {} m, z = {} m", Num(p.x), Num(p.y), Num(p.z));
+        outln!("x = {} m, y = {} m, z = {} m", Num(p.x), Num(p.y), Num(p.z));
     }
     Ok(())
 }
@@ -216,15 +209,15 @@ pub(crate) fn jacobian(a: JacobianArgs) -> Result<(), Failure> {
         }));
     } else {
         print_matrix("J (m/rad)", &j);
-        println!("det J = {} m^3/rad^3", Num(det));
-        println!(
+        outln!("det J = {} m^3/rad^3", Num(det));
+        outln!(
             "singularity measures: |r| = {} m, |sin(theta2 - theta1)| = {}",
             Num(s.radius),
             Num(s.elbow)
         );
         match &ji {
             Ok(m) => print_matrix("J^-1 (rad/m)", m),
-            Err(e) => println!("J^-1: undefined: {e}"),
+            Err(e) => outln!("J^-1: undefined: {e}"),
         }
         print_matrix(
             &format!(

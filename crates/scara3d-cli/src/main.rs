@@ -4,8 +4,23 @@
 //! Exit codes: 0 success, 1 a planning or validation failure, 2 a usage error, and
 //! 128 + the signal number after SIGINT, SIGTERM or SIGHUP (130 for Ctrl-C), which
 //! delete any partial output first: an interrupted run leaves no temporary file and
-//! never replaces an existing output.
+//! never replaces an existing output; 141 (128 + SIGPIPE) when standard output is
+//! closed before everything is printed (`scara3d … | head`), after any output file
+//! has been written.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
+
+/// `println!` that ends the process quietly with exit code 141 (128 + SIGPIPE, as a
+/// shell reports a process that SIGPIPE ended) when standard output is a closed pipe,
+/// where `println!` panics (Rust ignores SIGPIPE); any other write error ends it with
+/// 1 and the reason on stderr.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            $crate::stdout_failed(&e);
+        }
+    }};
+}
 
 mod arm_args;
 mod kin;
@@ -106,6 +121,19 @@ fn remove_partial_output_on_signals() {
         });
 }
 
+/// Ends the process after a failed write to standard output (see `outln!`).
+pub(crate) fn stdout_failed(e: &std::io::Error) -> ! {
+    use std::io::Write;
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(141);
+    }
+    let _ = writeln!(
+        std::io::stderr(),
+        "error: cannot write to standard output: {e}"
+    );
+    std::process::exit(1);
+}
+
 fn main() -> ExitCode {
     #[cfg(unix)]
     remove_partial_output_on_signals();
@@ -121,7 +149,9 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {}", f.message);
+            // Not `eprintln!`, which panics when stderr is closed.
+            use std::io::Write;
+            let _ = writeln!(std::io::stderr(), "error: {}", f.message);
             ExitCode::from(f.code)
         }
     }

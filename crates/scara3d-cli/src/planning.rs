@@ -275,12 +275,12 @@ pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
 
 fn print_summary(summary: &Summary, json: bool, wrote: Option<&Path>) {
     if json {
-        println!("{}", summary.to_json());
+        outln!("{}", summary.to_json());
     } else {
         if let Some(p) = wrote {
-            println!("wrote       {}", p.display());
+            outln!("wrote       {}", p.display());
         }
-        println!("{summary}");
+        outln!("{summary}");
     }
 }
 

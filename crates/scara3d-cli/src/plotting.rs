@@ -85,7 +85,7 @@ pub(crate) fn plot(a: PlotArgs) -> Result<(), Failure> {
     options.validate().map_err(Failure::failed)?;
     let data = PlotData::from_csv_path(&a.traj).map_err(Failure::failed)?;
     render(&data, &options, &a.output).map_err(Failure::failed)?;
-    println!(
+    outln!(
         "wrote {} ({}×{}, {} samples drawn)",
         a.output.display(),
         a.width,

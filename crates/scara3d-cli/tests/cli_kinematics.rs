@@ -148,11 +148,31 @@ fn ik_all_lists_four_branches() {
 fn deg_converts_in_and_out() {
     let rad = ok_json(&["ik", "0.3", "0.2", "0.1", "--json"]);
     let deg = ok_json(&["ik", "0.3", "0.2", "0.1", "--json", "--deg"]);
+    // JSON keeps radians under the contract's keys (DESIGN: radians in every
+    // output) and adds the degrees beside them.
     for k in ["theta1", "theta2", "theta3"] {
-        assert!(
-            (num(&deg[k]) - num(&rad[k]) * 180.0 / PI).abs() < 1e-12,
-            "{k}"
-        );
+        assert_eq!(num(&deg[k]), num(&rad[k]), "{k}");
+        let d = num(&deg[&format!("{k}_deg")]);
+        assert!((d - num(&rad[k]) * 180.0 / PI).abs() < 1e-12, "{k}");
+    }
+    assert!(rad.get("theta1_deg").is_none());
+    let text = ok(&["ik", "0.3", "0.2", "0.1", "--deg"]);
+    let shown: f64 = text
+        .split("theta1 = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    assert!(
+        (shown - num(&rad["theta1"]) * 180.0 / PI).abs() < 1e-6,
+        "{text}"
+    );
+    for v in ok_json(&["ik", "0.3", "0.2", "0.1", "--json", "--deg", "--all"])
+        .as_array()
+        .unwrap()
+    {
+        let d = num(&v["theta2_deg"]);
+        assert!((d - num(&v["theta2"]) * 180.0 / PI).abs() < 1e-12, "{v}");
     }
     // fk --deg: 90° up, 0°, heading 90° (+x): (0.25, 0, 0.30).
     let p = ok_json(&["fk", "90", "0", "90", "--deg", "--json"]);

@@ -645,3 +645,44 @@ fn the_hint_names_fit_only_where_slowing_can_cure() {
         assert!(!out.exists());
     }
 }
+
+/// Standard output closed before anything is printed (`scara3d … | head`): every
+/// command that prints ends with 141 (128 + SIGPIPE) and nothing on stderr, never a
+/// panic (Rust ignores SIGPIPE, so `println!` would panic with 101); `plan` has
+/// written its output file in full by then.
+#[test]
+fn a_closed_stdout_ends_quietly_with_141() {
+    let d = tmp("pipe");
+    let out = d.join("line.csv");
+    let line = example("01-");
+    let cases: [Vec<&str>; 5] = [
+        vec!["ik", "0.1", "0.3", "0.1", "--all"],
+        vec!["fk", "0.5", "-0.3", "1", "--json"],
+        vec!["jacobian", "0.5", "-0.3", "1"],
+        vec!["check", s(&line)],
+        vec!["plan", s(&line), "-o", s(&out)],
+    ];
+    for args in &cases {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = bin()
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(141), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), "", "{args:?}");
+    }
+    let text = std::fs::read_to_string(&out).unwrap();
+    let expected = run(&["check", s(&line), "--json"]);
+    let samples = String::from_utf8_lossy(&expected.stdout);
+    let n: usize = samples
+        .split("\"samples\":")
+        .nth(1)
+        .and_then(|r| r.split(',').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    assert_eq!(text.lines().count(), n + 1, "header and every sample");
+}
