@@ -268,3 +268,83 @@ fn a_peak_between_coarse_samples_is_refused() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.exists());
 }
+
+/// A step of a joint velocity (a corner) or acceleration (a trapezoid with jerk
+/// limits) makes the next quantity infinite at an instant: the summary's table says
+/// so (∞ and the instant, no positive margin; in JSON `step_at` and a `null`
+/// margin) where it printed the finite peaks beside the violation, `--fit` says it
+/// cannot cure them, and the jumps are placed at their instants, never before the
+/// start, without words about output samples (found by review).
+#[test]
+fn infinite_rates_at_steps_are_shown_as_such() {
+    let d = tmp("steps");
+    let line = std::fs::read_to_string(examples().join("01-line.toml"))
+        .unwrap()
+        .replace(
+            "reach = \"front\"\n",
+            "reach = \"front\"\n[arm.limits]\njerk = [1000.0, 1000.0, 1000.0]\n",
+        );
+    let trap = d.join("trap.toml");
+    std::fs::write(&trap, line).unwrap();
+    let corner = d.join("corner.toml");
+    std::fs::write(
+        &corner,
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0.2, 0.2, 0.1]\nto = [0.2, 0.3, 0.1]\n[[path.segments]]\ntype = \"line\"\nfrom = [0.2, 0.3, 0.1]\nto = [0.1, 0.3, 0.1]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n",
+    )
+    .unwrap();
+    // A θ3 limit broken from the start: its first place is t = 0, not the start's
+    // outer side at t = -1.8e-9 s.
+    let start = d.join("start.toml");
+    std::fs::write(
+        &start,
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\ntheta3_deg = [-30, 30]\n[path]\ntype = \"line\"\nfrom = [0.2, 0.2, 0.1]\nto = [-0.1, 0.3, 0.1]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n",
+    )
+    .unwrap();
+    let o = run(&["check", start.to_str().unwrap(), "--json"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = &j["violations"][0];
+    assert_eq!(v["kind"], "position", "{v}");
+    assert_eq!(v["first"]["t"].as_f64(), Some(0.0), "{v}");
+    // (job, the quantity that is infinite, its JSON key, the first step's time)
+    for (job, key, t0) in [(&trap, "jerk", 0.0), (&corner, "alpha", 0.6)] {
+        let job = job.to_str().unwrap();
+        let o = run(&["check", job]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("theta")).collect();
+        assert_eq!(rows.len(), 3, "{text}");
+        for row in rows {
+            assert!(row.contains(&format!("∞ at t={t0:.4}")), "{row}");
+            assert!(
+                !row.contains("(+"),
+                "no positive margin beside a step: {row}"
+            );
+        }
+        for v in text.lines().filter(|l| l.starts_with("  - ")) {
+            assert!(v.contains("jumps by"), "{v}");
+            assert!(!v.contains("samples"), "{v}");
+            assert!(!v.contains("t = -"), "{v}");
+        }
+        let o = run(&["check", job, "--json"]);
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for q in j[key].as_array().unwrap() {
+            let at = q["step_at"].as_f64().unwrap();
+            assert!((at - t0).abs() < 1e-12, "{q}");
+            if key == "jerk" {
+                assert!(q["margin"].is_null(), "{q}");
+            }
+        }
+        for v in j["violations"].as_array().unwrap() {
+            for side in ["first", "worst"] {
+                assert!(v[side]["t"].as_f64().unwrap() >= 0.0, "{v}");
+            }
+        }
+        let fitted = run(&["check", job, "--fit"]);
+        let text = String::from_utf8_lossy(&fitted.stdout);
+        assert!(
+            text.contains("slowing cannot cure the violations below")
+                && !text.contains("already within"),
+            "{text}"
+        );
+    }
+}

@@ -270,6 +270,17 @@ impl std::fmt::Display for Violation {
                 )?
             }
         }
+        // A jump is at an instant, not at a sample: where, and nothing of samples.
+        if matches!(
+            self.kind,
+            ViolationKind::VelocityJump | ViolationKind::AccelerationJump
+        ) {
+            return if self.first == self.worst {
+                write!(f, "; at {}", self.worst)
+            } else {
+                write!(f, "; largest at {}; first at {}", self.worst, self.first)
+            };
+        }
         match (self.between_samples, self.samples) {
             (true, 0) => write!(
                 f,
@@ -278,12 +289,12 @@ impl std::fmt::Display for Violation {
             ),
             (true, n) => write!(
                 f,
-                "; worst at {}, between the output samples; first at {} ({n} samples)",
+                "; worst at {}, between the output samples; first at {} ({n} output samples break it)",
                 self.worst, self.first
             ),
             (false, n) => write!(
                 f,
-                "; worst at {}; first at {} ({n} samples)",
+                "; worst at {}; first at {} ({n} output samples break it)",
                 self.worst, self.first
             ),
         }
@@ -662,17 +673,19 @@ impl Checker {
     /// acceleration) and accelerations (reported on joints with a jerk limit:
     /// infinite jerk). A step counts when it exceeds 100 times the smooth change
     /// across the window (its width times the next derivative on both sides), plus
-    /// 1e-6 of the values on its two sides, plus 1e-12. Does not count as samples.
-    pub fn observe_instant(&mut self, before: &Sample, after: &Sample) {
+    /// 1e-6 of the values on its two sides, plus 1e-12. A step is placed at the
+    /// instant `at` (s), with the rest of its place (s, u, p) from `after`. Does not
+    /// count as samples.
+    pub fn observe_instant(&mut self, at: f64, before: &Sample, after: &Sample) {
         // Limits and peaks of both sides; the checks between consecutive samples
         // are for the sample stream, which these two are not part of. They are not
         // output samples: their records count none.
         self.between = true;
-        self.observe_instant_sides(before, after);
+        self.observe_instant_sides(at, before, after);
         self.between = false;
     }
 
-    fn observe_instant_sides(&mut self, before: &Sample, after: &Sample) {
+    fn observe_instant_sides(&mut self, at: f64, before: &Sample, after: &Sample) {
         let kb = kin_one(&self.arm, before);
         let ka = kin_one(&self.arm, after);
         self.observe_state(before, before.sd, &kb);
@@ -681,6 +694,10 @@ impl Checker {
         // The smooth change over the window is about its width times the next
         // derivative; a step is anything well beyond that and beyond rounding.
         let width = (after.t - before.t).abs();
+        let place = Place {
+            t: at,
+            ..Place::of(after)
+        };
         for i in 0..3 {
             let joint = Some(i as u8 + 1);
             let dv = (b.qd[i] - a.qd[i]).abs();
@@ -694,7 +711,7 @@ impl Checker {
                     limit,
                     dv,
                     dv,
-                    Place::of(after),
+                    place,
                 );
             }
             if let Some(jmax) = self.limits.jerk[i] {
@@ -708,7 +725,7 @@ impl Checker {
                         jmax,
                         da,
                         da,
-                        Place::of(after),
+                        place,
                     );
                 }
             }

@@ -534,11 +534,17 @@ fn check_pass(
     // or a curvature step of the path, an acceleration step of the profile, the
     // sharpest bend of a near-cusp.
     let delta = instants.margin;
+    let end = trajectory.duration();
     for &t in &instants.all {
-        let before = trajectory.sample(t - delta)?;
-        let after = trajectory.sample(t + delta)?;
+        // Outside the motion the arm is at rest at its start or end: a side there is
+        // that rest state, placed at the motion's first or last instant (not at a
+        // time before the start, which reports read as t = -0.000000 s).
+        let mut before = trajectory.sample(t - delta)?;
+        let mut after = trajectory.sample(t + delta)?;
+        before.t = before.t.max(0.0);
+        after.t = after.t.min(end);
         sources.instant([&before, &after]);
-        checker.observe_instant(&before, &after);
+        checker.observe_instant(t, &before, &after);
     }
     // The extremes between the samples, around the candidates.
     if search_peaks {

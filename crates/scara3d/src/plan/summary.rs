@@ -2,17 +2,25 @@
 
 use serde::Serialize;
 
-use super::{Outcome, Place, Trajectory, Violation};
+use super::{Outcome, Place, Trajectory, Violation, ViolationKind};
 
 /// Peak and limit of one joint quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct JointSummary {
-    /// Largest magnitude over the samples (and the instants between coarse samples).
+    /// Largest magnitude over the samples (and the instants between coarse samples);
+    /// with [`JointSummary::step_at`], of the finite values either side of the step.
     pub peak: f64,
     /// The limit, if any.
     pub limit: Option<f64>,
-    /// limit − peak (negative: over the limit), if limited.
+    /// limit − peak (negative: over the limit), if limited; −∞ (`null` in JSON)
+    /// when the quantity is infinite at an instant ([`JointSummary::step_at`]).
     pub margin: Option<f64>,
+    /// The first time (s) at which the quantity is infinite, because the one it is
+    /// the rate of steps there: a velocity jump ([`ViolationKind::VelocityJump`])
+    /// for the acceleration, an acceleration jump
+    /// ([`ViolationKind::AccelerationJump`]) for the jerk. Absent when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step_at: Option<f64>,
 }
 
 /// The nearest approach to each singularity.
@@ -85,11 +93,31 @@ pub struct Summary {
     pub violations: Vec<Violation>,
 }
 
-fn joint(peak: f64, limit: Option<f64>) -> JointSummary {
+/// The summary of joint `i`'s quantity with `peak` and `limit`, infinite at the first
+/// place of a violation of `step` on that joint (the quantity's integral jumps).
+fn joint(
+    peak: f64,
+    limit: Option<f64>,
+    violations: &[Violation],
+    step: ViolationKind,
+    i: usize,
+) -> JointSummary {
+    let step_at = violations
+        .iter()
+        .filter(|v| v.kind == step && v.joint == Some(i as u8 + 1))
+        .map(|v| v.first.t)
+        .reduce(f64::min);
     JointSummary {
         peak,
         limit,
-        margin: limit.map(|l| l - peak),
+        margin: limit.map(|l| {
+            if step_at.is_some() {
+                f64::NEG_INFINITY
+            } else {
+                l - peak
+            }
+        }),
+        step_at,
     }
 }
 
@@ -100,12 +128,18 @@ impl Summary {
     pub fn new(trajectory: &Trajectory, outcome: &Outcome, rate: f64, fitted: bool) -> Summary {
         let r = &outcome.report;
         let l = trajectory.limits();
-        let per = |peaks: [f64; 3], lim: [Option<f64>; 3]| {
-            [
-                joint(peaks[0], lim[0]),
-                joint(peaks[1], lim[1]),
-                joint(peaks[2], lim[2]),
-            ]
+        // Steps of a lower-order quantity make the acceleration or jerk infinite; no
+        // violation kind steps the velocity (the path speed is continuous).
+        let per = |peaks: [f64; 3], lim: [Option<f64>; 3], step: Option<ViolationKind>| {
+            std::array::from_fn(|i| match step {
+                Some(kind) => joint(peaks[i], lim[i], &r.violations, kind, i),
+                None => JointSummary {
+                    peak: peaks[i],
+                    limit: lim[i],
+                    margin: lim[i].map(|l| l - peaks[i]),
+                    step_at: None,
+                },
+            })
         };
         Summary {
             path_type: trajectory.path().kind(),
@@ -121,9 +155,13 @@ impl Summary {
             peak_omega: r.peak_omega,
             peak_alpha: r.peak_alpha,
             peak_jerk: r.peak_jerk,
-            omega: per(r.peak_omega, l.velocity),
-            alpha: per(r.peak_alpha, l.acceleration),
-            jerk: per(r.peak_jerk, l.jerk),
+            omega: per(r.peak_omega, l.velocity, None),
+            alpha: per(
+                r.peak_alpha,
+                l.acceleration,
+                Some(ViolationKind::VelocityJump),
+            ),
+            jerk: per(r.peak_jerk, l.jerk, Some(ViolationKind::AccelerationJump)),
             theta_range: r.theta_range,
             peak_speed: r.peak_speed,
             peak_acceleration: r.peak_acceleration,
@@ -159,11 +197,24 @@ impl std::fmt::Display for Summary {
             "profile     {}, duration {:.6} s",
             self.profile_type, self.duration
         )?;
+        // What fitting cannot cure (angles, jumps, singularities) stays a violation.
+        let remain = if self.violations.is_empty() {
+            ""
+        } else if self.violations.iter().all(|v| !v.kind.cured_by_slowing()) {
+            "; slowing cannot cure the violations below"
+        } else {
+            "; the violations below remain"
+        };
         match self.fit_scale {
-            Some(s) if s < 1.0 => {
-                writeln!(f, " (slowed to fit the joint limits: time scale {s:.6})")?
+            Some(s) if s < 1.0 => writeln!(
+                f,
+                " (slowed to fit the joint limits: time scale {s:.6}, the duration ×{:.6}{remain})",
+                1.0 / s
+            )?,
+            Some(_) if remain.is_empty() => {
+                writeln!(f, " (already within the joint limits: time scale 1)")?
             }
-            Some(_) => writeln!(f, " (already within the joint limits: time scale 1)")?,
+            Some(_) => writeln!(f, " (time scale 1{remain})")?,
             None => writeln!(f)?,
         }
         write!(f, "samples     {} at {} Hz", self.samples, self.rate)?;
@@ -182,12 +233,15 @@ impl std::fmt::Display for Summary {
             "peak |omega| rad/s", "peak |alpha| rad/s²", "peak |jerk| rad/s³"
         )?;
         for i in 0..3 {
-            let cell = |j: &JointSummary| match (j.limit, j.margin) {
+            let cell = |j: &JointSummary| match (j.step_at, j.limit, j.margin) {
+                // Infinite at a step: no peak nor margin to print.
+                (Some(t), Some(l), _) => format!("∞ at t={t:.4} / {l}"),
+                (Some(t), None, _) => format!("∞ at t={t:.4}"),
                 // Significant digits where four decimals would print ±0.0000.
-                (Some(l), Some(m)) if m != 0.0 && m.abs() < 5e-5 => {
+                (None, Some(l), Some(m)) if m != 0.0 && m.abs() < 5e-5 => {
                     format!("{:.4} / {} ({:+.2e})", j.peak, l, m)
                 }
-                (Some(l), Some(m)) => format!("{:.4} / {} ({:+.4})", j.peak, l, m),
+                (None, Some(l), Some(m)) => format!("{:.4} / {} ({:+.4})", j.peak, l, m),
                 _ => format!("{:.4}", j.peak),
             };
             writeln!(
