@@ -142,10 +142,11 @@ fn a_dense_output_is_checked_at_its_samples_only() {
     assert!((v.worst_value.abs() - peak).abs() <= 1e-11 * peak, "{v}");
 }
 
-/// The largest |q̇|, |q̈|, |q⃛| per joint over 100,001 instants and both sides of
-/// every instant where the motion may change abruptly: a reference that the
-/// checks' peaks (searched for between their grid's instants) must not fall below.
-fn scanned_peaks(traj: &Trajectory) -> [[f64; 3]; 3] {
+/// The largest |q̇|, |q̈|, |q⃛| per joint, and [|ṗ|, |p̈|, 0] of the tool, over
+/// 100,001 instants and both sides of every instant where the motion may change
+/// abruptly: a reference that the checks' peaks (searched for between their grid's
+/// instants) must not fall below.
+fn scanned_peaks(traj: &Trajectory) -> [[f64; 3]; 4] {
     let n = 100_000;
     let h = traj.duration() / n as f64;
     let margin = 1e-9 * traj.duration().max(1e-3);
@@ -153,20 +154,27 @@ fn scanned_peaks(traj: &Trajectory) -> [[f64; 3]; 3] {
     for t in traj.critical_times() {
         times.extend([t - margin, t + margin]);
     }
-    let mut peaks = [[0.0f64; 3]; 3];
+    let mut peaks = [[0.0f64; 3]; 4];
     for t in times {
-        let j = traj.sample(t.clamp(0.0, traj.duration())).unwrap().joints;
+        let s = traj.sample(t.clamp(0.0, traj.duration())).unwrap();
+        let j = s.joints;
         for (k, v) in [j.qd, j.qdd, j.qddd].iter().enumerate() {
             for i in 0..3 {
                 peaks[k][i] = peaks[k][i].max(v[i].abs());
             }
         }
+        peaks[3][0] = peaks[3][0].max(s.cart.v.norm());
+        peaks[3][1] = peaks[3][1].max(s.cart.a.norm());
     }
     peaks
 }
 
-/// Every example at coarse rates and at 1 kHz: the same joint-rate peaks from
-/// every grid (the maxima of the motion, not of its samples).
+/// Every example at coarse rates, at 1 kHz and at 20 kHz (a long pass, whose chunks
+/// nearest each peak are scanned after it): the same joint-rate and tool peaks from
+/// every grid (the maxima of the motion, not of its samples). Found by review: at
+/// 20 kHz the jerk of `09-bezier-spline` came out 4.4e-8 short (its magnitudes
+/// peak in more chunks than were scanned), and the tool's acceleration, not
+/// searched for, differed between rates by 2e-5.
 #[test]
 fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
     let mut files: Vec<_> = std::fs::read_dir(examples())
@@ -178,14 +186,19 @@ fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
     assert!(files.len() >= 11);
     for file in files {
         let (traj, opts) = trajectory(&std::fs::read_to_string(&file).unwrap());
-        same_peaks_at_every_rate(&traj, &opts, &[0.7, 10.0, 1000.0], &file.display());
+        same_peaks_at_every_rate(
+            &traj,
+            &opts,
+            &[0.7, 10.0, 1000.0, 20_000.0],
+            &file.display(),
+        );
     }
 }
 
-/// The joint rates' peaks of `traj` at each of `rates`: the same at every rate (to
-/// 1e-10), never below a scan five times denser than the checks' grid (1e-12: a
-/// fresh sample's rounding), and above it by no more than the scan misses between
-/// its instants (1e-4).
+/// The joint rates' and the tool's peaks of `traj` at each of `rates`: the same at
+/// every rate (to 1e-10), never below a scan five times denser than the checks'
+/// grid (1e-12: a fresh sample's rounding), and above it by no more than the scan
+/// misses between its instants (1e-4).
 fn same_peaks_at_every_rate(
     traj: &Trajectory,
     opts: &RunOptions,
@@ -196,15 +209,18 @@ fn same_peaks_at_every_rate(
     let mut first = None;
     for &rate in rates {
         let r = report(traj, opts, rate);
-        let got = [r.peak_omega, r.peak_alpha, r.peak_jerk];
+        let tool = [r.peak_speed, r.peak_acceleration, 0.0];
+        let got = [r.peak_omega, r.peak_alpha, r.peak_jerk, tool];
         let first = *first.get_or_insert(got);
-        for k in 0..3 {
+        for k in 0..4 {
             for i in 0..3 {
                 let (got, want, was) = (got[k][i], scan[k][i], first[k][i]);
+                let quantity = match k {
+                    0..3 => format!("derivative {} of joint {}", k + 1, i + 1),
+                    _ => ["the tool's speed", "the tool's acceleration", "nothing"][i].into(),
+                };
                 let what = format!(
-                    "{name}, {rate} Hz, derivative {} of joint {}: {got} against the scan's {want} and {was} at {} Hz",
-                    k + 1,
-                    i + 1,
+                    "{name}, {rate} Hz, {quantity}: {got} against the scan's {want} and {was} at {} Hz",
                     rates[0]
                 );
                 assert!((got - was).abs() <= 1e-10 * was, "{what}");

@@ -1,7 +1,7 @@
 //! The extremes of the joint motion between the samples.
 //!
-//! A pass over samples sees each joint rate |q̇i|, |q̈i|, |q⃛i| and each angle θi
-//! only at its instants, so its largest (smallest) value falls short of the
+//! A pass over samples sees each joint rate |q̇i|, |q̈i|, |q⃛i|, each angle θi and
+//! the tool's speed and acceleration only at its instants, so its largest (smallest) value falls short of the
 //! motion's by up to about the square of the spacing times the curvature (found on
 //! the bundled parametric example: 1e-5 of the jerk at a 3 kHz grid, as much as
 //! fitting's margin; 2.6e-3 on a narrow `tanh` step). After a pass, a
@@ -13,9 +13,10 @@
 //!
 //! The candidates. On a pass of at most [`THOROUGH`] samples (the denser grid of a
 //! coarse output, and fitting on it) every chunk is scanned as it is made; on a
-//! longer pass, each chunk notes where its angles' extremes are, and after the pass
-//! the [`RESCANNED`] chunks whose largest rates come nearest the pass's (within
-//! [`NEAR`]) are sampled again and scanned for those rates. What is scanned depends
+//! longer pass, each chunk notes where its angles' extremes are, and after the pass,
+//! for each magnitude (a joint rate, the tool's speed or acceleration), the chunk
+//! holding its largest value and the next where that is within [`TIED`] are sampled
+//! again and scanned for it. What is scanned depends
 //! on the chunks' figures alone, so the result is the same for any number of
 //! threads (found by review: a first version let the workers share the largest
 //! rate so far, which made it depend on which chunk finished first). A scan notes, per
@@ -45,8 +46,19 @@ const CANDIDATES: usize = 64;
 pub(super) const THOROUGH: u64 = 40_000;
 
 /// The quantities searched: |q̇i|, |q̈i|, |q⃛i| (0–8, by derivative then joint),
-/// θi (9–11) and −θi (12–14), each for its largest value.
-const QUANTITIES: usize = 15;
+/// θi (9–11) and −θi (12–14), the tool's speed |ṗ| (15) and acceleration |p̈| (16),
+/// each for its largest value.
+const QUANTITIES: usize = 17;
+
+/// The magnitudes among the quantities (the joint rates and the tool's), in the
+/// order of [`magnitude_peaks`]: those a long pass scans for in the chunks nearest
+/// their largest values.
+const MAGNITUDES: usize = 11;
+
+/// Quantity `q` of the magnitude `m` (< [`MAGNITUDES`]).
+const fn magnitude(m: usize) -> usize {
+    if m < 9 { m } else { m + 6 }
+}
 
 /// The largest value of each quantity in a report (−min for the −θi).
 fn extremes(r: &Report) -> [f64; QUANTITIES] {
@@ -58,13 +70,37 @@ fn extremes(r: &Report) -> [f64; QUANTITIES] {
         x[9 + i] = r.theta_range[i][1];
         x[12 + i] = -r.theta_range[i][0];
     }
+    x[15] = r.peak_speed;
+    x[16] = r.peak_acceleration;
     x
 }
 
 /// The quantities of one sample.
 #[inline(always)]
 fn values(s: &Sample) -> [f64; QUANTITIES] {
-    std::array::from_fn(|q| value(s, q))
+    // Written out: `from_fn(|q| value(s, q))` with a match per quantity made a
+    // long pass's scans of /tmp/short100k.toml 22.0 M instructions, this 15.0 M.
+    let j = &s.joints;
+    let (q, w, a, k) = (j.q, j.qd, j.qdd, j.qddd);
+    [
+        w.x.abs(),
+        w.y.abs(),
+        w.z.abs(),
+        a.x.abs(),
+        a.y.abs(),
+        a.z.abs(),
+        k.x.abs(),
+        k.y.abs(),
+        k.z.abs(),
+        q.x,
+        q.y,
+        q.z,
+        -q.x,
+        -q.y,
+        -q.z,
+        s.cart.v.norm(),
+        s.cart.a.norm(),
+    ]
 }
 
 /// For each joint rate q < 9, the signed quantity whose time derivative it is: θi
@@ -76,28 +112,26 @@ fn belows(s: &Sample) -> [f64; 9] {
     [q.x, q.y, q.z, w.x, w.y, w.z, a.x, a.y, a.z]
 }
 
-/// Quantity `q` of one sample.
+/// Quantity `q` of one sample: [`values`]`(s)[q]` (tested), one at a time.
 #[inline(always)]
 fn value(s: &Sample, q: usize) -> f64 {
     let (j, i) = (&s.joints, q % 3);
-    match q / 3 {
-        0 => j.qd[i].abs(),
-        1 => j.qdd[i].abs(),
-        2 => j.qddd[i].abs(),
-        3 => j.q[i],
-        _ => -j.q[i],
+    match q {
+        0..3 => j.qd[i].abs(),
+        3..6 => j.qdd[i].abs(),
+        6..9 => j.qddd[i].abs(),
+        9..12 => j.q[i],
+        12..15 => -j.q[i],
+        15 => s.cart.v.norm(),
+        _ => s.cart.a.norm(),
     }
 }
 
-/// Whether quantity `q` is a joint rate's magnitude (0 throughout means nothing to
-/// search for).
-fn is_rate(q: usize) -> bool {
-    q < 9
+/// Whether quantity `q` is a magnitude, a joint rate's or the tool's (0 throughout
+/// means nothing to search for), rather than an angle.
+fn is_magnitude(q: usize) -> bool {
+    !(9..15).contains(&q)
 }
-
-/// How far (relative) below a long pass's largest rate a chunk's largest is still
-/// scanned after the pass.
-const NEAR: f64 = 1e-2;
 
 /// The [`CANDIDATES`] largest bounds of one quantity seen so far with their times
 /// (bound, s), largest first; of equal bounds the earliest noted first.
@@ -189,11 +223,11 @@ impl Scan {
             return found;
         }
         if self.thorough {
-            let any = std::array::from_fn(|q| !(is_rate(q) && want[q] == 0.0));
+            let any = std::array::from_fn(|q| !(is_magnitude(q) && want[q] == 0.0));
             scan(samples, &any, &mut found);
             return found;
         }
-        for q in (0..QUANTITIES).filter(|&q| !is_rate(q)) {
+        for q in (0..QUANTITIES).filter(|&q| !is_magnitude(q)) {
             // An angle that rises through the chunk has its extreme at the end: one
             // look there instead of a search (unless a plateau ends there).
             let at = match samples {
@@ -247,14 +281,21 @@ fn scan(samples: &[Sample], any: &[bool; QUANTITIES], found: &mut Candidates) {
     }
 }
 
-/// Most chunks of a long pass sampled again and scanned after it
-/// ([`PeakSources::rescan`]): those whose largest rates come nearest the pass's.
-const RESCANNED: usize = 4;
+/// Chunks of a long pass sampled again and scanned after it for each magnitude
+/// ([`PeakSources::rescan`]): the one whose largest value of it is the pass's, and
+/// the next nearest where its largest is within [`TIED`] of the pass's (a maximum
+/// of nearly the same height elsewhere, which may be the higher between samples).
+const RESCANNED: usize = 2;
 
-/// The joint rates' largest values of a chunk's checks (for [`PeakSources::rescan`]).
-pub(super) fn rate_peaks(chunk: &Report) -> [f64; 9] {
+/// How far (relative) below a long pass's largest magnitude the largest of a
+/// chunk other than the largest's is still scanned for it after the pass.
+const TIED: f64 = 1e-3;
+
+/// The largest magnitudes of a chunk's checks (for [`PeakSources::rescan`]), in
+/// the order of [`magnitude`].
+pub(super) fn magnitude_peaks(chunk: &Report) -> [f64; MAGNITUDES] {
     let x = extremes(chunk);
-    std::array::from_fn(|q| x[q])
+    std::array::from_fn(|m| x[magnitude(m)])
 }
 
 /// The candidates of a pass, gathered as it folds in its chunks and instants.
@@ -276,55 +317,59 @@ impl PeakSources {
     }
 
     /// After a long pass (not [`Scan`]'s thorough kind), whose chunks of
-    /// `chunk_len` samples at `rate` Hz had the rate peaks `chunk_peaks` (in
-    /// order): samples again, bit for bit, the [`RESCANNED`] chunks whose largest
-    /// rate is nearest (relative) the pass's, where it is within [`NEAR`] of it,
-    /// and scans them for those rates.
+    /// `chunk_len` samples at `rate` Hz had the largest magnitudes `chunk_peaks`
+    /// (in order): samples again, bit for bit, for each magnitude the [`RESCANNED`]
+    /// chunks whose largest value of it is nearest (relative) the pass's, where it
+    /// is within [`TIED`] of it, and scans each for the magnitudes it was chosen
+    /// for. Per magnitude, so that every one's largest chunk is scanned: a first
+    /// version took the 4 chunks nearest in any magnitude, which on a motion whose
+    /// magnitudes peak in more than 4 chunks left some unscanned (found by review:
+    /// the jerk of `examples/09-bezier-spline.toml` at 20 kHz 4.4e-8 short).
     pub(super) fn rescan(
         &mut self,
         trajectory: &Trajectory,
         scan_kind: &Scan,
         (rate, chunk_len, total): (f64, u64, u64),
-        chunk_peaks: &[[f64; 9]],
+        chunk_peaks: &[[f64; MAGNITUDES]],
     ) -> Result<(), PlanError> {
         if scan_kind.thorough || !scan_kind.on {
             return Ok(());
         }
-        let mut largest = [0.0f64; 9];
+        let mut largest = [0.0f64; MAGNITUDES];
         for p in chunk_peaks {
             for (l, &v) in largest.iter_mut().zip(p) {
                 *l = l.max(v);
             }
         }
-        // Each chunk by how near its nearest rate comes (its peak / the pass's).
-        let near = |p: &[f64; 9]| -> f64 {
-            (0..9)
-                .filter(|&q| largest[q] > 0.0)
-                .map(|q| p[q] / largest[q])
-                .fold(0.0, f64::max)
-        };
-        let mut chosen: Vec<(usize, f64)> = chunk_peaks
-            .iter()
-            .map(near)
-            .enumerate()
-            .filter(|&(_, n)| n >= 1.0 - NEAR)
-            .collect();
-        // Nearest first, then the earlier chunk; the RESCANNED nearest, in order.
-        chosen.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        chosen.truncate(RESCANNED);
-        chosen.sort_by_key(|&(k, _)| k);
-        let mut buffer = Vec::new();
-        for (k, _) in chosen {
-            let p = &chunk_peaks[k];
-            let any: [bool; QUANTITIES] = std::array::from_fn(|q| {
-                is_rate(q) && largest[q] > 0.0 && p[q] >= (1.0 - NEAR) * largest[q]
+        // For each chunk, the magnitudes it is scanned for.
+        let mut chosen = vec![[false; QUANTITIES]; chunk_peaks.len()];
+        let mut order: Vec<usize> = Vec::with_capacity(chunk_peaks.len());
+        for m in (0..MAGNITUDES).filter(|&m| largest[m] > 0.0) {
+            order.clear();
+            order.extend(
+                (0..chunk_peaks.len()).filter(|&k| chunk_peaks[k][m] >= (1.0 - TIED) * largest[m]),
+            );
+            // Nearest first, then the earlier chunk.
+            order.sort_by(|&a, &b| {
+                chunk_peaks[b][m]
+                    .total_cmp(&chunk_peaks[a][m])
+                    .then(a.cmp(&b))
             });
+            for &k in order.iter().take(RESCANNED) {
+                chosen[k][magnitude(m)] = true;
+            }
+        }
+        let mut buffer = Vec::new();
+        for (k, any) in chosen.iter().enumerate() {
+            if !any.contains(&true) {
+                continue;
+            }
             let first = k as u64 * chunk_len;
             buffer.clear();
             buffer.resize(chunk_len.min(total - first) as usize, Sample::default());
             trajectory.sampler().fill(first, rate, &mut buffer)?;
             let mut found = Candidates::default();
-            scan(&buffer, &any, &mut found);
+            scan(&buffer, any, &mut found);
             self.chunk(&found);
         }
         Ok(())
@@ -334,7 +379,7 @@ impl PeakSources {
     pub(super) fn instant(&mut self, sides: [&Sample; 2]) {
         for side in sides {
             for (q, (top, v)) in self.0.maxima.iter_mut().zip(values(side)).enumerate() {
-                if !(is_rate(q) && v == 0.0) {
+                if !(is_magnitude(q) && v == 0.0) {
                     top.insert(v, side.t);
                 }
             }
@@ -353,11 +398,14 @@ impl PeakSources {
     ) -> Result<(), PlanError> {
         // Largest bound first, until the bounds fall below the value found so far
         // (branch and bound: each bound is about twice what its maximum can rise
-        // above its samples).
+        // above its samples). A bound above the value found by no more than rounding
+        // cannot lead to a larger value: a plateau (the tool's speed while cruising
+        // made 64 such candidates, each searched in vain).
         let tops = self.0.maxima.iter().enumerate();
         for (q, top) in tops.chain(self.0.means.iter().enumerate()) {
             for &(bound, t) in &top.items[..top.len] {
-                if bound < extremes(checker.report())[q] {
+                let found = extremes(checker.report())[q];
+                if bound <= found + ROUNDING * found.abs() {
                     break;
                 }
                 let best = peak_near(trajectory, t, h, |s| value(s, q))?;
@@ -371,6 +419,10 @@ impl PeakSources {
         Ok(())
     }
 }
+
+/// How far (relative) a candidate's bound must rise above the value found for a
+/// search around it: beyond a few roundings of the samples' values.
+const ROUNDING: f64 = 1e-14;
 
 /// Golden-section steps of [`peak_near`]: the bracket shrinks by 0.618 a step, so
 /// 2h to below 1e-9 of it in 44.
@@ -422,4 +474,34 @@ fn peak_near(
         }
     }
     Ok(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    /// `values` (written out for the scans) and `value` (one quantity, for the
+    /// probes) map the same quantities, each checked against its definition.
+    #[test]
+    fn values_and_value_agree_with_the_definitions() {
+        let mut s = Sample::default();
+        s.joints.q = Vec3::new(0.1, -0.2, 0.3);
+        s.joints.qd = Vec3::new(-1.0, 2.0, -3.0);
+        s.joints.qdd = Vec3::new(4.0, -5.0, 6.0);
+        s.joints.qddd = Vec3::new(-7.0, 8.0, -9.0);
+        s.cart.v = Vec3::new(3.0, 4.0, 0.0);
+        s.cart.a = Vec3::new(0.0, 6.0, 8.0);
+        let want = [
+            1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 0.1, -0.2, 0.3, -0.1, 0.2, -0.3, 5.0, 10.0,
+        ];
+        let all = values(&s);
+        for q in 0..QUANTITIES {
+            assert_eq!(all[q], want[q], "{q}");
+            assert_eq!(value(&s, q), want[q], "{q}");
+        }
+        let mags: Vec<usize> = (0..MAGNITUDES).map(magnitude).collect();
+        let expected: Vec<usize> = (0..QUANTITIES).filter(|&q| is_magnitude(q)).collect();
+        assert_eq!(mags, expected);
+    }
 }

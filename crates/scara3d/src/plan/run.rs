@@ -1,7 +1,7 @@
 //! One planning run: optional fitting to the joint limits, then a final pass that
 //! streams every sample to a sink while checking it.
 
-use super::peaks::{Candidates, PeakSources, Scan, rate_peaks};
+use super::peaks::{Candidates, PeakSources, Scan, magnitude_peaks};
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
 use crate::io::IoError;
 use std::sync::Arc;
@@ -502,7 +502,7 @@ fn check_pass(
                 }
                 let out = slots[slot].take().expect("slot filled above")?;
                 sources.chunk(&out.candidates);
-                chunk_peaks.push(rate_peaks(out.checker.report()));
+                chunk_peaks.push(magnitude_peaks(out.checker.report()));
                 checker.merge(out.checker);
                 sink(&out.samples, &out.bytes)?;
                 pool.lock()
