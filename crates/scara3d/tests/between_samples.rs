@@ -75,11 +75,16 @@ fn a_corner_written_without_abs_is_refused_at_its_place() {
     for threads in [1, 2] {
         let v = violations(&hidden, 1000.0, threads);
         // The jump steps the accelerations of the grid's intervals on its two sides
-        // as well: their mean jerks break the jerk limits.
+        // as well: their mean jerks break the jerk limits, and with no jerk at the
+        // samples to explain it the acceleration steps (the tests for undeclared
+        // steps).
         assert!(
             v.iter().all(|v| matches!(
                 v.kind,
-                ViolationKind::AccelerationBetweenSamples | ViolationKind::JerkBetweenSamples
+                ViolationKind::AccelerationBetweenSamples
+                    | ViolationKind::JerkBetweenSamples
+                    | ViolationKind::VelocityStepBetweenSamples
+                    | ViolationKind::AccelerationStepBetweenSamples
             )),
             "{v:?}"
         );
@@ -95,6 +100,14 @@ fn a_corner_written_without_abs_is_refused_at_its_place() {
             // Over the interval: the jump plus at most dt · |q̈| (q̈ < 3 rad/s² here).
             let over = w.worst_value * dt;
             assert!((over - jump).abs() < 3.0 * dt, "{over} against {jump}");
+            // The same step as a step: not explained by the accelerations at its
+            // samples, whatever the limits.
+            let s = of_kind(&v, ViolationKind::VelocityStepBetweenSamples, joint);
+            assert!(
+                (s.worst_value - jump).abs() < 3.0 * dt,
+                "{s} against {jump}"
+            );
+            assert_eq!(s.worst, w.worst, "{s}");
         }
         // Without the corner the same line passes.
         assert!(violations(&job("0.3*(t - 0.2)"), 1000.0, threads).is_empty());
@@ -123,10 +136,18 @@ fn a_curvature_step_written_without_abs_is_refused_where_the_rate_resolves_it() 
     assert!(step < 200.0 * 1e-3, "{step}");
     for rate in [1.0, 100.0, 1000.0, 1e4, 1e5] {
         let v = violations(&hidden, rate, 2);
+        // The jerk limits set, the step is tested as one too.
         assert!(
-            v.iter()
-                .all(|v| v.kind == ViolationKind::JerkBetweenSamples),
+            v.iter().all(|v| matches!(
+                v.kind,
+                ViolationKind::JerkBetweenSamples | ViolationKind::AccelerationStepBetweenSamples
+            )),
             "{v:?}"
+        );
+        let s = of_kind(&v, ViolationKind::AccelerationStepBetweenSamples, 2);
+        assert!(
+            (s.worst_value - step).abs() < 40.0 * check_spacing(&hidden, rate),
+            "{s}"
         );
         let w = of_kind(&v, ViolationKind::JerkBetweenSamples, 2);
         assert_eq!(w.between_samples, rate < 1e4, "{w}");
@@ -252,4 +273,46 @@ fn a_declared_corner_on_a_sample_is_reported_once() {
             "at {rate} Hz: {v:?}"
         );
     }
+}
+
+/// Found by the ninth session's hunt: a corner written without `abs`
+/// (`sqrt(u*u)`, `hypot(u, 0)`, `pow(u*u, 0.5)`) on an arm with no limits at all was
+/// planned as "violations none" (the tests between samples need a limit, and no
+/// instant is declared there), although the velocity jumps: an infinite
+/// acceleration. The velocity's step between consecutive samples, unexplained by
+/// the accelerations at both, is refused at every rate, as the declared form's jump
+/// is, and measures that jump (the declared form's two sides, a second route).
+#[test]
+fn a_corner_written_without_abs_is_refused_without_any_limit() {
+    let free = |kink: &str| {
+        format!(
+            "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"0.25 + (-0.4)*t + {kink}\"\ny = \"0.2 + 0.1*t\"\nz = \"0.05 + 0.05*t\"\nt = [0.0, 1.0]\n\n{SCURVE}"
+        )
+    };
+    let declared = violations(&free(&format!("0.3*abs(t - {C})")), 1000.0, 1);
+    for kink in [
+        format!("0.3*sqrt((t - {C})*(t - {C}))"),
+        format!("0.3*hypot(t - {C}, 0)"),
+        format!("0.3*pow((t - {C})*(t - {C}), 0.5)"),
+    ] {
+        let hidden = free(&kink);
+        for rate in [1.0, 10.0, 1000.0, 1e5] {
+            let v = violations(&hidden, rate, 2);
+            let dt = check_spacing(&hidden, rate);
+            for joint in 1..=3 {
+                let jump = of_kind(&declared, ViolationKind::VelocityJump, joint).worst_value;
+                let s = of_kind(&v, ViolationKind::VelocityStepBetweenSamples, joint);
+                assert!(
+                    (s.worst_value - jump).abs() < 3.0 * dt,
+                    "{kink} at {rate} Hz: {s} against {jump}"
+                );
+                assert!(
+                    s.worst.u > C - 1e-9 && s.worst.u - C < dt * 0.1 / 0.15,
+                    "{s}"
+                );
+            }
+        }
+    }
+    // Without the corner: nothing.
+    assert!(violations(&free("0.3*(t - 0.2)"), 1000.0, 1).is_empty());
 }

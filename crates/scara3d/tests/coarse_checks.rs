@@ -209,6 +209,17 @@ fn same_peaks_at_every_rate(
     let mut first = None;
     for &rate in rates {
         let r = report(traj, opts, rate);
+        // A smooth motion has no step between samples that the rates beneath do not
+        // explain (no false alarm of the tests for undeclared steps).
+        assert!(
+            r.violations.iter().all(|v| !matches!(
+                v.kind,
+                ViolationKind::VelocityStepBetweenSamples
+                    | ViolationKind::AccelerationStepBetweenSamples
+            )),
+            "{name}, {rate} Hz: {:?}",
+            r.violations
+        );
         let tool = [r.peak_speed, r.peak_acceleration, 0.0];
         let got = [r.peak_omega, r.peak_alpha, r.peak_jerk, tool];
         let first = *first.get_or_insert(got);

@@ -25,6 +25,12 @@ pub struct Place {
 }
 
 impl Place {
+    /// Whether `other` is this place to the bit (NaN coordinates included).
+    fn same_bits(&self, other: &Place) -> bool {
+        let bits = |p: &Place| [p.t, p.s, p.u, p.p[0], p.p[1], p.p[2]].map(f64::to_bits);
+        bits(self) == bits(other)
+    }
+
     /// A place from its parts.
     #[must_use]
     pub fn new(t: f64, s: f64, u: f64, p: &Vec3) -> Place {
@@ -124,6 +130,22 @@ pub enum ViolationKind {
     /// are left to the checks of both sides of it. A checker without the path
     /// ([`Checker::with_path`]) reports the suspicion itself.
     ArcLengthError,
+    /// A joint velocity changes between two consecutive samples by more than
+    /// [`STEP_FACTOR`] times what the accelerations at both samples explain
+    /// (Δt (|q̈a| + |q̈b|), plus 1e-6 of the velocities and 1e-12 rad/s): a corner of
+    /// the path that no breakpoint declares (a kink in a formula written without
+    /// `abs`, `min` or `max`, such as `sqrt(x*x)` or `hypot(x, 0)`), whatever the
+    /// limits (an infinite acceleration), or an acceleration peak narrower than the
+    /// sampling interval. The value is the change (rad/s), the limit the most the
+    /// test allows. Tested on every pass but a coarse output's own (its denser grid
+    /// is tested), and left out where an instant of [`Checker::with_instants`]
+    /// lies in the interval (the checks of its sides report a step there).
+    VelocityStepBetweenSamples,
+    /// The same for a joint acceleration against the jerks at both samples, on
+    /// joints with a jerk limit (as [`ViolationKind::AccelerationJump`]): a
+    /// curvature step that no breakpoint declares, or a jerk peak narrower than the
+    /// sampling interval (rad/s²).
+    AccelerationStepBetweenSamples,
 }
 
 impl ViolationKind {
@@ -152,6 +174,8 @@ impl ViolationKind {
             ViolationKind::JerkBetweenSamples => "rad/s³",
             ViolationKind::SpeedError => "m/s",
             ViolationKind::ArcLengthError => "m",
+            ViolationKind::VelocityStepBetweenSamples => "rad/s",
+            ViolationKind::AccelerationStepBetweenSamples => "rad/s²",
         }
     }
 }
@@ -236,6 +260,16 @@ impl std::fmt::Display for Violation {
             (ViolationKind::SpeedError, _) => write!(
                 f,
                 "the tool moves at {:.9} m/s where the profile's path speed is {:.9} m/s: the path's arc length is wrong there (does its curve claim a constant speed it does not have?)",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::VelocityStepBetweenSamples, Some(j)) => write!(
+                f,
+                "omega{j} changes by {:.6} rad/s between consecutive samples, more than the accelerations at both samples explain (at most {:.3e} rad/s): a corner the path does not declare (a kink in a formula written without abs, min or max, such as sqrt(x*x)?), or an acceleration peak narrower than the sampling interval",
+                self.worst_value, self.limit
+            )?,
+            (ViolationKind::AccelerationStepBetweenSamples, Some(j)) => write!(
+                f,
+                "alpha{j} changes by {:.6} rad/s² between consecutive samples, more than the jerks at both samples explain (at most {:.3e} rad/s², jerk limit set): a curvature step the path does not declare, or a jerk peak narrower than the sampling interval",
                 self.worst_value, self.limit
             )?,
             (ViolationKind::Jump, Some(j)) => write!(
@@ -394,6 +428,8 @@ struct Edge {
     qd: Vec3,
     /// Joint accelerations, rad/s².
     qdd: Vec3,
+    /// Joint jerks, rad/s³.
+    qddd: Vec3,
     /// Tool position, m.
     p: Vec3,
     /// Arc length, m.
@@ -416,6 +452,7 @@ impl Edge {
             q: sample.joints.q,
             qd: sample.joints.qd,
             qdd: sample.joints.qdd,
+            qddd: sample.joints.qddd,
             p: sample.cart.p,
             s: sample.s,
         }
@@ -513,7 +550,25 @@ impl Instants {
 }
 
 /// The number of (kind, joint) slots of [`slot_of`].
-const SLOTS: usize = 32;
+const SLOTS: usize = 38;
+
+/// How many times the change that the next derivative at both ends explains a rate
+/// must change by to count as a step: across the two sides of an instant
+/// ([`ViolationKind::VelocityJump`], [`ViolationKind::AccelerationJump`]) and
+/// between consecutive samples ([`ViolationKind::VelocityStepBetweenSamples`],
+/// [`ViolationKind::AccelerationStepBetweenSamples`]).
+pub const STEP_FACTOR: f64 = 100.0;
+
+/// The largest change of a rate with values `a`, `b` (and derivatives `da`, `db`)
+/// at two instants `dt` apart that a smooth motion makes:
+/// [`STEP_FACTOR`] · dt · (|da| + |db|) + 1e-6 (|a| + |b|) + 1e-12, the same
+/// arithmetic in lanes (so that the lane test passes on all the scalar one records).
+#[inline(always)]
+fn step_allowance<R: Real>(dt: R, [a, b]: [R; 2], [da, db]: [R; 2]) -> R {
+    R::splat(STEP_FACTOR) * dt * (da.abs() + db.abs())
+        + R::splat(1e-6) * (a.abs() + b.abs())
+        + R::splat(1e-12)
+}
 
 /// The relative slack of the limits in the tests between samples (rounding of the
 /// times and of the rates).
@@ -555,6 +610,9 @@ pub struct Checker {
     // Whether the state being recorded is an instant between the output samples
     // (`observe_peak`): its records count no sample and mark their worst place.
     between: bool,
+    // Whether the steps between consecutive samples that no instant declares are
+    // tested (`with_step_tests`).
+    step_tests: bool,
 }
 
 /// The joint limits as plain numbers for the per-sample comparisons, ±∞ where no
@@ -626,7 +684,22 @@ impl Checker {
             },
             path: None,
             arc_slack: 1e-9 * (arm.l1 + arm.l2),
+            step_tests: true,
         }
+    }
+
+    /// Whether to test consecutive samples for steps of a joint velocity (or, with
+    /// a jerk limit, acceleration) that no instant declares
+    /// ([`ViolationKind::VelocityStepBetweenSamples`],
+    /// [`ViolationKind::AccelerationStepBetweenSamples`]); on by default. The test
+    /// assumes samples dense against the motion's features (a coarse output's 1 s
+    /// spacing may hold a whole swing of a velocity whose accelerations at the two
+    /// samples are small), so `plan::run` turns it off on a coarse output's own
+    /// pass and applies it to the denser grid that pass is checked on.
+    #[must_use]
+    pub fn with_step_tests(mut self, on: bool) -> Checker {
+        self.step_tests = on;
+        self
     }
 
     /// The path the samples follow: where the motion suggests that the arc-length
@@ -701,8 +774,7 @@ impl Checker {
         for i in 0..3 {
             let joint = Some(i as u8 + 1);
             let dv = (b.qd[i] - a.qd[i]).abs();
-            let smooth = 100.0 * width * (a.qdd[i].abs() + b.qdd[i].abs());
-            if dv > smooth + 1e-6 * (a.qd[i].abs() + b.qd[i].abs()) + 1e-12 {
+            if dv > step_allowance(width, [a.qd[i], b.qd[i]], [a.qdd[i], b.qdd[i]]) {
                 let limit = self.limits.acceleration[i].unwrap_or(f64::INFINITY);
                 self.record(
                     17 + i,
@@ -716,8 +788,7 @@ impl Checker {
             }
             if let Some(jmax) = self.limits.jerk[i] {
                 let da = (b.qdd[i] - a.qdd[i]).abs();
-                let smooth = 100.0 * width * (a.qddd[i].abs() + b.qddd[i].abs());
-                if da > smooth + 1e-6 * (a.qdd[i].abs() + b.qdd[i].abs()) + 1e-12 {
+                if da > step_allowance(width, [a.qdd[i], b.qdd[i]], [a.qddd[i], b.qddd[i]]) {
                     self.record(
                         20 + i,
                         ViolationKind::AccelerationJump,
@@ -878,14 +949,9 @@ impl Checker {
         // `check_step` applies to what it lets through), +∞ or NaN (never true)
         // where no limit is set.
         let mut rates = F4::splat(0.0).simd_gt(F4::splat(1.0));
-        if c.any_rate_limit {
+        if c.any_rate_limit || c.steps {
             let t_now = at(|s| s.t);
             let dt = F4::new(t_now) - before(&t_now, prev.t);
-            let steep = |now: [f64; 4], last: f64, limit: F4| {
-                (F4::new(now) - before(&now, last))
-                    .abs()
-                    .simd_gt(limit * dt)
-            };
             let qd = [
                 at(|s| s.joints.qd.x),
                 at(|s| s.joints.qd.y),
@@ -896,9 +962,28 @@ impl Checker {
                 at(|s| s.joints.qdd.y),
                 at(|s| s.joints.qdd.z),
             ];
+            // Each rate now and at the sample before, as lanes.
+            let pair = |now: &[f64; 4], last: f64| [before(now, last), F4::new(*now)];
             for i in 0..3 {
-                rates |= steep(qd[i], prev.qd[i], c.rate_limit[i][0])
-                    | steep(qdd[i], prev.qdd[i], c.rate_limit[i][1]);
+                let (v, a) = (pair(&qd[i], prev.qd[i]), pair(&qdd[i], prev.qdd[i]));
+                if c.any_rate_limit {
+                    rates |= (v[1] - v[0]).abs().simd_gt(c.rate_limit[i][0] * dt)
+                        | (a[1] - a[0]).abs().simd_gt(c.rate_limit[i][1] * dt);
+                }
+                // The steps that no instant declares: `check_undeclared_steps`'s
+                // arithmetic.
+                if c.steps {
+                    rates |= (v[1] - v[0]).abs().simd_gt(step_allowance(dt, v, a));
+                    if c.jerk_limited[i] {
+                        let jerks = [
+                            at(|s| s.joints.qddd.x),
+                            at(|s| s.joints.qddd.y),
+                            at(|s| s.joints.qddd.z),
+                        ][i];
+                        let j = pair(&jerks, prev.qddd[i]);
+                        rates |= (a[1] - a[0]).abs().simd_gt(step_allowance(dt, a, j));
+                    }
+                }
             }
         }
 
@@ -1047,6 +1132,45 @@ impl Checker {
         }
     }
 
+    /// The steps between consecutive samples that no instant declares
+    /// ([`ViolationKind::VelocityStepBetweenSamples`],
+    /// [`ViolationKind::AccelerationStepBetweenSamples`]).
+    fn check_undeclared_steps(&mut self, before: &Edge, after: &Edge, place: &Place) {
+        let dt = after.t - before.t;
+        for i in 0..3 {
+            let joint = Some(i as u8 + 1);
+            let v = [before.qd[i], after.qd[i]];
+            let a = [before.qdd[i], after.qdd[i]];
+            let j = [before.qddd[i], after.qddd[i]];
+            let tests = [
+                (ViolationKind::VelocityStepBetweenSamples, v, a, true),
+                (
+                    ViolationKind::AccelerationStepBetweenSamples,
+                    a,
+                    j,
+                    self.limits.jerk[i].is_some(),
+                ),
+            ];
+            for (k, (kind, x, d, on)) in tests.into_iter().enumerate() {
+                let change = (x[1] - x[0]).abs();
+                let allowed = step_allowance(dt, x, d);
+                if on && change > allowed {
+                    // A velocity may step only at a breakpoint of the path, an
+                    // acceleration at a switch time of the profile too.
+                    let known = if k == 0 {
+                        self.instants.breakpoint_within(before.t, after.t)
+                    } else {
+                        self.instants.any_within(before.t, after.t)
+                    };
+                    if !known {
+                        let slot = 32 + 3 * k + i;
+                        self.record(slot, kind, joint, allowed, change, change - allowed, *place);
+                    }
+                }
+            }
+        }
+    }
+
     /// The checks between consecutive samples: no joint angle moves by more than π;
     /// the tool moves no farther (the chord) than the arc length advances (a
     /// feature of the path finer than its arc-length table, such as a spike in a
@@ -1088,6 +1212,9 @@ impl Checker {
                     }
                 }
             }
+        }
+        if self.step_tests && dt > 0.0 {
+            self.check_undeclared_steps(before, after, place);
         }
         let pi = std::f64::consts::PI;
         for i in 0..3 {
@@ -1275,8 +1402,10 @@ impl Checker {
         r.last_t = o.last_t;
         r.fold_extrema(&o);
         for ov in o.violations {
+            // Bit for bit: a place with a NaN coordinate is its own (`!=` would
+            // run the step before that sample's own records).
             if let Some((last, first, place)) = boundary
-                && ov.first != place
+                && !ov.first.same_bits(&place)
             {
                 self.check_step(&last, &first, &place);
                 boundary = None;
@@ -1603,6 +1732,10 @@ struct LaneConsts {
     rate_limit: [[F4; 2]; 3],
     /// Whether any acceleration or jerk limit is set.
     any_rate_limit: bool,
+    /// Whether the steps between samples are tested ([`Checker::with_step_tests`]).
+    steps: bool,
+    /// Per joint, whether it has a jerk limit (its acceleration steps are tested).
+    jerk_limited: [bool; 3],
 }
 
 impl LaneConsts {
@@ -1623,6 +1756,8 @@ impl LaneConsts {
             chord_slack: F4::splat(c.arc_slack),
             rate_limit: [0, 1, 2].map(|i| [F4::splat(a[i]), F4::splat(j[i])]),
             any_rate_limit: a.iter().chain(&j).any(|l| l.is_finite()),
+            steps: c.step_tests,
+            jerk_limited: c.limits.jerk.map(|l| l.is_some()),
         }
     }
 }
@@ -1686,6 +1821,8 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
         ViolationKind::JerkBetweenSamples => 27 + j,
         ViolationKind::SpeedError => 30,
         ViolationKind::ArcLengthError => 31,
+        ViolationKind::VelocityStepBetweenSamples => 32 + j,
+        ViolationKind::AccelerationStepBetweenSamples => 35 + j,
     }
 }
 
@@ -1870,7 +2007,8 @@ mod tests {
     #[test]
     fn records_first_and_worst_place_of_each_violation() {
         let arm = limited_arm();
-        let mut c = Checker::new(&arm, SingularityThresholds::default());
+        // The velocities step without accelerations: no test for undeclared steps.
+        let mut c = Checker::new(&arm, SingularityThresholds::default()).with_step_tests(false);
         let q = Vec3::new(0.3, -0.4, 0.2);
         // 2 s apart: no velocity change is more than the acceleration limit allows.
         for (t, w) in [(0.0, 0.5), (2.0, 1.5), (4.0, -3.0), (6.0, 1.2), (8.0, 0.1)] {
@@ -2231,7 +2369,20 @@ mod tests {
         lens: &[usize],
         what: &str,
     ) -> Report {
-        let mut one = Checker::new(arm, th);
+        assert_chunked_is_one_at_a_time_steps(arm, th, samples, lens, what, true)
+    }
+
+    /// [`assert_chunked_is_one_at_a_time`] with the tests for undeclared steps on
+    /// or off ([`Checker::with_step_tests`]).
+    fn assert_chunked_is_one_at_a_time_steps(
+        arm: &Arm,
+        th: SingularityThresholds,
+        samples: &[Sample],
+        lens: &[usize],
+        what: &str,
+        steps: bool,
+    ) -> Report {
+        let mut one = Checker::new(arm, th).with_step_tests(steps);
         for s in samples {
             one.observe(s, s.sd);
         }
@@ -2239,7 +2390,7 @@ mod tests {
         let mut cuts: Vec<Vec<usize>> = lens.iter().map(|&len| vec![len]).collect();
         cuts.push(vec![1, 4, 3, 7, 2, 8, 5, 4, 6, 9, 11]);
         for cut in &cuts {
-            let mut c = Checker::new(arm, th);
+            let mut c = Checker::new(arm, th).with_step_tests(steps);
             let (mut at, mut k) = (0, 0);
             while at < samples.len() {
                 let end = (at + cut[k % cut.len()]).min(samples.len());
@@ -2363,7 +2514,7 @@ mod tests {
         // θ2 with the tool on the yaw axis for θ1 = 1.2: L1 cos θ1 + L2 cos θ2 = 0.
         let on_axis = (-arm.l1 * 1.2f64.cos() / arm.l2).acos();
         type Change = fn(&mut Sample, f64);
-        let changes: [(ViolationKind, Change); 11] = [
+        let changes: [(ViolationKind, Change); 13] = [
             (ViolationKind::Position, |s, _| s.joints.q.z = -1.2),
             (ViolationKind::Position, |s, _| s.joints.q.z = 1.3),
             (ViolationKind::Velocity, |s, _| s.joints.qd.x = -1.5),
@@ -2382,8 +2533,22 @@ mod tests {
             // the chords by 0.5 m.
             (ViolationKind::ArcLengthError, |s, _| s.s -= 0.5),
             (ViolationKind::Velocity, |s, _| s.joints.qd.z = f64::NAN),
+            // Within every limit (θ2 has no velocity or acceleration limit, its jerk
+            // limit is 27 rad/s³), but with no rate beneath to explain them.
+            (ViolationKind::VelocityStepBetweenSamples, |s, _| {
+                s.joints.qd.y = 0.5
+            }),
+            (ViolationKind::AccelerationStepBetweenSamples, |s, _| {
+                s.joints.qdd.y = 20.0
+            }),
         ];
         for (kind, change) in changes {
+            // Only the step kinds run the test for steps (a changed rate is one).
+            let steps = matches!(
+                kind,
+                ViolationKind::VelocityStepBetweenSamples
+                    | ViolationKind::AccelerationStepBetweenSamples
+            );
             for k in 0..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
                 if kind == ViolationKind::ArcLengthError {
@@ -2401,23 +2566,34 @@ mod tests {
                         }
                         x.s = s;
                     }
-                    assert!(one_at_a_time(&arm, th, &samples).violations.is_empty());
+                    assert!(
+                        one_at_a_time_steps(&arm, th, &samples, steps)
+                            .violations
+                            .is_empty()
+                    );
                 }
                 change(&mut samples[k], on_axis);
                 let p = samples[k].joints.q;
                 samples[k].cart.p = arm.forward(&p);
                 let what = format!("{kind:?} at sample {k}");
-                let r =
-                    assert_chunked_is_one_at_a_time(&arm, th, &samples, &[1, 3, 4, 5, 24], &what);
+                let r = assert_chunked_is_one_at_a_time_steps(
+                    &arm,
+                    th,
+                    &samples,
+                    &[1, 3, 4, 5, 24],
+                    &what,
+                    steps,
+                );
                 if samples[k].joints.qd.z.is_nan() {
                     assert!(r.violations.is_empty(), "{what}: {:?}", r.violations);
                     continue;
                 }
                 // The steps are between samples: the first sample has none before
                 // it (a jump there shows as the jump back; a short arc is no chord).
+                let step = steps || kind == ViolationKind::Jump;
                 let want = match (kind, k) {
-                    (ViolationKind::Jump, 0) => Some((kind, 1.0, 1)),
-                    (ViolationKind::Jump, _) => Some((kind, k as f64, 2)),
+                    (_, 0) if step => Some((kind, 1.0, 1)),
+                    _ if step => Some((kind, k as f64, 2)),
                     (ViolationKind::ChordExceedsArc, 0) => None,
                     (ViolationKind::ArcLengthError, 0) => Some((kind, 1.0, 1)),
                     (ViolationKind::ArcLengthError, _) => Some((kind, k as f64, 2)),
@@ -2456,9 +2632,18 @@ mod tests {
         samples[3] = at(3, Vec3::new(0.3, -0.4, 1.5), 1.5);
         samples[4] = at(4, Vec3::new(0.3 + 3.5, -0.4, 0.2), -1.5);
         samples[5] = at(5, Vec3::new(0.3 + 3.5, -0.4, 0.2), 0.0);
+        // θ̇1 steps (with no acceleration) from sample 2 to 3, 3 to 4 (the worst,
+        // by 3) and 4 to 5: recorded after sample 3's own velocity.
         let want = [
             (ViolationKind::Position, Some(3), 2.0, 3.0, 1.5),
             (ViolationKind::Velocity, Some(1), 3.0, 3.0, 1.5),
+            (
+                ViolationKind::VelocityStepBetweenSamples,
+                Some(1),
+                3.0,
+                4.0,
+                3.0,
+            ),
             (ViolationKind::Jump, Some(1), 4.0, 4.0, 3.5),
         ];
         for len in [1, 4, 9] {
@@ -2471,7 +2656,7 @@ mod tests {
                 .iter()
                 .map(|v| (v.kind, v.joint, v.first.t, v.worst.t, v.worst_value))
                 .collect();
-            assert_eq!(got.len(), 3, "chunks of {len}: {got:?}");
+            assert_eq!(got.len(), want.len(), "chunks of {len}: {got:?}");
             for (g, w) in got.iter().zip(&want) {
                 assert_eq!(
                     (g.0, g.1, g.2, g.3),
@@ -2691,7 +2876,16 @@ mod tests {
     }
 
     fn one_at_a_time(arm: &Arm, th: SingularityThresholds, samples: &[Sample]) -> Report {
-        let mut one = Checker::new(arm, th);
+        one_at_a_time_steps(arm, th, samples, true)
+    }
+
+    fn one_at_a_time_steps(
+        arm: &Arm,
+        th: SingularityThresholds,
+        samples: &[Sample],
+        steps: bool,
+    ) -> Report {
+        let mut one = Checker::new(arm, th).with_step_tests(steps);
         for s in samples {
             one.observe(s, s.sd);
         }
@@ -2791,8 +2985,11 @@ mod tests {
             s
         };
         let mut missing = Vec::new();
-        for what in 0..(3 * 9) {
+        for what in 0..(3 * 11) {
             let (j, kind) = (what % 3, what / 3);
+            // The tests for undeclared steps only for their own kinds (9, 10): every
+            // other change is a step with no rate beneath to explain it.
+            let steps = kind >= 9;
             for k in 1..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
                 if kind == 6 || kind == 7 {
@@ -2817,26 +3014,35 @@ mod tests {
                     6 => s.joints.qd[j] = 0.9,
                     7 => s.joints.qdd[j] = -3.0,
                     // A path speed with the tool at rest.
-                    _ => s.sd = [1e-9, -0.5, 2.0][j],
+                    8 => s.sd = [1e-9, -0.5, 2.0][j],
+                    // Within the limits of the rate and of its derivative (1 s apart),
+                    // but with no derivative at the samples to explain the change.
+                    9 => s.joints.qd[j] = 0.5,
+                    _ => s.joints.qdd[j] = 2.0,
                 }
                 for x in samples.iter_mut() {
                     let q = x.joints.q;
                     x.cart.p = arm.forward(&q);
                 }
-                let want = one_at_a_time(&arm, th, &samples);
+                let want = one_at_a_time_steps(&arm, th, &samples, steps);
                 assert!(!want.violations.is_empty(), "{what} {k}");
                 if kind >= 6 {
                     let (alone, joint) = [
                         (ViolationKind::AccelerationBetweenSamples, Some(j as u8 + 1)),
                         (ViolationKind::JerkBetweenSamples, Some(j as u8 + 1)),
                         (ViolationKind::SpeedError, None),
+                        (ViolationKind::VelocityStepBetweenSamples, Some(j as u8 + 1)),
+                        (
+                            ViolationKind::AccelerationStepBetweenSamples,
+                            Some(j as u8 + 1),
+                        ),
                     ][kind - 6];
                     let v = &want.violations;
                     assert_eq!(v.len(), 1, "{what} {k} {v:?}");
                     assert_eq!((v[0].kind, v[0].joint), (alone, joint));
                     assert_eq!(v[0].first.t, samples[k].t);
                 }
-                let mut c = Checker::new(&arm, th);
+                let mut c = Checker::new(&arm, th).with_step_tests(steps);
                 c.observe_chunk(&samples);
                 if first_diff(c.report(), &want).is_some() {
                     missing.push((j, kind, k));

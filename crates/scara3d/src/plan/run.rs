@@ -267,10 +267,13 @@ struct Instants {
     /// (at least of 1 ms). The checks between samples leave the intervals within
     /// it of an instant to those of its sides.
     margin: f64,
+    /// Whether the checkers test consecutive samples for steps that no instant
+    /// declares ([`Checker::with_step_tests`]): not on a coarse output's own pass.
+    steps: bool,
 }
 
 impl Instants {
-    fn of(trajectory: &Trajectory) -> Instants {
+    fn of(trajectory: &Trajectory, steps: bool) -> Instants {
         let (breakpoints, switches) = (trajectory.breakpoint_times(), trajectory.switch_times());
         let mut all = [&breakpoints[..], &switches, &trajectory.bend_times()].concat();
         all.sort_by(f64::total_cmp);
@@ -280,6 +283,7 @@ impl Instants {
             switches: switches.into(),
             all,
             margin: 1e-9 * trajectory.duration().max(1e-3),
+            steps,
         }
     }
 
@@ -292,6 +296,7 @@ impl Instants {
                 self.margin,
             )
             .with_path(trajectory.shared_path())
+            .with_step_tests(self.steps)
     }
 }
 
@@ -407,7 +412,9 @@ impl Drop for StopOnDrop<'_> {
 /// memory stays bounded and no page is faulted in twice. The first error in time
 /// order is the one returned, whatever the number of threads. With
 /// `search_peaks`, the extremes of the joint rates and angles are then searched
-/// for between the samples, around the candidates the pass noted (`peaks.rs`).
+/// for between the samples, around the candidates the pass noted (`peaks.rs`), and
+/// consecutive samples are tested for steps that no instant declares; without it
+/// (a coarse output's own pass, whose denser grid does both) neither.
 fn check_pass(
     trajectory: &Trajectory,
     options: &RunOptions,
@@ -425,7 +432,9 @@ fn check_pass(
     let ahead = window(threads);
     // Where the motion may change abruptly: both sides are checked after the pass,
     // and the tests between samples leave the intervals that hold them to that.
-    let instants = Instants::of(trajectory);
+    // A pass that does not search is a coarse output's own, whose denser grid tests
+    // the steps between samples.
+    let instants = Instants::of(trajectory, search_peaks);
     let mut checker = instants.checker(trajectory, options);
     // Where the joint rates' and angles' extremes may lie, to search around after.
     let mut sources = PeakSources::new();
