@@ -409,3 +409,30 @@ fn a_long_pass_finds_a_maximum_its_samples_see_low() {
         );
     }
 }
+
+/// Found by the ninth session's hunt: a 1.5-turn helix about the yaw axis (ω3 about
+/// 1.43 rad/s) at 0.4 Hz turns the base by 3.57 rad between output samples, which
+/// the check of angles that jump by more than π refused ("theta3 jumps by
+/// 3.571281 rad"), though nothing jumps. Between a coarse output's samples that
+/// test is left to its denser grid: the job passes at every coarse rate, its
+/// samples do turn by more than π, and a real jump is still refused (the unit tests
+/// of the checker hold that).
+#[test]
+fn a_base_turning_more_than_half_a_turn_between_coarse_samples_is_no_jump() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"helix\"\ncenter = [0.0, 0.0, 0.05]\nradius = 0.35\npitch = 0.02\nturns = 1.5\nstart_angle = 0.0\n[profile]\ntype = \"s-curve\"\nv_max = 0.5\na_max = 2.0\nj_max = 20.0\n";
+    let (traj, opts) = trajectory(text);
+    for rate in [0.2, 0.4, 1.0, 1000.0] {
+        let r = report(&traj, &opts, rate);
+        assert!(r.violations.is_empty(), "{rate} Hz: {:?}", r.violations);
+    }
+    let turns: Vec<f64> = traj
+        .samples(0.4)
+        .unwrap()
+        .map(|s| s.unwrap().joints.q.z)
+        .collect();
+    let largest = turns
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(largest > std::f64::consts::PI, "{largest}");
+}

@@ -89,7 +89,9 @@ pub enum ViolationKind {
     ChordExceedsArc,
     /// A joint angle changes by more than π between consecutive samples (rad): a
     /// jump no motor can follow. The planner unwraps every angle, so this is a
-    /// backstop that should never fire.
+    /// backstop that should never fire. Not tested between a coarse output's own
+    /// samples, which may lie farther apart than the motion takes to turn by π
+    /// (its denser grid is tested; [`Checker::with_step_tests`]).
     Jump,
     /// A joint velocity changes between two consecutive samples by more than its
     /// acceleration limit allows over their interval: the value is the mean
@@ -691,11 +693,15 @@ impl Checker {
     /// Whether to test consecutive samples for steps of a joint velocity (or, with
     /// a jerk limit, acceleration) that no instant declares
     /// ([`ViolationKind::VelocityStepBetweenSamples`],
-    /// [`ViolationKind::AccelerationStepBetweenSamples`]); on by default. The test
-    /// assumes samples dense against the motion's features (a coarse output's 1 s
-    /// spacing may hold a whole swing of a velocity whose accelerations at the two
-    /// samples are small), so `plan::run` turns it off on a coarse output's own
-    /// pass and applies it to the denser grid that pass is checked on.
+    /// [`ViolationKind::AccelerationStepBetweenSamples`]) and for angles that move
+    /// by more than π ([`ViolationKind::Jump`]); on by default. These tests assume
+    /// samples dense against the motion (a coarse output's 1 s spacing may hold a
+    /// whole swing of a velocity whose accelerations at the two samples are small,
+    /// or a genuine turn of the base by more than π: found by the ninth session's
+    /// hunt, a helix refused at 0.4 Hz with "theta3 jumps by 3.57 rad"), so
+    /// `plan::run` turns them off on a coarse output's own pass and applies them to
+    /// the denser grid that pass is checked on (whose instants include the
+    /// output's).
     #[must_use]
     pub fn with_step_tests(mut self, on: bool) -> Checker {
         self.step_tests = on;
@@ -1219,7 +1225,7 @@ impl Checker {
         let pi = std::f64::consts::PI;
         for i in 0..3 {
             let step = (after.q[i] - before.q[i]).abs();
-            if step > pi {
+            if self.step_tests && step > pi {
                 let joint = Some(i as u8 + 1);
                 self.record(
                     14 + i,
@@ -2543,11 +2549,13 @@ mod tests {
             }),
         ];
         for (kind, change) in changes {
-            // Only the step kinds run the test for steps (a changed rate is one).
+            // The tests of dense samples only for their own kinds (a changed rate is
+            // a step).
             let steps = matches!(
                 kind,
                 ViolationKind::VelocityStepBetweenSamples
                     | ViolationKind::AccelerationStepBetweenSamples
+                    | ViolationKind::Jump
             );
             for k in 0..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
@@ -2987,9 +2995,10 @@ mod tests {
         let mut missing = Vec::new();
         for what in 0..(3 * 11) {
             let (j, kind) = (what % 3, what / 3);
-            // The tests for undeclared steps only for their own kinds (9, 10): every
-            // other change is a step with no rate beneath to explain it.
-            let steps = kind >= 9;
+            // The tests of dense samples only for their own kinds (the jump 5 and the
+            // steps 9, 10): every other change is a step with no rate beneath to
+            // explain it.
+            let steps = kind == 5 || kind >= 9;
             for k in 1..10 {
                 let mut samples: Vec<Sample> = (0..24).map(quiet).collect();
                 if kind == 6 || kind == 7 {
