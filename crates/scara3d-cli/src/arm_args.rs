@@ -23,8 +23,10 @@ pub(crate) struct ArmArgs {
     /// Tool offset from the wrist: DR further out radially, DZ higher, m [default: 0 0].
     #[arg(long, num_args = 2, value_names = ["DR", "DZ"], allow_negative_numbers = true)]
     pub(crate) tool: Option<Vec<f64>>,
-    /// Elbow branch: up (theta2 - theta1 < 0) or down (theta2 - theta1 > 0)
-    /// [default: the file's, else up].
+    /// Elbow branch: up (theta2 - theta1 < 0) or down (theta2 - theta1 > 0), the
+    /// difference taken in (-pi, pi]; with --reach back the arm plane faces the
+    /// other way and "up" puts the elbow below the shoulder-wrist line [default: the
+    /// file's, else up].
     #[arg(long, value_name = "up|down")]
     pub(crate) elbow: Option<Elbow>,
     /// Reach branch: front (heading toward the tool) or back (leaning over the yaw
