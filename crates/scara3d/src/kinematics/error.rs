@@ -169,6 +169,25 @@ pub enum KinematicsError {
         /// Upper bound, rad (degrees for a `_deg` field).
         max: f64,
     },
+    /// A position limit of an elevation (θ1 or θ2) beyond one turn: no such arm
+    /// turns a link by more than 2π, so the bounds were most likely degrees given
+    /// under a radian key.
+    #[error(
+        "arm.{field} = [{min}, {max}] {unit} is invalid: theta1 and theta2 are elevations, whose bounds lie within one turn (|bound| <= {turn} {unit}){hint}",
+        min = Num(*min),
+        max = Num(*max),
+        unit = if field.ends_with("_deg") { "deg" } else { "rad" },
+        turn = if field.ends_with("_deg") { "360" } else { "6.283185" },
+        hint = if field.ends_with("_deg") { "" } else { "; degrees go under the key ending in _deg" }
+    )]
+    ElevationRange {
+        /// The field, e.g. `limits.theta1` (rad) or `limits.theta1_deg` (degrees).
+        field: &'static str,
+        /// Lower bound, as given.
+        min: f64,
+        /// Upper bound, as given.
+        max: f64,
+    },
     /// A [`super::SingularityGuard`] threshold that is negative or not finite.
     #[error("singularity guard {field} = {value} is invalid: need a finite threshold >= 0", value = Num(*value))]
     InvalidGuard {

@@ -158,6 +158,26 @@ impl LimitsSpec {
                 });
             }
         }
+        // An elevation's range beyond one turn: degrees under a radian key
+        // (`theta1 = [-10, 120]`), found by review.
+        for (field, range, turn) in [
+            ("limits.theta1", self.theta1, std::f64::consts::TAU),
+            ("limits.theta2", self.theta2, std::f64::consts::TAU),
+            ("limits.theta1_deg", self.theta1_deg, 360.0),
+            ("limits.theta2_deg", self.theta2_deg, 360.0),
+        ] {
+            if let Some([lo, hi]) = range
+                && lo.is_finite()
+                && hi.is_finite()
+                && lo.abs().max(hi.abs()) > turn
+            {
+                return Err(KinematicsError::ElevationRange {
+                    field,
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
         for (k, deg) in [self.omega_deg, self.alpha_deg, self.jerk_deg]
             .into_iter()
             .enumerate()
@@ -267,6 +287,48 @@ mod tests {
         assert_eq!(arm.limits.position[2], Some([-3.0, 3.0]));
         assert!((arm.limits.velocity[0].unwrap() - std::f64::consts::PI).abs() < 1e-15);
         assert!((arm.limits.velocity[2].unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-15);
+    }
+
+    /// Degrees under a radian key (`theta1 = [-10, 120]`) were accepted as limits
+    /// that no elevation reaches (found by review): θ1 and θ2 bounds beyond one turn
+    /// are refused naming the key, the values and the `_deg` key; one turn itself,
+    /// θ3 (a base may turn many times) and the same numbers as degrees are kept.
+    #[test]
+    fn elevation_limits_beyond_one_turn_are_refused() {
+        let arm = |limits: &str| {
+            arm_from_toml(&format!(
+                "[arm]\nl1 = 0.3\nl2 = 0.2\n[arm.limits]\n{limits}\n"
+            ))
+        };
+        for (limits, field, unit) in [
+            (
+                "theta1 = [-10, 120]",
+                "limits.theta1 = [-10, 120] rad",
+                "6.283185 rad",
+            ),
+            (
+                "theta2 = [-7, 1]",
+                "limits.theta2 = [-7, 1] rad",
+                "6.283185 rad",
+            ),
+            (
+                "theta2_deg = [-30, 400]",
+                "limits.theta2_deg = [-30, 400] deg",
+                "360 deg",
+            ),
+        ] {
+            let e = arm(limits).unwrap_err().to_string();
+            assert!(e.contains(field) && e.contains(unit), "{e}");
+            assert!(e.contains("_deg"), "{e}");
+        }
+        let tau = std::f64::consts::TAU;
+        for limits in [
+            format!("theta1 = [{}, {tau}]", -tau),
+            "theta3 = [-10, 120]".into(),
+            "theta1_deg = [-10, 120]".into(),
+        ] {
+            assert!(arm(&limits).is_ok(), "{limits}");
+        }
     }
 
     #[test]
