@@ -822,12 +822,15 @@ where
         .draw()?;
     let w = |p: [f64; 3]| (p[0], p[2], p[1]);
 
-    // Axis names at the far end of each axis.
+    // Axis names beside the edges that carry each axis's ticks (with this camera:
+    // x along the floor's y-max edge, y along its x-max edge, z up the x-min, y-max
+    // corner), outside the tick labels. Found by review: the names sat at the far
+    // ends of the other axes' edges, "x" beside the y ticks.
     let name_style = sc.font(17.0).color(&BLACK);
     let ends = [
-        ("x", [mid[0] + half * 1.08, mid[1] - half, mid[2] - half]),
-        ("y", [mid[0] + half, mid[1] + half * 1.08, mid[2] - half]),
-        ("z", [mid[0] - half, mid[1] - half, mid[2] + half * 1.08]),
+        ("x", [mid[0], mid[1] + half * 1.35, mid[2] - half]),
+        ("y", [mid[0] + half * 1.35, mid[1], mid[2] - half]),
+        ("z", [mid[0] - half, mid[1] + half, mid[2] + half * 1.12]),
     ];
     for (name, p) in ends {
         chart.draw_series(std::iter::once(Text::new(name, w(p), name_style.clone())))?;
