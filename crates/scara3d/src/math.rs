@@ -47,6 +47,24 @@ pub fn is_finite3(v: &Vec3) -> bool {
     v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
 }
 
+/// The unit vector along `v`, for any finite non-zero `v` however long or short: `v`
+/// is divided by its largest |component| before the norm is taken, so |v|² neither
+/// overflows (a normal of length 1e200) nor underflows (1e-300), and the result is
+/// `v / |v|` to rounding. `None` when `v` is zero or not finite.
+#[must_use]
+pub fn unit(v: &Vec3) -> Option<Vec3> {
+    if !is_finite3(v) {
+        return None;
+    }
+    let m = v.x.abs().max(v.y.abs()).max(v.z.abs());
+    if m == 0.0 {
+        return None;
+    }
+    // Every component of w lies in [-1, 1] and one is ±1, so 1 ≤ |w| ≤ √3.
+    let w = v / m;
+    Some(w / w.norm())
+}
+
 /// A number in a short form for messages: plain when moderate, scientific when very
 /// large or small (a 1e300-second motion or a 5e-324 Hz rate must not print
 /// hundreds of digits).
@@ -57,5 +75,34 @@ pub(crate) fn short(x: f64) -> String {
         s.to_string()
     } else {
         format!("{x:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_of_any_finite_non_zero_vector() {
+        let v = Vec3::new(3.0, -4.0, 12.0);
+        let want = Vec3::new(3.0, -4.0, 12.0) / 13.0;
+        // From the largest doubles down to subnormals: |v|² would overflow or
+        // underflow for most of these.
+        for scale in [1.0, 1e300, 1e200, 1e-200, 1e-300, 1e-310, f64::MAX / 13.0] {
+            let u = unit(&(v * scale)).unwrap();
+            assert!((u - want).norm() < 4e-16, "{scale:e}: {u:?}");
+        }
+        let all = f64::MAX;
+        let u = unit(&Vec3::new(all, all, -all)).unwrap();
+        let third = 1.0 / 3f64.sqrt();
+        assert!(
+            (u - Vec3::new(third, third, -third)).norm() < 4e-16,
+            "{u:?}"
+        );
+        let tiny = unit(&Vec3::new(0.0, 5e-324, 0.0)).unwrap();
+        assert_eq!(tiny, Vec3::y());
+        assert_eq!(unit(&Vec3::zeros()), None);
+        assert_eq!(unit(&Vec3::new(f64::NAN, 1.0, 0.0)), None);
+        assert_eq!(unit(&Vec3::new(0.0, f64::INFINITY, 0.0)), None);
     }
 }

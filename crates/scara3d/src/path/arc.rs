@@ -7,7 +7,7 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_finite, check_point, fmt_point};
-use crate::math::Vec3;
+use crate::math::{Vec3, unit};
 use std::f64::consts::TAU;
 
 /// A circular arc C(u) = c + R (cos u · e1 + sin u · e2), u ∈ [0, α] (u is the swept
@@ -49,15 +49,13 @@ impl Arc {
         check_point("normal", &normal)?;
         check_point("start", &start)?;
         check_finite("angle", angle, "rad")?;
-        let nn = normal.norm();
-        if !(nn > 0.0) {
+        let Some(n) = unit(&normal) else {
             return Err(PathError::invalid(
                 "normal",
                 fmt_point(&normal),
                 "the arc's plane normal must be a non-zero vector",
             ));
-        }
-        let n = normal / nn;
+        };
         let r = start - center;
         let radius = r.norm();
         if !(radius >= 1e-12) {
@@ -249,6 +247,44 @@ mod tests {
                 assert!(
                     (p.length() - exact).abs() <= tol * exact + 1e-15,
                     "{angle} {tol:e}"
+                );
+            }
+        }
+    }
+
+    /// DESIGN: the normal may be any length. A normal of 1e200 (|n|² overflows) made
+    /// the arc a straight chord (found by the hunter), one of 1e-300 (|n|²
+    /// underflows) was refused as zero; every scale must give the same arc.
+    #[test]
+    fn normal_of_any_length_gives_the_same_arc() {
+        let c = Vec3::new(0.1, 0.35, 0.1);
+        let r = 0.1;
+        // About +z: the quarter circle from (0.2, 0.35) counter-clockwise.
+        // About a tilted normal: e1 ⊥ n by construction, e2 = n̂ × e1 in closed form.
+        let tilted = Vec3::new(0.3, -0.2, 1.0);
+        let t_hat = tilted / 1.13f64.sqrt();
+        let t_e1 = Vec3::new(1.0, 0.0, -0.3) / 1.09f64.sqrt();
+        let t_e2 = t_hat.cross(&t_e1);
+        for (n, e1, e2) in [(Vec3::z(), Vec3::x(), Vec3::y()), (tilted, t_e1, t_e2)] {
+            for scale in [1.0, 1e200, 1e-300, 1e300] {
+                let angle = std::f64::consts::FRAC_PI_2;
+                let a = Arc::from_center(c, n * scale, c + e1 * r, angle)
+                    .unwrap_or_else(|e| panic!("{n:?} × {scale:e}: {e}"));
+                for k in 0..=8 {
+                    let u = angle * f64::from(k) / 8.0;
+                    let want = c + (e1 * u.cos() + e2 * u.sin()) * r;
+                    let got = a.eval(u).p;
+                    assert!(
+                        (got - want).norm() < 1e-15,
+                        "{n:?} × {scale:e} at {u}: {got:?}"
+                    );
+                }
+                let p = Path::new(Box::new(a), 1e-12).unwrap();
+                let exact = r * angle;
+                assert!(
+                    (p.length() - exact).abs() < 1e-14,
+                    "{n:?} × {scale:e}: length {} vs {exact}",
+                    p.length()
                 );
             }
         }

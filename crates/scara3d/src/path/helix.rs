@@ -7,7 +7,7 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_finite, check_point, fmt_point};
-use crate::math::Vec3;
+use crate::math::{Vec3, unit};
 use std::f64::consts::TAU;
 
 /// A circular helix about an axis:
@@ -75,15 +75,13 @@ impl Helix {
                 "the number of turns must be > 0 (fractions allowed)",
             ));
         }
-        let an = axis.norm();
-        if !(an > 0.0) {
+        let Some(e3) = unit(&axis) else {
             return Err(PathError::invalid(
                 "axis",
                 fmt_point(&axis),
                 "the helix axis must be a non-zero vector",
             ));
-        }
-        let e3 = axis / an;
+        };
         let pick = if Vec3::x().cross(&e3).norm() >= 0.1 {
             Vec3::x()
         } else {
@@ -196,6 +194,47 @@ mod tests {
                 assert!(
                     (path.length() - exact).abs() <= tol * exact + 1e-15,
                     "{r} {p} {n} {tol:e}"
+                );
+            }
+        }
+    }
+
+    /// The axis is a direction of any length: one of 1e200 (|a|² overflows) was
+    /// refused as a cusp and one of 1e-300 (|a|² underflows) as zero (found by the
+    /// hunter). Every scale must give the documented helix.
+    #[test]
+    fn axis_of_any_length_gives_the_same_helix() {
+        let c = Vec3::new(0.0, 0.35, 0.1);
+        let (r, pitch, turns, beta) = (0.05, 0.02, 1.25, 30f64.to_radians());
+        let tilted = Vec3::new(0.2, -0.4, 1.0);
+        // The documented frame in closed form: e3 = a/|a|, e1 = x̂ projected ⊥ e3.
+        let t3 = tilted / 1.2f64.sqrt();
+        let t1 = (Vec3::x() - t3 * (0.2 / 1.2f64.sqrt())) / (1.0 - 0.04 / 1.2f64).sqrt();
+        let t2 = t3.cross(&t1);
+        for (axis, e1, e2, e3) in [
+            (Vec3::z(), Vec3::x(), Vec3::y(), Vec3::z()),
+            (tilted, t1, t2, t3),
+        ] {
+            for scale in [1.0, 1e200, 1e-300, 1e300] {
+                let h = Helix::new(c, r, pitch, turns, beta, axis * scale)
+                    .unwrap_or_else(|e| panic!("{axis:?} × {scale:e}: {e}"));
+                for k in 0..=10 {
+                    let u = TAU * turns * f64::from(k) / 10.0;
+                    let want = c
+                        + (e1 * (beta + u).cos() + e2 * (beta + u).sin()) * r
+                        + e3 * (pitch / TAU * u);
+                    let got = h.eval(u).p;
+                    assert!(
+                        (got - want).norm() < 1e-15,
+                        "{axis:?} × {scale:e} at {u}: {got:?} vs {want:?}"
+                    );
+                }
+                let path = Path::new(Box::new(h), 1e-12).unwrap();
+                let exact = turns * ((TAU * r).powi(2) + pitch * pitch).sqrt();
+                assert!(
+                    (path.length() - exact).abs() < 1e-14,
+                    "{axis:?} × {scale:e}: length {} vs {exact}",
+                    path.length()
                 );
             }
         }
