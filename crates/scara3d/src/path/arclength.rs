@@ -200,21 +200,32 @@ impl Path {
         cuts.push(u1);
 
         let kind = curve.kind();
-        let non_finite_at = |c: &dyn Curve, u: f64| PathError::NonFinite {
-            kind: kind.into(),
-            param: c.parameter_name(),
-            u,
-            domain: [u0, u1],
-            detail: c.diagnose(u).unwrap_or_else(|| {
-                let p = c.eval(u);
-                format!(
-                    "C = {:?}, C' = {:?}, C'' = {:?}, C''' = {:?}",
-                    p.p.as_slice(),
-                    p.d1.as_slice(),
-                    p.d2.as_slice(),
-                    p.d3.as_slice()
-                )
-            }),
+        // In a composite, the segment where it happens, in its own terms.
+        let non_finite_at = |c: &dyn Curve, u: f64| {
+            let (field, c, u, domain) = match c.segment_at(u) {
+                Some((field, seg, v)) => {
+                    let (a, b) = seg.domain();
+                    (field, seg, v, [a, b])
+                }
+                None => (String::new(), c, u, [u0, u1]),
+            };
+            PathError::NonFinite {
+                field,
+                kind: c.kind().into(),
+                param: c.parameter_name(),
+                u,
+                domain,
+                detail: c.diagnose(u).unwrap_or_else(|| {
+                    let p = c.eval(u);
+                    format!(
+                        "C = {:?}, C' = {:?}, C'' = {:?}, C''' = {:?}",
+                        p.p.as_slice(),
+                        p.d1.as_slice(),
+                        p.d2.as_slice(),
+                        p.d3.as_slice()
+                    )
+                }),
+            }
         };
         let non_finite = |c: &dyn Curve, bad: f64| {
             // Where the trouble begins, not a quadrature node: the first failing point
@@ -268,6 +279,7 @@ impl Path {
             let chord = (c.position(u1) - c.position(u0)).norm();
             if chord > ZERO_LENGTH {
                 return Err(PathError::NoConvergence {
+                    field: String::new(),
                     kind: kind.into(),
                     tolerance,
                     detail: format!(
@@ -276,6 +288,7 @@ impl Path {
                 });
             }
             return Err(PathError::ZeroLength {
+                field: String::new(),
                 kind: kind.into(),
                 length: l0,
             });
@@ -315,6 +328,7 @@ impl Path {
         while let Some((a, b, depth, known)) = stack.pop() {
             if us.len() + stack.len() > MAX_TABLE_INTERVALS {
                 return Err(PathError::NoConvergence {
+                    field: c.segment_at(a).map(|(f, _, _)| f).unwrap_or_default(),
                     kind: kind.into(),
                     tolerance,
                     detail: format!(
@@ -358,12 +372,14 @@ impl Path {
         let length = *ss.last().unwrap_or(&0.0);
         if !(length >= ZERO_LENGTH) {
             return Err(PathError::ZeroLength {
+                field: String::new(),
                 kind: kind.into(),
                 length,
             });
         }
         if !(err <= tolerance * length) {
             return Err(PathError::NoConvergence {
+                field: String::new(),
                 kind: kind.into(),
                 tolerance,
                 detail: format!(
@@ -1137,6 +1153,23 @@ mod tests {
         let e = Path::new(Box::new(Wiggle), 1e-10).unwrap_err();
         assert!(matches!(e, PathError::NoConvergence { .. }), "{e}");
         assert!(e.to_string().contains("loosen path.tolerance"), "{e}");
+    }
+
+    /// The same refusal in a segment of a composite names the segment (found by the
+    /// hunter: errors of a segment said nothing of which one).
+    #[test]
+    fn a_segment_it_cannot_resolve_is_named() {
+        use crate::path::composite::Composite;
+        use crate::path::line::Line;
+        let line = Line::new(Vec3::new(-1.0, 0.0, 0.0), Vec3::zeros()).unwrap();
+        let c = Composite::new(vec![Box::new(line), Box::new(Wiggle)]).unwrap();
+        let e = Path::new(Box::new(c), 1e-10).unwrap_err().prefixed("path.");
+        assert!(matches!(e, PathError::NoConvergence { .. }), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("path.segments[1]: the arc length of the composite path"),
+            "{e}"
+        );
     }
 
     #[test]

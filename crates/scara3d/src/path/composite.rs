@@ -72,11 +72,11 @@ impl Composite {
     /// joint and the gap).
     pub fn new(segments: Vec<Box<dyn Curve>>) -> Result<Composite, PathError> {
         if segments.is_empty() {
-            return Err(PathError::TooFewPoints {
-                field: "segments".into(),
-                got: 0,
-                need: 1,
-            });
+            return Err(PathError::invalid(
+                "segments",
+                "[]",
+                "a composite needs at least one segment (a [[path.segments]] table each)",
+            ));
         }
         let mut offsets = vec![0.0];
         for (j, s) in segments.iter().enumerate() {
@@ -91,14 +91,12 @@ impl Composite {
             for (u, p) in [(a, s.eval(a)), (b, s.eval(b))] {
                 if !p.is_finite() {
                     return Err(PathError::NonFinite {
+                        field: format!("segments[{j}]"),
                         kind: s.kind().into(),
                         param: s.parameter_name(),
                         u,
                         domain: [a, b],
-                        detail: format!(
-                            "segments[{j}] at its parameter {u}: {}",
-                            s.diagnose(u).unwrap_or_else(|| "a non-finite value".into())
-                        ),
+                        detail: s.diagnose(u).unwrap_or_else(|| "a non-finite value".into()),
                     });
                 }
             }
@@ -236,6 +234,15 @@ impl Curve for Composite {
 
     fn kind(&self) -> &'static str {
         "composite"
+    }
+
+    fn segment_at(&self, u: f64) -> Option<(String, &dyn Curve, f64)> {
+        let (j, v) = self.local(u);
+        let seg = self.segments[j].as_ref();
+        Some(match seg.segment_at(v) {
+            Some((inner, c, w)) => (format!("segments[{j}].{inner}"), c, w),
+            None => (format!("segments[{j}]"), seg, v),
+        })
     }
 
     fn diagnose(&self, u: f64) -> Option<String> {

@@ -113,6 +113,16 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     fn diagnose(&self, _u: f64) -> Option<String> {
         None
     }
+
+    /// For a composite path: the segment that holds parameter `u`, innermost first
+    /// when composites nest, as its field relative to this curve (`"segments[2]"`,
+    /// `"segments[2].segments[0]"`), the segment's curve and `u` in its own
+    /// parameter; so that errors found on the whole composite (not finite, no
+    /// convergence) name the segment. `None` (the default) for a single path.
+    fn segment_at(&self, u: f64) -> Option<(String, &dyn Curve, f64)> {
+        let _ = u;
+        None
+    }
 }
 
 impl CurvePoint {

@@ -87,8 +87,14 @@ pub enum PathError {
         point: String,
     },
     /// A path whose length is zero (or below 1e-12 m).
-    #[error("the {kind} path has zero length ({length:e} m): it must move")]
+    #[error(
+        "{}the {kind} path has zero length ({length:e} m): it must move",
+        at(field)
+    )]
     ZeroLength {
+        /// The segment of a composite it is (`path.segments[2]`); empty for the
+        /// path itself.
+        field: String,
         /// The path type.
         kind: String,
         /// Its computed length, m.
@@ -96,10 +102,13 @@ pub enum PathError {
     },
     /// The curve gives a non-finite value (NaN or ±∞) at some parameter.
     #[error(
-        "the {kind} path is not finite at {param} = {u}: {detail}; it must be finite, with finite derivatives, on its whole domain {param} = [{}, {}]",
-        domain[0], domain[1]
+        "{}the {kind} path is not finite at {param} = {u}: {detail}; it must be finite, with finite derivatives, on its whole domain {param} = [{}, {}]",
+        at(field), domain[0], domain[1]
     )]
     NonFinite {
+        /// The segment of a composite it is (`path.segments[2]`); empty for the
+        /// path itself.
+        field: String,
         /// The path type.
         kind: String,
         /// The name of the parameter, `"t"` (formula paths) or `"u"`.
@@ -132,9 +141,13 @@ pub enum PathError {
     },
     /// The arc length could not be computed to the requested tolerance.
     #[error(
-        "the arc length of the {kind} path does not converge to the relative tolerance {tolerance:e}: {detail}; loosen path.tolerance or smooth the path"
+        "{}the arc length of the {kind} path does not converge to the relative tolerance {tolerance:e}: {detail}; loosen path.tolerance or smooth the path",
+        at(field)
     )]
     NoConvergence {
+        /// The segment of a composite where it fails (`path.segments[2]`); empty for
+        /// the path itself.
+        field: String,
         /// The path type.
         kind: String,
         /// The requested relative tolerance.
@@ -171,12 +184,24 @@ pub enum PathError {
     },
 }
 
+/// `"{field}: "` in front of a message about a segment, nothing for the path itself.
+fn at(field: &str) -> String {
+    if field.is_empty() {
+        String::new()
+    } else {
+        format!("{field}: ")
+    }
+}
+
 impl PathError {
     /// The same error with `prefix` put in front of its field name (`"path."` turns
-    /// `points[3]` into `path.points[3]`). Errors without a field are unchanged.
+    /// `points[3]` into `path.points[3]`). Errors about the path itself (zero length,
+    /// not finite, no convergence, with an empty field) are unchanged; see
+    /// [`PathError::in_segment`].
     #[must_use]
     pub fn prefixed(self, prefix: &str) -> PathError {
         let p = |f: String| format!("{prefix}{f}");
+        let p_some = |f: String| if f.is_empty() { f } else { p(f) };
         match self {
             PathError::Invalid {
                 field,
@@ -245,10 +270,58 @@ impl PathError {
                 field: p(field),
                 message,
             },
-            e @ (PathError::ZeroLength { .. }
-            | PathError::NonFinite { .. }
-            | PathError::NoConvergence { .. }) => e,
+            PathError::ZeroLength {
+                field,
+                kind,
+                length,
+            } => PathError::ZeroLength {
+                field: p_some(field),
+                kind,
+                length,
+            },
+            PathError::NonFinite {
+                field,
+                kind,
+                param,
+                u,
+                domain,
+                detail,
+            } => PathError::NonFinite {
+                field: p_some(field),
+                kind,
+                param,
+                u,
+                domain,
+                detail,
+            },
+            PathError::NoConvergence {
+                field,
+                kind,
+                tolerance,
+                detail,
+            } => PathError::NoConvergence {
+                field: p_some(field),
+                kind,
+                tolerance,
+                detail,
+            },
         }
+    }
+
+    /// The error of the segment `segment` (e.g. `path.segments[2]`) of a composite:
+    /// an error about the whole of that segment's path (zero length, not finite, no
+    /// convergence), which has no field of its own, is said to be that segment's.
+    /// Errors that name a field already name it in full (`path.segments[2].radius`).
+    #[must_use]
+    pub fn in_segment(mut self, segment: &str) -> PathError {
+        if let PathError::ZeroLength { field, .. }
+        | PathError::NonFinite { field, .. }
+        | PathError::NoConvergence { field, .. } = &mut self
+            && field.is_empty()
+        {
+            *field = segment.to_string();
+        }
+        self
     }
 
     /// Shorthand for [`PathError::Invalid`].

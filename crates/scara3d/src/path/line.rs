@@ -30,6 +30,7 @@ impl Line {
         let length = (to - from).norm();
         if !(length >= 1e-12) {
             return Err(PathError::ZeroLength {
+                field: String::new(),
                 kind: "line".into(),
                 length,
             });

@@ -435,7 +435,11 @@ impl PathSpec {
                 let segs = self.segments.as_ref().ok_or_else(|| missing("segments"))?;
                 let mut curves = Vec::with_capacity(segs.len());
                 for (i, s) in segs.iter().enumerate() {
-                    curves.push(s.curve_at(&format!("{prefix}segments[{i}]."), false)?);
+                    let field = format!("{prefix}segments[{i}]");
+                    curves.push(
+                        s.curve_at(&format!("{field}."), false)
+                            .map_err(|e| e.in_segment(&field))?,
+                    );
                 }
                 Box::new(Composite::new(curves).map_err(pre)?)
             }
@@ -667,6 +671,32 @@ mod tests {
                 "path.segments[0].radius = -1",
             ),
             ("type = \"composite\"\n", "path.segments is missing"),
+            // Errors of a segment name it, however deep (found by the hunter: a
+            // zero-length line in segments[1] said "[path]: the line path has zero
+            // length").
+            (
+                "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\n[[path.segments]]\ntype = \"line\"\nfrom = [1, 0, 0]\nto = [1, 0, 0]\n",
+                "path.segments[1]: the line path has zero length",
+            ),
+            (
+                "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\n[[path.segments]]\ntype = \"composite\"\n[[path.segments.segments]]\ntype = \"line\"\nfrom = [1, 0, 0]\nto = [1, 0, 0]\n",
+                "path.segments[1].segments[0]: the line path has zero length",
+            ),
+            (
+                // Not finite at the segment's start: found when the composite is made.
+                "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\n[[path.segments]]\ntype = \"parametric\"\nx = \"1\"\ny = \"0.05*sqrt(t)\"\nz = \"0\"\nt = [0, 1]\n",
+                "path.segments[1]: the parametric path is not finite at t = 0: sqrt at 0",
+            ),
+            (
+                // Not finite inside the segment: found by the arc-length table, at the
+                // segment's own parameter.
+                "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\n[[path.segments]]\ntype = \"parametric\"\nx = \"1 + t\"\ny = \"sqrt((t - 0.5)^2 - 0.01) - sqrt(0.24)\"\nz = \"0\"\nt = [0, 1]\n",
+                "path.segments[1]: the parametric path is not finite at t = 0.4",
+            ),
+            (
+                "type = \"composite\"\nsegments = []\n",
+                "path.segments = []: a composite needs at least one segment",
+            ),
         ];
         for (body, want) in cases {
             let e = build(&format!("[path]\n{body}")).expect_err(body);
