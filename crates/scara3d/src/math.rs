@@ -65,6 +65,91 @@ pub fn unit(v: &Vec3) -> Option<Vec3> {
     Some(w / w.norm())
 }
 
+/// A number formatted for a message, the one form every message uses: plain decimals
+/// with at most 9 significant digits for ordinary magnitudes (1e-4 ≤ |x| < 1e9),
+/// scientific notation with at most 7 otherwise (`1e300`, not three hundred digits;
+/// `5e-324`), trailing zeros trimmed, `0` and `-0` printed as `0` (so "0.35" rather
+/// than "0.35000000000000003", "0.01" rather than "1.0000000000000009e-2").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if !v.is_finite() {
+            return write!(f, "{v}");
+        }
+        if v == 0.0 {
+            return f.write_str("0");
+        }
+        let mag = v.abs();
+        let mut buf = [0u8; 48];
+        if !(1e-4..1e9).contains(&mag) {
+            // 7 significant digits in scientific notation, mantissa zeros trimmed.
+            let mut w = SliceWriter {
+                buf: &mut buf,
+                len: 0,
+            };
+            std::fmt::write(&mut w, format_args!("{v:.6e}"))?;
+            let len = w.len;
+            let s = core::str::from_utf8(&buf[..len]).map_err(|_| std::fmt::Error)?;
+            let (mant, exp) = s.split_once('e').ok_or(std::fmt::Error)?;
+            let mant = mant.trim_end_matches('0').trim_end_matches('.');
+            return write!(f, "{mant}e{exp}");
+        }
+        // 9 significant digits in fixed notation.
+        let int_digits = mag.log10().floor() as i32 + 1;
+        let decimals = (9 - int_digits).clamp(0, 12) as usize;
+        let mut w = SliceWriter {
+            buf: &mut buf,
+            len: 0,
+        };
+        std::fmt::write(&mut w, format_args!("{v:.decimals$}"))?;
+        let len = w.len;
+        let s = core::str::from_utf8(&buf[..len]).map_err(|_| std::fmt::Error)?;
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            s
+        };
+        if s == "-0" {
+            f.write_str("0")
+        } else {
+            f.write_str(s)
+        }
+    }
+}
+
+/// A `fmt::Write` into a fixed stack buffer (no heap).
+struct SliceWriter<'a> {
+    buf: &'a mut [u8],
+    len: usize,
+}
+
+impl std::fmt::Write for SliceWriter<'_> {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let b = s.as_bytes();
+        let end = self.len + b.len();
+        if end > self.buf.len() {
+            return Err(std::fmt::Error);
+        }
+        self.buf[self.len..end].copy_from_slice(b);
+        self.len = end;
+        Ok(())
+    }
+}
+
+/// `x` with `decimals` fixed decimals (`t = 0.954167 s`, figures that line up, the
+/// form of places on a path) while |x| < 1e7; as [`Num`] beyond (`1e300`, not three
+/// hundred digits), and for NaN and ±∞.
+pub(crate) fn fixed(x: f64, decimals: usize) -> String {
+    if x.abs() < 1e7 {
+        format!("{x:.decimals$}")
+    } else {
+        Num(x).to_string()
+    }
+}
+
 /// A number in a short form for messages: plain when moderate, scientific when very
 /// large or small (a 1e300-second motion or a 5e-324 Hz rate must not print
 /// hundreds of digits).
@@ -104,5 +189,37 @@ mod tests {
         assert_eq!(unit(&Vec3::zeros()), None);
         assert_eq!(unit(&Vec3::new(f64::NAN, 1.0, 0.0)), None);
         assert_eq!(unit(&Vec3::new(0.0, f64::INFINITY, 0.0)), None);
+    }
+
+    #[test]
+    fn fixed_decimals_while_short_then_num() {
+        assert_eq!(fixed(0.954167, 6), "0.954167");
+        assert_eq!(fixed(4.0, 6), "4.000000");
+        assert_eq!(fixed(0.0, 6), "0.000000");
+        assert_eq!(fixed(-9_999_999.0, 6), "-9999999.000000");
+        assert_eq!(fixed(1e300, 6), "1e300");
+        assert_eq!(fixed(-1.2296689117361802e297, 6), "-1.229669e297");
+        assert_eq!(fixed(f64::NAN, 6), "NaN");
+        assert_eq!(fixed(f64::NEG_INFINITY, 6), "-inf");
+    }
+
+    #[test]
+    fn numbers_print_short() {
+        assert_eq!(Num(0.35000000000000003).to_string(), "0.35");
+        assert_eq!(Num(-0.0).to_string(), "0");
+        assert_eq!(Num(1e-6).to_string(), "1e-6");
+        assert_eq!(Num(-2.5e12).to_string(), "-2.5e12");
+        assert_eq!(Num(123.456789012).to_string(), "123.456789");
+        assert_eq!(Num(-1.0).to_string(), "-1");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+        // Computed values that are "0.01" and "0" to a reader (found by the hunter:
+        // "a gap of 1.0000000000000009e-2 m", "zero length (0e0 m)"), and user values
+        // of any magnitude in a few characters, not hundreds of digits.
+        assert_eq!(Num(0.36 - 0.35).to_string(), "0.01");
+        assert_eq!(Num(0.0).to_string(), "0");
+        assert_eq!(Num(1e300).to_string(), "1e300");
+        assert_eq!(Num(-1e-300).to_string(), "-1e-300");
+        assert_eq!(Num(5e-324).to_string(), "4.940656e-324");
+        assert_eq!(Num(f64::MAX).to_string(), "1.797693e308");
     }
 }

@@ -1175,3 +1175,77 @@ fn huge_helix_start_angle_plans_a_smooth_motion() {
         }
     }
 }
+
+/// The longest run of consecutive digits in `s`.
+fn longest_digit_run(s: &str) -> usize {
+    s.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+/// Numbers in messages print short (found by the hunter: turns = 1e300, a centre at
+/// 1e300, t = [0, 1e300] and u_end = 1e300 printed s, u and p with hundreds of digits;
+/// a gap of 0.01 m printed as 1.0000000000000009e-2 and a zero length as 0e0; v_max =
+/// 1e-300 said "1.845e19 samples", u64::MAX from saturation, for the 2e300 samples of
+/// a 5e298 s motion at 40 Hz: L / v_max + v_max / a_max = 0.05 / 1e-300 s).
+#[test]
+fn huge_and_tiny_numbers_in_messages_print_short() {
+    let arm = "[arm]\nl1 = 0.30\nl2 = 0.25\n";
+    let s_curve = "[profile]\ntype = \"s-curve\"\nv_max = 0.15\na_max = 0.8\nj_max = 8.0\n";
+    let helix = "type = \"helix\"\nradius = 0.05\npitch = 0.02\n";
+    let line = |from: &str, to: &str| format!("type = \"line\"\nfrom = {from}\nto = {to}\n");
+    let cases: Vec<(String, &str, &str)> = vec![
+        (
+            format!("{helix}center = [0.0, 0.35, 0.1]\nturns = 1e300\n"),
+            s_curve,
+            "at s = ",
+        ),
+        (
+            format!("{helix}center = [1e300, 0.35, 0.1]\nturns = 1\n"),
+            s_curve,
+            "p = (1e300, 0.350000, 0.100000) m",
+        ),
+        (
+            "type = \"parametric\"\nx = \"0.2\"\ny = \"0.3 + 0.01*t\"\nz = \"0.1\"\nt = [0, 1e300]\n".into(),
+            s_curve,
+            "at s = ",
+        ),
+        (
+            "type = \"bezier\"\npoints = [[0.2, 0.3, 0.1], [0.2, 0.35, 0.1]]\nu_end = 1e300\n".into(),
+            s_curve,
+            "at s = ",
+        ),
+        (
+            format!(
+                "type = \"composite\"\n[[path.segments]]\n{}[[path.segments]]\n{}",
+                line("[0.2, 0.3, 0.1]", "[0.2, 0.35, 0.1]"),
+                line("[0.2, 0.36, 0.1]", "[0.2, 0.4, 0.1]")
+            ),
+            s_curve,
+            "a gap of 0.01 m",
+        ),
+        (
+            line("[0.2, 0.3, 0.1]", "[0.2, 0.3, 0.1]"),
+            s_curve,
+            "the line path has zero length (0 m)",
+        ),
+        (
+            line("[0.2, 0.3, 0.1]", "[0.2, 0.35, 0.1]"),
+            "[profile]\ntype = \"trapezoidal\"\nv_max = 1e-300\na_max = 1.0\n",
+            "about 2.000e300 samples (5.000e298 s at 40 Hz)",
+        ),
+    ];
+    for (path, profile, want) in cases {
+        let text = format!("{arm}[path]\n{path}{profile}");
+        let stage = exercise(&text);
+        let e = stage
+            .error()
+            .unwrap_or_else(|| panic!("planned: {stage:?}\njob:\n{text}"));
+        assert!(
+            longest_digit_run(e) <= 12 && e.len() < 700,
+            "a long number in: {e}\njob:\n{text}"
+        );
+        assert!(e.contains(want), "got: {e}\nwant: {want}\njob:\n{text}");
+    }
+}

@@ -3,76 +3,7 @@
 use super::arm::Reach;
 use std::fmt;
 
-/// A number formatted for an error message: at most 9 significant decimals, trailing
-/// zeros trimmed, `-0` printed as `0` (so "0.35" rather than "0.35000000000000003").
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Num(pub f64);
-
-impl fmt::Display for Num {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let v = self.0;
-        if !v.is_finite() {
-            return write!(f, "{v}");
-        }
-        if v == 0.0 {
-            return f.write_str("0");
-        }
-        let mag = v.abs();
-        let mut buf = [0u8; 48];
-        if !(1e-4..1e9).contains(&mag) {
-            // 7 significant digits in scientific notation, mantissa zeros trimmed.
-            let mut w = SliceWriter {
-                buf: &mut buf,
-                len: 0,
-            };
-            fmt::write(&mut w, format_args!("{v:.6e}"))?;
-            let len = w.len;
-            let s = core::str::from_utf8(&buf[..len]).map_err(|_| fmt::Error)?;
-            let (mant, exp) = s.split_once('e').ok_or(fmt::Error)?;
-            let mant = mant.trim_end_matches('0').trim_end_matches('.');
-            return write!(f, "{mant}e{exp}");
-        }
-        // 9 significant digits in fixed notation.
-        let int_digits = mag.log10().floor() as i32 + 1;
-        let decimals = (9 - int_digits).clamp(0, 12) as usize;
-        let mut w = SliceWriter {
-            buf: &mut buf,
-            len: 0,
-        };
-        fmt::write(&mut w, format_args!("{v:.decimals$}"))?;
-        let len = w.len;
-        let s = core::str::from_utf8(&buf[..len]).map_err(|_| fmt::Error)?;
-        let s = if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            s
-        };
-        if s == "-0" {
-            f.write_str("0")
-        } else {
-            f.write_str(s)
-        }
-    }
-}
-
-/// A `fmt::Write` into a fixed stack buffer (no heap).
-struct SliceWriter<'a> {
-    buf: &'a mut [u8],
-    len: usize,
-}
-
-impl fmt::Write for SliceWriter<'_> {
-    fn write_str(&mut self, s: &str) -> fmt::Result {
-        let b = s.as_bytes();
-        let end = self.len + b.len();
-        if end > self.buf.len() {
-            return Err(fmt::Error);
-        }
-        self.buf[self.len..end].copy_from_slice(b);
-        self.len = end;
-        Ok(())
-    }
-}
+pub use crate::math::Num;
 
 /// Which singularity a configuration is at or near.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -313,20 +244,4 @@ pub enum KinematicsError {
     /// The arm description could not be parsed (TOML syntax, unknown key, wrong type).
     #[error("{0}")]
     Spec(String),
-}
-
-#[cfg(test)]
-mod tests {
-    use super::Num;
-
-    #[test]
-    fn numbers_print_short() {
-        assert_eq!(Num(0.35000000000000003).to_string(), "0.35");
-        assert_eq!(Num(-0.0).to_string(), "0");
-        assert_eq!(Num(1e-6).to_string(), "1e-6");
-        assert_eq!(Num(-2.5e12).to_string(), "-2.5e12");
-        assert_eq!(Num(123.456789012).to_string(), "123.456789");
-        assert_eq!(Num(-1.0).to_string(), "-1");
-        assert_eq!(Num(f64::NAN).to_string(), "NaN");
-    }
 }

@@ -7,7 +7,7 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_finite, check_point, fmt_point};
-use crate::math::{Vec3, unit};
+use crate::math::{Num, Vec3, unit};
 use std::f64::consts::TAU;
 
 /// A circular arc C(u) = c + R (cos u · e1 + sin u · e2), u ∈ [0, α] (u is the swept
@@ -71,7 +71,8 @@ impl Arc {
                 "start",
                 fmt_point(&start),
                 format!(
-                    "start − center must be perpendicular to normal (it is {off:e} m out of the plane)"
+                    "start − center must be perpendicular to normal (it is {} m out of the plane)",
+                    Num(off)
                 ),
             ));
         }

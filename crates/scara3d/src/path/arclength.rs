@@ -10,6 +10,7 @@
 use super::curve::{Continuity, Curve, CurvePoint};
 use super::error::PathError;
 use super::quadrature::{Gk15, gk15, k15};
+use crate::math::Num;
 
 /// The default relative tolerance of the arc length: |L − L_exact| ≤ 1e-10 · L.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
@@ -283,7 +284,11 @@ impl Path {
                     kind: kind.into(),
                     tolerance,
                     detail: format!(
-                        "its ends are {chord:e} m apart but its speed integrates to {l0:e} m: it changes too abruptly between u = {u0} and u = {u1} (a jump in a formula?)"
+                        "its ends are {} m apart but its speed integrates to {} m: it changes too abruptly between u = {} and u = {} (a jump in a formula?)",
+                        Num(chord),
+                        Num(l0),
+                        Num(u0),
+                        Num(u1)
                     ),
                 });
             }
@@ -332,7 +337,8 @@ impl Path {
                     kind: kind.into(),
                     tolerance,
                     detail: format!(
-                        "more than {MAX_TABLE_INTERVALS} intervals would be needed (still refining near u = {a})"
+                        "more than {MAX_TABLE_INTERVALS} intervals would be needed (still refining near u = {})",
+                        Num(a)
                     ),
                 });
             }
@@ -383,8 +389,9 @@ impl Path {
                 kind: kind.into(),
                 tolerance,
                 detail: format!(
-                    "the error estimate {err:e} m exceeds tolerance · length = {:e} m (the speed |C'| is not integrable to this accuracy)",
-                    tolerance * length
+                    "the error estimate {} m exceeds tolerance · length = {} m (the speed |C'| is not integrable to this accuracy)",
+                    Num(err),
+                    Num(tolerance * length)
                 ),
             });
         }

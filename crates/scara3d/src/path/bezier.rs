@@ -100,7 +100,7 @@ impl Bezier {
         if !(u_end > 0.0) {
             return Err(PathError::invalid(
                 "u_end",
-                u_end.to_string(),
+                crate::math::Num(u_end).to_string(),
                 "u_end must be > 0 (1 = the last control point; > 1 extrapolates)",
             ));
         }

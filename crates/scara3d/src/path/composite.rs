@@ -249,8 +249,9 @@ impl Curve for Composite {
         let (j, v) = self.local(u);
         self.segments[j].diagnose(v).map(|d| {
             format!(
-                "segments[{j}] ({}) at its parameter {v}: {d}",
-                self.segments[j].kind()
+                "segments[{j}] ({}) at its parameter {}: {d}",
+                self.segments[j].kind(),
+                crate::math::Num(v)
             )
         })
     }

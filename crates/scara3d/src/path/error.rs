@@ -5,6 +5,8 @@
     reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
 )]
 
+use crate::math::Num;
+
 /// Everything that can go wrong while building a path or its arc-length table.
 ///
 /// Messages name the job-file field (e.g. `path.points[3]`), the offending value and
@@ -88,8 +90,9 @@ pub enum PathError {
     },
     /// A path whose length is zero (or below 1e-12 m).
     #[error(
-        "{}the {kind} path has zero length ({length:e} m): it must move",
-        at(field)
+        "{}the {kind} path has zero length ({} m): it must move",
+        at(field),
+        Num(*length)
     )]
     ZeroLength {
         /// The segment of a composite it is (`path.segments[2]`); empty for the
@@ -102,8 +105,8 @@ pub enum PathError {
     },
     /// The curve gives a non-finite value (NaN or ±∞) at some parameter.
     #[error(
-        "{}the {kind} path is not finite at {param} = {u}: {detail}; it must be finite, with finite derivatives, on its whole domain {param} = [{}, {}]",
-        at(field), domain[0], domain[1]
+        "{}the {kind} path is not finite at {param} = {}: {detail}; it must be finite, with finite derivatives, on its whole domain {param} = [{}, {}]",
+        at(field), Num(*u), Num(domain[0]), Num(domain[1])
     )]
     NonFinite {
         /// The segment of a composite it is (`path.segments[2]`); empty for the
@@ -122,7 +125,7 @@ pub enum PathError {
         detail: String,
     },
     /// An empty, reversed or non-finite parameter domain.
-    #[error("{field} = [{u0}, {u1}]: the domain must be finite with start < end")]
+    #[error("{field} = [{}, {}]: the domain must be finite with start < end", Num(*u0), Num(*u1))]
     BadDomain {
         /// The field, e.g. `path.t`.
         field: String,
@@ -132,7 +135,7 @@ pub enum PathError {
         u1: f64,
     },
     /// Arc-length tolerance outside its range.
-    #[error("{field} = {value:e}: the relative arc-length tolerance must lie in [1e-14, 0.1]")]
+    #[error("{field} = {}: the relative arc-length tolerance must lie in [1e-14, 0.1]", Num(*value))]
     BadTolerance {
         /// The field, `path.tolerance` or `tolerance`.
         field: String,
@@ -141,8 +144,9 @@ pub enum PathError {
     },
     /// The arc length could not be computed to the requested tolerance.
     #[error(
-        "{}the arc length of the {kind} path does not converge to the relative tolerance {tolerance:e}: {detail}; loosen path.tolerance or smooth the path",
-        at(field)
+        "{}the arc length of the {kind} path does not converge to the relative tolerance {}: {detail}; loosen path.tolerance or smooth the path",
+        at(field),
+        Num(*tolerance)
     )]
     NoConvergence {
         /// The segment of a composite where it fails (`path.segments[2]`); empty for
@@ -157,7 +161,8 @@ pub enum PathError {
     },
     /// Consecutive segments of a composite do not meet.
     #[error(
-        "{field}: segment {joint} ends at {end} but segment {next} starts at {start}, a gap of {gap:e} m (at most 1e-9 m allowed)"
+        "{field}: segment {joint} ends at {end} but segment {next} starts at {start}, a gap of {} m (at most 1e-9 m allowed)",
+        Num(*gap)
     )]
     Gap {
         /// The field, `path.segments`.
@@ -338,9 +343,10 @@ impl PathError {
     }
 }
 
-/// Formats a point as `[x, y, z]` (shortest round-trip decimals), m.
+/// Formats a point as `[x, y, z]`, each coordinate as [`Num`] (9 significant digits,
+/// scientific beyond 1e9), m.
 pub(crate) fn fmt_point(p: &crate::math::Vec3) -> String {
-    format!("[{}, {}, {}]", p.x, p.y, p.z)
+    format!("[{}, {}, {}]", Num(p.x), Num(p.y), Num(p.z))
 }
 
 /// Checks that a point is finite; `field` names it in the error.
@@ -363,7 +369,7 @@ pub(crate) fn check_finite(field: &str, v: f64, unit: &str) -> Result<f64, PathE
     } else {
         Err(PathError::invalid(
             field,
-            v.to_string(),
+            Num(v).to_string(),
             format!("must be a finite number ({unit})"),
         ))
     }

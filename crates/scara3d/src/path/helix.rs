@@ -7,7 +7,7 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_finite, check_point, fmt_point};
-use crate::math::{Vec3, unit};
+use crate::math::{Num, Vec3, unit};
 use std::f64::consts::TAU;
 
 /// A circular helix about an axis:
@@ -64,14 +64,14 @@ impl Helix {
         if !(radius > 0.0) {
             return Err(PathError::invalid(
                 "radius",
-                radius.to_string(),
+                Num(radius).to_string(),
                 "the helix radius must be > 0 (m)",
             ));
         }
         if !(turns > 0.0) {
             return Err(PathError::invalid(
                 "turns",
-                turns.to_string(),
+                Num(turns).to_string(),
                 "the number of turns must be > 0 (fractions allowed)",
             ));
         }

@@ -245,7 +245,8 @@ impl PathSpec {
                 }
                 return Err(PathError::invalid(
                     format!("{prefix}tolerance"),
-                    self.tolerance.map_or_else(String::new, |t| t.to_string()),
+                    self.tolerance
+                        .map_or_else(String::new, |t| crate::math::Num(t).to_string()),
                     "set tolerance on the top-level [path] table, not on a segment",
                 ));
             }
@@ -664,7 +665,7 @@ mod tests {
             ),
             (
                 "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\n[[path.segments]]\ntype = \"line\"\nfrom = [1, 0.001, 0]\nto = [2, 0, 0]\n",
-                "path.segments: segment 0 ends at [1, 0, 0] but segment 1 starts at [1, 0.001, 0], a gap of 1e-3 m",
+                "path.segments: segment 0 ends at [1, 0, 0] but segment 1 starts at [1, 0.001, 0], a gap of 0.001 m",
             ),
             (
                 "type = \"composite\"\n[[path.segments]]\ntype = \"helix\"\ncenter = [0, 0, 0]\nradius = -1\npitch = 0\nturns = 1\n",
@@ -692,6 +693,24 @@ mod tests {
                 // segment's own parameter.
                 "type = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0, 0, 0]\nto = [1, 0, 0]\n[[path.segments]]\ntype = \"parametric\"\nx = \"1 + t\"\ny = \"sqrt((t - 0.5)^2 - 0.01) - sqrt(0.24)\"\nz = \"0\"\nt = [0, 1]\n",
                 "path.segments[1]: the parametric path is not finite at t = 0.4",
+            ),
+            // Values of any magnitude print in a few characters (found by the hunter:
+            // hundreds of digits).
+            (
+                "type = \"helix\"\ncenter = [0, 0, 0]\nradius = 1\npitch = 0\nturns = -1e300\n",
+                "path.turns = -1e300: the number of turns must be > 0",
+            ),
+            (
+                "type = \"bezier\"\npoints = [[0, 0, 0], [1, 0, 0]]\nu_end = -1e300\n",
+                "path.u_end = -1e300: u_end must be > 0",
+            ),
+            (
+                "type = \"parametric\"\nx = \"t\"\ny = \"t\"\nz = \"0\"\nt = [1e300, -1e300]\n",
+                "path.t = [1e300, -1e300]: the domain must be finite with start < end",
+            ),
+            (
+                "type = \"arc\"\ncenter = [1e300, 0, 0]\nnormal = [0, 0, 1]\nstart = [1e300, 0, 0]\nangle = 1\n",
+                "path.start = [1e300, 0, 0]: the start point must differ from the centre",
             ),
             (
                 "type = \"composite\"\nsegments = []\n",

@@ -49,13 +49,18 @@ impl Place {
 
 impl std::fmt::Display for Place {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = |v: f64| crate::math::fixed(v, 6);
         if self.t.is_finite() {
-            write!(f, "t = {:.6} s, ", self.t)?;
+            write!(f, "t = {} s, ", x(self.t))?;
         }
         write!(
             f,
-            "s = {:.6} m, u = {:.6}, p = ({:.6}, {:.6}, {:.6}) m",
-            self.s, self.u, self.p[0], self.p[1], self.p[2]
+            "s = {} m, u = {}, p = ({}, {}, {}) m",
+            x(self.s),
+            x(self.u),
+            x(self.p[0]),
+            x(self.p[1]),
+            x(self.p[2])
         )
     }
 }
@@ -215,54 +220,60 @@ pub struct Violation {
 
 impl std::fmt::Display for Violation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::math::{Num, fixed};
         let unit = self.kind.unit();
         match (self.kind, self.joint) {
             (ViolationKind::Position, Some(j)) => write!(
                 f,
-                "theta{j} = {:.6} {unit} crosses its limit {:.6} {unit} (by {:.3e} {unit})",
-                self.worst_value,
-                self.limit,
-                (self.worst_value - self.limit).abs()
+                "theta{j} = {} {unit} crosses its limit {} {unit} (by {:.3e} {unit})",
+                fixed(self.worst_value, 6),
+                fixed(self.limit, 6),
+                (self.worst_value - self.limit).abs(),
             )?,
             (ViolationKind::NearYawAxis, _) => write!(
                 f,
-                "tool {:.6} m from the yaw axis, nearer than the threshold {} m",
-                self.worst_value, self.limit
+                "tool {} m from the yaw axis, nearer than the threshold {} m",
+                fixed(self.worst_value, 6),
+                Num(self.limit),
             )?,
             (ViolationKind::VelocityJump, Some(j)) => write!(
                 f,
-                "omega{j} jumps by {:.6} rad/s at an instant (infinite joint acceleration): the path has a corner there; add a blend or stop at the corner",
-                self.worst_value
+                "omega{j} jumps by {} rad/s at an instant (infinite joint acceleration): the path has a corner there; add a blend or stop at the corner",
+                fixed(self.worst_value, 6),
             )?,
             (ViolationKind::AccelerationJump, Some(j)) => write!(
                 f,
-                "alpha{j} jumps by {:.6} rad/s² at an instant (infinite joint jerk, limit {} rad/s³): a curvature step of the path or an acceleration step of the profile; use a C2 path and a jerk-limited profile (s-curve, modified-trapezoidal)",
-                self.worst_value, self.limit
+                "alpha{j} jumps by {} rad/s² at an instant (infinite joint jerk, limit {} rad/s³): a curvature step of the path or an acceleration step of the profile; use a C2 path and a jerk-limited profile (s-curve, modified-trapezoidal)",
+                fixed(self.worst_value, 6),
+                Num(self.limit),
             )?,
             (ViolationKind::ChordExceedsArc, _) => write!(
                 f,
-                "the tool moves {:.6} m between consecutive samples while the arc length advances {:.3e} m: the path has a feature finer than its arc-length table (a jump or spike in a formula?)",
-                self.worst_value, self.limit
+                "the tool moves {} m between consecutive samples while the arc length advances {:.3e} m: the path has a feature finer than its arc-length table (a jump or spike in a formula?)",
+                fixed(self.worst_value, 6),
+                self.limit,
             )?,
             (ViolationKind::AccelerationBetweenSamples, Some(j)) => write!(
                 f,
-                "omega{j} changes between consecutive samples faster than alpha{j}'s limit allows: a mean |alpha{j}| of {:.6} rad/s² over the interval, against the limit {} rad/s²; the acceleration breaks its limit between the samples, or the velocity jumps at a corner the path does not declare (a kink in a formula written without abs, min or max?); sampling more densely shows which",
-                self.worst_value, self.limit
+                "omega{j} changes between consecutive samples faster than alpha{j}'s limit allows: a mean |alpha{j}| of {} rad/s² over the interval, against the limit {} rad/s²; the acceleration breaks its limit between the samples, or the velocity jumps at a corner the path does not declare (a kink in a formula written without abs, min or max?); sampling more densely shows which",
+                fixed(self.worst_value, 6),
+                Num(self.limit),
             )?,
             (ViolationKind::JerkBetweenSamples, Some(j)) => write!(
                 f,
-                "alpha{j} changes between consecutive samples faster than jerk{j}'s limit allows: a mean |jerk{j}| of {:.6} rad/s³ over the interval, against the limit {} rad/s³; the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; sampling more densely shows which",
-                self.worst_value, self.limit
+                "alpha{j} changes between consecutive samples faster than jerk{j}'s limit allows: a mean |jerk{j}| of {} rad/s³ over the interval, against the limit {} rad/s³; the jerk breaks its limit between the samples, or the acceleration jumps at a curvature step the path does not declare; sampling more densely shows which",
+                fixed(self.worst_value, 6),
+                Num(self.limit),
             )?,
             (ViolationKind::ArcLengthError, _) => write!(
                 f,
                 "the arc length advances {:.9e} m between consecutive samples where the path between them is {:.9e} m long (integrated afresh): the arc-length table is wrong there (|C'| with a dip narrower than its spacing?), so the tool is not where the profile puts it",
-                self.worst_value, self.limit
+                self.worst_value, self.limit,
             )?,
             (ViolationKind::SpeedError, _) => write!(
                 f,
                 "the tool moves at {:.9} m/s where the profile's path speed is {:.9} m/s: the path's arc length is wrong there (does its curve claim a constant speed it does not have?)",
-                self.worst_value, self.limit
+                self.worst_value, self.limit,
             )?,
             (ViolationKind::VelocityStepBetweenSamples, Some(j)) => write!(
                 f,
@@ -276,13 +287,14 @@ impl std::fmt::Display for Violation {
             )?,
             (ViolationKind::Jump, Some(j)) => write!(
                 f,
-                "theta{j} jumps by {:.6} rad between consecutive samples",
-                self.worst_value
+                "theta{j} jumps by {} rad between consecutive samples",
+                fixed(self.worst_value, 6),
             )?,
             (ViolationKind::NearStretchedOrFolded, _) => write!(
                 f,
-                "arm nearly stretched or folded: |sin(theta2 - theta1)| = {:.6} below the threshold {}",
-                self.worst_value, self.limit
+                "arm nearly stretched or folded: |sin(theta2 - theta1)| = {} below the threshold {}",
+                fixed(self.worst_value, 6),
+                Num(self.limit),
             )?,
             (kind, j) => {
                 let name = match kind {
@@ -295,14 +307,14 @@ impl std::fmt::Display for Violation {
                 let by = if by < 0.05 {
                     format!("{by:.2e}")
                 } else {
-                    format!("{by:.1}")
+                    fixed(by, 1)
                 };
                 write!(
                     f,
-                    "|{name}{}| = {:.6} {unit} exceeds its limit {} {unit} (by {by}%)",
+                    "|{name}{}| = {} {unit} exceeds its limit {} {unit} (by {by}%)",
                     j.unwrap_or(0),
-                    self.worst_value.abs(),
-                    self.limit,
+                    fixed(self.worst_value.abs(), 6),
+                    Num(self.limit),
                 )?
             }
         }
@@ -1939,6 +1951,60 @@ mod tests {
     use super::*;
     use crate::kinematics::Arm;
     use crate::math::Vec3;
+
+    /// A place prints six decimals as before, and a huge value (s, u or a coordinate
+    /// of 1e300, found by the hunter with hundreds of digits) in a few characters.
+    #[test]
+    fn a_place_prints_short() {
+        let p = Place::new(4.0, 0.1, 2.5, &Vec3::new(0.2, 0.35, -0.1));
+        assert_eq!(
+            p.to_string(),
+            "t = 4.000000 s, s = 0.100000 m, u = 2.500000, p = (0.200000, 0.350000, -0.100000) m"
+        );
+        let p = Place::new(
+            1e300,
+            1.2296689117361802e297,
+            2.5e298,
+            &Vec3::new(1e300, 0.35, -7.8125e295),
+        );
+        assert_eq!(
+            p.to_string(),
+            "t = 1e300 s, s = 1.229669e297 m, u = 2.5e298, p = (1e300, 0.350000, -7.8125e295) m"
+        );
+    }
+
+    /// A violation's values print like a place's: six decimals while short, a few
+    /// characters for a huge one (a joint velocity of 3e300 rad/s, a limit of 1e300).
+    #[test]
+    fn a_violation_prints_huge_values_short() {
+        let at = Place::new(0.5, 0.1, 0.2, &Vec3::new(0.2, 0.35, 0.1));
+        let v = |worst_value: f64, limit: f64| Violation {
+            kind: ViolationKind::Velocity,
+            joint: Some(2),
+            limit,
+            first: at,
+            first_value: worst_value,
+            worst: at,
+            worst_value,
+            samples: 1,
+            between_samples: false,
+        };
+        let msg = v(3.0, 2.0).to_string();
+        assert!(
+            msg.starts_with("|omega2| = 3.000000 rad/s exceeds its limit 2 rad/s (by 50.0%)"),
+            "{msg}"
+        );
+        let msg = v(-3e300, 1e-300).to_string();
+        assert!(
+            msg.starts_with("|omega2| = 3e300 rad/s exceeds its limit 1e-300 rad/s (by inf%)"),
+            "{msg}"
+        );
+        let msg = v(3e300, 1e300).to_string();
+        assert!(
+            msg.starts_with("|omega2| = 3e300 rad/s exceeds its limit 1e300 rad/s (by 200.0%)"),
+            "{msg}"
+        );
+    }
 
     fn sample_at(arm: &Arm, t: f64, q: Vec3, qd: Vec3) -> Sample {
         let mut s = Sample {

@@ -26,7 +26,7 @@ pub use trajectory::{Sampler, Samples, Trajectory};
 
 use crate::io::IoError;
 use crate::kinematics::KinematicsError;
-use crate::math::short;
+use crate::math::{Num, short};
 
 /// Failures of planning.
 #[derive(Debug, thiserror::Error)]
@@ -59,7 +59,8 @@ pub enum PlanError {
     /// A joint angle turns by a finite amount within a vanishing step of the path:
     /// in practice the heading θ3 where the path passes through the yaw axis.
     #[error(
-        "a joint angle turns by {jump:.3} rad within a tiny step near s = {s:.6} m: the path passes through (or too close to) the yaw axis, where the heading theta3 is undefined"
+        "a joint angle turns by {jump:.3} rad within a tiny step near s = {} m: the path passes through (or too close to) the yaw axis, where the heading theta3 is undefined",
+        crate::math::fixed(*s, 6)
     )]
     AngleJump {
         /// Arc length, m.
@@ -76,7 +77,7 @@ pub enum PlanError {
         profile: f64,
     },
     /// A time scale outside (0, 1e6].
-    #[error("time scale {value} is invalid: it must be a finite number in (0, 1e6]")]
+    #[error("time scale {} is invalid: it must be a finite number in (0, 1e6]", Num(*value))]
     InvalidTimeScale {
         /// The value.
         value: f64,
@@ -88,7 +89,7 @@ pub enum PlanError {
         value: f64,
     },
     /// An option out of range.
-    #[error("{field} = {value} is invalid: it must be {valid}")]
+    #[error("{field} = {} is invalid: it must be {valid}", Num(*value))]
     InvalidOption {
         /// The option's name.
         field: &'static str,
@@ -99,12 +100,14 @@ pub enum PlanError {
     },
     /// The run would produce more samples than allowed.
     #[error(
-        "the plan would produce {} samples ({} s at {rate} Hz), more than the limit of {limit}; lower the rate or raise the limit (output.max_samples or --max-samples)",
+        "the plan would produce {}{} samples ({} s at {rate} Hz), more than the limit of {limit}; lower the rate or raise the limit (output.max_samples or --max-samples)",
+        if *samples >= u64::MAX as f64 { "about " } else { "" },
         short(*samples),
         short(*duration)
     )]
     TooManySamples {
-        /// Samples the run would produce.
+        /// Samples the run would produce: exact below 2⁶⁴, else duration · rate
+        /// (printed as "about …").
         samples: f64,
         /// The limit.
         limit: u64,
@@ -129,4 +132,57 @@ pub enum PlanError {
     /// A consumer of the samples (other than a file writer) refused one.
     #[error("{0}")]
     Output(String),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PlanError;
+
+    /// Numbers in the planner's messages print in a few characters however large
+    /// (found by the hunter: hundreds of digits), ordinary ones as before.
+    #[test]
+    fn messages_print_numbers_short() {
+        let e = PlanError::AngleJump { s: 0.25, jump: 3.0 };
+        assert!(e.to_string().contains("near s = 0.250000 m"), "{e}");
+        let e = PlanError::AngleJump {
+            s: 1e300,
+            jump: 3.0,
+        };
+        assert!(e.to_string().contains("near s = 1e300 m"), "{e}");
+        let e = PlanError::InvalidTimeScale { value: 1e300 };
+        assert!(
+            e.to_string().starts_with("time scale 1e300 is invalid"),
+            "{e}"
+        );
+        let e = PlanError::InvalidOption {
+            field: "x",
+            value: -1e300,
+            valid: "> 0",
+        };
+        assert!(e.to_string().starts_with("x = -1e300 is invalid"), "{e}");
+        // The real count where the integer count saturates: 1e300 s at 1 kHz.
+        let e = PlanError::TooManySamples {
+            samples: 1e303,
+            limit: 20_000_000,
+            rate: 1000.0,
+            duration: 1e300,
+        };
+        assert!(
+            e.to_string().starts_with(
+                "the plan would produce about 1.000e303 samples (1.000e300 s at 1000 Hz)"
+            ),
+            "{e}"
+        );
+        let e = PlanError::TooManySamples {
+            samples: 1001.0,
+            limit: 1000,
+            rate: 1000.0,
+            duration: 1.0,
+        };
+        assert!(
+            e.to_string()
+                .starts_with("the plan would produce 1001 samples (1 s at 1000 Hz)"),
+            "{e}"
+        );
+    }
 }

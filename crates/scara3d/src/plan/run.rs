@@ -239,8 +239,15 @@ pub fn check_rate(trajectory: &Trajectory, options: &RunOptions) -> Result<f64, 
 pub fn guard_count(trajectory: &Trajectory, options: &RunOptions) -> Result<(), PlanError> {
     let n = trajectory.sample_count(options.rate)?;
     if n > options.max_samples {
+        // The count itself where `sample_count` saturates (u64::MAX, 1.8e19, for a
+        // 1e300 s motion, found by the hunter), as a float.
+        let samples = if n == u64::MAX {
+            (trajectory.duration() * options.rate).max(u64::MAX as f64)
+        } else {
+            n as f64
+        };
         return Err(PlanError::TooManySamples {
-            samples: n as f64,
+            samples,
             limit: options.max_samples,
             rate: options.rate,
             duration: trajectory.duration(),
