@@ -436,3 +436,53 @@ fn a_base_turning_more_than_half_a_turn_between_coarse_samples_is_no_jump() {
         .fold(0.0, f64::max);
     assert!(largest > std::f64::consts::PI, "{largest}");
 }
+
+/// Found by the ninth session's hunt: a smooth fillet of radius 10 µm (a hyperbola,
+/// `sqrt(u² + r²) - r`) crossed at 0.01 m/s bends in about 1 ms, and the joint jerks'
+/// lobes beside it are narrower still: at 1 and 2 kHz the searches over the
+/// sampling interval found |q⃛1| 2.1% short, and a jerk limit between the two was
+/// "violations none" there and refused at 1.4 kHz. Where a search lands in a bend
+/// faster than a few sampling intervals, the joint rates are scanned on the bend's
+/// own time scale: the same peaks at every rate, equal to a scan at 0.2 µs over
+/// the bend (an independent reference), and the limit refused at every rate.
+#[test]
+fn the_joint_rates_beside_a_bend_tighter_than_the_sampling_are_found() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\njerk = [33400.0, 1e9, 1e9]\n[path]\ntype = \"parametric\"\nx = \"0.1*t\"\ny = \"0.35 + sqrt((0.1*t-0.0333)*(0.1*t-0.0333) + 1e-5*1e-5) - 1e-5\"\nz = \"0.1\"\nt = [0.0, 1.0]\n[profile]\ntype = \"s-curve\"\nv_max = 0.01\na_max = 1.0\nj_max = 10.0\n";
+    let (traj, opts) = trajectory(text);
+    // The bend: where the tool's acceleration peaks (v²/r = 10 m/s² at the apex),
+    // located by a coarse scan, then scanned at 0.2 µs over ±5 ms.
+    let n = 200_000;
+    let t_end = traj.duration();
+    let apex = (0..=n)
+        .map(|k| traj.sample(k as f64 * t_end / n as f64).unwrap())
+        .max_by(|a, b| a.cart.a.norm().total_cmp(&b.cart.a.norm()))
+        .unwrap()
+        .t;
+    let mut jerk = [0.0f64; 3];
+    for k in -25_000..=25_000 {
+        let t = (apex + k as f64 * 2e-7).clamp(0.0, t_end);
+        let j = traj.sample(t).unwrap().joints.qddd;
+        for i in 0..3 {
+            jerk[i] = jerk[i].max(j[i].abs());
+        }
+    }
+    assert!(jerk[0] > 33400.0, "{jerk:?}");
+    for rate in [500.0, 1000.0, 1400.0, 2000.0, 10_000.0] {
+        let r = report(&traj, &opts, rate);
+        for i in 0..3 {
+            // The reference's spacing leaves it below the peak by up to ~1e-6.
+            let (got, want) = (r.peak_jerk[i], jerk[i]);
+            assert!(
+                got >= want * (1.0 - 1e-12),
+                "{rate} Hz, joint {}: {got} < {want}",
+                i + 1
+            );
+            assert!(
+                got <= want * (1.0 + 1e-5),
+                "{rate} Hz, joint {}: {got} > {want}",
+                i + 1
+            );
+        }
+        violation(&r, ViolationKind::Jerk, 1, rate);
+    }
+}

@@ -31,7 +31,11 @@
 //! whose |q⃛1| has two maxima 7.9 ms apart (6.4e-5 short when only the largest
 //! sample was searched around), two Gaussian bumps (`--fit` on the lower one broke
 //! α3 by 1.1e-3), a line with a z ripple whose sharpest |q⃛2| maximum the 1 kHz
-//! samples see 0.2% low (2.3e-3 short on a long pass). The bounds are heuristic:
+//! samples see 0.2% low (2.3e-3 short on a long pass). Where a search lands in a
+//! bend of the path faster than a few sampling intervals (a fillet of 1–10 µm
+//! crossed at 0.01–0.1 m/s: the joint rates' lobes beside it are narrower than the
+//! interval, 2.1–40% short before), the joint rates are scanned on the bend's own
+//! time scale ([`around_event`]). The bounds are heuristic:
 //! on jobs with hundreds of near-equal maxima the peaks found still differ between
 //! rates by up to about 1e-5, and a maximum much narrower than the spacing can be
 //! missed (fitting keeps a margin of 1e-4 for that).
@@ -402,6 +406,7 @@ impl PeakSources {
         // cannot lead to a larger value: a plateau (the tool's speed while cruising
         // made 64 such candidates, each searched in vain).
         let tops = self.0.maxima.iter().enumerate();
+        let mut events = Vec::new();
         for (q, top) in tops.chain(self.0.means.iter().enumerate()) {
             for &(bound, t) in &top.items[..top.len] {
                 let found = extremes(checker.report())[q];
@@ -409,15 +414,96 @@ impl PeakSources {
                     break;
                 }
                 let best = peak_near(trajectory, t, h, |s| value(s, q))?;
-                if let Some(best) = best
-                    && value(&best, q) > extremes(checker.report())[q]
-                {
-                    checker.observe_peak(&best);
+                if let Some(best) = best {
+                    // A bend faster than the sampling resolves (once per bend).
+                    let known =
+                        |e: &Sample| (e.t - best.t).abs() <= EVENT_SPAN * bend_time(e) + h;
+                    if bend_time(&best) < EVENT * h && !events.iter().any(known) {
+                        events.push(best);
+                    }
+                    if value(&best, q) > extremes(checker.report())[q] {
+                        checker.observe_peak(&best);
+                    }
                 }
             }
         }
+        for event in &events {
+            around_event(trajectory, checker, event)?;
+        }
         Ok(())
     }
+}
+
+/// The bend time ([`bend_time`]) below which, in sampling intervals, an instant
+/// found by a search lies in a bend that the sampling does not resolve
+/// ([`around_event`]): the joint jerks' lobes beside a bend are several times
+/// narrower than the bend.
+const EVENT: f64 = 4.0;
+
+/// The time the tool takes to turn by a radian at `s`: |ṗ|² / |ṗ × p̈| = 1/(|ṗ| κ)
+/// (s), +∞ on a straight stretch or at rest.
+fn bend_time(s: &Sample) -> f64 {
+    let (v, a) = (s.cart.v, s.cart.a);
+    let turn = v.cross(&a).norm();
+    if turn > 0.0 {
+        v.norm_squared() / turn
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The span of [`around_event`]'s scan on either side of the event, in units of its
+/// [`bend_time`].
+const EVENT_SPAN: f64 = 8.0;
+
+/// The instants of [`around_event`]'s scan.
+const EVENT_PROBES: usize = 129;
+
+/// Searches the joint rates around `event`, an instant found by a search where the
+/// path bends faster than the sampling resolves: its [`bend_time`] (a bend of
+/// radius r crossed at speed v takes r/v) is below [`EVENT`] of the interval. The joint rates' own peaks there sit beside the
+/// bend's centre, in lobes narrower than the sampling interval that a search over
+/// that interval does not look into (found by the ninth session's hunt: a 1 µm
+/// fillet crossed at 0.1 m/s, whose |α3| peaks 40% above what the searches found at
+/// 1 kHz, and whose |q⃛1| peaks 2.1% above at 1–2 kHz). So each joint rate is
+/// scanned over ±[`EVENT_SPAN`] of that time scale at [`EVENT_PROBES`] instants,
+/// and searched around its largest; a value beyond all seen is checked.
+fn around_event(
+    trajectory: &Trajectory,
+    checker: &mut Checker,
+    event: &Sample,
+) -> Result<(), PlanError> {
+    let scale = bend_time(event);
+    if !(scale.is_finite() && scale > 0.0) {
+        return Ok(());
+    }
+    let end = trajectory.duration();
+    let lo = (event.t - EVENT_SPAN * scale).max(0.0);
+    let hi = (event.t + EVENT_SPAN * scale).min(end);
+    let step = (hi - lo) / (EVENT_PROBES - 1) as f64;
+    let mut probes = Vec::with_capacity(EVENT_PROBES);
+    for k in 0..EVENT_PROBES {
+        match trajectory.sample(lo + k as f64 * step) {
+            Ok(s) => probes.push(s),
+            Err(PlanError::StationaryParameter { .. }) => {}
+            Err(e) => return Err(e),
+        }
+    }
+    for q in 0..9 {
+        let top = probes
+            .iter()
+            .reduce(|a, b| if value(b, q) > value(a, q) { b } else { a });
+        let Some(top) = top else {
+            continue;
+        };
+        let best = peak_near(trajectory, top.t, step, |s| value(s, q))?;
+        if let Some(best) = best
+            && value(&best, q) > extremes(checker.report())[q]
+        {
+            checker.observe_peak(&best);
+        }
+    }
+    Ok(())
 }
 
 /// How far (relative) a candidate's bound must rise above the value found for a
