@@ -469,9 +469,9 @@ fn the_joint_rates_beside_a_bend_tighter_than_the_sampling_are_found() {
     assert!(jerk[0] > 33400.0, "{jerk:?}");
     for rate in [500.0, 1000.0, 1400.0, 2000.0, 10_000.0] {
         let r = report(&traj, &opts, rate);
-        for i in 0..3 {
+        for (i, &want) in jerk.iter().enumerate() {
             // The reference's spacing leaves it below the peak by up to ~1e-6.
-            let (got, want) = (r.peak_jerk[i], jerk[i]);
+            let got = r.peak_jerk[i];
             assert!(
                 got >= want * (1.0 - 1e-12),
                 "{rate} Hz, joint {}: {got} < {want}",

@@ -416,8 +416,7 @@ impl PeakSources {
                 let best = peak_near(trajectory, t, h, |s| value(s, q))?;
                 if let Some(best) = best {
                     // A bend faster than the sampling resolves (once per bend).
-                    let known =
-                        |e: &Sample| (e.t - best.t).abs() <= EVENT_SPAN * bend_time(e) + h;
+                    let known = |e: &Sample| (e.t - best.t).abs() <= EVENT_SPAN * bend_time(e) + h;
                     if bend_time(&best) < EVENT * h && !events.iter().any(known) {
                         events.push(best);
                     }
