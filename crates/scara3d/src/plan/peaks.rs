@@ -335,6 +335,7 @@ impl PeakSources {
         scan_kind: &Scan,
         (rate, chunk_len, total): (f64, u64, u64),
         chunk_peaks: &[[f64; MAGNITUDES]],
+        threads: usize,
     ) -> Result<(), PlanError> {
         if scan_kind.thorough || !scan_kind.on {
             return Ok(());
@@ -359,22 +360,59 @@ impl PeakSources {
                     .total_cmp(&chunk_peaks[a][m])
                     .then(a.cmp(&b))
             });
-            for &k in order.iter().take(RESCANNED) {
-                chosen[k][magnitude(m)] = true;
+            // The next ones only where not next to one taken: a maximum at the
+            // boundary of two chunks is one maximum, which the search around the
+            // first's candidates reaches across it.
+            let mut taken: Vec<usize> = Vec::with_capacity(RESCANNED);
+            for &k in &order {
+                if taken.len() == RESCANNED {
+                    break;
+                }
+                if taken.iter().all(|&t| t.abs_diff(k) > 1) {
+                    taken.push(k);
+                    chosen[k][magnitude(m)] = true;
+                }
             }
         }
-        let mut buffer = Vec::new();
-        for (k, any) in chosen.iter().enumerate() {
-            if !any.contains(&true) {
-                continue;
-            }
+        let work: Vec<(usize, &[bool; QUANTITIES])> = chosen
+            .iter()
+            .enumerate()
+            .filter(|(_, any)| any.contains(&true))
+            .collect();
+        // The chunks on `threads` threads, each scanned alone; their candidates are
+        // noted in chunk order (the same for any number of threads).
+        let rescan_one = |&(k, any): &(usize, &[bool; QUANTITIES])| {
             let first = k as u64 * chunk_len;
-            buffer.clear();
-            buffer.resize(chunk_len.min(total - first) as usize, Sample::default());
+            let mut buffer = vec![Sample::default(); chunk_len.min(total - first) as usize];
             trajectory.sampler().fill(first, rate, &mut buffer)?;
-            let mut found = Candidates::default();
+            let mut found = Box::new(Candidates::default());
             scan(&buffer, any, &mut found);
-            self.chunk(&found);
+            Ok::<_, PlanError>(found)
+        };
+        let threads = threads.clamp(1, work.len().max(1));
+        let mut found: Vec<Option<Result<Box<Candidates>, PlanError>>> =
+            work.iter().map(|_| None).collect();
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..threads)
+                .map(|w| {
+                    let (work, rescan_one) = (&work, &rescan_one);
+                    scope.spawn(move || {
+                        (w..work.len())
+                            .step_by(threads)
+                            .map(|i| (i, rescan_one(&work[i])))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            for h in handles {
+                // A panic in a scan is the planner's bug: passed on as one.
+                for (i, r) in h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)) {
+                    found[i] = Some(r);
+                }
+            }
+        });
+        for r in found.into_iter().flatten() {
+            self.chunk(&*r?);
         }
         Ok(())
     }

@@ -545,6 +545,7 @@ fn check_pass(
         &scan,
         (options.rate, CHUNK, total),
         &chunk_peaks,
+        threads,
     )?;
     // Both sides of every instant where the motion may change abruptly: a corner
     // or a curvature step of the path, an acceleration step of the profile, the
