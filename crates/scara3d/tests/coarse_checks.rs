@@ -186,12 +186,7 @@ fn every_example_at_coarse_rates_reports_the_peaks_of_a_dense_scan() {
     assert!(files.len() >= 11);
     for file in files {
         let (traj, opts) = trajectory(&std::fs::read_to_string(&file).unwrap());
-        same_peaks_at_every_rate(
-            &traj,
-            &opts,
-            &[0.7, 10.0, 1000.0, 20_000.0],
-            &file.display(),
-        );
+        same_peaks_at_every_rate(&traj, &opts, &[0.7, 7.0, 1000.0, 20_000.0], &file.display());
     }
 }
 
@@ -207,8 +202,25 @@ fn same_peaks_at_every_rate(
 ) {
     let scan = scanned_peaks(traj);
     let mut first = None;
+    let mut first_range = None;
     for &rate in rates {
         let r = report(traj, opts, rate);
+        // The angles' ranges: the same at every rate too (a long pass's angle
+        // extremes were once left unsearched: θ3's maximum of 04-parametric 6e-9 rad
+        // short at 20 kHz).
+        let range = *first_range.get_or_insert(r.theta_range);
+        for i in 0..3 {
+            for k in 0..2 {
+                let (got, was) = (r.theta_range[i][k], range[i][k]);
+                assert!(
+                    (got - was).abs() <= 1e-10 * was.abs().max(1.0),
+                    "{name}, {rate} Hz, theta{} {}: {got} against {was} at {} Hz",
+                    i + 1,
+                    ["min", "max"][k],
+                    rates[0]
+                );
+            }
+        }
         // A smooth motion has no step between samples that the rates beneath do not
         // explain (no false alarm of the tests for undeclared steps).
         assert!(

@@ -234,12 +234,27 @@ impl Scan {
         for q in (0..QUANTITIES).filter(|&q| !is_magnitude(q)) {
             // An angle that rises through the chunk has its extreme at the end: one
             // look there instead of a search (unless a plateau ends there).
+            let n = samples.len();
             let at = match samples {
-                [.., a, b] if value(b, q) == want[q] && value(a, q) != want[q] => Some(b),
-                _ => samples.iter().find(|s| value(s, q) == want[q]),
+                [.., a, b] if value(b, q) == want[q] && value(a, q) != want[q] => Some(n - 1),
+                _ => samples.iter().position(|s| value(s, q) == want[q]),
             };
-            if let Some(s) = at {
-                found.maxima[q].insert(want[q], s.t);
+            if let Some(i) = at {
+                // Its bound as a scan's (the value plus a quarter of the second
+                // difference), which ranks it among the others as the scans' do (with
+                // the value itself as its bound, and candidates at their bound's level
+                // skipped, θ3's maximum of 04-parametric at 20 kHz stayed 6e-9 rad
+                // short in this session).
+                let x = want[q];
+                let curve = match (i.checked_sub(1), samples.get(i + 1)) {
+                    (Some(p), Some(next)) => {
+                        (value(&samples[p], q) - 2.0 * x + value(next, q)).abs()
+                    }
+                    (Some(p), None) => (x - value(&samples[p], q)).abs(),
+                    (None, Some(next)) => (x - value(next, q)).abs(),
+                    (None, None) => 0.0,
+                };
+                found.maxima[q].insert(x + 0.25 * curve, samples[i].t);
             }
         }
         found
@@ -440,18 +455,24 @@ impl PeakSources {
     ) -> Result<(), PlanError> {
         // Largest bound first, until the bounds fall below the value found so far
         // (branch and bound: each bound is about twice what its maximum can rise
-        // above its samples). A bound above the value found by no more than rounding
-        // cannot lead to a larger value: a plateau (the tool's speed while cruising
-        // made 64 such candidates, each searched in vain).
+        // above its samples). Of the candidates whose bound is the value found to
+        // rounding (the value itself: the largest sample, a side of an instant) one
+        // is searched: after a search there that finds nothing higher, the others
+        // are a plateau's (the tool's speed while cruising made 64 such candidates,
+        // each searched in vain), while skipping the first lost the peak beside an
+        // instant (07-spline's |α2| 1.9e-9 short at 7 Hz, found in this session).
         let tops = self.0.maxima.iter().enumerate();
         let mut events = Vec::new();
         for (q, top) in tops.chain(self.0.means.iter().enumerate()) {
+            let mut fruitless = false;
             for &(bound, t) in &top.items[..top.len] {
                 let found = extremes(checker.report())[q];
-                if bound <= found + ROUNDING * found.abs() {
+                let level = bound <= found + ROUNDING * found.abs();
+                if bound < found || (level && fruitless) {
                     break;
                 }
                 let best = peak_near(trajectory, t, h, |s| value(s, q))?;
+                fruitless = level && best.is_none_or(|b| value(&b, q) <= found);
                 if let Some(best) = best {
                     // A bend faster than the sampling resolves (once per bend).
                     let known = |e: &Sample| (e.t - best.t).abs() <= EVENT_SPAN * bend_time(e) + h;
