@@ -209,9 +209,9 @@ fn same_peaks_at_every_rate(
         // extremes were once left unsearched: θ3's maximum of 04-parametric 6e-9 rad
         // short at 20 kHz).
         let range = *first_range.get_or_insert(r.theta_range);
-        for i in 0..3 {
+        for (i, (now, then)) in r.theta_range.iter().zip(&range).enumerate() {
             for k in 0..2 {
-                let (got, was) = (r.theta_range[i][k], range[i][k]);
+                let (got, was) = (now[k], then[k]);
                 assert!(
                     (got - was).abs() <= 1e-10 * was.abs().max(1.0),
                     "{name}, {rate} Hz, theta{} {}: {got} against {was} at {} Hz",
