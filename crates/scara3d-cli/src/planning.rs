@@ -43,7 +43,8 @@ pub(crate) struct PlanArgs {
     /// Also draw the trajectory to this .png or .svg.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
-    /// Write the output even when a limit is broken (the summary lists them).
+    /// Write the output even when a limit is broken (the summary lists them); the
+    /// command still ends with exit code 1 and the first violation on stderr.
     #[arg(long)]
     allow_violations: bool,
     /// Print the summary as one JSON object.
@@ -288,9 +289,14 @@ fn print_summary(summary: &Summary, json: bool, wrote: Option<&Path>) {
 fn check_parent_dir(p: &Path, option: &str) -> Result<(), Failure> {
     match p.parent() {
         Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => Err(Failure::failed(format!(
-            "{option} {}: the folder {} does not exist",
+            "{option} {}: {} {}",
             p.display(),
-            d.display()
+            d.display(),
+            if d.exists() {
+                "is a file, not a folder"
+            } else {
+                "is not an existing folder"
+            }
         ))),
         _ => Ok(()),
     }

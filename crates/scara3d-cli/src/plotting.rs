@@ -83,7 +83,27 @@ pub(crate) fn plot(a: PlotArgs) -> Result<(), Failure> {
     // A wrong extension or bad options fail before the CSV is read.
     PlotFormat::from_path(&a.output).map_err(Failure::usage)?;
     options.validate().map_err(Failure::failed)?;
+    // The JSON and NPY outputs of `plan` hold the same samples, but `plot` reads the
+    // CSV (found by review: a .json got "the header has no column `t`").
+    let ext = a
+        .traj
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if let Some(kind @ ("json" | "npy")) = ext.as_deref() {
+        return Err(Failure::usage(format_args!(
+            "{}: plot reads the CSV that plan writes, not {}; plan the job with -o FILE.csv",
+            a.traj.display(),
+            kind.to_ascii_uppercase()
+        )));
+    }
     let data = PlotData::from_csv_path(&a.traj).map_err(Failure::failed)?;
+    if data.is_empty() {
+        return Err(Failure::failed(format_args!(
+            "{}: no samples after the header: nothing to plot",
+            a.traj.display()
+        )));
+    }
     render(&data, &options, &a.output).map_err(Failure::failed)?;
     outln!(
         "wrote {} ({}×{}, {} samples drawn)",

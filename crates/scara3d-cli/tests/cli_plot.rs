@@ -183,6 +183,23 @@ fn bad_input_exits_1_with_one_line() {
     ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("missing.csv"));
+
+    // A header and no sample: nothing to plot, no picture (was "0 samples drawn").
+    let empty = dir.path("empty.csv");
+    std::fs::write(&empty, format!("{HEADER}\n")).unwrap();
+    let o = run(&["plot", empty.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no samples"), "{}", stderr(&o));
+    assert!(!out.exists());
+    // The JSON and NPY outputs: plot reads the CSV (was "the header has no column").
+    for name in ["traj.json", "traj.NPY"] {
+        let other = dir.path(name);
+        std::fs::write(&other, "{}").unwrap();
+        let o = run(&["plot", other.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        assert!(stderr(&o).contains("plot reads the CSV"), "{}", stderr(&o));
+        assert!(!out.exists());
+    }
 }
 
 #[test]

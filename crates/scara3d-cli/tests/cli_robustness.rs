@@ -281,6 +281,15 @@ fn failed_plans_never_touch_the_target_nor_leave_temp_files() {
     let e = one_line_error(&run(&["plan", s(&example("01-")), "-o", s(&nowhere)]), 1);
     assert!(e.contains("no/such/dir/out.csv"), "{e}");
     assert!(!d.join("no").exists());
+    // A target inside a file: said so (was "the folder … does not exist").
+    let file = d.join("afile");
+    std::fs::write(&file, "x").unwrap();
+    let e = one_line_error(
+        &run(&["plan", s(&example("01-")), "-o", s(&file.join("out.csv"))]),
+        1,
+    );
+    assert!(e.contains("is a file, not a folder"), "{e}");
+    std::fs::remove_file(&file).unwrap();
     // A target that is a directory.
     let dir_target = d.join("adir.csv");
     std::fs::create_dir(&dir_target).unwrap();
