@@ -115,10 +115,11 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
             print_json(&Value::Object(f.angles_json(&q)));
         } else {
             outln!(
-                "theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}  ({branch})",
+                "theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}  ({branch}){}",
                 Num(f.angle_out(q.x)),
                 Num(f.angle_out(q.y)),
                 Num(f.angle_out(q.z)),
+                near_singularity(&arm, &q),
             );
         }
         return Ok(());
@@ -145,7 +146,7 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
             list.push(Value::Object(m));
         } else {
             outln!(
-                "{:<25} theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}{}",
+                "{:<25} theta1 = {} {u}, theta2 = {} {u}, theta3 = {} {u}{}{}",
                 format!("{}:", s.branch),
                 Num(f.angle_out(q.x)),
                 Num(f.angle_out(q.y)),
@@ -153,6 +154,7 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
                 limit_error
                     .map(|e| format!("  [outside limits: {e}]"))
                     .unwrap_or_default(),
+                near_singularity(&arm, &q),
             );
         }
     }
@@ -160,6 +162,33 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
         print_json(&Value::Array(list));
     }
     Ok(())
+}
+
+/// A note for the text output of `ik` when `q` is nearer a singularity than the
+/// planner's checks allow by default (`[checks]` of a job: 0.005 m from the yaw
+/// axis, |sin(θ2 − θ1)| 0.02), else nothing: there θ3, or the elbow's branch, is
+/// (nearly) arbitrary and the joint rates of a motion would be (nearly) infinite.
+fn near_singularity(arm: &scara3d::kinematics::Arm, q: &Joints) -> String {
+    let th = scara3d::plan::SingularityThresholds::default();
+    let s = arm.singularity(q);
+    let mut notes = Vec::new();
+    if s.radius < th.radius {
+        notes.push(format!(
+            "{} m from the yaw axis: theta3 is (nearly) arbitrary there",
+            Num(s.radius)
+        ));
+    }
+    if s.elbow < th.elbow {
+        notes.push(format!(
+            "|sin(theta2 - theta1)| = {}: the arm is (nearly) stretched or folded, where the elbow's branches meet",
+            Num(s.elbow)
+        ));
+    }
+    if notes.is_empty() {
+        String::new()
+    } else {
+        format!("  [near a singularity: {}]", notes.join("; "))
+    }
 }
 
 /// `scara3d fk T1 T2 T3`: the tool point. Angles outside the arm's position limits

@@ -381,3 +381,25 @@ fn error_paths_exit_non_zero_with_one_line() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("\"up\" or \"down\""));
 }
+
+/// `ik` said nothing at a singularity (found by review): on the yaw axis θ3 is
+/// arbitrary (0 printed), stretched the elbow's branches meet. The text now notes
+/// both, at the planner's default thresholds; elsewhere nothing; the JSON keeps
+/// its three keys.
+#[test]
+fn ik_notes_a_singularity() {
+    let axis = ok(&["ik", "0", "0", "0.1"]);
+    assert!(
+        axis.contains("near a singularity") && axis.contains("yaw axis"),
+        "{axis}"
+    );
+    let stretched = ok(&["ik", "0", "0.55", "0"]);
+    assert!(stretched.contains("stretched or folded"), "{stretched}");
+    for all in ok(&["ik", "0", "0", "0.1", "--all"]).lines() {
+        assert!(all.contains("yaw axis"), "{all}");
+    }
+    let plain = ok(&["ik", "0.1", "0.3", "0.1"]);
+    assert!(!plain.contains("singularity"), "{plain}");
+    let json = ok_json(&["ik", "0", "0", "0.1", "--json"]);
+    assert_eq!(json.as_object().unwrap().len(), 3, "{json}");
+}
