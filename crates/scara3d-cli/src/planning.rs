@@ -175,7 +175,7 @@ fn violations_failure(summary: &Summary, wrote: Option<&Path>) -> Failure {
         None => "nothing written (slowing down does not cure these); use --allow-violations to write anyway".into(),
     };
     Failure::failed(format!(
-        "{} limit violation(s): {first}; {tail}",
+        "{} violation(s): {first}; {tail}",
         summary.violations.len()
     ))
 }
@@ -266,7 +266,7 @@ pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
     print_summary(&summary, a.json, None);
     if !summary.violations.is_empty() {
         return Err(Failure::failed(format!(
-            "{} limit violation(s): {}",
+            "{} violation(s): {}",
             summary.violations.len(),
             summary.violations[0]
         )));
