@@ -277,13 +277,15 @@ impl std::fmt::Display for Violation {
             )?,
             (ViolationKind::VelocityStepBetweenSamples, Some(j)) => write!(
                 f,
-                "omega{j} changes by {:.6} rad/s between consecutive samples, more than the accelerations at both samples explain (at most {:.3e} rad/s): a corner the path does not declare (a kink in a formula written without abs, min or max, such as sqrt(x*x)?), or an acceleration peak narrower than the sampling interval",
-                self.worst_value, self.limit
+                "omega{j} changes by {} rad/s between consecutive samples, more than the accelerations at both samples explain (at most {} rad/s): a corner the path does not declare (a kink in a formula written without abs, min or max, such as sqrt(x*x)?), or an acceleration peak narrower than the sampling interval",
+                crate::math::Num(self.worst_value),
+                crate::math::Num(self.limit)
             )?,
             (ViolationKind::AccelerationStepBetweenSamples, Some(j)) => write!(
                 f,
-                "alpha{j} changes by {:.6} rad/s² between consecutive samples, more than the jerks at both samples explain (at most {:.3e} rad/s², jerk limit set): a curvature step the path does not declare, or a jerk peak narrower than the sampling interval",
-                self.worst_value, self.limit
+                "alpha{j} changes by {} rad/s² between consecutive samples, more than the jerks at both samples explain (at most {} rad/s², jerk limit set): a curvature step the path does not declare, or a jerk peak narrower than the sampling interval",
+                crate::math::Num(self.worst_value),
+                crate::math::Num(self.limit)
             )?,
             (ViolationKind::Jump, Some(j)) => write!(
                 f,

@@ -185,6 +185,35 @@ impl Summary {
     }
 }
 
+/// A peak with four decimals, or scientific from 1e7 (a peak of 4e18 printed every
+/// digit, found by review).
+fn four(x: f64) -> String {
+    if x.abs() < 1e7 {
+        format!("{x:.4}")
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+/// A limit in the table: every digit (the shortest text that reads back to it)
+/// while below 1e7, scientific beyond (1e9, not 1000000000).
+fn limit(l: f64) -> String {
+    if l.abs() < 1e7 {
+        format!("{l}")
+    } else {
+        format!("{l:e}")
+    }
+}
+
+/// A margin with its sign and four decimals, or scientific from 1e7.
+fn signed4(m: f64) -> String {
+    if m.abs() < 1e7 {
+        format!("{m:+.4}")
+    } else {
+        format!("{m:+.4e}")
+    }
+}
+
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
@@ -233,16 +262,20 @@ impl std::fmt::Display for Summary {
             "peak |omega| rad/s", "peak |alpha| rad/s²", "peak |jerk| rad/s³"
         )?;
         for i in 0..3 {
+            // The limits as written (all their digits: a limit of 0.4999999999 is
+            // not 0.5), in scientific form from 1e7.
             let cell = |j: &JointSummary| match (j.step_at, j.limit, j.margin) {
                 // Infinite at a step: no peak nor margin to print.
-                (Some(t), Some(l), _) => format!("∞ at t={t:.4} / {l}"),
+                (Some(t), Some(l), _) => format!("∞ at t={t:.4} / {}", limit(l)),
                 (Some(t), None, _) => format!("∞ at t={t:.4}"),
                 // Significant digits where four decimals would print ±0.0000.
                 (None, Some(l), Some(m)) if m != 0.0 && m.abs() < 5e-5 => {
-                    format!("{:.4} / {} ({:+.2e})", j.peak, l, m)
+                    format!("{} / {} ({:+.2e})", four(j.peak), limit(l), m)
                 }
-                (None, Some(l), Some(m)) => format!("{:.4} / {} ({:+.4})", j.peak, l, m),
-                _ => format!("{:.4}", j.peak),
+                (None, Some(l), Some(m)) => {
+                    format!("{} / {} ({})", four(j.peak), limit(l), signed4(m))
+                }
+                _ => four(j.peak),
             };
             writeln!(
                 f,
@@ -277,5 +310,21 @@ impl std::fmt::Display for Summary {
             }
             Ok(())
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_numbers_stay_short() {
+        assert_eq!(four(2.04186), "2.0419");
+        assert_eq!(four(4_047_277_153_073_955_840.0), "4.0473e18");
+        assert_eq!(signed4(994.946), "+994.9460");
+        assert_eq!(signed4(-3.2e9), "-3.2000e9");
+        assert_eq!(limit(1e9), "1e9");
+        assert_eq!(limit(1000.0), "1000");
+        assert_eq!(limit(0.4999999999), "0.4999999999");
     }
 }
