@@ -306,7 +306,10 @@ fn infinite_rates_at_steps_are_shown_as_such() {
     assert_eq!(v["kind"], "position", "{v}");
     assert_eq!(v["first"]["t"].as_f64(), Some(0.0), "{v}");
     // (job, the quantity that is infinite, its JSON key, the first step's time)
-    for (job, key, t0) in [(&trap, "jerk", 0.0), (&corner, "alpha", 0.6)] {
+    for (job, keys, t0) in [
+        (&trap, &["jerk"][..], 0.0),
+        (&corner, &["alpha", "jerk"][..], 0.6),
+    ] {
         let job = job.to_str().unwrap();
         let o = run(&["check", job]);
         assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
@@ -327,11 +330,13 @@ fn infinite_rates_at_steps_are_shown_as_such() {
         }
         let o = run(&["check", job, "--json"]);
         let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        for q in j[key].as_array().unwrap() {
-            let at = q["step_at"].as_f64().unwrap();
-            assert!((at - t0).abs() < 1e-12, "{q}");
-            if key == "jerk" {
-                assert!(q["margin"].is_null(), "{q}");
+        for &key in keys {
+            for q in j[key].as_array().unwrap() {
+                let at = q["step_at"].as_f64().unwrap();
+                assert!((at - t0).abs() < 1e-12, "{key}: {q}");
+                if key == "jerk" && !q["limit"].is_null() {
+                    assert!(q["margin"].is_null(), "{q}");
+                }
             }
         }
         for v in j["violations"].as_array().unwrap() {

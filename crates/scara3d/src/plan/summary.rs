@@ -15,9 +15,9 @@ pub struct JointSummary {
     /// limit − peak (negative: over the limit), if limited; −∞ (`null` in JSON)
     /// when the quantity is infinite at an instant ([`JointSummary::step_at`]).
     pub margin: Option<f64>,
-    /// The first time (s) at which the quantity is infinite, because the one it is
-    /// the rate of steps there: a velocity jump ([`ViolationKind::VelocityJump`])
-    /// for the acceleration, an acceleration jump
+    /// The first time (s) at which the quantity is infinite, because one it is a
+    /// rate of steps there: a velocity jump ([`ViolationKind::VelocityJump`]) for
+    /// the acceleration and the jerk, an acceleration jump
     /// ([`ViolationKind::AccelerationJump`]) for the jerk. Absent when there is none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub step_at: Option<f64>,
@@ -99,12 +99,12 @@ fn joint(
     peak: f64,
     limit: Option<f64>,
     violations: &[Violation],
-    step: ViolationKind,
+    steps: &[ViolationKind],
     i: usize,
 ) -> JointSummary {
     let step_at = violations
         .iter()
-        .filter(|v| v.kind == step && v.joint == Some(i as u8 + 1))
+        .filter(|v| steps.contains(&v.kind) && v.joint == Some(i as u8 + 1))
         .map(|v| v.first.t)
         .reduce(f64::min);
     JointSummary {
@@ -130,16 +130,8 @@ impl Summary {
         let l = trajectory.limits();
         // Steps of a lower-order quantity make the acceleration or jerk infinite; no
         // violation kind steps the velocity (the path speed is continuous).
-        let per = |peaks: [f64; 3], lim: [Option<f64>; 3], step: Option<ViolationKind>| {
-            std::array::from_fn(|i| match step {
-                Some(kind) => joint(peaks[i], lim[i], &r.violations, kind, i),
-                None => JointSummary {
-                    peak: peaks[i],
-                    limit: lim[i],
-                    margin: lim[i].map(|l| l - peaks[i]),
-                    step_at: None,
-                },
-            })
+        let per = |peaks: [f64; 3], lim: [Option<f64>; 3], steps: &[ViolationKind]| {
+            std::array::from_fn(|i| joint(peaks[i], lim[i], &r.violations, steps, i))
         };
         Summary {
             path_type: trajectory.path().kind(),
@@ -155,13 +147,15 @@ impl Summary {
             peak_omega: r.peak_omega,
             peak_alpha: r.peak_alpha,
             peak_jerk: r.peak_jerk,
-            omega: per(r.peak_omega, l.velocity, None),
-            alpha: per(
-                r.peak_alpha,
-                l.acceleration,
-                Some(ViolationKind::VelocityJump),
+            omega: per(r.peak_omega, l.velocity, &[]),
+            alpha: per(r.peak_alpha, l.acceleration, &[ViolationKind::VelocityJump]),
+            // A velocity step makes the jerk infinite too (the derivative of the
+            // acceleration's impulse; found by review: a corner's jerk read 16.64).
+            jerk: per(
+                r.peak_jerk,
+                l.jerk,
+                &[ViolationKind::VelocityJump, ViolationKind::AccelerationJump],
             ),
-            jerk: per(r.peak_jerk, l.jerk, Some(ViolationKind::AccelerationJump)),
             theta_range: r.theta_range,
             peak_speed: r.peak_speed,
             peak_acceleration: r.peak_acceleration,
