@@ -1,8 +1,9 @@
 //! The extremes of the joint motion between the samples.
 //!
 //! A pass over samples sees each joint rate |q̇i|, |q̈i|, |q⃛i|, each angle θi and
-//! the tool's speed and acceleration only at its instants, so its largest (smallest) value falls short of the
-//! motion's by up to about the square of the spacing times the curvature (found on
+//! the tool's speed and acceleration only at its instants, so its largest
+//! (smallest) value falls short of the motion's by up to about the square of the
+//! spacing times the curvature (found on
 //! the bundled parametric example: 1e-5 of the jerk at a 3 kHz grid, as much as
 //! fitting's margin; 2.6e-3 on a narrow `tanh` step). After a pass, a
 //! golden-section search over the sampling interval on either side of each
@@ -15,8 +16,9 @@
 //! coarse output, and fitting on it) every chunk is scanned as it is made; on a
 //! longer pass, each chunk notes where its angles' extremes are, and after the pass,
 //! for each magnitude (a joint rate, the tool's speed or acceleration), the chunk
-//! holding its largest value and the next where that is within [`TIED`] are sampled
-//! again and scanned for it. What is scanned depends
+//! holding its largest value and the next (not beside it) where that is within
+//! [`TIED`] are sampled again, on the pass's threads, and scanned for it. What is
+//! scanned depends
 //! on the chunks' figures alone, so the result is the same for any number of
 //! threads (found by review: a first version let the workers share the largest
 //! rate so far, which made it depend on which chunk finished first). A scan notes, per
@@ -339,8 +341,8 @@ impl PeakSources {
     /// `chunk_len` samples at `rate` Hz had the largest magnitudes `chunk_peaks`
     /// (in order): samples again, bit for bit, for each magnitude the [`RESCANNED`]
     /// chunks whose largest value of it is nearest (relative) the pass's, where it
-    /// is within [`TIED`] of it, and scans each for the magnitudes it was chosen
-    /// for. Per magnitude, so that every one's largest chunk is scanned: a first
+    /// is within [`TIED`] of it and not next to one taken, and scans each (on
+    /// `threads` threads) for the magnitudes it was chosen for. Per magnitude, so that every one's largest chunk is scanned: a first
     /// version took the 4 chunks nearest in any magnitude, which on a motion whose
     /// magnitudes peak in more than 4 chunks left some unscanned (found by review:
     /// the jerk of `examples/09-bezier-spline.toml` at 20 kHz 4.4e-8 short).
@@ -519,13 +521,14 @@ const EVENT_PROBES: usize = 129;
 
 /// Searches the joint rates around `event`, an instant found by a search where the
 /// path bends faster than the sampling resolves: its [`bend_time`] (a bend of
-/// radius r crossed at speed v takes r/v) is below [`EVENT`] of the interval. The joint rates' own peaks there sit beside the
-/// bend's centre, in lobes narrower than the sampling interval that a search over
-/// that interval does not look into (found by the ninth session's hunt: a 1 µm
-/// fillet crossed at 0.1 m/s, whose |α3| peaks 40% above what the searches found at
-/// 1 kHz, and whose |q⃛1| peaks 2.1% above at 1–2 kHz). So each joint rate is
-/// scanned over ±[`EVENT_SPAN`] of that time scale at [`EVENT_PROBES`] instants,
-/// and searched around its largest; a value beyond all seen is checked.
+/// radius r crossed at speed v takes r/v) is below [`EVENT`] sampling intervals.
+/// The joint rates' own peaks there sit beside the bend's centre, in lobes
+/// narrower than the sampling interval that a search over that interval does not
+/// look into (found by the ninth session's hunt: a 1 µm fillet crossed at 0.1 m/s,
+/// whose |α3| peaks 40% above what the searches found at 1 kHz, and a 10 µm one at
+/// 0.01 m/s, whose |q⃛1| peaks 2.1% above at 1–2 kHz). So each joint rate is
+/// scanned over ±[`EVENT_SPAN`] bend times at [`EVENT_PROBES`] instants, and
+/// searched around its largest; a value beyond all seen is checked.
 fn around_event(
     trajectory: &Trajectory,
     checker: &mut Checker,
