@@ -186,6 +186,26 @@ fn unknown_key_in_a_job_is_one_line_with_line_and_column() {
         e.contains("v_mx") && e.contains(&format!("line {line}, column 1")),
         "{e}"
     );
+    // The line as written, not the library's snippet folded into " | " pieces.
+    assert!(
+        e.contains("(in `v_mx = 0.20`)") && !e.contains(" | "),
+        "{e}"
+    );
+    // A wrong type and a syntax error: where, what, and the line.
+    for (text, want) in [
+        (
+            "[arm]\nl1 = 0.3\nl2 = \"x\"\n",
+            "line 3, column 6: invalid type: string \"x\", expected f64 (in `l2 = \"x\"`)",
+        ),
+        (
+            "[arm\nl1 = 0.3\n",
+            "line 1, column 5: unclosed table, expected `]` (in `[arm`)",
+        ),
+    ] {
+        std::fs::write(&job, text).unwrap();
+        let e = one_line_error(&run(&["check", s(&job)]), 1);
+        assert!(e.contains(want), "{e}");
+    }
 }
 
 #[test]
