@@ -134,10 +134,46 @@ pub(crate) fn stdout_failed(e: &std::io::Error) -> ! {
     std::process::exit(1);
 }
 
+/// A command line clap refuses: help and version as clap prints them; any other
+/// error as one line on stderr (DESIGN: a one-line reason), its lines folded in
+/// (found by review: `ik 0 0.3` printed five lines), exit code 2.
+fn usage_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    use std::io::Write;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        e.exit();
+    }
+    let text = e.render().to_string();
+    let mut line = String::new();
+    for l in text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("For more information"))
+    {
+        if !line.is_empty() {
+            // A new sentence before "Usage:" and "tip:", else the list goes on.
+            let new = l.starts_with("Usage:") || l.starts_with("tip:");
+            line.push_str(if new { "; " } else { " " });
+        }
+        line.push_str(l);
+    }
+    let line = line.strip_prefix("error: ").unwrap_or(&line);
+    let _ = writeln!(std::io::stderr(), "error: {line} (see --help)");
+    ExitCode::from(2)
+}
+
 fn main() -> ExitCode {
     #[cfg(unix)]
     remove_partial_output_on_signals();
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(e),
+    };
     let result = match cli.command {
         Command::Plan(a) => planning::plan(a),
         Command::Check(a) => planning::check(a),

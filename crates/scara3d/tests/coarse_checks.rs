@@ -498,3 +498,38 @@ fn the_joint_rates_beside_a_bend_tighter_than_the_sampling_are_found() {
         violation(&r, ViolationKind::Jerk, 1, rate);
     }
 }
+
+/// Found by the ninth session's second review: a circle round (0, 0.35) of radius
+/// 0.08 m every 6 s with an s-curve, 20,502 s long, so that even 1 Hz gives more
+/// than 20,000 samples (no denser grid), with sparse outputs whose interval is
+/// longer than the profile's ramps (0.1 s). At 5–7 Hz the test for undeclared steps
+/// refused it (the whole start ramp lay between two samples, whose accelerations
+/// do not explain the velocity's change); at 11–15 Hz |α2|, 0.2327 in the start
+/// ramp, read 0.2263 (the largest sampled values lie all round the cruise, so the
+/// first chunk was not scanned again) and a limit of 0.23 passed. Now the steps are
+/// not tested across a profile switch, and the chunks holding the switch times are
+/// scanned again: no step at 5–7 Hz, and the limit refused at every rate, its peak
+/// the same as at 100 Hz.
+#[test]
+fn a_long_sparse_output_keeps_its_start_ramp() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\njerk = [1e9, 1e9, 1e9]\nalpha = [10.0, 0.23, 10.0]\n[path]\ntype = \"parametric\"\nx = \"0.08*sin(t)\"\ny = \"0.35 + 0.08*cos(t)\"\nz = \"0.10\"\nt = [0.0, 21469.644194632645]\n[profile]\ntype = \"s-curve\"\nv_max = 0.08377580409572782\na_max = 2.0\nj_max = 20.0\n";
+    let (traj, opts) = trajectory(text);
+    let dense = report(&traj, &opts, 100.0).peak_alpha[1];
+    assert!(dense > 0.23, "{dense}");
+    for rate in [5.0, 7.0, 11.0, 14.0] {
+        let r = report(&traj, &opts, rate);
+        assert!(r.dense_instants == 0, "{rate} Hz");
+        assert!(
+            r.violations
+                .iter()
+                .all(|v| v.kind == ViolationKind::Acceleration),
+            "{rate} Hz: {:?}",
+            r.violations
+        );
+        let v = violation(&r, ViolationKind::Acceleration, 2, rate);
+        assert!(
+            (v.worst_value.abs() - dense).abs() <= 1e-9 * dense,
+            "{rate} Hz: {v}"
+        );
+    }
+}

@@ -145,8 +145,10 @@ pub enum ViolationKind {
     /// limits (an infinite acceleration), or an acceleration peak narrower than the
     /// sampling interval. The value is the change (rad/s), the limit the most the
     /// test allows. Tested on every pass but a coarse output's own (its denser grid
-    /// is tested), and left out where an instant of [`Checker::with_instants`]
-    /// lies in the interval (the checks of its sides report a step there).
+    /// is tested), and left out where an instant of [`Checker::with_instants`] (a
+    /// breakpoint or a profile switch time) lies in the interval: the checks of its
+    /// sides report a step there, and a profile ramp shorter than the interval may
+    /// lie between the samples.
     VelocityStepBetweenSamples,
     /// The same for a joint acceleration against the jerks at both samples, on
     /// joints with a jerk limit (as [`ViolationKind::AccelerationJump`]): a
@@ -1174,18 +1176,15 @@ impl Checker {
             for (k, (kind, x, d, on)) in tests.into_iter().enumerate() {
                 let change = (x[1] - x[0]).abs();
                 let allowed = step_allowance(dt, x, d);
-                if on && change > allowed {
-                    // A velocity may step only at a breakpoint of the path, an
-                    // acceleration at a switch time of the profile too.
-                    let known = if k == 0 {
-                        self.instants.breakpoint_within(before.t, after.t)
-                    } else {
-                        self.instants.any_within(before.t, after.t)
-                    };
-                    if !known {
-                        let slot = 32 + 3 * k + i;
-                        self.record(slot, kind, joint, allowed, change, change - allowed, *place);
-                    }
+                // Not where an instant lies between the two: a breakpoint may step
+                // either; at a profile switch the acceleration may step, and a whole
+                // ramp of the profile may lie between two sparse samples, whose
+                // accelerations then do not explain the velocity's change (found by
+                // review: a circle with an s-curve, 20,502 s at 7 Hz, was refused
+                // at its start).
+                if on && change > allowed && !self.instants.any_within(before.t, after.t) {
+                    let slot = 32 + 3 * k + i;
+                    self.record(slot, kind, joint, allowed, change, change - allowed, *place);
                 }
             }
         }

@@ -352,6 +352,7 @@ impl PeakSources {
         scan_kind: &Scan,
         (rate, chunk_len, total): (f64, u64, u64),
         chunk_peaks: &[[f64; MAGNITUDES]],
+        switches: &[f64],
         threads: usize,
     ) -> Result<(), PlanError> {
         if scan_kind.thorough || !scan_kind.on {
@@ -388,6 +389,20 @@ impl PeakSources {
                 if taken.iter().all(|&t| t.abs_diff(k) > 1) {
                     taken.push(k);
                     chosen[k][magnitude(m)] = true;
+                }
+            }
+        }
+        // The chunks holding a switch time of the profile, for every magnitude: a
+        // ramp of the profile shorter than the sampling interval puts a peak there
+        // that no sample shows, while near-equal maxima elsewhere (a long cruise
+        // round a circle) hold the largest sampled values (found by review: |α2|
+        // of a 20,502 s circle with an s-curve, 0.2327 at its start, read 0.2263 at
+        // 11-15 Hz, under a 0.23 limit).
+        for &t in switches {
+            let k = ((t * rate).max(0.0) / chunk_len as f64) as usize;
+            if let Some(any) = chosen.get_mut(k.min(chunk_peaks.len().saturating_sub(1))) {
+                for m in 0..MAGNITUDES {
+                    any[magnitude(m)] = true;
                 }
             }
         }

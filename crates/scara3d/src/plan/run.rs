@@ -545,6 +545,7 @@ fn check_pass(
         &scan,
         (options.rate, CHUNK, total),
         &chunk_peaks,
+        &instants.switches,
         threads,
     )?;
     // Both sides of every instant where the motion may change abruptly: a corner
