@@ -126,6 +126,27 @@ fn exit_codes_success_failure_usage() {
             "{args:?}: {}",
             stderr(&o)
         );
+        // One line, as DESIGN says (clap's own took five: the error, the missing
+        // argument, the usage and a hint, found by review).
+        assert_eq!(
+            stderr(&o).trim_end().lines().count(),
+            1,
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    let o = run(&["ik", "0.1", "0.2"]);
+    let e = stderr(&o);
+    assert!(
+        e.contains("<Z>") && e.contains("Usage: scara3d ik <X> <Y> <Z>"),
+        "{e}"
+    );
+    // Help and version still print as clap prints them, with exit code 0.
+    for args in [["plan", "--help"], ["--version", ""]] {
+        let args: Vec<&str> = args.into_iter().filter(|a| !a.is_empty()).collect();
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stdout).lines().count() >= 1);
     }
     for args in [
         vec!["plan", s(&example("01-")), "--rate", "nan", "-o", s(&out)],
