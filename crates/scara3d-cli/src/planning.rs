@@ -286,7 +286,7 @@ fn print_summary(summary: &Summary, json: bool, wrote: Option<&Path>) {
 }
 
 /// Fails early, before any planning, when the folder of an output does not exist.
-fn check_parent_dir(p: &Path, option: &str) -> Result<(), Failure> {
+pub(crate) fn check_parent_dir(p: &Path, option: &str) -> Result<(), Failure> {
     match p.parent() {
         Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => Err(Failure::failed(format!(
             "{option} {}: {} {}",

@@ -82,6 +82,7 @@ pub(crate) fn plot(a: PlotArgs) -> Result<(), Failure> {
     };
     // A wrong extension or bad options fail before the CSV is read.
     PlotFormat::from_path(&a.output).map_err(Failure::usage)?;
+    crate::planning::check_parent_dir(&a.output, "-o")?;
     options.validate().map_err(Failure::failed)?;
     // The JSON and NPY outputs of `plan` hold the same samples, but `plot` reads the
     // CSV (found by review: a .json got "the header has no column `t`").
@@ -106,11 +107,12 @@ pub(crate) fn plot(a: PlotArgs) -> Result<(), Failure> {
     }
     render(&data, &options, &a.output).map_err(Failure::failed)?;
     outln!(
-        "wrote {} ({}×{}, {} samples drawn)",
+        "wrote {} ({}×{}, {} sample{} drawn)",
         a.output.display(),
         a.width,
         a.height,
-        data.len()
+        data.len(),
+        if data.len() == 1 { "" } else { "s" }
     );
     Ok(())
 }

@@ -184,6 +184,19 @@ fn bad_input_exits_1_with_one_line() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("missing.csv"));
 
+    // A picture inside a file: said so (was the OS's "Not a directory").
+    let o = run(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "-o",
+        csv.join("p.png").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("is a file, not a folder"),
+        "{}",
+        stderr(&o)
+    );
     // A header and no sample: nothing to plot, no picture (was "0 samples drawn").
     let empty = dir.path("empty.csv");
     std::fs::write(&empty, format!("{HEADER}\n")).unwrap();
