@@ -32,6 +32,34 @@ pub enum Error {
     Plot(#[from] crate::plot::PlotError),
 }
 
+/// A TOML error of `text` in one line (job files and `[arm]` files alike): where (line and column), what, and the line
+/// as written, e.g. ``line 17, column 1: unknown field `vmax`, expected one of …
+/// (in `vmax = 0.20`)``. The library's own text spans several lines (a snippet with
+/// a caret), which folded into one read `| 17 | vmax = … | ^^^^ |` (found by
+/// review).
+pub(crate) fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
+    let what = e
+        .message()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ");
+    let Some(span) = e.span() else {
+        return what;
+    };
+    let at = span.start.min(text.len());
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[start..].chars().count() + 1;
+    let written = text[start..].lines().next().unwrap_or("").trim();
+    // The line without its comment, and short.
+    let written = written.split(" #").next().unwrap_or(written).trim_end();
+    let written: String = written.chars().take(60).collect();
+    format!("line {line}, column {column}: {what} (in `{written}`)")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

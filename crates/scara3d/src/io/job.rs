@@ -141,7 +141,7 @@ pub struct Job {
 impl JobSpec {
     /// Parses TOML text.
     pub fn from_toml(text: &str) -> Result<JobSpec, JobError> {
-        toml::from_str(text).map_err(|e| JobError::Toml(one_line(text, &e)))
+        toml::from_str(text).map_err(|e| JobError::Toml(crate::error::toml_error_line(text, &e)))
     }
 
     /// Validates every table and builds the job.
@@ -242,32 +242,4 @@ impl Job {
         )?;
         Ok((traj, self.options))
     }
-}
-
-/// A TOML error of `text` in one line: where (line and column), what, and the line
-/// as written, e.g. ``line 17, column 1: unknown field `vmax`, expected one of …
-/// (in `vmax = 0.20`)``. The library's own text spans several lines (a snippet with
-/// a caret), which folded into one read `| 17 | vmax = … | ^^^^ |` (found by
-/// review).
-fn one_line(text: &str, e: &toml::de::Error) -> String {
-    let what = e
-        .message()
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty())
-        .collect::<Vec<_>>()
-        .join("; ");
-    let Some(span) = e.span() else {
-        return what;
-    };
-    let at = span.start.min(text.len());
-    let before = &text[..at];
-    let line = before.matches('\n').count() + 1;
-    let start = before.rfind('\n').map_or(0, |i| i + 1);
-    let column = before[start..].chars().count() + 1;
-    let written = text[start..].lines().next().unwrap_or("").trim();
-    // The line without its comment, and short.
-    let written = written.split(" #").next().unwrap_or(written).trim_end();
-    let written: String = written.chars().take(60).collect();
-    format!("line {line}, column {column}: {what} (in `{written}`)")
 }

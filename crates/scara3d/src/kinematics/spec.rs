@@ -245,25 +245,17 @@ struct ArmFile {
     arm: ArmSpec,
 }
 
-/// One line describing a TOML error: the message and its line number.
-fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
-    let msg = e.message().trim().replace('\n', "; ");
-    match e.span() {
-        Some(span) => {
-            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-            format!("line {line}: {msg}")
-        }
-        None => msg,
-    }
-}
-
 /// The arm and branch from the `[arm]` table of a TOML document (a job file or a file
 /// with only `[arm]`). Errors are one line: [`KinematicsError::Spec`] for TOML syntax,
 /// unknown keys, missing or mistyped values (with the line number), else the
 /// validation error of [`ArmSpec::build`].
 pub fn arm_from_toml(text: &str) -> Result<(Arm, Branch), KinematicsError> {
-    let file: ArmFile = toml::from_str(text)
-        .map_err(|e| KinematicsError::Spec(format!("[arm]: {}", toml_error_line(text, &e))))?;
+    let file: ArmFile = toml::from_str(text).map_err(|e| {
+        KinematicsError::Spec(format!(
+            "[arm]: {}",
+            crate::error::toml_error_line(text, &e)
+        ))
+    })?;
     file.arm.build()
 }
 
@@ -335,6 +327,12 @@ mod tests {
     fn errors_name_the_key() {
         let e = arm_from_toml("[arm]\nl1 = 0.3\nl2 = 0.2\nlength = 3\n").unwrap_err();
         assert!(e.to_string().contains("length"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("line 4, column 1: unknown field `length`")
+                && e.to_string().ends_with("(in `length = 3`)"),
+            "{e}"
+        );
         assert!(!e.to_string().contains('\n'), "{e}");
         let e = arm_from_toml(
             "[arm]\nl1 = 0.3\nl2 = 0.2\n[arm.limits]\ntheta2 = [0, 1]\ntheta2_deg = [0, 1]\n",
