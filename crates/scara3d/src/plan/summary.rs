@@ -179,14 +179,10 @@ impl Summary {
     }
 }
 
-/// A peak with four decimals, or scientific from 1e7 (a peak of 4e18 printed every
-/// digit, found by review).
+/// A peak with four decimals, or in [`crate::math::Num`]'s short form from 1e7 (a peak of 4e18
+/// printed every digit, found by review).
 fn four(x: f64) -> String {
-    if x.abs() < 1e7 {
-        format!("{x:.4}")
-    } else {
-        format!("{x:.4e}")
-    }
+    crate::math::fixed(x, 4)
 }
 
 /// A limit in the table: every digit (the shortest text that reads back to it)
@@ -199,12 +195,12 @@ fn limit(l: f64) -> String {
     }
 }
 
-/// A margin with its sign and four decimals, or scientific from 1e7.
+/// A margin with its sign, as [`four`].
 fn signed4(m: f64) -> String {
-    if m.abs() < 1e7 {
-        format!("{m:+.4}")
+    if m >= 0.0 {
+        format!("+{}", four(m))
     } else {
-        format!("{m:+.4e}")
+        four(m)
     }
 }
 
@@ -314,9 +310,10 @@ mod tests {
     #[test]
     fn table_numbers_stay_short() {
         assert_eq!(four(2.04186), "2.0419");
-        assert_eq!(four(4_047_277_153_073_955_840.0), "4.0473e18");
+        assert_eq!(four(4_047_277_153_073_955_840.0), "4.047277e18");
         assert_eq!(signed4(994.946), "+994.9460");
-        assert_eq!(signed4(-3.2e9), "-3.2000e9");
+        assert_eq!(signed4(-3.2e9), "-3.2e9");
+        assert_eq!(signed4(1e12), "+1e12");
         assert_eq!(limit(1e9), "1e9");
         assert_eq!(limit(1000.0), "1000");
         assert_eq!(limit(0.4999999999), "0.4999999999");
