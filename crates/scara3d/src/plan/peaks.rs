@@ -413,12 +413,14 @@ impl PeakSources {
             .collect();
         // The chunks on `threads` threads, each scanned alone; their candidates are
         // noted in chunk order (the same for any number of threads).
-        let rescan_one = |&(k, any): &(usize, &[bool; QUANTITIES])| {
+        // One buffer per thread, reused for its chunks.
+        let rescan_one = |&(k, any): &(usize, &[bool; QUANTITIES]), buffer: &mut Vec<Sample>| {
             let first = k as u64 * chunk_len;
-            let mut buffer = vec![Sample::default(); chunk_len.min(total - first) as usize];
-            trajectory.sampler().fill(first, rate, &mut buffer)?;
+            buffer.clear();
+            buffer.resize(chunk_len.min(total - first) as usize, Sample::default());
+            trajectory.sampler().fill(first, rate, buffer)?;
             let mut found = Box::new(Candidates::default());
-            scan(&buffer, any, &mut found);
+            scan(buffer, any, &mut found);
             Ok::<_, PlanError>(found)
         };
         let threads = threads.clamp(1, work.len().max(1));
@@ -429,9 +431,10 @@ impl PeakSources {
                 .map(|w| {
                     let (work, rescan_one) = (&work, &rescan_one);
                     scope.spawn(move || {
+                        let mut buffer = Vec::new();
                         (w..work.len())
                             .step_by(threads)
-                            .map(|i| (i, rescan_one(&work[i])))
+                            .map(|i| (i, rescan_one(&work[i], &mut buffer)))
                             .collect::<Vec<_>>()
                     })
                 })
