@@ -343,6 +343,10 @@ fn a_long_path_passes_the_chord_tests() {
     let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"0.2*sin(t)\"\ny = \"0.35 + 0.001*cos(t)\"\nz = \"0.1\"\nt = [0.0, 15708.0]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.5\na_max = 1.0\n";
     let traj = planned(text);
     assert!(traj.length() > 1999.0, "{}", traj.length());
+    // Every tip (u = π/2 + kπ inside the domain: 5000 of them, radius 5 µm) is a
+    // bend whose sides the checks sample; 257 nodes of |C'| saw a few of them, and
+    // the checks then found the motion beside the others unresolved.
+    assert_eq!(traj.bend_times().len(), 5000);
     let v = violations(&traj, 1000.0, 2);
     assert!(v.is_empty(), "{v:?}");
 }

@@ -47,6 +47,14 @@ fn check_spacing(text: &str, rate: f64) -> f64 {
     1.0 / plan::check_rate(&traj, &RunOptions { rate, ..opts }).unwrap()
 }
 
+/// The spacing (s) of the grid that a step between samples is checked on at last:
+/// `plan::run` checks once more on a grid 4 times denser than [`check_spacing`]'s
+/// where consecutive instants step (a motion faster than the sampling steps too;
+/// a real step is seen again).
+fn step_spacing(text: &str, rate: f64) -> f64 {
+    check_spacing(text, rate) / 4.0
+}
+
 fn of_kind(v: &[Violation], kind: ViolationKind, joint: u8) -> Violation {
     *v.iter()
         .find(|v| v.kind == kind && v.joint == Some(joint))
@@ -98,7 +106,7 @@ fn a_corner_written_without_abs_is_refused_at_its_place() {
             assert!(w.worst.u > C && w.worst.u - C < dt * 0.1 / 0.15, "{w}");
             let jump = of_kind(&jumps, ViolationKind::VelocityJump, joint).worst_value;
             // Over the interval: the jump plus at most dt · |q̈| (q̈ < 3 rad/s² here).
-            let over = w.worst_value * dt;
+            let over = w.worst_value * step_spacing(&hidden, 1000.0);
             assert!((over - jump).abs() < 3.0 * dt, "{over} against {jump}");
             // The same step as a step: not explained by the accelerations at its
             // samples, whatever the limits.
@@ -118,8 +126,9 @@ fn a_corner_written_without_abs_is_refused_at_its_place() {
 /// c)²)): the joint accelerations step by about 0.03–0.16 rad/s², less than the
 /// jerk limit times 1 ms. Before the eighth session 1 kHz passed (the checks ran at
 /// the output's samples only). Now every rate is checked on a grid of at least
-/// 20,000 instants (about 6 kHz here), where the step is more than the limit allows
-/// per interval: refused at every rate, and its mean jerk times the grid's interval
+/// 20,000 instants (about 6 kHz here), and once more on one 4 times denser where
+/// consecutive instants step, where the step is more than the limit allows per
+/// interval: refused at every rate, and its mean jerk times that grid's interval
 /// is the step that the declared form's checks of both sides measure.
 #[test]
 fn a_curvature_step_written_without_abs_is_refused_where_the_rate_resolves_it() {
@@ -150,8 +159,9 @@ fn a_curvature_step_written_without_abs_is_refused_where_the_rate_resolves_it() 
             "{s}"
         );
         let w = of_kind(&v, ViolationKind::JerkBetweenSamples, 2);
-        assert_eq!(w.between_samples, rate < 1e4, "{w}");
-        let dt = check_spacing(&hidden, rate);
+        // Worst on the grid the step is checked on again, between the samples.
+        assert!(w.between_samples, "{w}");
+        let dt = step_spacing(&hidden, rate);
         assert!(dt <= 1.0 / rate && dt < 200.0 / step, "{dt}");
         assert!(w.worst.u > C && w.worst.u - C < dt * 0.1 / 0.15, "{w}");
         // Over the interval: the step plus at most dt · |q⃛| (|q⃛| < 40 rad/s³).

@@ -222,12 +222,14 @@ fn same_peaks_at_every_rate(
             }
         }
         // A smooth motion has no step between samples that the rates beneath do not
-        // explain (no false alarm of the tests for undeclared steps).
+        // explain (no false alarm of the tests for undeclared steps), and its
+        // samples or the denser grid resolve it.
         assert!(
             r.violations.iter().all(|v| !matches!(
                 v.kind,
                 ViolationKind::VelocityStepBetweenSamples
                     | ViolationKind::AccelerationStepBetweenSamples
+                    | ViolationKind::Unresolved
             )),
             "{name}, {rate} Hz: {:?}",
             r.violations

@@ -155,6 +155,22 @@ pub enum ViolationKind {
     /// curvature step that no breakpoint declares, or a jerk peak narrower than the
     /// sampling interval (rad/s²).
     AccelerationStepBetweenSamples,
+    /// The samples do not resolve a joint's motion between them, so its peaks there
+    /// may lie anywhere (found by review: a circle of period 2 s sampled at 0.5 Hz,
+    /// every sample at the same phase, read a θ3 limit as kept). Two identities that
+    /// a motion smooth on the scale of the interval h keeps to O(h⁵), the
+    /// trapezoidal rule with its end correction, q_b − q_a = h (q̇_a + q̇_b)/2 −
+    /// h² (q̈_b − q̈_a)/12 and the same one derivative up, fail by more than
+    /// [`RESOLUTION`] of the size of their terms (a sinusoid sampled fewer than
+    /// about 7 times per period, at any phase; a smooth motion at 1 kHz misses by
+    /// 1e-12 or less). The value is the larger of the two defects relative to its
+    /// terms, the limit [`RESOLUTION`]. `plan::run` checks the motion again on
+    /// grids 4, 16, … times denser until they resolve it (up to its limit of
+    /// instants) and reports this only if the densest allowed does not: then the
+    /// peaks there are not certified. Tested where the steps between samples are
+    /// ([`Checker::with_step_tests`]), and left out where a breakpoint or a profile
+    /// switch time lies in the interval (the motion may step there).
+    Unresolved,
 }
 
 impl ViolationKind {
@@ -185,6 +201,7 @@ impl ViolationKind {
             ViolationKind::ArcLengthError => "m",
             ViolationKind::VelocityStepBetweenSamples => "rad/s",
             ViolationKind::AccelerationStepBetweenSamples => "rad/s²",
+            ViolationKind::Unresolved => "",
         }
     }
 }
@@ -286,6 +303,12 @@ impl std::fmt::Display for Violation {
             (ViolationKind::AccelerationStepBetweenSamples, Some(j)) => write!(
                 f,
                 "alpha{j} changes by {} rad/s² between consecutive samples, more than the jerks at both samples explain (at most {} rad/s², jerk limit set): a curvature step the path does not declare, or a jerk peak narrower than the sampling interval",
+                crate::math::Num(self.worst_value),
+                crate::math::Num(self.limit)
+            )?,
+            (ViolationKind::Unresolved, Some(j)) => write!(
+                f,
+                "theta{j} moves between consecutive samples in a way they do not resolve (their Taylor identities fail by {} of their terms, against {}): a motion faster than the sampling, whose peaks between the samples are not certified; sample more densely, slow the profile or smooth the path",
                 crate::math::Num(self.worst_value),
                 crate::math::Num(self.limit)
             )?,
@@ -422,11 +445,13 @@ pub struct Report {
     /// max | |ṗ| − ṡ | over the samples, m/s: the speed along the path is the
     /// profile's.
     pub max_speed_error: f64,
-    /// Instants of the denser grid that a coarse output (fewer than 20,000 samples
-    /// over the motion) is also checked on, those that coincide with output
-    /// samples included: at least 20,000, unless the grid's rate is capped at
-    /// `plan::MAX_RATE` (a motion shorter than 2 ms). 0 for a dense output, and for
-    /// a checker's own report.
+    /// Instants of the denser grids the motion is also checked on, those that
+    /// coincide with output samples included: the grid of a coarse output (fewer
+    /// than 20,000 samples over the motion; at least 20,000 instants, unless its
+    /// rate is capped at `plan::MAX_RATE`, for a motion shorter than 2 ms), and the
+    /// grids 4, 16, 64 times denser than the last where its instants did not
+    /// resolve the motion ([`ViolationKind::Unresolved`]) or stepped. 0 for an
+    /// output whose own samples resolve it, and for a checker's own report.
     pub dense_instants: u64,
     /// Every limit broken: in the order first broken at the samples, then those
     /// broken first at the two sides of an instant where the motion may change
@@ -542,12 +567,17 @@ fn short_of_arc<R: Real>(
     aligned & Real::gt(arc - chord, room)
 }
 
-/// The instants of [`Checker::with_instants`].
+/// The instants of [`Checker::with_instants`] and the bends of
+/// [`Checker::with_bends`].
 #[derive(Clone, Debug)]
 struct Instants {
     breakpoints: Arc<[f64]>,
     switches: Arc<[f64]>,
     margin: f64,
+    /// [time, half-width] (s), by time.
+    bends: Arc<[[f64; 2]]>,
+    /// The largest half-width of `bends`, s.
+    widest: f64,
 }
 
 impl Instants {
@@ -561,6 +591,16 @@ impl Instants {
         self.breakpoint_within(a, b) || self.within(&self.switches, a, b)
     }
 
+    /// Whether [a − margin, b + margin] meets a bend's window.
+    fn bend_within(&self, a: f64, b: f64) -> bool {
+        let (a, b) = (a - self.margin, b + self.margin);
+        let i = self.bends.partition_point(|x| x[0] < a - self.widest);
+        self.bends[i..]
+            .iter()
+            .take_while(|x| x[0] <= b + self.widest)
+            .any(|&[t, w]| t + w >= a && t - w <= b)
+    }
+
     fn within(&self, times: &[f64], a: f64, b: f64) -> bool {
         let i = times.partition_point(|&x| x < a - self.margin);
         times.get(i).is_some_and(|&x| x <= b + self.margin)
@@ -568,7 +608,7 @@ impl Instants {
 }
 
 /// The number of (kind, joint) slots of [`slot_of`].
-const SLOTS: usize = 38;
+const SLOTS: usize = 41;
 
 /// How many times the change that the next derivative at both ends explains a rate
 /// must change by to count as a step: across the two sides of an instant
@@ -586,6 +626,69 @@ fn step_allowance<R: Real>(dt: R, [a, b]: [R; 2], [da, db]: [R; 2]) -> R {
     R::splat(STEP_FACTOR) * dt * (da.abs() + db.abs())
         + R::splat(1e-6) * (a.abs() + b.abs())
         + R::splat(1e-12)
+}
+
+/// How far, relative to the size of their terms, the identities of
+/// [`ViolationKind::Unresolved`] may fail between consecutive samples of a motion
+/// they resolve: a sinusoid sampled n times per period fails them by at most
+/// 9.1e-3 at n = 4, 1.7e-3 at n = 6, 5.4e-4 at n = 8 (over every phase), and by at
+/// least 4.9e-1 at n = 1, 2.1e-2 at n = 3 (any phase: the samples of an aliased
+/// motion cannot hide it).
+pub const RESOLUTION: f64 = 1e-3;
+
+/// The defects of the two identities of [`ViolationKind::Unresolved`] for one
+/// joint over an interval of `h` s, with its angles `q` (rad) and rates `qd`,
+/// `qdd`, `qddd` (rad/s, rad/s², rad/s³) at both ends, each beside the most it may
+/// be: [`RESOLUTION`] times the size of its terms plus what rounding may make it,
+/// so that a joint whose motion is rounding noise is not counted. For the angles'
+/// identity that is 1e-12 (1 rad + |q_a| + |q_b|) + 1e-9 h `arm` plus `noise`
+/// (rad), what the arc-length inversion's tolerance moves the joint by (near a rest
+/// the samples' arc lengths are within it of one another, and the tool stands
+/// still between them while its rates do not); for the rates' it is
+/// 1e-12 `speed` + 1e-9 `arm`, with `speed` the sum of all joints' |q̇| at both
+/// ends and `arm` the sum of the tool's speeds at both ends over the arm's reach
+/// (rad/s):
+/// a joint's rates may be rounding noise of its formula far above its own size
+/// (found: a heading that turns by a `tanh` step rests at 3e-12 rad/s, from
+/// 1 + tanh rounded). Returns `[[|defect_q|, allowed_q], [|defect_q̇|, allowed_q̇]]` (rad,
+/// rad/s). The same arithmetic in lanes and scalar, so the lane filter lets through
+/// all that [`Checker::check_step`] records.
+#[inline(always)]
+fn resolution<R: Real>(
+    h: R,
+    [q, qd, qdd, qddd]: [[R; 2]; 4],
+    speed: R,
+    arm: R,
+    noise: R,
+) -> [[R; 2]; 2] {
+    let k = R::splat;
+    let (half, twelfth) = (h * k(0.5), h * h * k(1.0 / 12.0));
+    let level = |x: [R; 2], d: [R; 2], dd: [R; 2], floor: R| {
+        let defect = (x[1] - x[0]) - half * (d[0] + d[1]) + twelfth * (dd[1] - dd[0]);
+        let terms = half * (d[0].abs() + d[1].abs()) + twelfth * (dd[0].abs() + dd[1].abs());
+        [defect.abs(), k(RESOLUTION) * terms + floor]
+    };
+    let angles = k(1e-12) * (k(1.0) + q[0].abs() + q[1].abs()) + k(1e-9) * h * arm + noise;
+    [
+        level(q, qd, qdd, angles),
+        level(qd, qdd, qddd, k(1e-12) * speed + k(1e-9) * arm),
+    ]
+}
+
+/// How far (rad) the arc-length inversion's tolerance `ds` (m) may move a joint
+/// whose rates are `qd` at two samples: `ds` times the joint's rate per metre along
+/// the path, (|q̇a| + |q̇b|) / (|ṗa| + |ṗb|), with `per_speed` = 1 / (|ṗa| + |ṗb| +
+/// the smallest positive f64) (s/m) from the tool's speeds; 0 at rest.
+#[inline(always)]
+fn inversion_noise<R: Real>(ds: R, qd: [R; 2], per_speed: R) -> R {
+    ds * (qd[0].abs() + qd[1].abs()) * per_speed
+}
+
+/// 1 / (`a` + `b` + the smallest positive f64): [`inversion_noise`]'s `per_speed`
+/// from the tool's speeds `a`, `b` at two samples (m/s).
+#[inline(always)]
+fn per_speed<R: Real>(a: R, b: R) -> R {
+    R::splat(1.0) / (a + b + R::splat(f64::MIN_POSITIVE))
 }
 
 /// The relative slack of the limits in the tests between samples (rounding of the
@@ -622,6 +725,11 @@ pub struct Checker {
     // The slack of the chord tests, m: 1e-9 of the arm's reach, plus twice the
     // arc-length inversion's tolerance when the path is known.
     arc_slack: f64,
+    // Twice the arc-length inversion's tolerance when the path is known (else 0),
+    // m: how far the tool may lie from its arc length, for `check_resolution`.
+    s_noise: f64,
+    // 1 / the arm's reach L1 + L2, 1/m.
+    per_reach: f64,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
     slots: [usize; SLOTS],
     bounds: Bounds,
@@ -631,6 +739,9 @@ pub struct Checker {
     // Whether the steps between consecutive samples that no instant declares are
     // tested (`with_step_tests`).
     step_tests: bool,
+    // Whether the samples are tested for resolving the motion, where the steps are
+    // (`with_resolution_tests`).
+    resolution_tests: bool,
 }
 
 /// The joint limits as plain numbers for the per-sample comparisons, ±∞ where no
@@ -699,10 +810,15 @@ impl Checker {
                 breakpoints: Arc::from([]),
                 switches: Arc::from([]),
                 margin: 0.0,
+                bends: Arc::from([]),
+                widest: 0.0,
             },
             path: None,
             arc_slack: 1e-9 * (arm.l1 + arm.l2),
+            s_noise: 0.0,
+            per_reach: 1.0 / (arm.l1 + arm.l2),
             step_tests: true,
+            resolution_tests: true,
         }
     }
 
@@ -724,6 +840,16 @@ impl Checker {
         self
     }
 
+    /// Whether consecutive samples are tested for resolving the motion between them
+    /// ([`ViolationKind::Unresolved`]; default on, and only where the steps are
+    /// tested, [`Checker::with_step_tests`]). Off for samples whose rates are not
+    /// the derivatives of their angles (made by hand).
+    #[must_use]
+    pub fn with_resolution_tests(mut self, on: bool) -> Checker {
+        self.resolution_tests = on;
+        self
+    }
+
     /// The path the samples follow: where the motion suggests that the arc-length
     /// table is wrong between two samples, the checks integrate its length there
     /// afresh and report only a real disagreement
@@ -731,7 +857,8 @@ impl Checker {
     /// length's inversion tolerance (`INVERSION_TOL` of its length, twice).
     #[must_use]
     pub fn with_path(mut self, path: Arc<Path>) -> Checker {
-        self.arc_slack += 2.0 * INVERSION_TOL * path.length();
+        self.s_noise = 2.0 * INVERSION_TOL * path.length();
+        self.arc_slack += self.s_noise;
         self.path = Some(path);
         self
     }
@@ -758,7 +885,22 @@ impl Checker {
             breakpoints,
             switches,
             margin,
+            ..self.instants
         };
+        self
+    }
+
+    /// Where the path bends faster than it is sampled, `[time, half-width]` (s, by
+    /// time): the bend of a near-cusp at its instant, with a window of a few times
+    /// its own time scale, whose joint rates the peak search scans on that scale
+    /// (`plan::run`). The intervals between samples that meet a window are left out
+    /// of the resolution tests ([`ViolationKind::Unresolved`]): the motion there is
+    /// as fast as the bend (found on a thin ellipse, whose 5 µm turns crossed at
+    /// 0.5 m/s take 10 µs) on any grid the checks can afford.
+    #[must_use]
+    pub fn with_bends(mut self, bends: Arc<[[f64; 2]]>) -> Checker {
+        self.instants.widest = bends.iter().map(|b| b[1]).fold(0.0, f64::max);
+        self.instants.bends = bends;
         self
     }
 
@@ -986,6 +1128,33 @@ impl Checker {
             ];
             // Each rate now and at the sample before, as lanes.
             let pair = |now: &[f64; 4], last: f64| [before(now, last), F4::new(*now)];
+            // Whether the samples resolve the motion: `check_resolution`'s arithmetic.
+            if c.resolution {
+                let qddd = [
+                    at(|s| s.joints.qddd.x),
+                    at(|s| s.joints.qddd.y),
+                    at(|s| s.joints.qddd.z),
+                ];
+                let w = [0, 1, 2].map(|i| pair(&qd[i], prev.qd[i]));
+                let joint_speed = w
+                    .iter()
+                    .fold(F4::splat(0.0), |acc, w| acc + (w[0].abs() + w[1].abs()));
+                let tool = [before(&speed.to_array(), prev.v.norm()), speed];
+                let ds = F4::splat(c.s_noise);
+                let arm = (tool[0] + tool[1]) * F4::splat(c.per_reach);
+                let per = per_speed(tool[0], tool[1]);
+                for i in 0..3 {
+                    let x = [
+                        pair(&q[i], prev.q[i]),
+                        w[i],
+                        pair(&qdd[i], prev.qdd[i]),
+                        pair(&qddd[i], prev.qddd[i]),
+                    ];
+                    let noise = inversion_noise(ds, w[i], per);
+                    let [[d0, a0], [d1, a1]] = resolution(dt, x, joint_speed, arm, noise);
+                    rates |= d0.simd_gt(a0) | d1.simd_gt(a1);
+                }
+            }
             for i in 0..3 {
                 let (v, a) = (pair(&qd[i], prev.qd[i]), pair(&qdd[i], prev.qdd[i]));
                 if c.any_rate_limit {
@@ -1157,9 +1326,10 @@ impl Checker {
     /// The steps between consecutive samples that no instant declares
     /// ([`ViolationKind::VelocityStepBetweenSamples`],
     /// [`ViolationKind::AccelerationStepBetweenSamples`]).
-    fn check_undeclared_steps(&mut self, before: &Edge, after: &Edge, place: &Place) {
+    fn check_undeclared_steps(&mut self, before: &Edge, after: &Edge, place: &Place) -> [bool; 3] {
         let dt = after.t - before.t;
-        for i in 0..3 {
+        let mut stepped = [false; 3];
+        for (i, step) in stepped.iter_mut().enumerate() {
             let joint = Some(i as u8 + 1);
             let v = [before.qd[i], after.qd[i]];
             let a = [before.qdd[i], after.qdd[i]];
@@ -1185,7 +1355,54 @@ impl Checker {
                 if on && change > allowed && !self.instants.any_within(before.t, after.t) {
                     let slot = 32 + 3 * k + i;
                     self.record(slot, kind, joint, allowed, change, change - allowed, *place);
+                    *step = true;
                 }
+            }
+        }
+        stepped
+    }
+
+    /// Whether the two samples resolve each joint's motion between them
+    /// ([`ViolationKind::Unresolved`]), but for the joints that `stepped` between
+    /// them (a step fails the identities too, and is reported as such).
+    fn check_resolution(&mut self, before: &Edge, after: &Edge, place: &Place, stepped: [bool; 3]) {
+        let (a, b) = (before.t, after.t);
+        let h = b - a;
+        // Beside a bend the path's curvature changes on the scale of the distance
+        // to it (a power law: the thin ellipse's tips), so the intervals next to a
+        // bend's window fail the identities on any grid: four are left out too.
+        let near = 4.0 * h;
+        if self.instants.any_within(a, b) || self.instants.bend_within(a - near, b + near) {
+            return;
+        }
+        let speed: f64 = (0..3).map(|i| before.qd[i].abs() + after.qd[i].abs()).sum();
+        let v = [before.v.norm(), after.v.norm()];
+        let arm = (v[0] + v[1]) * self.per_reach;
+        let per = per_speed(v[0], v[1]);
+        for i in (0..3).filter(|&i| !stepped[i]) {
+            let pair = |v: &Vec3, w: &Vec3| [v[i], w[i]];
+            let rates = [
+                pair(&before.q, &after.q),
+                pair(&before.qd, &after.qd),
+                pair(&before.qdd, &after.qdd),
+                pair(&before.qddd, &after.qddd),
+            ];
+            let noise = inversion_noise(self.s_noise, rates[1], per);
+            let [[d0, a0], [d1, a1]] = resolution(h, rates, speed, arm, noise);
+            if d0 > a0 || d1 > a1 {
+                // Relative to what is allowed, in units of RESOLUTION.
+                let ratio = (d0 / a0).max(d1 / a1) * RESOLUTION;
+                let excess = ratio - RESOLUTION;
+                let joint = Some(i as u8 + 1);
+                self.record(
+                    38 + i,
+                    ViolationKind::Unresolved,
+                    joint,
+                    RESOLUTION,
+                    ratio,
+                    excess,
+                    *place,
+                );
             }
         }
     }
@@ -1233,7 +1450,10 @@ impl Checker {
             }
         }
         if self.step_tests && dt > 0.0 {
-            self.check_undeclared_steps(before, after, place);
+            let stepped = self.check_undeclared_steps(before, after, place);
+            if self.resolution_tests {
+                self.check_resolution(before, after, place, stepped);
+            }
         }
         let pi = std::f64::consts::PI;
         for i in 0..3 {
@@ -1753,8 +1973,15 @@ struct LaneConsts {
     any_rate_limit: bool,
     /// Whether the steps between samples are tested ([`Checker::with_step_tests`]).
     steps: bool,
+    /// Whether the samples are tested for resolving the motion
+    /// ([`Checker::with_resolution_tests`], where the steps are tested).
+    resolution: bool,
     /// Per joint, whether it has a jerk limit (its acceleration steps are tested).
     jerk_limited: [bool; 3],
+    /// [`Checker`]'s `s_noise`, m.
+    s_noise: f64,
+    /// 1 / the arm's reach L1 + L2, 1/m.
+    per_reach: f64,
 }
 
 impl LaneConsts {
@@ -1776,9 +2003,23 @@ impl LaneConsts {
             rate_limit: [0, 1, 2].map(|i| [F4::splat(a[i]), F4::splat(j[i])]),
             any_rate_limit: a.iter().chain(&j).any(|l| l.is_finite()),
             steps: c.step_tests,
+            resolution: c.step_tests && c.resolution_tests,
             jerk_limited: c.limits.jerk.map(|l| l.is_some()),
+            s_noise: c.s_noise,
+            per_reach: c.per_reach,
         }
     }
+}
+
+/// Whether a denser pass over the same motion supersedes the records of `kind`
+/// ([`Report::drop_superseded`]).
+fn superseded(kind: ViolationKind) -> bool {
+    matches!(
+        kind,
+        ViolationKind::Unresolved
+            | ViolationKind::VelocityStepBetweenSamples
+            | ViolationKind::AccelerationStepBetweenSamples
+    )
 }
 
 /// How far past its limit a violation's worst value is (larger is worse).
@@ -1842,6 +2083,7 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
         ViolationKind::ArcLengthError => 31,
         ViolationKind::VelocityStepBetweenSamples => 32 + j,
         ViolationKind::AccelerationStepBetweenSamples => 35 + j,
+        ViolationKind::Unresolved => 38 + j,
     }
 }
 
@@ -1870,6 +2112,34 @@ impl Report {
                 }),
             }
         }
+    }
+
+    /// Whether the samples of the pass did not resolve the motion somewhere
+    /// ([`ViolationKind::Unresolved`]).
+    #[must_use]
+    pub fn unresolved(&self) -> bool {
+        self.violations
+            .iter()
+            .any(|v| v.kind == ViolationKind::Unresolved)
+    }
+
+    /// Whether a denser pass over the same motion would supersede some of this
+    /// pass's records ([`Report::drop_superseded`]): where its samples did not
+    /// resolve the motion, or stepped between them.
+    #[must_use]
+    pub fn wants_denser(&self) -> bool {
+        self.violations.iter().any(|v| superseded(v.kind))
+    }
+
+    /// Drops the records that a denser pass over the same motion supersedes, before
+    /// its report is folded in ([`Report::absorb_dense`]): where the samples did not
+    /// resolve the motion ([`ViolationKind::Unresolved`]), and the steps between
+    /// them ([`ViolationKind::VelocityStepBetweenSamples`],
+    /// [`ViolationKind::AccelerationStepBetweenSamples`]), which a motion faster than
+    /// the sampling also makes (found on a line with a 160 Hz ripple at 666 Hz); a
+    /// real step (a corner no breakpoint declares) is found on every grid.
+    pub fn drop_superseded(&mut self) {
+        self.violations.retain(|v| !superseded(v.kind));
     }
 
     /// Drops the changes of a joint rate between samples
@@ -1953,6 +2223,13 @@ mod tests {
     use crate::kinematics::Arm;
     use crate::math::Vec3;
 
+    /// A checker without the resolution tests ([`Checker::with_resolution_tests`]):
+    /// the samples of these tests are made by hand, their rates not the
+    /// derivatives of their angles.
+    fn plain(arm: &Arm, th: SingularityThresholds) -> Checker {
+        Checker::new(arm, th).with_resolution_tests(false)
+    }
+
     /// A place prints six decimals as before, and a huge value (s, u or a coordinate
     /// of 1e300, found by the hunter with hundreds of digits) in a few characters.
     #[test]
@@ -2020,12 +2297,86 @@ mod tests {
         s
     }
 
+    /// The resolution test against the closed form of a sinusoid: joint i moves as
+    /// c_i + 0.1 sin(2πt + ψ_i) rad, with its exact rates, sampled n times per
+    /// period. At six samples per period or fewer the identities fail at every
+    /// phase (by at least 1.6e-3 of their terms at n = 6, [`RESOLUTION`]'s figures),
+    /// at eight or more they hold at every phase (within 5.4e-4); and four samples
+    /// at a time in lanes give one at a time's report to the bit.
+    #[test]
+    fn a_sinusoid_sampled_six_times_per_period_or_fewer_is_unresolved() {
+        let arm = Arm::default();
+        let th = SingularityThresholds::default();
+        let w = 2.0 * std::f64::consts::PI;
+        let sample = |t: f64, psi: f64| {
+            let mut s = Sample {
+                t,
+                s: t,
+                u: t,
+                ..Sample::default()
+            };
+            // The d-th derivative of 0.1 sin(w t + ψ_i).
+            let f = |i: usize, d: i32| {
+                let x = w * t + psi + 2.0 * i as f64;
+                let trig = [x.sin(), x.cos(), -x.sin(), -x.cos()][d as usize];
+                0.1 * w.powi(d) * trig
+            };
+            let v = |d: i32| Vec3::new(f(0, d), f(1, d), f(2, d));
+            s.joints.q = Vec3::new(0.3, -0.6, 0.2) + v(0);
+            (s.joints.qd, s.joints.qdd, s.joints.qddd) = (v(1), v(2), v(3));
+            s.cart.p = arm.forward(&s.joints.q);
+            s
+        };
+        for n in [1.0, 2.0, 3.0, 4.5, 6.0, 8.0, 12.0, 100.0] {
+            for phase in 0..12 {
+                let psi = f64::from(phase) * 0.53;
+                let samples: Vec<Sample> = (0..41).map(|k| sample(f64::from(k) / n, psi)).collect();
+                let mut one = Checker::new(&arm, th);
+                for s in &samples {
+                    one.observe(s, 0.0);
+                }
+                let mut lanes = Checker::new(&arm, th);
+                lanes.observe_chunk(&samples);
+                assert_eq!(lanes.report(), one.report(), "n = {n}, phase {phase}");
+                let r = one.finish();
+                // Unresolved, or where the samples see a velocity step with no
+                // acceleration to explain it (such as at n = 2 with q̈ = 0 at the
+                // samples), a step: either makes `plan::run` check on a denser grid.
+                let flagged: Vec<_> = r
+                    .violations
+                    .iter()
+                    .filter(|v| {
+                        matches!(
+                            v.kind,
+                            ViolationKind::Unresolved | ViolationKind::VelocityStepBetweenSamples
+                        )
+                    })
+                    .collect();
+                let what = format!("n = {n}, phase {phase}: {flagged:?}");
+                assert_eq!(r.wants_denser(), !flagged.is_empty(), "{what}");
+                if n <= 6.0 {
+                    // Every interval of every joint.
+                    for joint in 1..=3 {
+                        let of = flagged.iter().filter(|v| v.joint == Some(joint));
+                        assert_eq!(of.map(|v| v.samples).sum::<u64>(), 40, "{what}");
+                    }
+                    let unresolved = flagged
+                        .iter()
+                        .filter(|v| v.kind == ViolationKind::Unresolved);
+                    assert!(unresolved.clone().all(|v| v.worst_value > 1.6e-3), "{what}");
+                } else {
+                    assert!(flagged.is_empty(), "{what}");
+                }
+            }
+        }
+    }
+
     /// A change between samples explained by the joint's peak (to 1e-6: the
     /// rounding of a change over a short interval) is dropped; one beyond it, a
     /// jump, stays.
     #[test]
     fn rate_changes_explained_by_the_peak_are_dropped() {
-        let mut c = Checker::new(&Arm::default(), SingularityThresholds::default());
+        let mut c = plain(&Arm::default(), SingularityThresholds::default());
         c.report.peak_alpha = [2.0, 3.0, 4.0];
         c.report.peak_jerk = [20.0, 30.0, 40.0];
         let place = Place::new(0.5, 0.5, 0.5, &Vec3::zeros());
@@ -2081,7 +2432,7 @@ mod tests {
     fn records_first_and_worst_place_of_each_violation() {
         let arm = limited_arm();
         // The velocities step without accelerations: no test for undeclared steps.
-        let mut c = Checker::new(&arm, SingularityThresholds::default()).with_step_tests(false);
+        let mut c = plain(&arm, SingularityThresholds::default()).with_step_tests(false);
         let q = Vec3::new(0.3, -0.4, 0.2);
         // 2 s apart: no velocity change is more than the acceleration limit allows.
         for (t, w) in [(0.0, 0.5), (2.0, 1.5), (4.0, -3.0), (6.0, 1.2), (8.0, 0.1)] {
@@ -2109,7 +2460,7 @@ mod tests {
     #[test]
     fn position_limit_keeps_the_bound_crossed() {
         let arm = limited_arm();
-        let mut c = Checker::new(&arm, SingularityThresholds::default());
+        let mut c = plain(&arm, SingularityThresholds::default());
         c.observe(
             &sample_at(&arm, 0.0, Vec3::new(0.3, -0.4, 1.2), Vec3::zeros()),
             0.0,
@@ -2126,7 +2477,7 @@ mod tests {
     #[test]
     fn singularity_nearness_is_reported_with_its_place() {
         let arm = Arm::default();
-        let mut c = Checker::new(&arm, SingularityThresholds::default());
+        let mut c = plain(&arm, SingularityThresholds::default());
         // Stretched arm: θ1 = θ2.
         c.observe(
             &sample_at(&arm, 0.5, Vec3::new(0.2, 0.2 + 1e-3, 0.0), Vec3::zeros()),
@@ -2151,13 +2502,13 @@ mod tests {
                 sample_at(&arm, t, q, qd)
             })
             .collect();
-        let mut whole = Checker::new(&arm, th);
+        let mut whole = plain(&arm, th);
         for s in &samples {
             whole.observe(s, 0.0);
         }
         for cut in [1, 7, 20, 39] {
-            let mut a = Checker::new(&arm, th);
-            let mut b = Checker::new(&arm, th);
+            let mut a = plain(&arm, th);
+            let mut b = plain(&arm, th);
             for s in &samples[..cut] {
                 a.observe(s, 0.0);
             }
@@ -2177,21 +2528,21 @@ mod tests {
         let arm = Arm::default();
         let th = SingularityThresholds::default();
         let q = |z: f64| Vec3::new(0.3, -0.4, z);
-        let mut one = Checker::new(&arm, th);
+        let mut one = plain(&arm, th);
         one.observe(&sample_at(&arm, 0.0, q(3.1), Vec3::zeros()), 0.0);
         one.observe(&sample_at(&arm, 0.1, q(-3.1), Vec3::zeros()), 0.0);
         let v = one.finish().violations;
         assert_eq!((v[0].kind, v[0].joint), (ViolationKind::Jump, Some(3)));
         assert!((v[0].worst_value - 6.2).abs() < 1e-12 && v[0].worst.t == 0.1);
-        let mut a = Checker::new(&arm, th);
-        let mut b = Checker::new(&arm, th);
+        let mut a = plain(&arm, th);
+        let mut b = plain(&arm, th);
         a.observe(&sample_at(&arm, 0.0, q(3.1), Vec3::zeros()), 0.0);
         b.observe(&sample_at(&arm, 0.1, q(-3.1), Vec3::zeros()), 0.0);
         a.merge(b);
         assert_eq!(a.report().violations.len(), 1);
         assert_eq!(a.report().violations[0].kind, ViolationKind::Jump);
         // A continuous motion past π is no jump.
-        let mut c = Checker::new(&arm, th);
+        let mut c = plain(&arm, th);
         c.observe(&sample_at(&arm, 0.0, q(3.1), Vec3::zeros()), 0.0);
         c.observe(&sample_at(&arm, 0.1, q(3.2), Vec3::zeros()), 0.0);
         assert!(c.finish().violations.is_empty());
@@ -2208,7 +2559,7 @@ mod tests {
         let chord = (b.cart.p - a.cart.p).norm();
         a.s = 1.0;
         b.s = 1.0 + 0.5 * chord;
-        let mut c = Checker::new(&arm, th);
+        let mut c = plain(&arm, th);
         c.observe(&a, 0.0);
         c.observe(&b, 0.0);
         let v = c.finish().violations;
@@ -2217,7 +2568,7 @@ mod tests {
         assert!((v[0].worst_value - chord).abs() < 1e-15);
         // An arc at least as long as the chord is fine.
         b.s = 1.0 + chord;
-        let mut c = Checker::new(&arm, th);
+        let mut c = plain(&arm, th);
         c.observe(&a, 0.0);
         c.observe(&b, 0.0);
         assert!(c.finish().violations.is_empty());
@@ -2305,13 +2656,13 @@ mod tests {
         let mut kinds = std::collections::HashSet::new();
         for (arm, th, samples) in planned() {
             assert!(samples.len() > 4096 + 5, "{}", samples.len());
-            let mut one = Checker::new(&arm, th);
+            let mut one = plain(&arm, th);
             for s in &samples {
                 one.observe(s, s.sd);
             }
             let want = report_bits(one.report());
             for len in [1, 2, 3, 4, 5, 7, 8, 9, 4096] {
-                let mut c = Checker::new(&arm, th);
+                let mut c = plain(&arm, th);
                 for chunk in samples.chunks(len) {
                     c.observe_chunk(chunk);
                 }
@@ -2455,7 +2806,7 @@ mod tests {
         what: &str,
         steps: bool,
     ) -> Report {
-        let mut one = Checker::new(arm, th).with_step_tests(steps);
+        let mut one = plain(arm, th).with_step_tests(steps);
         for s in samples {
             one.observe(s, s.sd);
         }
@@ -2463,7 +2814,7 @@ mod tests {
         let mut cuts: Vec<Vec<usize>> = lens.iter().map(|&len| vec![len]).collect();
         cuts.push(vec![1, 4, 3, 7, 2, 8, 5, 4, 6, 9, 11]);
         for cut in &cuts {
-            let mut c = Checker::new(arm, th).with_step_tests(steps);
+            let mut c = plain(arm, th).with_step_tests(steps);
             let (mut at, mut k) = (0, 0);
             while at < samples.len() {
                 let end = (at + cut[k % cut.len()]).min(samples.len());
@@ -2722,7 +3073,7 @@ mod tests {
             (ViolationKind::Jump, Some(1), 4.0, 4.0, 3.5),
         ];
         for len in [1, 4, 9] {
-            let mut c = Checker::new(&arm, th);
+            let mut c = plain(&arm, th);
             for chunk in samples.chunks(len) {
                 c.observe_chunk(chunk);
             }
@@ -2824,7 +3175,7 @@ mod tests {
             }
         }
         for s in &all {
-            let mut alone = Checker::new(&arm, th);
+            let mut alone = plain(&arm, th);
             alone.observe(s, 0.0);
             let alone = alone.finish();
             assert!(alone.max_position_error < 1e-15, "{:?}", s.joints.q);
@@ -2938,7 +3289,7 @@ mod tests {
     #[test]
     fn fit_factor_uses_the_power_of_each_derivative() {
         let arm = limited_arm();
-        let mut r = Checker::new(&arm, SingularityThresholds::default()).finish();
+        let mut r = plain(&arm, SingularityThresholds::default()).finish();
         assert_eq!(r.fit_factor(&arm.limits), 1.0);
         r.peak_omega = [2.0, 100.0, 1.0];
         assert_eq!(r.fit_factor(&arm.limits), 0.5);
@@ -2960,7 +3311,7 @@ mod tests {
         samples: &[Sample],
         steps: bool,
     ) -> Report {
-        let mut one = Checker::new(arm, th).with_step_tests(steps);
+        let mut one = plain(arm, th).with_step_tests(steps);
         for s in samples {
             one.observe(s, s.sd);
         }
@@ -3008,13 +3359,13 @@ mod tests {
             let want = one_at_a_time(&arm, th, &samples);
             for len in [1usize, 2, 3, 4, 5, 6, 7, 8, 9, 13, 17, 64] {
                 // new path
-                let mut c = Checker::new(&arm, th);
-                let mut o = Checker::new(&arm, th);
+                let mut c = plain(&arm, th);
+                let mut o = plain(&arm, th);
                 for chunk in samples.chunks(len) {
-                    let mut k = Checker::new(&arm, th);
+                    let mut k = plain(&arm, th);
                     k.observe_chunk(chunk);
                     c.merge(k);
-                    let mut k = Checker::new(&arm, th);
+                    let mut k = plain(&arm, th);
                     for s in chunk {
                         k.observe(s, s.sd);
                     }
@@ -3118,7 +3469,7 @@ mod tests {
                     assert_eq!((v[0].kind, v[0].joint), (alone, joint));
                     assert_eq!(v[0].first.t, samples[k].t);
                 }
-                let mut c = Checker::new(&arm, th).with_step_tests(steps);
+                let mut c = plain(&arm, th).with_step_tests(steps);
                 c.observe_chunk(&samples);
                 if first_diff(c.report(), &want).is_some() {
                     missing.push((j, kind, k));

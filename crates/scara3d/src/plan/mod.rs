@@ -13,8 +13,8 @@ mod summary;
 mod trajectory;
 
 pub use check::{
-    Checker, Place, Report, STEP_FACTOR, SingularityMargin, SingularityThresholds, Violation,
-    ViolationKind,
+    Checker, Place, RESOLUTION, Report, STEP_FACTOR, SingularityMargin, SingularityThresholds,
+    Violation, ViolationKind,
 };
 pub use run::{
     CHECK_INSTANTS, DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome,

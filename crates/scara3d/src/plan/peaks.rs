@@ -534,6 +534,12 @@ fn bend_time(s: &Sample) -> f64 {
 /// [`bend_time`].
 const EVENT_SPAN: f64 = 8.0;
 
+/// The half-width (s) of the window about a bend at `s` that [`around_event`]
+/// scans: [`EVENT_SPAN`] [`bend_time`]s (+∞ on a straight stretch or at rest).
+pub(super) fn bend_window(s: &Sample) -> f64 {
+    EVENT_SPAN * bend_time(s)
+}
+
 /// The instants of [`around_event`]'s scan.
 const EVENT_PROBES: usize = 129;
 

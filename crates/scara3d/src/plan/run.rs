@@ -137,14 +137,9 @@ pub fn fit(
             rate: check_rate(&trajectory, options)?,
             ..*options
         };
-        let report = check_pass(
-            &trajectory,
-            &dense,
-            None,
-            &mut |_, _| Ok(()),
-            &mut |_, _| {},
-            true,
-        )?;
+        let mut report = check_only(&trajectory, options, dense.rate)?;
+        let last = Wants::of(&report);
+        refine(&trajectory, options, dense.rate, last, &mut report)?;
         passes += 1;
         let f = report.fit_factor(trajectory.limits());
         if f >= 1.0 {
@@ -192,17 +187,15 @@ pub fn run(
     let rate = check_rate(trajectory, options)?;
     let coarse = rate > options.rate;
     let mut report = check_pass(trajectory, options, encoder, sink, progress, !coarse)?;
-    if coarse {
-        let dense = RunOptions { rate, ..*options };
-        report.absorb_dense(check_pass(
-            trajectory,
-            &dense,
-            None,
-            &mut |_, _| Ok(()),
-            &mut |_, _| {},
-            true,
-        )?);
-    }
+    let last = if coarse {
+        let dense = check_only(trajectory, options, rate)?;
+        let wants = Wants::of(&dense);
+        report.absorb_dense(dense);
+        wants
+    } else {
+        Wants::of(&report)
+    };
+    refine(trajectory, options, rate, last, &mut report)?;
     report.drop_explained_rate_changes();
     Ok(Outcome {
         length: trajectory.length(),
@@ -212,6 +205,86 @@ pub fn run(
         fit_passes: 0,
         report,
     })
+}
+
+/// How many times denser each grid of [`refine`] is than the one before.
+const REFINE: f64 = 4.0;
+
+/// Most grids [`refine`] adds (the last REFINE³ = 64 times denser than the first):
+/// an undeclared acceleration step (a curvature step hidden in a formula) is
+/// unresolved on every grid, and is reported after these.
+const MAX_REFINEMENTS: u32 = 3;
+
+/// A pass that only checks (no output), searching for the peaks between its
+/// instants, at `rate` (Hz).
+fn check_only(
+    trajectory: &Trajectory,
+    options: &RunOptions,
+    rate: f64,
+) -> Result<Report, PlanError> {
+    let grid = RunOptions { rate, ..*options };
+    check_pass(
+        trajectory,
+        &grid,
+        None,
+        &mut |_, _| Ok(()),
+        &mut |_, _| {},
+        true,
+    )
+}
+
+/// What a pass's report asks of [`refine`].
+#[derive(Clone, Copy)]
+struct Wants {
+    /// [`Report::unresolved`].
+    unresolved: bool,
+    /// [`Report::wants_denser`].
+    denser: bool,
+}
+
+impl Wants {
+    fn of(r: &Report) -> Wants {
+        Wants {
+            unresolved: r.unresolved(),
+            denser: r.wants_denser(),
+        }
+    }
+}
+
+/// Checks `trajectory` again on grids [`REFINE`], REFINE², … times denser than
+/// `rate` (Hz, the grid of the last pass, whose report wanted `last`) while its samples
+/// do not resolve the motion ([`Report::unresolved`]), and once where they only
+/// step ([`Report::wants_denser`]: a motion faster than the sampling also makes
+/// steps, and a real step is seen again on the denser grid), folding each pass into
+/// `report`, whose records of those kinds the denser pass supersedes
+/// ([`Report::drop_superseded`]). Stops at the first grid that resolves the motion,
+/// after [`MAX_REFINEMENTS`] grids, or before a grid of more than
+/// max(`options.max_samples`, [`DEFAULT_MAX_SAMPLES`]) instants or above
+/// [`MAX_RATE`]: the last pass's records then stay, saying that the peaks there are
+/// not certified.
+fn refine(
+    trajectory: &Trajectory,
+    options: &RunOptions,
+    mut rate: f64,
+    mut last: Wants,
+    report: &mut Report,
+) -> Result<(), PlanError> {
+    let most = options.max_samples.max(DEFAULT_MAX_SAMPLES);
+    for k in 0..MAX_REFINEMENTS {
+        if !(last.unresolved || (last.denser && k == 0)) {
+            break;
+        }
+        let next = rate * REFINE;
+        if !next.is_finite() || next > MAX_RATE || trajectory.sample_count(next)? > most {
+            break;
+        }
+        let pass = check_only(trajectory, options, next)?;
+        last = Wants::of(&pass);
+        report.drop_superseded();
+        report.absorb_dense(pass);
+        rate = next;
+    }
+    Ok(())
 }
 
 /// The rate (Hz) of the grid the checks run on: `options.rate` when the output has
@@ -277,12 +350,24 @@ struct Instants {
     /// Whether the checkers test consecutive samples for steps that no instant
     /// declares ([`Checker::with_step_tests`]): not on a coarse output's own pass.
     steps: bool,
+    /// The bends of near-cusps (`Trajectory::bend_times`), each with
+    /// `peaks::EVENT_SPAN` times its own time scale on either side
+    /// ([`Checker::with_bends`]), s.
+    bends: Arc<[[f64; 2]]>,
 }
 
 impl Instants {
     fn of(trajectory: &Trajectory, steps: bool) -> Instants {
         let (breakpoints, switches) = (trajectory.breakpoint_times(), trajectory.switch_times());
-        let mut all = [&breakpoints[..], &switches, &trajectory.bend_times()].concat();
+        let bend_times = trajectory.bend_times();
+        let bends: Arc<[[f64; 2]]> = bend_times
+            .iter()
+            .filter_map(|&t| {
+                let w = super::peaks::bend_window(&trajectory.sample(t).ok()?);
+                w.is_finite().then_some([t, w])
+            })
+            .collect();
+        let mut all = [&breakpoints[..], &switches, &bend_times].concat();
         all.sort_by(f64::total_cmp);
         all.dedup();
         Instants {
@@ -291,6 +376,7 @@ impl Instants {
             all,
             margin: 1e-9 * trajectory.duration().max(1e-3),
             steps,
+            bends,
         }
     }
 
@@ -302,6 +388,7 @@ impl Instants {
                 Arc::clone(&self.switches),
                 self.margin,
             )
+            .with_bends(Arc::clone(&self.bends))
             .with_path(trajectory.shared_path())
             .with_step_tests(self.steps)
     }

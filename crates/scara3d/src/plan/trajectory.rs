@@ -15,6 +15,9 @@ const MAX_ANGLE_STEP: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Nodes of the joint-angle reference table: first try, and the most it may grow to.
 const REFERENCE_NODES_MIN: usize = 257;
+
+/// Most nodes [`speed_minima`] scans |C'| at (16 MB of tangents at most).
+const SPEED_NODES_MAX: usize = 1 << 20;
 const REFERENCE_NODES_MAX: usize = 1 << 20;
 
 /// Nodes of the reference table solved per batch (their points and solutions are
@@ -431,11 +434,30 @@ fn speed_minima(path: &Path) -> Result<Vec<f64>, f64> {
     cuts.push(u1);
     cuts.dedup();
     let mut minima = Vec::new();
+    // At least twice as many nodes as the arc-length table has intervals (found by
+    // review: the 2500 strokes of a thin ellipse have 5000 tips of radius 5 µm, of
+    // which 257 nodes saw a few; the table has tens of intervals per stroke).
+    let total = REFERENCE_NODES_MIN
+        .max(2 * path.table_len())
+        .min(SPEED_NODES_MAX);
     for w in cuts.windows(2) {
         let (p0, p1) = (w[0], w[1]);
-        let share = (REFERENCE_NODES_MIN as f64 * (p1 - p0) / (u1 - u0)).ceil();
-        let n = (share as usize).clamp(33, REFERENCE_NODES_MIN);
-        piece_minima(curve, (p0, p1), n, &mut minima)?;
+        let share = (total as f64 * (p1 - p0) / (u1 - u0)).ceil();
+        let n = (share as usize).clamp(33, total);
+        // Inner nodes jittered by up to a quarter of their spacing (a golden-ratio
+        // sequence), so that no periodic feature lines up with the grid: cusps
+        // spaced exactly like the nodes would all fall between them.
+        let nodes: Vec<f64> = (0..n)
+            .map(|k| {
+                let jitter = if k == 0 || k == n - 1 {
+                    0.0
+                } else {
+                    0.5 * ((k as f64 * 0.618_033_988_749_894_9).fract() - 0.5)
+                };
+                p0 + (p1 - p0) * (k as f64 + jitter) / (n - 1) as f64
+            })
+            .collect();
+        piece_minima(curve, &nodes, &mut minima)?;
     }
     Ok(minima)
 }
@@ -495,25 +517,16 @@ fn smallest_in_eighths(
         .min_by(|x, y| x.1.total_cmp(&y.1))
 }
 
-/// [`speed_minima`] on the piece [p0, p1] of the path with `n` nodes, appending the
-/// sharp minima to `minima`; `Err(u)` where the parameter stops.
+/// [`speed_minima`] on the piece [p0, p1] of the path with the `nodes` (increasing,
+/// from p0 to p1, at least two), appending the sharp minima to `minima`; `Err(u)`
+/// where the parameter stops.
 fn piece_minima(
     curve: &dyn crate::path::Curve,
-    (p0, p1): (f64, f64),
-    n: usize,
+    nodes: &[f64],
     minima: &mut Vec<f64>,
 ) -> Result<(), f64> {
-    // Inner nodes jittered by up to a quarter of their spacing (a golden-ratio
-    // sequence), so that no periodic feature lines up with the grid: cusps spaced
-    // exactly like the nodes would all fall between them.
-    let u_at = |k: usize| {
-        let jitter = if k == 0 || k == n - 1 {
-            0.0
-        } else {
-            0.5 * ((k as f64 * 0.618_033_988_749_894_9).fract() - 0.5)
-        };
-        p0 + (p1 - p0) * (k as f64 + jitter) / (n - 1) as f64
-    };
+    let (n, p0, p1) = (nodes.len(), nodes[0], nodes[nodes.len() - 1]);
+    let u_at = |k: usize| nodes[k];
     let tangent: Vec<crate::math::Vec3> = (0..n).map(|k| curve.tangent(u_at(k))).collect();
     let speed: Vec<f64> = tangent.iter().map(|t| t.norm()).collect();
     let top = speed.iter().copied().fold(0.0, f64::max);

@@ -1,0 +1,113 @@
+//! Outputs sampled more sparsely than the motion moves. Found by review in the
+//! ninth session: an output of 20,000 samples or more got no denser grid, so a
+//! circle of period 2 s sampled at 1 Hz had every sample at the same phase and a
+//! θ3 limit broken by 6e-4 rad read as kept; a line with a fast ripple (three
+//! samples per period at 1 kHz) read |α2| 1.4% short. The checks now test whether
+//! consecutive samples resolve the motion ([`ViolationKind::Unresolved`]) and
+//! check it again on grids 4, 16, 64 times denser until they do.
+
+use scara3d::io::Job;
+use scara3d::plan::{self, Report, RunOptions, Trajectory, ViolationKind};
+
+fn trajectory(text: &str) -> Trajectory {
+    Job::from_toml(text)
+        .unwrap_or_else(|e| panic!("job: {e}"))
+        .into_trajectory()
+        .unwrap_or_else(|e| panic!("trajectory: {e}"))
+        .0
+}
+
+fn report(traj: &Trajectory, rate: f64) -> Report {
+    let opts = RunOptions {
+        rate,
+        threads: 2,
+        ..RunOptions::default()
+    };
+    plan::run(traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+        .unwrap()
+        .report
+}
+
+/// A circle of radius 0.08 m about (0, 0.35) m, `turns` times round at 0.08π m/s
+/// (a period of 2 s), with a trapezoidal profile; `limits` goes into `[arm.limits]`.
+fn circle(turns: f64, limits: &str) -> String {
+    let end = turns * 2.0 * std::f64::consts::PI;
+    format!(
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\n{limits}\n[path]\ntype = \"parametric\"\nx = \"0.08*sin(t)\"\ny = \"0.35 + 0.08*cos(t)\"\nz = \"0.10\"\nt = [0.0, {end}]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.25132741228718347\na_max = 2.0\n"
+    )
+}
+
+/// The heading θ3 = atan2(x, y) of the circle sweeps ±asin(0.08/0.35) (closed
+/// form), whatever the rate: at 1 Hz (20,602 samples, no denser grid by count;
+/// every sample at the same phase) and at 0.5 and 0.7 Hz (a denser grid of 1 and
+/// 1.4 Hz by count, the first aliased too). A limit 3.6e-4 rad inside the sweep is
+/// reported as broken at every rate. Before, the 1 Hz run read the sweep 6e-4 rad
+/// short and "violations none".
+#[test]
+fn a_circle_sampled_at_its_own_period_sweeps_its_closed_form_heading() {
+    let sweep = (0.08f64 / 0.35).asin();
+    let traj = trajectory(&circle(10_300.0, "theta3 = [-1.0, 0.2300]"));
+    for rate in [1.0, 0.5, 0.7] {
+        let r = report(&traj, rate);
+        let [lo, hi] = r.theta_range[2];
+        assert!(
+            (hi - sweep).abs() < 1e-9 && (lo + sweep).abs() < 1e-9,
+            "{rate} Hz: theta3 in [{lo}, {hi}], the closed form ±{sweep}"
+        );
+        assert!(r.dense_instants > 0, "{rate} Hz: checked on no denser grid");
+        let kinds: Vec<_> = r.violations.iter().map(|v| (v.kind, v.joint)).collect();
+        assert_eq!(
+            kinds,
+            [(ViolationKind::Position, Some(3))],
+            "{rate} Hz: {:?}",
+            r.violations
+        );
+        assert!((r.violations[0].worst_value - sweep).abs() < 1e-9);
+    }
+}
+
+/// A line along x with a z ripple of 12.5 nm at 2000 rad/s (about three samples
+/// per period at 1 kHz): at 1 kHz (30,068 samples, no denser grid by count) the
+/// peaks of the joint rates and the angles' ranges are those of a 20 kHz output
+/// (63 samples per period, resolved by its own samples), to 1e-9 of each (the
+/// jerks to 1e-7); before,
+/// |α2| read 0.218773 at 1 kHz against 0.221978.
+#[test]
+fn a_ripple_faster_than_the_sampling_keeps_its_peaks() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"-0.1 + 0.2*t\"\ny = \"0.35\"\nz = \"0.10 + 1.25e-8*sin(60000*t)\"\nt = [0.0, 1.0]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.00666666\na_max = 0.1\n";
+    let traj = trajectory(text);
+    let fine = report(&traj, 20_000.0);
+    assert_eq!(fine.dense_instants, 0, "20 kHz resolves it: {fine:?}");
+    let r = report(&traj, 1000.0);
+    assert!(r.violations.is_empty(), "{:?}", r.violations);
+    assert!(r.dense_instants > 0, "1 kHz: checked on no denser grid");
+    // The jerks to 1e-7: the identities test the angles and velocities, and the
+    // jerks' peaks between samples are searched for heuristically (345.3673220 at
+    // 1 kHz against 345.3673197).
+    let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * b.abs().max(1e-3);
+    for i in 0..3 {
+        for (what, got, want, tol) in [
+            ("omega", r.peak_omega[i], fine.peak_omega[i], 1e-9),
+            ("alpha", r.peak_alpha[i], fine.peak_alpha[i], 1e-9),
+            ("jerk", r.peak_jerk[i], fine.peak_jerk[i], 1e-7),
+            (
+                "min theta",
+                r.theta_range[i][0],
+                fine.theta_range[i][0],
+                1e-9,
+            ),
+            (
+                "max theta",
+                r.theta_range[i][1],
+                fine.theta_range[i][1],
+                1e-9,
+            ),
+        ] {
+            assert!(
+                close(got, want, tol),
+                "{what}{}: {got} against {want}",
+                i + 1
+            );
+        }
+    }
+}
