@@ -326,3 +326,49 @@ fn a_corner_written_without_abs_is_refused_without_any_limit() {
     // Without the corner: nothing.
     assert!(violations(&free("0.3*(t - 0.2)"), 1000.0, 1).is_empty());
 }
+
+/// A small corner hidden in a formula: a kink of 1.6° (`0.0005*sqrt((t−c)² +
+/// 1e-20)` added to x), crossed at 0.1 m/s. Its velocity step at 1 kHz was below
+/// what the accelerations beside it allow (100 Δt (|q̈a| + |q̈b|)), so it planned as
+/// "violations none" (found by review in the ninth session). The samples do not
+/// resolve a step, so the motion is checked again on a grid 4 times denser, where
+/// the allowance is 4 times smaller: the step is refused at every rate, on every
+/// joint, by the amount that the checks of both sides of the declared form
+/// (`abs`) measure, and the same path without the kink passes.
+#[test]
+fn a_small_hidden_corner_is_refused_on_a_denser_grid() {
+    let path = |kink: &str| {
+        format!(
+            "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"{kink}0.02*t\"\ny = \"0.35 + 0.03*sin(t)\"\nz = \"0.10\"\nt = [0.0, 3.0]\n\n{SCURVE}"
+        )
+    };
+    let c = 1.2345678;
+    let hidden = path(&format!("0.0005*sqrt((t-{c})*(t-{c}) + 1e-20) + "));
+    let declared = path(&format!("0.0005*abs(t-{c}) + "));
+    let (smooth, mut opts) = trajectory(&path(""));
+    opts.rate = 1000.0;
+    let r = plan::run(&smooth, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {})
+        .unwrap()
+        .report;
+    assert!(r.violations.is_empty(), "{:?}", r.violations);
+    let alpha = r.peak_alpha.iter().copied().fold(0.0, f64::max);
+    let jumps = violations(&declared, 1000.0, 1);
+    for rate in [100.0, 1000.0, 1e4] {
+        let v = violations(&hidden, rate, 2);
+        assert!(
+            v.iter()
+                .all(|v| v.kind == ViolationKind::VelocityStepBetweenSamples),
+            "{rate} Hz: {v:?}"
+        );
+        for joint in 1..=3 {
+            let s = of_kind(&v, ViolationKind::VelocityStepBetweenSamples, joint);
+            let jump = of_kind(&jumps, ViolationKind::VelocityJump, joint).worst_value;
+            assert!(s.worst.u > c && s.worst.u - c < 1e-3, "{s}");
+            // The step over the interval: the jump plus at most dt · |q̈| on
+            // either side (|q̈| at most the smooth path's peak, about).
+            let dt = step_spacing(&hidden, rate);
+            let off = (s.worst_value - jump).abs();
+            assert!(off < 2.0 * alpha * dt, "{s} against {jump}");
+        }
+    }
+}
