@@ -169,6 +169,17 @@ fn not_minus_pi(a: f64) -> f64 {
     if a <= -PI { PI } else { a }
 }
 
+/// The squared distances (m²) from the shoulder in the arm plane between which a
+/// point is reachable: (|L1 − L2| − tol)² (0 when that is negative) and
+/// (L1 + L2 + tol)², with tol = [`REACH_TOLERANCE`] · max(1, L1 + L2).
+#[inline]
+pub(super) fn reach_squared(l1: f64, l2: f64) -> [f64; 2] {
+    let outer = l1 + l2;
+    let tol = REACH_TOLERANCE * outer.max(1.0);
+    let near = ((l1 - l2).abs() - tol).max(0.0);
+    [near * near, (outer + tol) * (outer + tol)]
+}
+
 /// √(a² + b²): the plain formula where its squares neither overflow nor lose
 /// precision to underflow (|a|, |b| within about 1e±150), else `hypot`.
 #[inline]
@@ -277,12 +288,13 @@ impl Arm {
         };
         let w = r - self.tool.d_r;
         // Planar two-link problem in the arm plane: L1 (C1, S1) + L2 (C2, S2) = (w, dz).
-        let dist = norm2(w, dz);
-        let outer = l1 + l2;
-        let inner = (l1 - l2).abs();
-        let tol = REACH_TOLERANCE * outer.max(1.0);
-        if !(dist <= outer + tol && dist >= inner - tol) {
-            return Err(unreachable(p, branch, dist, inner, outer));
+        // Squared: no square root in the chain (the link lengths are at most 1e6 m,
+        // so a reachable point's d² is far from overflow).
+        let dist2 = w * w + dz * dz;
+        let [near, far] = reach_squared(l1, l2);
+        if !(dist2 <= far && dist2 >= near) {
+            let (outer, inner) = (l1 + l2, (l1 - l2).abs());
+            return Err(unreachable(p, branch, norm2(w, dz), inner, outer));
         }
         // The rest is the kernel's (written once, generic over the number type).
         Ok(lanes::planar(
@@ -291,7 +303,7 @@ impl Arm {
             [theta3, s3, c3, r],
             w,
             dz,
-            dist,
+            dist2,
         ))
     }
 

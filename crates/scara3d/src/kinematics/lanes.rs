@@ -338,14 +338,11 @@ pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<
     if !plain_norm_range(dist2) {
         return None;
     }
-    let dist = dist2.sqrt();
-    let outer = l1 + l2;
-    let inner = (l1 - l2).abs();
-    let tol = super::inverse::REACH_TOLERANCE * outer.max(1.0);
-    if !T::all(dist.le(k(outer + tol)) & dist.ge(k(inner - tol))) {
+    let [near, far] = super::inverse::reach_squared(l1, l2);
+    if !T::all(dist2.le(k(far)) & dist2.ge(k(near))) {
         return None;
     }
-    let ik = planar(arm, branch, [theta3, s3, c3, r], w, dz, dist);
+    let ik = planar(arm, branch, [theta3, s3, c3, r], w, dz, dist2);
     // A defence: with the lengths validated nothing here overflows, but a NaN angle
     // must never leave the kernel as a solution (the scalar path names it).
     let zero = k(0.0);
@@ -356,13 +353,17 @@ pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<
 }
 
 /// The planar two-link problem in the arm plane, L1 (C1, S1) + L2 (C2, S2) = (w, dz),
-/// for a point at distance `dist` = |(w, dz)| (m) inside the reachable annulus (the
+/// for a point at squared distance `dist2` = w² + dz² (m²) inside the reachable annulus (the
 /// caller has checked it), given the heading part [θ3 (rad), S3, C3, r = ±ρ (m)]:
 /// the IK of the kernel and of the scalar `Arm::ik_raw`, written once.
 ///
 /// cos and |sin| of the relative angle θ2a = θ2 − θ1; the sine from the factored
-/// form sin² = (outer² − d²)(d² − inner²) / (2 L1 L2)², accurate near the boundary
-/// (1/(2 L1 L2) does not depend on the point: off the critical path). θ1 =
+/// form sin² = (outer² − d²)(d² − inner²) / (2 L1 L2)² (1/(2 L1 L2) does not depend
+/// on the point: off the critical path), with d² = w² + dz² as rounded: no square
+/// root waits in the chain, and (outer − d)(outer + d) with d = √(d²), the form
+/// before, rounds no better near the boundary, its d carrying d²'s rounding (both
+/// within 4e-8 of |sin| computed exactly from w and dz, at 1e-16 to 1e-2 of the
+/// reach from stretched or folded: 100,000 points, tenth session). θ1 =
 /// atan2(dz, w) − atan2(L2 s, L1 + L2 c) as one angle difference: atan2(y1, x1) −
 /// atan2(y2, x2) = atan2(y1 x2 − x1 y2, x1 x2 + y1 y2), whose arguments over their
 /// norm are cos θ1 and sin θ1. Link 2's absolute direction is link 1's turned by
@@ -380,19 +381,18 @@ pub(crate) fn planar<T: Real>(
     [theta3, s3, c3, r]: [T; 4],
     w: T,
     dz: T,
-    dist: T,
+    dist2: T,
 ) -> IkLanes<T> {
     let k = T::splat;
     let (l1, l2) = (arm.l1, arm.l2);
     let outer = l1 + l2;
     let inner = (l1 - l2).abs();
     let inv_denom = 1.0 / (2.0 * l1 * l2);
-    let c = ((w * w + dz * dz - k(l1 * l1) - k(l2 * l2)) * k(inv_denom))
+    let c = ((dist2 - k(l1 * l1) - k(l2 * l2)) * k(inv_denom))
         .max(k(-1.0))
         .min(k(1.0));
-    let (o, i) = (k(outer), k(inner));
-    let a = ((o - dist) * (o + dist)).max(k(0.0));
-    let b = ((dist - i) * (dist + i)).max(k(0.0));
+    let a = (k(outer * outer) - dist2).max(k(0.0));
+    let b = (dist2 - k(inner * inner)).max(k(0.0));
     let s_abs = (a * b).sqrt() * k(inv_denom);
     let s = match branch.elbow {
         Elbow::Down => s_abs,
