@@ -259,7 +259,8 @@ fn a_peak_between_coarse_samples_is_refused() {
     assert!(e.contains("--fit"), "{e}");
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
-        stdout.contains("samples     37 at 10 Hz; also checked on a denser grid of"),
+        stdout.contains("samples     37 at 10 Hz; also checked at ")
+            && stdout.contains(" instants of denser grids"),
         "{stdout}"
     );
     assert!(!out.exists());

@@ -111,3 +111,106 @@ fn a_ripple_faster_than_the_sampling_keeps_its_peaks() {
         }
     }
 }
+
+fn parametric(x: &str, y: &str, t: [f64; 2], profile: &str) -> String {
+    format!(
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"{x}\"\ny = \"{y}\"\nz = \"0.10\"\nt = [{}, {}]\n[profile]\n{profile}\n",
+        t[0], t[1]
+    )
+}
+
+/// Found by review: a line with a corner rounded to 0.1 µm (`hypot(t, 1e-6)`),
+/// crossed at 0.1 mm/s for 2829 s, was refused as unresolved at 200 Hz to 2 kHz:
+/// the grids 4 to 64 times denser were each the whole motion's, and the 2.8 million
+/// samples at 1 kHz left no room for them under the limit of 20 million instants.
+/// The denser grids now cover the flagged intervals only (a few of them on either
+/// side): at 1 kHz it passes, checked again at a few hundred instants.
+#[test]
+fn a_rounded_corner_is_checked_again_around_it_only() {
+    let profile = "type = \"s-curve\"\nv_max = 0.0001\na_max = 0.001\nj_max = 0.01";
+    let traj = trajectory(&parametric(
+        "0.1*hypot(t, 1e-6)",
+        "0.35 + 0.1*t",
+        [-1.0, 1.0],
+        profile,
+    ));
+    for rate in [100.0, 1000.0] {
+        let r = report(&traj, rate);
+        assert!(r.violations.is_empty(), "{rate} Hz: {:?}", r.violations);
+        assert!(
+            r.dense_instants > 0 && r.dense_instants < 10_000,
+            "{rate} Hz: {} instants of denser grids",
+            r.dense_instants
+        );
+    }
+}
+
+/// Found by review: an arc beside a base 3e4 m from the origin was refused as
+/// unresolved at 100 Hz: its angles carry about 1e-11 rad of the coordinates'
+/// rounding (3e4 m × 1.1e-16 / 0.3 m), which the identities' floor did not allow.
+#[test]
+fn a_base_far_from_the_origin_is_no_reason_to_refuse() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\nbase = [30000.0, -30000.0, 0.0]\n[path]\ntype = \"arc\"\nthrough = [[30000.2, -29999.75, 0.1], [30000.0, -29999.62, 0.15], [29999.8, -29999.75, 0.1]]\n[profile]\ntype = \"s-curve\"\nv_max = 0.2\na_max = 2.0\nj_max = 20.0\n";
+    let traj = trajectory(text);
+    for rate in [100.0, 1000.0] {
+        let r = report(&traj, rate);
+        assert!(r.violations.is_empty(), "{rate} Hz: {:?}", r.violations);
+    }
+}
+
+/// Found by review: the circle of the first test followed by a nearly straight
+/// stretch whose parametrisation slows sharply (a "near-cusp" of |C'| with a bend
+/// time of about 1e9 s) read "violations none" at 1 Hz: the bend's window, eight
+/// bend times on either side, covered the whole motion, and the resolution tests
+/// skip the intervals beside a bend. Only a bend faster than the grid (its bend time
+/// under four intervals) is skipped now: the heading's sweep is the closed form's
+/// and its limit is broken.
+#[test]
+fn a_slow_bend_does_not_hide_an_aliased_circle() {
+    let sweep = (0.08f64 / 0.35).asin();
+    let end = 10_300.0 * 2.0 * std::f64::consts::PI;
+    let text = format!(
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[arm.limits]\ntheta3 = [-1.0, 0.2300]\n[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"parametric\"\nx = \"0.08*sin(t)\"\ny = \"0.35 + 0.08*cos(t)\"\nz = \"0.10\"\nt = [0.0, {end}]\n[[path.segments]]\ntype = \"parametric\"\nx = \"0.1*((t - 0.0495*atan((t-0.5)/0.05)) - 0.07282081987803488)/0.8543583602439302\"\ny = \"0.43 + 1e-9*t*t\"\nz = \"0.10\"\nt = [0.0, 1.0]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.25132741228718347\na_max = 2.0\n"
+    );
+    let traj = trajectory(&text);
+    assert!(!traj.bend_times().is_empty(), "the slow bend is declared");
+    let r = report(&traj, 1.0);
+    let hi = r.theta_range[2][1];
+    assert!(
+        (hi - sweep).abs() < 1e-9,
+        "theta3 up to {hi}, the closed form {sweep}"
+    );
+    let kinds: Vec<_> = r.violations.iter().map(|v| (v.kind, v.joint)).collect();
+    assert_eq!(
+        kinds,
+        [(ViolationKind::Position, Some(3))],
+        "{:?}",
+        r.violations
+    );
+}
+
+/// Found by review: a corner hidden in a formula (`sqrt((t − 0.3)² + 1e-300)`) at
+/// 1 kHz was reported as breaking "no output sample", though the step lies between
+/// two output samples: the grid 4 times denser that checks it again had replaced
+/// the output's record. A step seen again keeps the output's count and first place.
+#[test]
+fn a_hidden_corner_seen_again_keeps_its_output_sample() {
+    let profile = "type = \"s-curve\"\nv_max = 0.01\na_max = 0.1\nj_max = 1.0";
+    let traj = trajectory(&parametric(
+        "0.1*sqrt((t-0.3)*(t-0.3)+1e-300)",
+        "0.35 + 0.1*t",
+        [-1.0, 1.0],
+        profile,
+    ));
+    let r = report(&traj, 1000.0);
+    let steps: Vec<_> = r
+        .violations
+        .iter()
+        .filter(|v| v.kind == ViolationKind::VelocityStepBetweenSamples)
+        .collect();
+    assert!(!steps.is_empty(), "{:?}", r.violations);
+    for v in steps {
+        assert_eq!(v.samples, 1, "{v}");
+        assert!((v.first.u - 0.3).abs() < 1e-4, "{v}");
+    }
+}

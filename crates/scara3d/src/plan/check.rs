@@ -1,6 +1,7 @@
 //! Checks at every sample: joint limits, nearness to singularities, and the
 //! round-trip error |FK(q) − C(u)|.
 
+use super::peaks::{EVENT, EVENT_SPAN};
 use crate::kinematics::lanes::{F4, Real, TrigL, point_from};
 use crate::kinematics::sincos_lanes::{Pose, pose_lanes, pose_one, sin_cos_lanes};
 use crate::kinematics::{Arm, JointLimits};
@@ -164,12 +165,13 @@ pub enum ViolationKind {
     /// [`RESOLUTION`] of the size of their terms (a sinusoid sampled fewer than
     /// about 7 times per period, at any phase; a smooth motion at 1 kHz misses by
     /// 1e-12 or less). The value is the larger of the two defects relative to its
-    /// terms, the limit [`RESOLUTION`]. `plan::run` checks the motion again on
-    /// grids 4, 16, … times denser until they resolve it (up to its limit of
-    /// instants) and reports this only if the densest allowed does not: then the
-    /// peaks there are not certified. Tested where the steps between samples are
-    /// ([`Checker::with_step_tests`]), and left out where a breakpoint or a profile
-    /// switch time lies in the interval (the motion may step there).
+    /// terms, the limit [`RESOLUTION`]. `plan::run` checks the motion again around
+    /// such intervals (or everywhere, when there are more than 4096) on grids 4,
+    /// 16, 64 times denser until they resolve it, and reports this only if the
+    /// densest does not: then the peaks there are not certified. Tested where the
+    /// steps between samples are ([`Checker::with_step_tests`]), and left out where
+    /// a breakpoint or a profile switch time lies in the interval (the motion may
+    /// step there) and beside a bend faster than the grid ([`Checker::with_bends`]).
     Unresolved,
 }
 
@@ -458,7 +460,17 @@ pub struct Report {
     /// abruptly (a corner, a curvature or acceleration step), then those broken only
     /// between the output samples ([`Violation::between_samples`]).
     pub violations: Vec<Violation>,
+    /// The intervals [t_a, t_b] (s) between consecutive instants whose records a
+    /// denser pass supersedes (where the instants did not resolve the motion, or
+    /// stepped: [`Report::wants_denser`]), in time order, at most [`MAX_FLAGGED`];
+    /// `None` when there were more. `plan::run` checks the motion again around
+    /// them (or, when `None`, everywhere) on a denser grid.
+    #[serde(skip)]
+    pub(crate) flagged: Option<Vec<[f64; 2]>>,
 }
+
+/// Most intervals a [`Report`] lists as wanting a denser grid.
+pub(crate) const MAX_FLAGGED: usize = 4096;
 
 /// What the checks between consecutive samples need of a sample.
 #[derive(Clone, Copy, Debug)]
@@ -574,10 +586,8 @@ struct Instants {
     breakpoints: Arc<[f64]>,
     switches: Arc<[f64]>,
     margin: f64,
-    /// [time, half-width] (s), by time.
+    /// [time, bend time] (s), by time.
     bends: Arc<[[f64; 2]]>,
-    /// The largest half-width of `bends`, s.
-    widest: f64,
 }
 
 impl Instants {
@@ -591,14 +601,28 @@ impl Instants {
         self.breakpoint_within(a, b) || self.within(&self.switches, a, b)
     }
 
-    /// Whether [a − margin, b + margin] meets a bend's window.
-    fn bend_within(&self, a: f64, b: f64) -> bool {
+    /// Whether [a − margin, b + margin], an interval of a grid of spacing `h`
+    /// (s), meets the window of a bend faster than the grid: one whose bend time τ
+    /// is below `peaks::EVENT` intervals (where the peak search scans the joint
+    /// rates on the bend's own scale), its window `peaks::EVENT_SPAN` τ on either
+    /// side, widened by `peaks::EVENT` intervals: beside a bend the path's curvature
+    /// changes on the scale of the distance to it (a power law: a thin ellipse's
+    /// tips), so the intervals next to its window fail the identities on any grid.
+    /// A slower bend is the grid's to resolve (found by review: a near-cusp of a
+    /// parametrisation on a nearly straight stretch, τ ≈ 1e9 s, made every interval
+    /// of the motion "beside a bend").
+    fn bend_within(&self, a: f64, b: f64, h: f64) -> bool {
         let (a, b) = (a - self.margin, b + self.margin);
-        let i = self.bends.partition_point(|x| x[0] < a - self.widest);
+        let reach = (EVENT_SPAN + 1.0) * EVENT * h;
+        let i = self.bends.partition_point(|x| x[0] < a - reach);
         self.bends[i..]
             .iter()
-            .take_while(|x| x[0] <= b + self.widest)
-            .any(|&[t, w]| t + w >= a && t - w <= b)
+            .take_while(|x| x[0] <= b + reach)
+            .filter(|x| x[1] < EVENT * h)
+            .any(|&[t, tau]| {
+                let w = EVENT_SPAN * tau + EVENT * h;
+                t + w >= a && t - w <= b
+            })
     }
 
     fn within(&self, times: &[f64], a: f64, b: f64) -> bool {
@@ -640,19 +664,22 @@ pub const RESOLUTION: f64 = 1e-3;
 /// joint over an interval of `h` s, with its angles `q` (rad) and rates `qd`,
 /// `qdd`, `qddd` (rad/s, rad/s², rad/s³) at both ends, each beside the most it may
 /// be: [`RESOLUTION`] times the size of its terms plus what rounding may make it,
-/// so that a joint whose motion is rounding noise is not counted. For the angles'
-/// identity that is 1e-12 (1 rad + |q_a| + |q_b|) + 1e-9 h `arm` plus `noise`
-/// (rad), what the arc-length inversion's tolerance moves the joint by (near a rest
-/// the samples' arc lengths are within it of one another, and the tool stands
-/// still between them while its rates do not); for the rates' it is
-/// 1e-12 `speed` + 1e-9 `arm`, with `speed` the sum of all joints' |q̇| at both
-/// ends and `arm` the sum of the tool's speeds at both ends over the arm's reach
-/// (rad/s):
-/// a joint's rates may be rounding noise of its formula far above its own size
-/// (found: a heading that turns by a `tanh` step rests at 3e-12 rad/s, from
-/// 1 + tanh rounded). Returns `[[|defect_q|, allowed_q], [|defect_q̇|, allowed_q̇]]` (rad,
-/// rad/s). The same arithmetic in lanes and scalar, so the lane filter lets through
-/// all that [`Checker::check_step`] records.
+/// so that a joint whose motion is rounding noise is not counted. Returns
+/// `[[|defect_q|, allowed_q], [|defect_q̇|, allowed_q̇]]` (rad, rad/s).
+///
+/// The rounding allowed, with `speed` the sum of all joints' |q̇| at both ends and
+/// `arm` the sum of the tool's speeds at both ends over the arm's reach (rad/s):
+/// - angles: 1e-12 (1 rad + |q_a| + |q_b|) + 1e-9 h `arm` + `noise` + `far` (rad),
+///   where `noise` is what the arc-length inversion's tolerance moves the joint by
+///   (near a rest the samples' arc lengths are within it of one another, and the
+///   tool stands still between them while its rates do not) and `far` the
+///   coordinates' relative rounding ([`coordinate_noise`]);
+/// - rates: (1e-12 + `far`) `speed` + 1e-9 `arm` (rad/s): a joint's rates may be
+///   rounding noise of its formula far above their own size (found: a heading
+///   that turns by a `tanh` step rests at 3e-12 rad/s, from 1 + tanh rounded).
+///
+/// The same arithmetic in lanes and scalar, so the lane filter lets through all
+/// that [`Checker::check_step`] records.
 #[inline(always)]
 fn resolution<R: Real>(
     h: R,
@@ -660,6 +687,7 @@ fn resolution<R: Real>(
     speed: R,
     arm: R,
     noise: R,
+    far: R,
 ) -> [[R; 2]; 2] {
     let k = R::splat;
     let (half, twelfth) = (h * k(0.5), h * h * k(1.0 / 12.0));
@@ -668,11 +696,21 @@ fn resolution<R: Real>(
         let terms = half * (d[0].abs() + d[1].abs()) + twelfth * (dd[0].abs() + dd[1].abs());
         [defect.abs(), k(RESOLUTION) * terms + floor]
     };
-    let angles = k(1e-12) * (k(1.0) + q[0].abs() + q[1].abs()) + k(1e-9) * h * arm + noise;
+    let angles = k(1e-12) * (k(1.0) + q[0].abs() + q[1].abs()) + k(1e-9) * h * arm + noise + far;
     [
         level(q, qd, qdd, angles),
-        level(qd, qdd, qddd, k(1e-12) * speed + k(1e-9) * arm),
+        level(qd, qdd, qddd, (k(1e-12) + far) * speed + k(1e-9) * arm),
     ]
+}
+
+/// The relative rounding of the arm-frame coordinates when the tool is far from the
+/// world origin (found by review: an arc beside a base 3e4 m away, whose angles
+/// carry 1e-11 rad of coordinate rounding): (|pa| + |pb|) times `per_link`, which
+/// is 1e-15 / min(L1, L2) (1/m), from the tool's distances `pa`, `pb` from the
+/// origin (m). [`resolution`]'s `far`.
+#[inline(always)]
+fn coordinate_noise<R: Real>(pa: R, pb: R, per_link: R) -> R {
+    (pa + pb) * per_link
 }
 
 /// How far (rad) the arc-length inversion's tolerance `ds` (m) may move a joint
@@ -730,6 +768,8 @@ pub struct Checker {
     s_noise: f64,
     // 1 / the arm's reach L1 + L2, 1/m.
     per_reach: f64,
+    // 1e-15 / min(L1, L2), 1/m: [`coordinate_noise`]'s factor.
+    per_link: f64,
     // Index into report.violations per (kind, joint) slot, or usize::MAX.
     slots: [usize; SLOTS],
     bounds: Bounds,
@@ -801,6 +841,7 @@ impl Checker {
                 max_speed_error: 0.0,
                 dense_instants: 0,
                 violations: Vec::new(),
+                flagged: Some(Vec::new()),
             },
             slots: [usize::MAX; SLOTS],
             between: false,
@@ -811,12 +852,12 @@ impl Checker {
                 switches: Arc::from([]),
                 margin: 0.0,
                 bends: Arc::from([]),
-                widest: 0.0,
             },
             path: None,
             arc_slack: 1e-9 * (arm.l1 + arm.l2),
             s_noise: 0.0,
             per_reach: 1.0 / (arm.l1 + arm.l2),
+            per_link: 1e-15 / arm.l1.min(arm.l2),
             step_tests: true,
             resolution_tests: true,
         }
@@ -890,16 +931,14 @@ impl Checker {
         self
     }
 
-    /// Where the path bends faster than it is sampled, `[time, half-width]` (s, by
-    /// time): the bend of a near-cusp at its instant, with a window of a few times
-    /// its own time scale, whose joint rates the peak search scans on that scale
-    /// (`plan::run`). The intervals between samples that meet a window are left out
-    /// of the resolution tests ([`ViolationKind::Unresolved`]): the motion there is
-    /// as fast as the bend (found on a thin ellipse, whose 5 µm turns crossed at
-    /// 0.5 m/s take 10 µs) on any grid the checks can afford.
+    /// The bends of the path's near-cusps, `[time, bend time]` (s, by time; the bend
+    /// time |ṗ|²/|ṗ × p̈| is the time the tool takes to turn by a radian there):
+    /// the intervals between samples beside a bend faster than the grid are left
+    /// out of the resolution tests ([`ViolationKind::Unresolved`]), as the peak
+    /// search scans the joint rates there on the bend's own scale (`plan::run`;
+    /// found on a thin ellipse, whose 5 µm tips crossed at 0.5 m/s take 10 µs).
     #[must_use]
     pub fn with_bends(mut self, bends: Arc<[[f64; 2]]>) -> Checker {
-        self.instants.widest = bends.iter().map(|b| b[1]).fold(0.0, f64::max);
         self.instants.bends = bends;
         self
     }
@@ -1143,6 +1182,11 @@ impl Checker {
                 let ds = F4::splat(c.s_noise);
                 let arm = (tool[0] + tool[1]) * F4::splat(c.per_reach);
                 let per = per_speed(tool[0], tool[1]);
+                let far = coordinate_noise(
+                    before(&norm4(p).to_array(), prev.p.norm()),
+                    norm4(p),
+                    F4::splat(c.per_link),
+                );
                 for i in 0..3 {
                     let x = [
                         pair(&q[i], prev.q[i]),
@@ -1151,7 +1195,7 @@ impl Checker {
                         pair(&qddd[i], prev.qddd[i]),
                     ];
                     let noise = inversion_noise(ds, w[i], per);
-                    let [[d0, a0], [d1, a1]] = resolution(dt, x, joint_speed, arm, noise);
+                    let [[d0, a0], [d1, a1]] = resolution(dt, x, joint_speed, arm, noise, far);
                     rates |= d0.simd_gt(a0) | d1.simd_gt(a1);
                 }
             }
@@ -1356,6 +1400,7 @@ impl Checker {
                     let slot = 32 + 3 * k + i;
                     self.record(slot, kind, joint, allowed, change, change - allowed, *place);
                     *step = true;
+                    self.flag(before.t, after.t);
                 }
             }
         }
@@ -1368,17 +1413,14 @@ impl Checker {
     fn check_resolution(&mut self, before: &Edge, after: &Edge, place: &Place, stepped: [bool; 3]) {
         let (a, b) = (before.t, after.t);
         let h = b - a;
-        // Beside a bend the path's curvature changes on the scale of the distance
-        // to it (a power law: the thin ellipse's tips), so the intervals next to a
-        // bend's window fail the identities on any grid: four are left out too.
-        let near = 4.0 * h;
-        if self.instants.any_within(a, b) || self.instants.bend_within(a - near, b + near) {
+        if self.instants.any_within(a, b) || self.instants.bend_within(a, b, h) {
             return;
         }
         let speed: f64 = (0..3).map(|i| before.qd[i].abs() + after.qd[i].abs()).sum();
         let v = [before.v.norm(), after.v.norm()];
         let arm = (v[0] + v[1]) * self.per_reach;
         let per = per_speed(v[0], v[1]);
+        let far = coordinate_noise(before.p.norm(), after.p.norm(), self.per_link);
         for i in (0..3).filter(|&i| !stepped[i]) {
             let pair = |v: &Vec3, w: &Vec3| [v[i], w[i]];
             let rates = [
@@ -1388,7 +1430,7 @@ impl Checker {
                 pair(&before.qddd, &after.qddd),
             ];
             let noise = inversion_noise(self.s_noise, rates[1], per);
-            let [[d0, a0], [d1, a1]] = resolution(h, rates, speed, arm, noise);
+            let [[d0, a0], [d1, a1]] = resolution(h, rates, speed, arm, noise, far);
             if d0 > a0 || d1 > a1 {
                 // Relative to what is allowed, in units of RESOLUTION.
                 let ratio = (d0 / a0).max(d1 / a1) * RESOLUTION;
@@ -1403,6 +1445,21 @@ impl Checker {
                     excess,
                     *place,
                 );
+                self.flag(before.t, after.t);
+            }
+        }
+    }
+
+    /// Notes the interval [a, b] (s) between consecutive samples as wanting a denser
+    /// grid ([`Report::flagged`]).
+    fn flag(&mut self, a: f64, b: f64) {
+        if let Some(list) = &mut self.report.flagged
+            && list.last() != Some(&[a, b])
+        {
+            if list.len() < MAX_FLAGGED {
+                list.push([a, b]);
+            } else {
+                self.report.flagged = None;
             }
         }
     }
@@ -1666,6 +1723,13 @@ impl Checker {
         }
         if let Some((last, first, place)) = boundary {
             self.check_step(&last, &first, &place);
+        }
+        // The later intervals after those of this checker and of the boundary.
+        match (&mut self.report.flagged, o.flagged) {
+            (Some(list), Some(more)) if list.len() + more.len() <= MAX_FLAGGED => {
+                list.extend(more);
+            }
+            _ => self.report.flagged = None,
         }
     }
 
@@ -1982,6 +2046,8 @@ struct LaneConsts {
     s_noise: f64,
     /// 1 / the arm's reach L1 + L2, 1/m.
     per_reach: f64,
+    /// [`Checker`]'s `per_link`, 1/m.
+    per_link: f64,
 }
 
 impl LaneConsts {
@@ -2007,12 +2073,13 @@ impl LaneConsts {
             jerk_limited: c.limits.jerk.map(|l| l.is_some()),
             s_noise: c.s_noise,
             per_reach: c.per_reach,
+            per_link: c.per_link,
         }
     }
 }
 
 /// Whether a denser pass over the same motion supersedes the records of `kind`
-/// ([`Report::drop_superseded`]).
+/// ([`Report::supersede`]).
 fn superseded(kind: ViolationKind) -> bool {
     matches!(
         kind,
@@ -2124,22 +2191,35 @@ impl Report {
     }
 
     /// Whether a denser pass over the same motion would supersede some of this
-    /// pass's records ([`Report::drop_superseded`]): where its samples did not
+    /// pass's records ([`Report::supersede`]): where its samples did not
     /// resolve the motion, or stepped between them.
     #[must_use]
     pub fn wants_denser(&self) -> bool {
         self.violations.iter().any(|v| superseded(v.kind))
     }
 
-    /// Drops the records that a denser pass over the same motion supersedes, before
-    /// its report is folded in ([`Report::absorb_dense`]): where the samples did not
-    /// resolve the motion ([`ViolationKind::Unresolved`]), and the steps between
-    /// them ([`ViolationKind::VelocityStepBetweenSamples`],
-    /// [`ViolationKind::AccelerationStepBetweenSamples`]), which a motion faster than
-    /// the sampling also makes (found on a line with a 160 Hz ripple at 666 Hz); a
-    /// real step (a corner no breakpoint declares) is found on every grid.
-    pub fn drop_superseded(&mut self) {
-        self.violations.retain(|v| !superseded(v.kind));
+    /// Drops the records that the `denser` passes over the same motion (a grid
+    /// denser than this report's, over the motion or over windows of it) supersede,
+    /// before their reports are folded in ([`Report::absorb_dense`]): where the
+    /// instants did not resolve the motion ([`ViolationKind::Unresolved`]), and the
+    /// steps between them ([`ViolationKind::VelocityStepBetweenSamples`],
+    /// [`ViolationKind::AccelerationStepBetweenSamples`]) of a joint that the denser
+    /// passes do not see step too: a motion faster than the sampling steps as well
+    /// (found on a line with a 160 Hz ripple at 666 Hz). A step seen again (a
+    /// corner no breakpoint declares) keeps its output samples and first place,
+    /// and its worst is folded in (found by review: a corner's record read "no
+    /// output sample breaks it" at an output sample).
+    pub fn supersede(&mut self, denser: &[Report]) {
+        let seen = |kind, joint| {
+            denser.iter().any(|r| {
+                r.violations
+                    .iter()
+                    .any(|v| v.kind == kind && v.joint == joint)
+            })
+        };
+        self.violations.retain(|v| {
+            !superseded(v.kind) || (v.kind != ViolationKind::Unresolved && seen(v.kind, v.joint))
+        });
     }
 
     /// Drops the changes of a joint rate between samples

@@ -220,6 +220,15 @@ impl Scan {
         }
     }
 
+    /// For a pass that notes every local maximum whatever its length (the windows
+    /// of a refinement, which are not scanned again after their pass).
+    pub(super) fn thorough() -> Scan {
+        Scan {
+            on: true,
+            thorough: true,
+        }
+    }
+
     /// The candidates of `samples`, a chunk whose checks are `chunk` (none when the
     /// pass does not search).
     pub(super) fn locate(&self, samples: &[Sample], chunk: &Report) -> Candidates {
@@ -516,11 +525,11 @@ impl PeakSources {
 /// found by a search lies in a bend that the sampling does not resolve
 /// ([`around_event`]): the joint jerks' lobes beside a bend are several times
 /// narrower than the bend.
-const EVENT: f64 = 4.0;
+pub(super) const EVENT: f64 = 4.0;
 
 /// The time the tool takes to turn by a radian at `s`: |ṗ|² / |ṗ × p̈| = 1/(|ṗ| κ)
 /// (s), +∞ on a straight stretch or at rest.
-fn bend_time(s: &Sample) -> f64 {
+pub(super) fn bend_time(s: &Sample) -> f64 {
     let (v, a) = (s.cart.v, s.cart.a);
     let turn = v.cross(&a).norm();
     if turn > 0.0 {
@@ -532,13 +541,7 @@ fn bend_time(s: &Sample) -> f64 {
 
 /// The span of [`around_event`]'s scan on either side of the event, in units of its
 /// [`bend_time`].
-const EVENT_SPAN: f64 = 8.0;
-
-/// The half-width (s) of the window about a bend at `s` that [`around_event`]
-/// scans: [`EVENT_SPAN`] [`bend_time`]s (+∞ on a straight stretch or at rest).
-pub(super) fn bend_window(s: &Sample) -> f64 {
-    EVENT_SPAN * bend_time(s)
-}
+pub(super) const EVENT_SPAN: f64 = 8.0;
 
 /// The instants of [`around_event`]'s scan.
 const EVENT_PROBES: usize = 129;

@@ -1,6 +1,7 @@
 //! One planning run: optional fitting to the joint limits, then a final pass that
 //! streams every sample to a sink while checking it.
 
+use super::check::MAX_FLAGGED;
 use super::peaks::{Candidates, PeakSources, Scan, magnitude_peaks};
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
 use crate::io::IoError;
@@ -234,12 +235,14 @@ fn check_only(
 }
 
 /// What a pass's report asks of [`refine`].
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct Wants {
     /// [`Report::unresolved`].
     unresolved: bool,
     /// [`Report::wants_denser`].
     denser: bool,
+    /// The intervals to check again ([`Report::flagged`]; `None`: all).
+    flagged: Option<Vec<[f64; 2]>>,
 }
 
 impl Wants {
@@ -247,21 +250,43 @@ impl Wants {
         Wants {
             unresolved: r.unresolved(),
             denser: r.wants_denser(),
+            flagged: r.flagged.clone(),
+        }
+    }
+
+    /// What the reports of the windows of one refinement ask, together.
+    fn of_all(reports: &[Report]) -> Wants {
+        let mut flagged = Some(Vec::new());
+        for r in reports {
+            flagged = match (flagged, &r.flagged) {
+                (Some(mut all), Some(more)) if all.len() + more.len() <= MAX_FLAGGED => {
+                    all.extend_from_slice(more);
+                    Some(all)
+                }
+                _ => None,
+            };
+        }
+        Wants {
+            unresolved: reports.iter().any(Report::unresolved),
+            denser: reports.iter().any(Report::wants_denser),
+            flagged,
         }
     }
 }
 
 /// Checks `trajectory` again on grids [`REFINE`], REFINE², … times denser than
-/// `rate` (Hz, the grid of the last pass, whose report wanted `last`) while its samples
-/// do not resolve the motion ([`Report::unresolved`]), and once where they only
-/// step ([`Report::wants_denser`]: a motion faster than the sampling also makes
-/// steps, and a real step is seen again on the denser grid), folding each pass into
-/// `report`, whose records of those kinds the denser pass supersedes
-/// ([`Report::drop_superseded`]). Stops at the first grid that resolves the motion,
-/// after [`MAX_REFINEMENTS`] grids, or before a grid of more than
-/// max(`options.max_samples`, [`DEFAULT_MAX_SAMPLES`]) instants or above
-/// [`MAX_RATE`]: the last pass's records then stay, saying that the peaks there are
-/// not certified.
+/// `rate` (Hz, the grid of the last pass, whose report wanted `last`) while its
+/// instants do not resolve the motion ([`Report::unresolved`]), and once where they
+/// only step ([`Report::wants_denser`]: a motion faster than the sampling also
+/// makes steps, and a real step is seen again on the denser grid). Each denser grid
+/// covers the intervals the last one flagged, each widened by [`WINDOW`] of its
+/// intervals on either side ([`check_window`]), or the whole motion when it
+/// flagged more than `MAX_FLAGGED` (then at most max(`options.max_samples`,
+/// [`DEFAULT_MAX_SAMPLES`]) instants). Each pass is folded into `report`, whose
+/// records of those kinds it supersedes ([`Report::supersede`]). Stops at the first
+/// grid that resolves the motion, after [`MAX_REFINEMENTS`] grids, or above
+/// [`MAX_RATE`]: the last grid's records then stay, saying that the peaks there
+/// are not certified.
 fn refine(
     trajectory: &Trajectory,
     options: &RunOptions,
@@ -270,21 +295,94 @@ fn refine(
     report: &mut Report,
 ) -> Result<(), PlanError> {
     let most = options.max_samples.max(DEFAULT_MAX_SAMPLES);
+    let instants = Instants::of(trajectory, true);
     for k in 0..MAX_REFINEMENTS {
         if !(last.unresolved || (last.denser && k == 0)) {
             break;
         }
         let next = rate * REFINE;
-        if !next.is_finite() || next > MAX_RATE || trajectory.sample_count(next)? > most {
+        if !next.is_finite() || next > MAX_RATE {
             break;
         }
-        let pass = check_only(trajectory, options, next)?;
-        last = Wants::of(&pass);
-        report.drop_superseded();
-        report.absorb_dense(pass);
+        let passes = match &last.flagged {
+            Some(flagged) => windows(flagged, trajectory.duration())
+                .into_iter()
+                .map(|w| check_window(trajectory, options, &instants, next, w))
+                .collect::<Result<Vec<_>, _>>()?,
+            None if trajectory.sample_count(next)? <= most => {
+                vec![check_only(trajectory, options, next)?]
+            }
+            None => break,
+        };
+        last = Wants::of_all(&passes);
+        report.supersede(&passes);
+        for pass in passes {
+            report.absorb_dense(pass);
+        }
         rate = next;
     }
     Ok(())
+}
+
+/// How many intervals of the grid before a refinement a window of [`refine`]
+/// reaches beyond each flagged interval.
+const WINDOW: f64 = 2.0;
+
+/// The windows (s, increasing, disjoint) around the `flagged` intervals: each
+/// widened by [`WINDOW`] times its width on either side, clipped to [0, `end`],
+/// overlapping ones joined.
+fn windows(flagged: &[[f64; 2]], end: f64) -> Vec<[f64; 2]> {
+    let mut spans: Vec<[f64; 2]> = flagged
+        .iter()
+        .map(|&[a, b]| {
+            let h = b - a;
+            [(a - WINDOW * h).max(0.0), (b + WINDOW * h).min(end)]
+        })
+        .collect();
+    spans.sort_by(|x, y| x[0].total_cmp(&y[0]));
+    let mut joined: Vec<[f64; 2]> = Vec::with_capacity(spans.len());
+    for w in spans {
+        match joined.last_mut() {
+            Some(last) if w[0] <= last[1] => last[1] = last[1].max(w[1]),
+            _ => joined.push(w),
+        }
+    }
+    joined
+}
+
+/// A pass that only checks, over the window [t0, t1] (s) of the motion on the grid
+/// of `rate` (Hz): the grid's instants from the last at or before t0 to the first
+/// at or after t1, checked as a pass's (the steps and resolution between them
+/// tested) and searched between for the extremes around the candidates they note
+/// (the instants where the motion may change abruptly are the whole pass's to
+/// check). On the calling thread, chunk by chunk.
+fn check_window(
+    trajectory: &Trajectory,
+    options: &RunOptions,
+    instants: &Instants,
+    rate: f64,
+    [t0, t1]: [f64; 2],
+) -> Result<Report, PlanError> {
+    let grid = RunOptions { rate, ..*options };
+    let total = trajectory.sample_count(rate)?;
+    let first = ((t0 * rate).floor().max(0.0) as u64).min(total);
+    let end = (((t1 * rate).ceil().max(0.0) as u64).saturating_add(1)).min(total);
+    let mut checker = instants.checker(trajectory, &grid);
+    let scan = Scan::thorough();
+    let mut sources = PeakSources::new();
+    let mut samples = Vec::new();
+    let mut start = first;
+    while start < end {
+        let stop = (start + CHUNK).min(end);
+        samples.clear();
+        samples.resize((stop - start) as usize, Sample::default());
+        trajectory.sampler().fill(start, rate, &mut samples)?;
+        checker.observe_chunk(&samples);
+        sources.chunk(&scan.locate(&samples, checker.report()));
+        start = stop;
+    }
+    sources.refine(trajectory, &mut checker, 1.0 / rate)?;
+    Ok(checker.finish())
 }
 
 /// The rate (Hz) of the grid the checks run on: `options.rate` when the output has
@@ -350,8 +448,7 @@ struct Instants {
     /// Whether the checkers test consecutive samples for steps that no instant
     /// declares ([`Checker::with_step_tests`]): not on a coarse output's own pass.
     steps: bool,
-    /// The bends of near-cusps (`Trajectory::bend_times`), each with
-    /// `peaks::EVENT_SPAN` times its own time scale on either side
+    /// The bends of near-cusps (`Trajectory::bend_times`) with their bend times
     /// ([`Checker::with_bends`]), s.
     bends: Arc<[[f64; 2]]>,
 }
@@ -363,8 +460,8 @@ impl Instants {
         let bends: Arc<[[f64; 2]]> = bend_times
             .iter()
             .filter_map(|&t| {
-                let w = super::peaks::bend_window(&trajectory.sample(t).ok()?);
-                w.is_finite().then_some([t, w])
+                let tau = super::peaks::bend_time(&trajectory.sample(t).ok()?);
+                tau.is_finite().then_some([t, tau])
             })
             .collect();
         let mut all = [&breakpoints[..], &switches, &bend_times].concat();

@@ -239,7 +239,7 @@ impl std::fmt::Display for Summary {
         write!(f, "samples     {} at {} Hz", self.samples, self.rate)?;
         match self.dense_instants {
             0 => writeln!(f)?,
-            n => writeln!(f, "; also checked on a denser grid of {n} instants")?,
+            n => writeln!(f, "; also checked at {n} instants of denser grids")?,
         }
         writeln!(
             f,
