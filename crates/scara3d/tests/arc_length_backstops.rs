@@ -544,3 +544,35 @@ fn a_full_turn_between_reference_nodes_plans() {
         "[{lo}, {hi}]"
     );
 }
+
+/// Found by review (helper 33): a composite of a 0.2 m line and a half circle of
+/// radius 1 cm whose joint falls on a sample (t = 4.1 s at 1 kHz) was refused with
+/// "the tool moves at 0.0025 m/s where the profile's path speed is 0.05 m/s": the
+/// arc length at the joint was located in the line's table interval (u̇ = ṡ / the
+/// line's |C'|) and the curve evaluated on the arc, which begins there. A node
+/// now belongs to the interval it begins, as the segment does; the tool's speed is
+/// the profile's at every sample, and the joint still has its two sides checked.
+#[test]
+fn a_joint_on_a_sample_moves_at_the_profiles_speed() {
+    let text = "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [-0.1, 0.35, 0.05]\nto = [0.1, 0.35, 0.05]\n[[path.segments]]\ntype = \"arc\"\ncenter = [0.1, 0.35, 0.06]\nnormal = [0.0, -1.0, 0.0]\nstart = [0.1, 0.35, 0.05]\nangle_deg = 180\n[[path.segments]]\ntype = \"line\"\nfrom = [0.1, 0.35, 0.07]\nto = [-0.1, 0.35, 0.07]\n[profile]\ntype = \"s-curve\"\nv_max = 0.05\na_max = 0.5\nj_max = 5.0\n";
+    let traj = planned(text);
+    // The joint's time is a sample's.
+    let joint = traj.breakpoint_times()[0];
+    assert!(
+        (joint * 1000.0 - (joint * 1000.0).round()).abs() < 1e-6,
+        "{joint}"
+    );
+    for threads in [1, 2] {
+        let r = report(&traj, 1000.0, threads);
+        assert!(r.violations.is_empty(), "{:?}", r.violations);
+        assert!(r.max_speed_error < 1e-12, "{}", r.max_speed_error);
+    }
+    let mut sampler = traj.sampler();
+    let s = sampler.at(joint).unwrap();
+    assert!(
+        (s.cart.v.norm() - s.sd).abs() < 1e-12,
+        "{} against {}",
+        s.cart.v.norm(),
+        s.sd
+    );
+}

@@ -584,7 +584,8 @@ impl Path {
         }
     }
 
-    /// The interval index k with s_k ≤ s ≤ s_{k+1}, starting from the cursor's.
+    /// The interval index k with s_k ≤ s < s_{k+1} (the last: s ≤ s_N), starting
+    /// from the cursor's.
     #[inline]
     fn interval_of_s(&self, s: f64, hint: usize) -> usize {
         let n = self.u.len() - 1;
@@ -597,7 +598,12 @@ impl Path {
                         return 0;
                     }
                     k -= 1;
-                } else if s > self.s[k + 1] {
+                } else if s >= self.s[k + 1] {
+                    // At a node, the interval it begins (as the binary search
+                    // below, and as a composite's curve takes the segment that
+                    // begins at a breakpoint): found by review, a line-arc joint
+                    // on a sample was located in the line's interval and evaluated
+                    // on the arc, |ṗ| 0.05 of ṡ there.
                     if k + 1 == n {
                         return k;
                     }
