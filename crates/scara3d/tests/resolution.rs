@@ -214,3 +214,33 @@ fn a_hidden_corner_seen_again_keeps_its_output_sample() {
         assert!((v.first.u - 0.3).abs() < 1e-4, "{v}");
     }
 }
+
+/// Found by review (helper 34): a 1500 s line with a 700 Hz ripple lasting 1.2 s
+/// was refused as unresolved at 1 kHz. The 4 kHz windows flagged more than 4096
+/// intervals, so the next grid was to be the whole motion, 24 million instants,
+/// above the limit of 20 million: refinement stopped. Flagged intervals within a
+/// few intervals of one another are now one stretch, and the ripple's stretch is
+/// checked again on its own: the motion passes, checked at a few tens of thousands
+/// of instants; and a train of 0.3 ms pulses (helper 34's `tr0.5`, 5.6 s to check
+/// before: a peak search for each window) passes with one search for all windows.
+#[test]
+fn a_long_fast_stretch_is_checked_again_as_one_window() {
+    let ripple = "0.10 + 3e-11*0.5*(tanh((t-0.5)/1e-5) - tanh((t-0.5008)/1e-5))*sin(6597344.6*t)";
+    let text = format!(
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"-0.1 + 0.2*t\"\ny = \"0.35\"\nz = \"{ripple}\"\nt = [0.0, 1.0]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.000133333\na_max = 0.05\n"
+    );
+    let r = report(&trajectory(&text), 1000.0);
+    assert!(r.violations.is_empty(), "{:?}", r.violations);
+    assert!(
+        r.dense_instants > 4096 && r.dense_instants < 200_000,
+        "{} instants of denser grids",
+        r.dense_instants
+    );
+    let pulses = "0.10 + 1.8e-09*0.5*(tanh((t-0.49375)/0.0125) - tanh((t-0.50625)/0.0125))*exp(28.1448*(cos(25132.74123*t) - 1))";
+    let text = format!(
+        "[arm]\nl1 = 0.30\nl2 = 0.25\n[path]\ntype = \"parametric\"\nx = \"-0.2 + 0.4*t\"\ny = \"0.35\"\nz = \"{pulses}\"\nt = [0.0, 1.0]\n[profile]\ntype = \"s-curve\"\nv_max = 0.01\na_max = 0.05\nj_max = 0.5\n"
+    );
+    let r = report(&trajectory(&text), 1000.0);
+    assert!(r.violations.is_empty(), "{:?}", r.violations);
+    assert!(r.dense_instants > 0, "checked again");
+}

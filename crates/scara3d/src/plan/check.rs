@@ -166,9 +166,10 @@ pub enum ViolationKind {
     /// about 7 times per period, at any phase; a smooth motion at 1 kHz misses by
     /// 1e-12 or less). The value is the larger of the two defects relative to its
     /// terms, the limit [`RESOLUTION`]. `plan::run` checks the motion again around
-    /// such intervals (or everywhere, when there are more than 4096) on grids 4,
-    /// 16, 64 times denser until they resolve it, and reports this only if the
-    /// densest does not: then the peaks there are not certified. Tested where the
+    /// such intervals (everywhere when they are too many) on
+    /// grids 4, 16, 64 times denser until they resolve it, and reports this only if
+    /// the densest does not (or the next would take more instants than allowed):
+    /// then the peaks there are not certified. Tested where the
     /// steps between samples are ([`Checker::with_step_tests`]), and left out where
     /// a breakpoint or a profile switch time lies in the interval (the motion may
     /// step there) and beside a bend faster than the grid ([`Checker::with_bends`]).
@@ -460,17 +461,41 @@ pub struct Report {
     /// abruptly (a corner, a curvature or acceleration step), then those broken only
     /// between the output samples ([`Violation::between_samples`]).
     pub violations: Vec<Violation>,
-    /// The intervals [t_a, t_b] (s) between consecutive instants whose records a
-    /// denser pass supersedes (where the instants did not resolve the motion, or
-    /// stepped: [`Report::wants_denser`]), in time order, at most [`MAX_FLAGGED`];
-    /// `None` when there were more. `plan::run` checks the motion again around
-    /// them (or, when `None`, everywhere) on a denser grid.
+    /// Where a denser pass would supersede records (the instants did not resolve
+    /// the motion, or stepped: [`Report::wants_denser`]): `[t_a, t_b, h]`, the
+    /// intervals between consecutive instants that did, joined where one begins
+    /// within [`JOIN`] intervals of the last one's end, with the grid's spacing h
+    /// (s), in time order, at most [`MAX_FLAGGED`]; `None` when there were more.
+    /// `plan::run` checks the motion again there (or, when `None`, everywhere) on a
+    /// denser grid.
     #[serde(skip)]
-    pub(crate) flagged: Option<Vec<[f64; 2]>>,
+    pub(crate) flagged: Option<Vec<[f64; 3]>>,
 }
 
-/// Most intervals a [`Report`] lists as wanting a denser grid.
+/// Most stretches a [`Report`] lists as wanting a denser grid.
 pub(crate) const MAX_FLAGGED: usize = 4096;
+
+/// Flagged intervals closer than this many intervals of the grid are one stretch
+/// of [`Report::flagged`] (a fast motion over many intervals is one stretch, found
+/// by review: a 1.2 s ripple flagged more than 4096 intervals).
+const JOIN: f64 = 4.0;
+
+/// Appends the flagged stretch `w` = [t_a, t_b, h] to `list`, joined to the last
+/// when it begins within [`JOIN`] of its intervals of that one's end; `false` when
+/// the list is full.
+pub(crate) fn push_flagged(list: &mut Vec<[f64; 3]>, w: [f64; 3]) -> bool {
+    if let Some(last) = list.last_mut()
+        && w[0] <= last[1] + JOIN * w[2]
+    {
+        last[1] = last[1].max(w[1]);
+        return true;
+    }
+    if list.len() < MAX_FLAGGED {
+        list.push(w);
+        return true;
+    }
+    false
+}
 
 /// What the checks between consecutive samples need of a sample.
 #[derive(Clone, Copy, Debug)]
@@ -1454,13 +1479,9 @@ impl Checker {
     /// grid ([`Report::flagged`]).
     fn flag(&mut self, a: f64, b: f64) {
         if let Some(list) = &mut self.report.flagged
-            && list.last() != Some(&[a, b])
+            && !push_flagged(list, [a, b, b - a])
         {
-            if list.len() < MAX_FLAGGED {
-                list.push([a, b]);
-            } else {
-                self.report.flagged = None;
-            }
+            self.report.flagged = None;
         }
     }
 
@@ -1725,11 +1746,12 @@ impl Checker {
             self.check_step(&last, &first, &place);
         }
         // The later intervals after those of this checker and of the boundary.
-        match (&mut self.report.flagged, o.flagged) {
-            (Some(list), Some(more)) if list.len() + more.len() <= MAX_FLAGGED => {
-                list.extend(more);
+        if let (Some(list), Some(more)) = (&mut self.report.flagged, o.flagged) {
+            if !more.into_iter().all(|w| push_flagged(list, w)) {
+                self.report.flagged = None;
             }
-            _ => self.report.flagged = None,
+        } else {
+            self.report.flagged = None;
         }
     }
 

@@ -1,7 +1,7 @@
 //! One planning run: optional fitting to the joint limits, then a final pass that
 //! streams every sample to a sink while checking it.
 
-use super::check::MAX_FLAGGED;
+use super::check::push_flagged;
 use super::peaks::{Candidates, PeakSources, Scan, magnitude_peaks};
 use super::{Checker, PlanError, Report, Sample, SingularityThresholds, Trajectory};
 use crate::io::IoError;
@@ -139,7 +139,7 @@ pub fn fit(
             ..*options
         };
         let mut report = check_only(&trajectory, options, dense.rate)?;
-        let last = Wants::of(&report);
+        let last = Wants::of(std::slice::from_ref(&report));
         refine(&trajectory, options, dense.rate, last, &mut report)?;
         passes += 1;
         let f = report.fit_factor(trajectory.limits());
@@ -190,11 +190,11 @@ pub fn run(
     let mut report = check_pass(trajectory, options, encoder, sink, progress, !coarse)?;
     let last = if coarse {
         let dense = check_only(trajectory, options, rate)?;
-        let wants = Wants::of(&dense);
+        let wants = Wants::of(std::slice::from_ref(&dense));
         report.absorb_dense(dense);
         wants
     } else {
-        Wants::of(&report)
+        Wants::of(std::slice::from_ref(&report))
     };
     refine(trajectory, options, rate, last, &mut report)?;
     report.drop_explained_rate_changes();
@@ -241,28 +241,20 @@ struct Wants {
     unresolved: bool,
     /// [`Report::wants_denser`].
     denser: bool,
-    /// The intervals to check again ([`Report::flagged`]; `None`: all).
-    flagged: Option<Vec<[f64; 2]>>,
+    /// Where to check again ([`Report::flagged`]; `None`: everywhere).
+    flagged: Option<Vec<[f64; 3]>>,
 }
 
 impl Wants {
-    fn of(r: &Report) -> Wants {
-        Wants {
-            unresolved: r.unresolved(),
-            denser: r.wants_denser(),
-            flagged: r.flagged.clone(),
-        }
-    }
-
-    /// What the reports of the windows of one refinement ask, together.
-    fn of_all(reports: &[Report]) -> Wants {
+    /// What the reports of one refinement (in time order) ask, together.
+    fn of(reports: &[Report]) -> Wants {
         let mut flagged = Some(Vec::new());
         for r in reports {
             flagged = match (flagged, &r.flagged) {
-                (Some(mut all), Some(more)) if all.len() + more.len() <= MAX_FLAGGED => {
-                    all.extend_from_slice(more);
-                    Some(all)
-                }
+                (Some(mut all), Some(more)) => more
+                    .iter()
+                    .all(|&w| push_flagged(&mut all, w))
+                    .then_some(all),
                 _ => None,
             };
         }
@@ -279,14 +271,15 @@ impl Wants {
 /// instants do not resolve the motion ([`Report::unresolved`]), and once where they
 /// only step ([`Report::wants_denser`]: a motion faster than the sampling also
 /// makes steps, and a real step is seen again on the denser grid). Each denser grid
-/// covers the intervals the last one flagged, each widened by [`WINDOW`] of its
-/// intervals on either side ([`check_window`]), or the whole motion when it
-/// flagged more than `MAX_FLAGGED` (then at most max(`options.max_samples`,
-/// [`DEFAULT_MAX_SAMPLES`]) instants). Each pass is folded into `report`, whose
-/// records of those kinds it supersedes ([`Report::supersede`]). Stops at the first
-/// grid that resolves the motion, after [`MAX_REFINEMENTS`] grids, or above
-/// [`MAX_RATE`]: the last grid's records then stay, saying that the peaks there
-/// are not certified.
+/// covers the stretches the last one flagged, each widened by [`WINDOW`] of its
+/// intervals on either side ([`check_windows`]); the whole motion, on the worker
+/// threads, when the stretches were too many (more than `MAX_FLAGGED`) or would
+/// take half its instants. Each pass is folded into `report`, whose records of
+/// those kinds it supersedes ([`Report::supersede`]). Stops at the first grid that
+/// resolves the motion, after [`MAX_REFINEMENTS`] grids, above [`MAX_RATE`], or
+/// before a grid of more than max(`options.max_samples`, [`DEFAULT_MAX_SAMPLES`])
+/// instants: the last grid's records then stay, saying that the peaks there are
+/// not certified.
 fn refine(
     trajectory: &Trajectory,
     options: &RunOptions,
@@ -304,17 +297,23 @@ fn refine(
         if !next.is_finite() || next > MAX_RATE {
             break;
         }
-        let passes = match &last.flagged {
-            Some(flagged) => windows(flagged, trajectory.duration())
-                .into_iter()
-                .map(|w| check_window(trajectory, options, &instants, next, w))
-                .collect::<Result<Vec<_>, _>>()?,
-            None if trajectory.sample_count(next)? <= most => {
-                vec![check_only(trajectory, options, next)?]
+        let whole = trajectory.sample_count(next)?;
+        let spans = last
+            .flagged
+            .as_ref()
+            .map(|f| windows(f, trajectory.duration()));
+        let instants_of = |w: &[f64; 2]| (w[1] - w[0]) * next + 2.0;
+        let in_windows = spans
+            .as_ref()
+            .map(|w| w.iter().map(instants_of).sum::<f64>());
+        let passes = match (spans, in_windows) {
+            (Some(w), Some(n)) if n < 0.5 * whole as f64 && n <= most as f64 => {
+                check_windows(trajectory, options, &instants, next, &w)?
             }
-            None => break,
+            _ if whole <= most => vec![check_only(trajectory, options, next)?],
+            _ => break,
         };
-        last = Wants::of_all(&passes);
+        last = Wants::of(&passes);
         report.supersede(&passes);
         for pass in passes {
             report.absorb_dense(pass);
@@ -325,23 +324,16 @@ fn refine(
 }
 
 /// How many intervals of the grid before a refinement a window of [`refine`]
-/// reaches beyond each flagged interval.
+/// reaches beyond each flagged stretch.
 const WINDOW: f64 = 2.0;
 
-/// The windows (s, increasing, disjoint) around the `flagged` intervals: each
-/// widened by [`WINDOW`] times its width on either side, clipped to [0, `end`],
-/// overlapping ones joined.
-fn windows(flagged: &[[f64; 2]], end: f64) -> Vec<[f64; 2]> {
-    let mut spans: Vec<[f64; 2]> = flagged
-        .iter()
-        .map(|&[a, b]| {
-            let h = b - a;
-            [(a - WINDOW * h).max(0.0), (b + WINDOW * h).min(end)]
-        })
-        .collect();
-    spans.sort_by(|x, y| x[0].total_cmp(&y[0]));
-    let mut joined: Vec<[f64; 2]> = Vec::with_capacity(spans.len());
-    for w in spans {
+/// The windows (s, increasing, disjoint) around the `flagged` stretches
+/// ([`Report::flagged`]): each widened by [`WINDOW`] of its grid's intervals on
+/// either side, clipped to [0, `end`], overlapping ones joined.
+fn windows(flagged: &[[f64; 3]], end: f64) -> Vec<[f64; 2]> {
+    let mut joined: Vec<[f64; 2]> = Vec::with_capacity(flagged.len());
+    for &[a, b, h] in flagged {
+        let w = [(a - WINDOW * h).max(0.0), (b + WINDOW * h).min(end)];
         match joined.last_mut() {
             Some(last) if w[0] <= last[1] => last[1] = last[1].max(w[1]),
             _ => joined.push(w),
@@ -350,39 +342,48 @@ fn windows(flagged: &[[f64; 2]], end: f64) -> Vec<[f64; 2]> {
     joined
 }
 
-/// A pass that only checks, over the window [t0, t1] (s) of the motion on the grid
-/// of `rate` (Hz): the grid's instants from the last at or before t0 to the first
-/// at or after t1, checked as a pass's (the steps and resolution between them
-/// tested) and searched between for the extremes around the candidates they note
-/// (the instants where the motion may change abruptly are the whole pass's to
-/// check). On the calling thread, chunk by chunk.
-fn check_window(
+/// A pass that only checks, over the `windows` [t0, t1] (s, increasing) of the
+/// motion on the grid of `rate` (Hz): in each, the grid's instants from the last at
+/// or before t0 to the first at or after t1, checked as a pass's (the steps and
+/// resolution between them tested) and noted for the search of the extremes
+/// between them, which then runs once for all the windows (the instants where the
+/// motion may change abruptly are the whole pass's to check). The reports of the
+/// windows in order, then the search's. On the calling thread, chunk by chunk.
+fn check_windows(
     trajectory: &Trajectory,
     options: &RunOptions,
     instants: &Instants,
     rate: f64,
-    [t0, t1]: [f64; 2],
-) -> Result<Report, PlanError> {
+    windows: &[[f64; 2]],
+) -> Result<Vec<Report>, PlanError> {
     let grid = RunOptions { rate, ..*options };
     let total = trajectory.sample_count(rate)?;
-    let first = ((t0 * rate).floor().max(0.0) as u64).min(total);
-    let end = (((t1 * rate).ceil().max(0.0) as u64).saturating_add(1)).min(total);
-    let mut checker = instants.checker(trajectory, &grid);
     let scan = Scan::thorough();
     let mut sources = PeakSources::new();
     let mut samples = Vec::new();
-    let mut start = first;
-    while start < end {
-        let stop = (start + CHUNK).min(end);
-        samples.clear();
-        samples.resize((stop - start) as usize, Sample::default());
-        trajectory.sampler().fill(start, rate, &mut samples)?;
-        checker.observe_chunk(&samples);
-        sources.chunk(&scan.locate(&samples, checker.report()));
-        start = stop;
+    let mut reports = Vec::with_capacity(windows.len() + 1);
+    for &[t0, t1] in windows {
+        let first = ((t0 * rate).floor().max(0.0) as u64).min(total);
+        let end = (((t1 * rate).ceil().max(0.0) as u64).saturating_add(1)).min(total);
+        let mut checker = instants.checker(trajectory, &grid);
+        let mut start = first;
+        while start < end {
+            let stop = (start + CHUNK).min(end);
+            samples.clear();
+            samples.resize((stop - start) as usize, Sample::default());
+            trajectory.sampler().fill(start, rate, &mut samples)?;
+            checker.observe_chunk(&samples);
+            sources.chunk(&scan.locate(&samples, checker.report()));
+            start = stop;
+        }
+        reports.push(checker.finish());
     }
-    sources.refine(trajectory, &mut checker, 1.0 / rate)?;
-    Ok(checker.finish())
+    let mut peaks = instants.checker(trajectory, &grid);
+    sources.refine(trajectory, &mut peaks, 1.0 / rate)?;
+    let mut found = peaks.finish();
+    found.flagged = Some(Vec::new());
+    reports.push(found);
+    Ok(reports)
 }
 
 /// The rate (Hz) of the grid the checks run on: `options.rate` when the output has
