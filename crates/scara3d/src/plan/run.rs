@@ -288,7 +288,8 @@ fn refine(
     report: &mut Report,
 ) -> Result<(), PlanError> {
     let most = options.max_samples.max(DEFAULT_MAX_SAMPLES);
-    let instants = Instants::of(trajectory, true);
+    // Made when a window is first checked (its bends are sampled).
+    let mut instants = None;
     for k in 0..MAX_REFINEMENTS {
         if !(last.unresolved || (last.denser && k == 0)) {
             break;
@@ -308,7 +309,8 @@ fn refine(
             .map(|w| w.iter().map(instants_of).sum::<f64>());
         let passes = match (spans, in_windows) {
             (Some(w), Some(n)) if n < 0.5 * whole as f64 && n <= most as f64 => {
-                check_windows(trajectory, options, &instants, next, &w)?
+                let instants = instants.get_or_insert_with(|| Instants::of(trajectory, true));
+                check_windows(trajectory, options, instants, next, &w)?
             }
             _ if whole <= most => vec![check_only(trajectory, options, next)?],
             _ => break,
