@@ -311,7 +311,7 @@ impl std::fmt::Display for Violation {
             )?,
             (ViolationKind::Unresolved, Some(j)) => write!(
                 f,
-                "theta{j} moves between consecutive samples in a way they do not resolve (their Taylor identities fail by {} of their terms, against {}): a motion faster than the sampling, whose peaks between the samples are not certified; sample more densely, slow the profile or smooth the path",
+                "theta{j} moves between consecutive samples in a way they do not resolve (their Taylor identities fail by {} of their terms, against {}): a motion faster than the sampling, whose peaks between the samples are not certified; sample more densely or raise max_samples (which bounds the denser grids), slow the profile or smooth the path",
                 crate::math::Num(self.worst_value),
                 crate::math::Num(self.limit)
             )?,
