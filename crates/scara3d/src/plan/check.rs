@@ -1207,9 +1207,10 @@ impl Checker {
                 let ds = F4::splat(c.s_noise);
                 let arm = (tool[0] + tool[1]) * F4::splat(c.per_reach);
                 let per = per_speed(tool[0], tool[1]);
+                let reach_now = norm4(p);
                 let far = coordinate_noise(
-                    before(&norm4(p).to_array(), prev.p.norm()),
-                    norm4(p),
+                    before(&reach_now.to_array(), prev.p.norm()),
+                    reach_now,
                     F4::splat(c.per_link),
                 );
                 for i in 0..3 {
@@ -2397,6 +2398,38 @@ mod tests {
         s.joints.qd = qd;
         s.cart.p = arm.forward(&q);
         s
+    }
+
+    /// Flagged intervals within four intervals of the last stretch's end join it
+    /// (by hand: 1 ms intervals); farther ones begin a stretch; a full list takes
+    /// a new stretch no more, but still joins.
+    #[test]
+    fn flagged_intervals_join_into_stretches() {
+        let h = 1e-3;
+        let mut list = Vec::new();
+        for w in [
+            [0.0, h, h],
+            [h, 2.0 * h, h],
+            [5.0 * h, 6.0 * h, h],
+            [11.0 * h, 12.0 * h, h],
+        ] {
+            assert!(push_flagged(&mut list, w));
+        }
+        // 5 ms begins 3 intervals after 2 ms (joins); 11 ms begins 5 after 6 ms.
+        assert_eq!(list, vec![[0.0, 6.0 * h, h], [11.0 * h, 12.0 * h, h]]);
+        let mut full: Vec<[f64; 3]> = (0..MAX_FLAGGED)
+            .map(|k| {
+                let a = 10.0 * k as f64 * h;
+                [a, a + h, h]
+            })
+            .collect();
+        let end = full[MAX_FLAGGED - 1][1];
+        assert!(push_flagged(&mut full, [end + h, end + 2.0 * h, h]));
+        assert!(!push_flagged(
+            &mut full,
+            [end + 10.0 * h, end + 11.0 * h, h]
+        ));
+        assert_eq!(full.len(), MAX_FLAGGED);
     }
 
     /// The resolution test against the closed form of a sinusoid: joint i moves as
