@@ -50,7 +50,7 @@ enum Command {
     Fk(kin::FkArgs),
     /// The Jacobian J, its inverse, its derivative J̇ and det J at T1 T2 T3.
     Jacobian(kin::JacobianArgs),
-    /// Plot a trajectory CSV (joint angles, velocities, accelerations; the path in 3D).
+    /// Plot a trajectory CSV (joint angles, velocities, accelerations, jerks; the path in 3D).
     Plot(plotting::PlotArgs),
 }
 

@@ -331,8 +331,13 @@ impl PlotCollector {
     fn push(&mut self, s: &Sample) -> Result<(), PlanError> {
         if let Some(d) = &mut self.data {
             let j = &s.joints;
-            d.push(s.t, s.cart.p.into(), j.q.into(), j.qd.into(), j.qdd.into())
-                .map_err(|e| PlanError::Output(e.to_string()))?;
+            d.push_with_jerk(
+                s.t,
+                s.cart.p.into(),
+                j.q.into(),
+                [j.qd.into(), j.qdd.into(), j.qddd.into()],
+            )
+            .map_err(|e| PlanError::Output(e.to_string()))?;
         }
         Ok(())
     }
@@ -341,11 +346,7 @@ impl PlotCollector {
         let Some(data) = self.data else { return Ok(()) };
         let arm = traj.arm();
         let options = scara3d::plot::PlotOptions {
-            limits: scara3d::plot::PlotLimits {
-                position: arm.limits.position,
-                velocity: arm.limits.velocity,
-                acceleration: arm.limits.acceleration,
-            },
+            limits: scara3d::plot::PlotLimits::from(&arm.limits),
             arm: Some(scara3d::plot::ArmGeometry {
                 l1: arm.l1,
                 l2: arm.l2,

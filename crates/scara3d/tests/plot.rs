@@ -88,7 +88,26 @@ fn limits() -> PlotLimits {
         position: [Some([-0.2, 1.2]), None, Some([-1.5, 1.6])],
         velocity: [Some(3.0), Some(4.0), None],
         acceleration: [None, Some(20.0), Some(12.0)],
+        jerk: [Some(60.0), None, Some(1e4)],
     }
+}
+
+/// [`synthetic`] with the joint jerks: the exact third time derivatives of its joint
+/// formulas.
+fn synthetic_with_jerk(n: usize, duration: f64) -> PlotData {
+    let d = synthetic(n, duration);
+    let w = 2.0 * std::f64::consts::PI / duration;
+    let mut out = PlotData::new();
+    for i in 0..d.len() {
+        let t = d.t[i];
+        let jerk = [
+            -0.25 * 8.0 * w * w * w * (2.0 * w * t).cos(),
+            0.35 * 8.0 * w * w * w * (2.0 * w * t).sin(),
+            0.0,
+        ];
+        out.push_with_jerk(t, d.position[i], d.theta[i], [d.omega[i], d.alpha[i], jerk]);
+    }
+    out
 }
 
 /// Width and height from a PNG's IHDR chunk.
@@ -165,6 +184,59 @@ fn renders_svg_with_text_as_text() {
         assert!(text.contains(label), "the SVG lacks the label {label:?}");
     }
     assert!(text.contains("<text"));
+    // Without jerks, no jerk panel.
+    assert!(!text.contains("Joint jerks"));
+}
+
+#[test]
+fn samples_with_jerks_get_a_jerk_panel_with_its_limits() {
+    let dir = TempDir::new("svg-jerk");
+    let data = synthetic_with_jerk(500, 2.0);
+    let out = dir.path("jerk.svg");
+    let options = PlotOptions {
+        limits: limits(),
+        arm: Some(ARM),
+        ..PlotOptions::default()
+    };
+    render(&data, &options, &out).unwrap();
+    keep(&out);
+    let text = std::fs::read_to_string(&out).unwrap();
+    for label in [
+        "Joint jerks",
+        "jerk [rad/s³]",
+        "jerk1",
+        "jerk3 ±10000",
+        "t [s]",
+    ] {
+        assert!(text.contains(label), "the SVG lacks {label:?}");
+    }
+    // The time axis is named once, under the last panel.
+    assert_eq!(text.lines().filter(|l| l.trim() == "t [s]").count(), 1);
+    // The PNG too, at the smallest size.
+    let png = dir.path("jerk.png");
+    let options = PlotOptions {
+        width: 600,
+        height: 600,
+        ..options
+    };
+    render(&data, &options, &png).unwrap();
+    keep(&png);
+    assert_eq!(png_size(&std::fs::read(&png).unwrap()), (600, 600));
+    // There the panels are too short for the legend's list of limits off scale: it
+    // moves into the panel's title (it was cut off at the panel's bottom).
+    let small = dir.path("jerk-small.svg");
+    render(&data, &options, &small).unwrap();
+    keep(&small);
+    let text = std::fs::read_to_string(&small).unwrap();
+    assert!(
+        text.contains("Joint jerks (limits off scale: jerk3 ±10000)"),
+        "{}",
+        text.lines()
+            .filter(|l| l.contains("Joint"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    assert!(!text.lines().any(|l| l.trim() == "scale:"));
 }
 
 const HEADER: &str =

@@ -4,22 +4,25 @@ use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use super::data::{DEFAULT_MAX_POINTS, PlotData, PlotDecimator};
-use super::{PlotError, REQUIRED_COLUMNS};
+use super::data::{DEFAULT_MAX_POINTS, PlotData, PlotDecimator, WIDTH};
+use super::{JERK_COLUMNS, PlotError, REQUIRED_COLUMNS};
 
 impl PlotData {
     /// Reads a trajectory CSV (the `plan` output; DESIGN.md "Contracts").
     ///
     /// Columns are found by their header names `t, x, y, z, theta1..3, omega1..3,
-    /// alpha1..3` (SI units: s, m, rad, rad/s, rad/s²), in any order; other columns are
-    /// allowed and ignored. Blank lines are skipped. The file is streamed line by line
+    /// alpha1..3` (SI units: s, m, rad, rad/s, rad/s²), in any order, and the joint
+    /// jerks `jerk1..3` (rad/s³) when all three are there ([`JERK_COLUMNS`]: `plan`
+    /// writes them; a CSV without them is plotted without the jerk panel); other
+    /// columns are allowed and ignored. Blank lines are skipped. The file is streamed line by line
     /// and decimated while it is read ([`PlotDecimator`] with [`DEFAULT_MAX_POINTS`]),
     /// so memory stays bounded for millions of rows while every series' minimum and
     /// maximum and the first and last sample are kept.
     ///
     /// Errors name the file, the line and, for a field, the column: a missing or
     /// duplicated column, a row with the wrong number of fields, a field that is not a
-    /// number, or one that is NaN or infinite.
+    /// number, or one that is NaN or infinite, and some of the jerk columns without the
+    /// others.
     pub fn from_csv_path(path: &Path) -> Result<PlotData, PlotError> {
         let file = File::open(path).map_err(|source| PlotError::Io {
             path: path.to_path_buf(),
@@ -73,9 +76,33 @@ pub(super) fn read_csv<R: BufRead>(
     };
     let header_line = line_no;
 
-    // Which field feeds which value (storage order of REQUIRED_COLUMNS).
+    // Which field feeds which value (storage order of REQUIRED_COLUMNS, then the
+    // jerks).
     let mut slot_of: Vec<Option<usize>> = vec![None; header.len()];
-    for (slot, want) in REQUIRED_COLUMNS.iter().enumerate() {
+    let jerks: Vec<&str> = JERK_COLUMNS
+        .into_iter()
+        .filter(|c| header.iter().any(|h| h == c))
+        .collect();
+    let jerk = !jerks.is_empty();
+    if jerk && jerks.len() < JERK_COLUMNS.len() {
+        let missing: Vec<&str> = JERK_COLUMNS
+            .into_iter()
+            .filter(|c| !jerks.contains(c))
+            .collect();
+        return Err(line_err(
+            header_line,
+            format!(
+                "the header has {} but not {}: give all of {} or none",
+                jerks.join(","),
+                missing.join(","),
+                JERK_COLUMNS.join(",")
+            ),
+        ));
+    }
+    let wanted = REQUIRED_COLUMNS
+        .iter()
+        .chain(JERK_COLUMNS.iter().filter(|_| jerk));
+    for (slot, want) in wanted.enumerate() {
         let mut found = header
             .iter()
             .enumerate()
@@ -98,7 +125,8 @@ pub(super) fn read_csv<R: BufRead>(
     }
 
     let mut decimator = PlotDecimator::with_max_points(max_points);
-    let mut row = [0.0_f64; 13];
+    decimator.jerk = Some(jerk);
+    let mut row = [0.0_f64; WIDTH];
     loop {
         buf.clear();
         let n = reader
@@ -179,6 +207,38 @@ mod tests {
         assert_eq!(d.theta[1], [0.4, 0.5, 0.6]);
         assert_eq!(d.omega[0], [1.0, 2.0, 3.0]);
         assert_eq!(d.alpha[1], [40.0, 50.0, 60.0]);
+        assert!(!d.has_jerk());
+    }
+
+    #[test]
+    fn reads_the_jerk_columns_plan_writes() {
+        let text = format!(
+            "{HEADER},u,jx,jy,jz,jerk1,jerk2,jerk3\n\
+             0,0,1,2,3,0,0,0,0,0,0,0.1,0.2,0.3,1,2,3,10,20,30,0,7,8,9,100,200,300\n\
+             0.5,0,4,5,6,0,0,0,0,0,0,0.4,0.5,0.6,4,5,6,40,50,60,1,7,8,9,-1,-2,-3.5\n"
+        );
+        let d = read(&text).unwrap();
+        assert_eq!(d.jerk, vec![[100.0, 200.0, 300.0], [-1.0, -2.0, -3.5]]);
+        assert_eq!(d.alpha[1], [40.0, 50.0, 60.0]);
+        // In another order too.
+        let text = "jerk3,t,x,y,z,theta1,theta2,theta3,omega1,omega2,omega3,alpha1,alpha2,alpha3,jerk2,jerk1\n\
+                    3,0,0,0,0,0,0,0,0,0,0,0,0,0,2,1\n";
+        assert_eq!(read(text).unwrap().jerk, vec![[1.0, 2.0, 3.0]]);
+    }
+
+    #[test]
+    fn some_jerk_columns_without_the_others_is_an_error() {
+        let e = read(&format!("{HEADER},jerk1,jerk3\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 1") && e.contains("jerk1,jerk3 but not jerk2"),
+            "{e}"
+        );
+        let e = read(&format!("{HEADER},jerk1,jerk2,jerk3,jerk2\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`jerk2` appears twice"), "{e}");
     }
 
     #[test]

@@ -10,14 +10,15 @@ pub const DEFAULT_MAX_POINTS: usize = 20_000;
 /// up to 25 samples (its first one plus one minimum and one maximum per series).
 const MIN_MAX_POINTS: usize = 64;
 
-/// Values per sample: t, x, y, z, θ1..3, ω1..3, α1..3.
-const WIDTH: usize = 13;
+/// Values per sample: t, x, y, z, θ1..3, ω1..3, α1..3, jerk1..3 (0 when the samples
+/// carry no jerk).
+pub(super) const WIDTH: usize = 16;
 /// Series whose extremes are kept: every value but t.
 const SERIES: usize = WIDTH - 1;
 /// Names of the values of a sample, in storage order.
 const NAMES: [&str; WIDTH] = [
     "t", "x", "y", "z", "theta1", "theta2", "theta3", "omega1", "omega2", "omega3", "alpha1",
-    "alpha2", "alpha3",
+    "alpha2", "alpha3", "jerk1", "jerk2", "jerk3",
 ];
 
 /// The samples of a trajectory as the plot needs them, one entry per sample in every
@@ -34,6 +35,10 @@ pub struct PlotData {
     pub omega: Vec<[f64; 3]>,
     /// Joint accelerations `[α1, α2, α3]`, rad/s².
     pub alpha: Vec<[f64; 3]>,
+    /// Joint jerks `[jerk1, jerk2, jerk3]`, rad/s³: empty when the samples carry none
+    /// (a CSV without the `jerk1..3` columns, samples added with [`PlotData::push`]),
+    /// else one entry per sample. When given, the plot has a fourth panel.
+    pub jerk: Vec<[f64; 3]>,
 }
 
 impl PlotData {
@@ -60,6 +65,19 @@ impl PlotData {
         self.alpha.push(alpha);
     }
 
+    /// [`PlotData::push`] with the joint jerks, rad/s³. Every sample of a `PlotData`
+    /// has jerks or none has ([`PlotData::validate`] refuses a mix).
+    pub fn push_with_jerk(
+        &mut self,
+        t: f64,
+        position: [f64; 3],
+        theta: [f64; 3],
+        [omega, alpha, jerk]: [[f64; 3]; 3],
+    ) {
+        self.push(t, position, theta, omega, alpha);
+        self.jerk.push(jerk);
+    }
+
     /// Number of samples (the length of `t`).
     #[must_use]
     pub fn len(&self) -> usize {
@@ -72,7 +90,8 @@ impl PlotData {
         self.t.is_empty()
     }
 
-    /// Checks that every vector has the same length and every value is finite.
+    /// Checks that every vector has the same length (`jerk` may also be empty) and
+    /// every value is finite.
     pub fn validate(&self) -> Result<(), PlotError> {
         let n = self.t.len();
         for (field, len) in [
@@ -80,13 +99,18 @@ impl PlotData {
             ("theta", self.theta.len()),
             ("omega", self.omega.len()),
             ("alpha", self.alpha.len()),
+            ("jerk", self.jerk.len()),
         ] {
-            if len != n {
+            if len != n && !(field == "jerk" && len == 0) {
                 return Err(PlotError::Sample {
                     index: len.min(n),
                     field: format!("{field}.len()"),
                     value: len.to_string(),
-                    reason: format!("every series needs as many samples as t ({n})"),
+                    reason: if field == "jerk" {
+                        format!("jerk is empty or has as many samples as t ({n})")
+                    } else {
+                        format!("every series needs as many samples as t ({n})")
+                    },
                 });
             }
         }
@@ -101,13 +125,21 @@ impl PlotData {
     pub fn decimated(&self, max_points: usize) -> Result<PlotData, PlotError> {
         self.validate()?;
         let mut d = PlotDecimator::with_max_points(max_points);
+        d.jerk = Some(self.has_jerk());
         for i in 0..self.len() {
             d.push_row(self.row(i));
         }
         Ok(d.finish())
     }
 
-    /// Sample `i` as one row in storage order (see `NAMES`).
+    /// True when the samples carry joint jerks (a fourth panel).
+    #[must_use]
+    pub fn has_jerk(&self) -> bool {
+        !self.jerk.is_empty()
+    }
+
+    /// Sample `i` as one row in storage order (see `NAMES`; the jerks 0 when there are
+    /// none).
     fn row(&self, i: usize) -> [f64; WIDTH] {
         let mut v = [0.0; WIDTH];
         v[0] = self.t[i];
@@ -115,17 +147,20 @@ impl PlotData {
         v[4..7].copy_from_slice(&self.theta[i]);
         v[7..10].copy_from_slice(&self.omega[i]);
         v[10..13].copy_from_slice(&self.alpha[i]);
+        if let Some(j) = self.jerk.get(i) {
+            v[13..16].copy_from_slice(j);
+        }
         v
     }
 
-    fn push_values(&mut self, v: &[f64; WIDTH]) {
-        self.push(
-            v[0],
-            [v[1], v[2], v[3]],
-            [v[4], v[5], v[6]],
-            [v[7], v[8], v[9]],
-            [v[10], v[11], v[12]],
-        );
+    /// Appends a row in storage order, with its jerks when `jerk`.
+    fn push_values(&mut self, v: &[f64; WIDTH], jerk: bool) {
+        let part = |k: usize| [v[k], v[k + 1], v[k + 2]];
+        if jerk {
+            self.push_with_jerk(v[0], part(1), part(4), [part(7), part(10), part(13)]);
+        } else {
+            self.push(v[0], part(1), part(4), part(7), part(10));
+        }
     }
 }
 
@@ -162,12 +197,15 @@ struct OpenBucket {
 ///
 /// The stream is cut into buckets of consecutive samples. Of each bucket it keeps, as
 /// real samples in their original order, the first one and for every series (x, y,
-/// z, θ, ω, α of each joint) the one holding its minimum and the one holding its
-/// maximum. When more than `max_points` samples are kept, neighbouring buckets are
+/// z, θ, ω, α and jerk of each joint) the one holding its minimum and the one
+/// holding its maximum. When more than `max_points` samples are kept, neighbouring buckets are
 /// merged pairwise (exact: the extremes of a union are among the extremes of its
 /// parts) and the bucket length doubles. So every series' global minimum and maximum,
-/// and the first and last sample, always survive, and at most `max_points` + 26
-/// samples are held, however long the stream. Streams shorter than `max_points` are
+/// and the first and last sample, always survive, and at most `max_points` + 32
+/// samples are held, however long the stream.
+///
+/// Jerks are given for every sample ([`PlotDecimator::push_with_jerk`]) or for none
+/// ([`PlotDecimator::push`]); the first push decides. Streams shorter than `max_points` are
 /// kept whole.
 #[derive(Clone, Debug)]
 pub struct PlotDecimator {
@@ -178,6 +216,8 @@ pub struct PlotDecimator {
     open: Option<OpenBucket>,
     last: Option<Row>,
     seen: u64,
+    /// Whether the samples carry jerks: decided by the first push (None before).
+    pub(super) jerk: Option<bool>,
 }
 
 impl Default for PlotDecimator {
@@ -206,6 +246,7 @@ impl PlotDecimator {
             open: None,
             last: None,
             seen: 0,
+            jerk: None,
         }
     }
 
@@ -232,7 +273,44 @@ impl PlotDecimator {
         v[4..7].copy_from_slice(&theta);
         v[7..10].copy_from_slice(&omega);
         v[10..13].copy_from_slice(&alpha);
-        check_finite(usize::try_from(self.seen).unwrap_or(usize::MAX), &v)?;
+        self.push_checked(v, false)
+    }
+
+    /// [`PlotDecimator::push`] with the joint jerks, rad/s³. Errors as `push`, and
+    /// when earlier samples were pushed without jerks.
+    pub fn push_with_jerk(
+        &mut self,
+        t: f64,
+        position: [f64; 3],
+        theta: [f64; 3],
+        [omega, alpha, jerk]: [[f64; 3]; 3],
+    ) -> Result<(), PlotError> {
+        let mut v = [0.0; WIDTH];
+        v[0] = t;
+        v[1..4].copy_from_slice(&position);
+        v[4..7].copy_from_slice(&theta);
+        v[7..10].copy_from_slice(&omega);
+        v[10..13].copy_from_slice(&alpha);
+        v[13..16].copy_from_slice(&jerk);
+        self.push_checked(v, true)
+    }
+
+    /// Adds a row after checking it is finite and that it carries jerks as the
+    /// earlier ones do.
+    fn push_checked(&mut self, v: [f64; WIDTH], jerk: bool) -> Result<(), PlotError> {
+        let index = usize::try_from(self.seen).unwrap_or(usize::MAX);
+        if *self.jerk.get_or_insert(jerk) != jerk {
+            return Err(PlotError::Sample {
+                index,
+                field: "jerk".to_string(),
+                value: if jerk { "given" } else { "missing" }.to_string(),
+                reason: format!(
+                    "the samples before it were pushed {} jerks; give jerks for every sample or for none",
+                    if jerk { "without" } else { "with" }
+                ),
+            });
+        }
+        check_finite(index, &v)?;
         self.push_row(v);
         Ok(())
     }
@@ -278,13 +356,14 @@ impl PlotDecimator {
     pub fn finish(mut self) -> PlotData {
         self.close_open();
         let mut out = PlotData::new();
+        let jerk = self.jerk == Some(true);
         for r in &self.rows {
-            out.push_values(&r.v);
+            out.push_values(&r.v, jerk);
         }
         if let Some(last) = self.last
             && self.rows.last().is_none_or(|r| r.index != last.index)
         {
-            out.push_values(&last.v);
+            out.push_values(&last.v, jerk);
         }
         out
     }
@@ -375,10 +454,11 @@ mod tests {
     #[test]
     fn short_streams_are_kept_whole() {
         let mut d = PlotDecimator::with_max_points(100);
+        d.jerk = Some(true);
         let mut full = PlotData::new();
         for i in 0..90 {
             d.push_row(sample(i));
-            full.push_values(&sample(i));
+            full.push_values(&sample(i), true);
         }
         assert_eq!(d.finish(), full);
     }
@@ -387,6 +467,7 @@ mod tests {
     fn long_streams_are_bounded_and_keep_extremes() {
         let n = 200_000;
         let mut d = PlotDecimator::with_max_points(500);
+        d.jerk = Some(true);
         let mut lo = [f64::INFINITY; WIDTH];
         let mut hi = [f64::NEG_INFINITY; WIDTH];
         for i in 0..n {
@@ -398,7 +479,7 @@ mod tests {
             d.push_row(v);
         }
         let out = d.finish();
-        assert!(out.len() <= 500 + 26, "{}", out.len());
+        assert!(out.len() <= 500 + 32, "{}", out.len());
         assert!(out.len() >= 100, "{}", out.len());
         assert_eq!(out.row(0), sample(0));
         assert_eq!(out.row(out.len() - 1), sample(n - 1));
@@ -439,5 +520,46 @@ mod tests {
         p.alpha.clear();
         let e = p.validate().unwrap_err().to_string();
         assert!(e.contains("alpha"), "{e}");
+        // Jerks: none, or one per sample.
+        let mut p = PlotData::new();
+        p.push(0.0, [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+        p.validate().unwrap();
+        p.push_with_jerk(0.1, [0.0; 3], [0.0; 3], [[0.0; 3]; 3]);
+        let e = p.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("jerk.len()") && e.contains("empty or has as many"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn jerks_are_given_for_every_sample_or_none() {
+        let mut d = PlotDecimator::new();
+        d.push_with_jerk(
+            0.0,
+            [0.0; 3],
+            [0.0; 3],
+            [[0.0; 3], [0.0; 3], [1.0, 2.0, 3.0]],
+        )
+        .unwrap();
+        let e = d
+            .push(0.1, [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("sample 1") && e.contains("with jerks"), "{e}");
+        let e = d
+            .push_with_jerk(0.1, [0.0; 3], [0.0; 3], [[0.0; 3], [0.0; 3], [f64::NAN; 3]])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("jerk1"), "{e}");
+        let out = d.finish();
+        assert_eq!(out.jerk, vec![[1.0, 2.0, 3.0]]);
+        let mut d = PlotDecimator::new();
+        d.push(0.0, [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]).unwrap();
+        assert!(
+            d.push_with_jerk(0.1, [0.0; 3], [0.0; 3], [[0.0; 3]; 3])
+                .is_err()
+        );
+        assert!(!d.finish().has_jerk());
     }
 }

@@ -1,13 +1,14 @@
-//! Trajectory plots (PNG or SVG): joint angles, joint velocities and joint
-//! accelerations against time, the tool path in 3D and from above, the arm drawn at a
-//! few instants.
+//! Trajectory plots (PNG or SVG): joint angles, joint velocities, joint
+//! accelerations and (when the samples carry them) joint jerks against time, the tool
+//! path in 3D and from above, the arm drawn at a few instants.
 //!
 //! Compiled with the crate feature `plot` (on by default). Text is drawn with the
 //! bundled DejaVu Sans Mono font through plotters' `ab_glyph` backend, so nothing
 //! needs system font libraries.
 //!
 //! - [`PlotData`] holds the samples (t in s, tool position in m, joint angles in rad,
-//!   joint velocities in rad/s, joint accelerations in rad/s²).
+//!   joint velocities in rad/s, joint accelerations in rad/s², optionally joint jerks
+//!   in rad/s³).
 //!   [`PlotData::from_csv_path`] streams a trajectory CSV and decimates it while it
 //!   reads ([`PlotDecimator`]: per time bucket it keeps the samples holding each
 //!   series' minimum and maximum, plus the first and last sample), so memory stays
@@ -43,6 +44,11 @@ pub const REQUIRED_COLUMNS: [&str; 13] = [
     "t", "x", "y", "z", "theta1", "theta2", "theta3", "omega1", "omega2", "omega3", "alpha1",
     "alpha2", "alpha3",
 ];
+
+/// The joint-jerk columns of a trajectory CSV (`plan` writes them after the
+/// contract's columns): when all three are present, [`PlotData::from_csv_path`] reads
+/// them and the plot has a jerk panel; when none is, it has not.
+pub const JERK_COLUMNS: [&str; 3] = ["jerk1", "jerk2", "jerk3"];
 
 /// Any failure of reading plot data or drawing a plot.
 #[derive(Debug, thiserror::Error)]
@@ -141,6 +147,8 @@ pub struct PlotLimits {
     pub velocity: [Option<f64>; 3],
     /// Largest |α| of joints 1..3, rad/s² (drawn at ±value).
     pub acceleration: [Option<f64>; 3],
+    /// Largest |jerk| of joints 1..3, rad/s³ (drawn at ±value in the jerk panel).
+    pub jerk: [Option<f64>; 3],
 }
 
 impl PlotLimits {
@@ -160,6 +168,7 @@ impl PlotLimits {
         for (name, values, unit) in [
             ("velocity", &self.velocity, "rad/s"),
             ("acceleration", &self.acceleration, "rad/s²"),
+            ("jerk", &self.jerk, "rad/s³"),
         ] {
             for (j, v) in values.iter().enumerate() {
                 if let Some(v) = *v
@@ -178,12 +187,13 @@ impl PlotLimits {
 }
 
 impl From<&crate::kinematics::JointLimits> for PlotLimits {
-    /// The position, velocity and acceleration limits of an arm (jerk is not drawn).
+    /// The position, velocity, acceleration and jerk limits of an arm.
     fn from(l: &crate::kinematics::JointLimits) -> Self {
         PlotLimits {
             position: l.position,
             velocity: l.velocity,
             acceleration: l.acceleration,
+            jerk: l.jerk,
         }
     }
 }

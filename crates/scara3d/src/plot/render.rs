@@ -42,9 +42,9 @@ type DrawResult<T = ()> = Result<T, Box<dyn StdError>>;
 /// Draws `data` into `out`; the format follows the extension: `.png` (RGB bitmap) or
 /// `.svg` (text kept as text). Anything else is [`PlotError::Format`].
 ///
-/// Panels: joint angles (rad), joint velocities (rad/s) and joint accelerations
-/// (rad/s²) against time (s), each with the three joints, a legend and the given
-/// limits as dashed lines; the tool path in 3D and seen from above (x–y, equal
+/// Panels: joint angles (rad), joint velocities (rad/s), joint accelerations
+/// (rad/s²) and, when `data` has them, joint jerks (rad/s³) against time (s), each
+/// with the three joints, a legend and the given limits as dashed lines; the tool path in 3D and seen from above (x–y, equal
 /// scales), with the start and end marked and, when `options.arm` is given, the arm
 /// (base → elbow → wrist → tool) at 5 evenly spaced instants. More
 /// than [`DEFAULT_MAX_POINTS`] samples are first decimated (extremes kept).
@@ -275,9 +275,8 @@ where
             top.margin(0, sc.px(4.0), sc.px(4.0), sc.px(8.0)),
         )
     };
-    let panels = joints.split_evenly((3, 1));
     let lim = &options.limits;
-    let series = [
+    let mut series = vec![
         ("Joint angles", "θ", "rad", &data.theta, position_lines(lim)),
         (
             "Joint velocities",
@@ -294,6 +293,17 @@ where
             symmetric_lines(&lim.acceleration),
         ),
     ];
+    if data.has_jerk() {
+        series.push((
+            "Joint jerks",
+            "jerk",
+            "rad/s³",
+            &data.jerk,
+            symmetric_lines(&lim.jerk),
+        ));
+    }
+    let last = series.len() - 1;
+    let panels = joints.split_evenly((series.len(), 1));
     for (i, (area, (name, sym, unit, values, lines))) in panels.iter().zip(series).enumerate() {
         time_panel(
             area,
@@ -306,7 +316,7 @@ where
                 t: &data.t,
                 values,
                 limits: lines,
-                x_desc: i == 2,
+                x_desc: i == last,
             },
         )?;
     }
@@ -415,7 +425,32 @@ where
     DB::ErrorType: 'static,
 {
     let area = area.margin(sc.px(6.0), 0, 0, 0);
-    let area = area.titled(p.title, sc.font(19.0))?;
+    let (shown, off_scale) = split_limits(p.values, &p.limits);
+    // Limits far outside the data would squash it; they are listed instead: in the
+    // legend, or where the legend has no room for them (a short panel), in the title.
+    let off_lines: Vec<(usize, String)> = off_scale
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| !v.is_empty())
+        .map(|(j, v)| (j, format!("{}{} {}", p.symbol, j + 1, limit_text(v))))
+        .collect();
+    let has_limit_row = shown.iter().any(|l| !l.is_empty());
+    let legend_needs = 16.0
+        + 24.0 * (3.0 + f64::from(u8::from(has_limit_row)))
+        + if off_lines.is_empty() {
+            0.0
+        } else {
+            36.0 + 17.0 * off_lines.len() as f64
+        };
+    let (_, h) = area.dim_in_pixel();
+    let in_title = !off_lines.is_empty() && sc.px(legend_needs + 34.0) > h;
+    let title = if in_title {
+        let list: Vec<&str> = off_lines.iter().map(|(_, l)| l.as_str()).collect();
+        format!("{} (limits off scale: {})", p.title, list.join(", "))
+    } else {
+        p.title.to_string()
+    };
+    let area = area.titled(&title, sc.font(19.0))?;
     let (w, _) = area.dim_in_pixel();
     let legend_w = sc.px(92.0);
     let (chart_area, legend_area) = area.split_horizontally(w.saturating_sub(legend_w));
@@ -425,7 +460,6 @@ where
         (Some(&a), Some(_)) => (a - 0.5, a + 0.5),
         _ => (0.0, 1.0),
     };
-    let (shown, off_scale) = split_limits(p.values, &p.limits);
     let values = p
         .values
         .iter()
@@ -503,7 +537,7 @@ where
         ))?;
         y += dy;
     }
-    if shown.iter().any(|l| !l.is_empty()) {
+    if has_limit_row {
         legend_area.draw(&DashedPathElement::new(
             [(x0, y), (x0 + line_len, y)],
             sc.pxi(6.0),
@@ -517,14 +551,7 @@ where
         ))?;
         y += dy;
     }
-    // Limits far outside the data would squash it; they are listed instead.
-    let off_lines: Vec<(usize, String)> = off_scale
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| !v.is_empty())
-        .map(|(j, v)| (j, format!("{}{} {}", p.symbol, j + 1, limit_text(v))))
-        .collect();
-    if !off_lines.is_empty() {
+    if !off_lines.is_empty() && !in_title {
         let small = sc.font(13.0);
         legend_area.draw(&Text::new(
             "limits off",
