@@ -372,3 +372,70 @@ fn a_small_hidden_corner_is_refused_on_a_denser_grid() {
         }
     }
 }
+
+/// The summary's table at the hidden corner: the acceleration and jerk peaks of the
+/// samples are only lower bounds there (the corner's acceleration is infinite), so
+/// their cells read "≥", with no margin, and the JSON names the first place; at the
+/// declared corner (a second route: the step at the instant) they read "∞". The
+/// columns stay aligned whatever the cells hold.
+#[test]
+fn the_summary_marks_peaks_that_are_only_lower_bounds() {
+    let summary = |text: &str| {
+        let (traj, mut opts) = trajectory(text);
+        opts.rate = 1000.0;
+        let outcome = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
+        plan::Summary::new(&traj, &outcome, 1000.0, false)
+    };
+    let hidden = summary(&job(&format!("0.3*sqrt((t - {C})*(t - {C}))")));
+    let declared = summary(&job(&format!("0.3*abs(t - {C})")));
+    let smooth = summary(&job("0.3*(t - 0.2)"));
+    for i in 0..3 {
+        for j in [&hidden.alpha[i], &hidden.jerk[i]] {
+            let t = j.exceeded_between.expect("a lower bound");
+            // At the corner: where the declared one steps (within a sample).
+            let at = declared.alpha[i].step_at.expect("a step");
+            assert!((t - at).abs() <= 1e-3, "{t} against {at}");
+            assert!(j.step_at.is_none());
+        }
+        assert!(hidden.omega[i].exceeded_between.is_none());
+        assert!(declared.alpha[i].step_at.is_some());
+        assert!(smooth.alpha[i].exceeded_between.is_none() && smooth.alpha[i].step_at.is_none());
+    }
+    let json = serde_json::to_string(&hidden).unwrap();
+    assert!(json.contains("\"exceeded_between\""), "{json}");
+    assert!(
+        !serde_json::to_string(&smooth)
+            .unwrap()
+            .contains("exceeded_between")
+    );
+    // A cell wider than the columns' 24 characters (before, it pushed the rest of
+    // its row out of line).
+    let wide = summary(
+        &job("0.3*(t - 0.2)").replace("omega = [2.0, 2.0, 3.0]", "omega = [2000000.5, 2.0, 3.0]"),
+    );
+    assert!(wide.to_string().contains(" / 2000000.5 (+"), "{wide}");
+    for (s, mark) in [
+        (&hidden, "≥"),
+        (&declared, "∞ at t="),
+        (&smooth, "(+"),
+        (&wide, " / 2000000.5 (+"),
+    ] {
+        let text = s.to_string();
+        let table: Vec<&str> = text
+            .lines()
+            .filter(|l| l.starts_with("joint ") || l.starts_with("theta"))
+            .collect();
+        assert_eq!(table.len(), 4, "{text}");
+        assert!(
+            table[1..].iter().all(|r| r.contains(mark)) || mark.starts_with(" / 2"),
+            "{text}"
+        );
+        assert!(table[1].contains(mark), "{text}");
+        // "range rad" and each row's range start in the same column (characters).
+        let col = |l: &str, pat: &str| l[..l.find(pat).unwrap()].chars().count();
+        let at = col(table[0], "range rad");
+        for row in &table[1..] {
+            assert_eq!(col(row, "["), at, "{text}");
+        }
+    }
+}

@@ -21,6 +21,14 @@ pub struct JointSummary {
     /// ([`ViolationKind::AccelerationJump`]) for the jerk. Absent when there is none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub step_at: Option<f64>,
+    /// The first time (s) of a violation on this joint that says the quantity is
+    /// larger between two samples than at any sample (a mean rate over an interval
+    /// above the limit, a step between samples that nothing at the samples explains,
+    /// or motion the samples do not resolve, [`ViolationKind::Unresolved`]): `peak`
+    /// is then only a lower bound, and `margin` an upper bound. Absent when there is
+    /// none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exceeded_between: Option<f64>,
 }
 
 /// The nearest approach to each singularity.
@@ -93,20 +101,32 @@ pub struct Summary {
     pub violations: Vec<Violation>,
 }
 
+/// The kinds of violation on a joint that [`joint`] reads: those that make its
+/// quantity infinite at an instant (the quantity's integral jumps), and those that say
+/// it is larger between two samples than at any sample.
+struct Kinds<'a> {
+    steps: &'a [ViolationKind],
+    between: &'a [ViolationKind],
+}
+
 /// The summary of joint `i`'s quantity with `peak` and `limit`, infinite at the first
-/// place of a violation of `step` on that joint (the quantity's integral jumps).
+/// place of a violation of `kinds.steps` on that joint, a lower bound where one of
+/// `kinds.between` is.
 fn joint(
     peak: f64,
     limit: Option<f64>,
     violations: &[Violation],
-    steps: &[ViolationKind],
+    kinds: &Kinds<'_>,
     i: usize,
 ) -> JointSummary {
-    let step_at = violations
-        .iter()
-        .filter(|v| steps.contains(&v.kind) && v.joint == Some(i as u8 + 1))
-        .map(|v| v.first.t)
-        .reduce(f64::min);
+    let first = |of: &[ViolationKind]| {
+        violations
+            .iter()
+            .filter(|v| of.contains(&v.kind) && v.joint == Some(i as u8 + 1))
+            .map(|v| v.first.t)
+            .reduce(f64::min)
+    };
+    let step_at = first(kinds.steps);
     JointSummary {
         peak,
         limit,
@@ -118,6 +138,7 @@ fn joint(
             }
         }),
         step_at,
+        exceeded_between: first(kinds.between),
     }
 }
 
@@ -130,8 +151,12 @@ impl Summary {
         let l = trajectory.limits();
         // Steps of a lower-order quantity make the acceleration or jerk infinite; no
         // violation kind steps the velocity (the path speed is continuous).
-        let per = |peaks: [f64; 3], lim: [Option<f64>; 3], steps: &[ViolationKind]| {
-            std::array::from_fn(|i| joint(peaks[i], lim[i], &r.violations, steps, i))
+        let per = |peaks: [f64; 3], lim: [Option<f64>; 3], kinds: Kinds<'_>| {
+            std::array::from_fn(|i| joint(peaks[i], lim[i], &r.violations, &kinds, i))
+        };
+        use ViolationKind::{
+            AccelerationBetweenSamples, AccelerationJump, AccelerationStepBetweenSamples,
+            JerkBetweenSamples, Unresolved, VelocityJump, VelocityStepBetweenSamples,
         };
         Summary {
             path_type: trajectory.path().kind(),
@@ -147,14 +172,42 @@ impl Summary {
             peak_omega: r.peak_omega,
             peak_alpha: r.peak_alpha,
             peak_jerk: r.peak_jerk,
-            omega: per(r.peak_omega, l.velocity, &[]),
-            alpha: per(r.peak_alpha, l.acceleration, &[ViolationKind::VelocityJump]),
+            omega: per(
+                r.peak_omega,
+                l.velocity,
+                Kinds {
+                    steps: &[],
+                    between: &[Unresolved],
+                },
+            ),
+            alpha: per(
+                r.peak_alpha,
+                l.acceleration,
+                Kinds {
+                    steps: &[VelocityJump],
+                    between: &[
+                        VelocityStepBetweenSamples,
+                        AccelerationBetweenSamples,
+                        Unresolved,
+                    ],
+                },
+            ),
             // A velocity step makes the jerk infinite too (the derivative of the
             // acceleration's impulse; found by review: a corner's jerk read 16.64).
+            // So does one between samples, which nothing at the samples shows.
             jerk: per(
                 r.peak_jerk,
                 l.jerk,
-                &[ViolationKind::VelocityJump, ViolationKind::AccelerationJump],
+                Kinds {
+                    steps: &[VelocityJump, AccelerationJump],
+                    between: &[
+                        VelocityStepBetweenSamples,
+                        AccelerationStepBetweenSamples,
+                        AccelerationBetweenSamples,
+                        JerkBetweenSamples,
+                        Unresolved,
+                    ],
+                },
             ),
             theta_range: r.theta_range,
             peak_speed: r.peak_speed,
@@ -246,36 +299,66 @@ impl std::fmt::Display for Summary {
             "tool        peak speed {:.6} m/s, peak acceleration {:.6} m/s²",
             self.peak_speed, self.peak_acceleration
         )?;
+        // The limits as written (all their digits: a limit of 0.4999999999 is not
+        // 0.5), in scientific form from 1e7.
+        let cell = |j: &JointSummary| match (j.step_at, j.limit, j.margin) {
+            // Infinite at a step: no peak nor margin to print.
+            (Some(t), Some(l), _) => format!("∞ at t={t:.4} / {}", limit(l)),
+            (Some(t), None, _) => format!("∞ at t={t:.4}"),
+            // Larger between samples than the peak of the samples: no margin.
+            (None, Some(l), _) if j.exceeded_between.is_some() => {
+                format!("≥{} / {}", four(j.peak), limit(l))
+            }
+            (None, None, _) if j.exceeded_between.is_some() => format!("≥{}", four(j.peak)),
+            // Significant digits where four decimals would print ±0.0000.
+            (None, Some(l), Some(m)) if m != 0.0 && m.abs() < 5e-5 => {
+                format!("{} / {} ({:+.2e})", four(j.peak), limit(l), m)
+            }
+            (None, Some(l), Some(m)) => {
+                format!("{} / {} ({})", four(j.peak), limit(l), signed4(m))
+            }
+            _ => four(j.peak),
+        };
+        let cells: [[String; 3]; 3] = std::array::from_fn(|i| {
+            [&self.omega[i], &self.alpha[i], &self.jerk[i]].map(|j| cell(j))
+        });
+        let heads = [
+            "peak |omega| rad/s",
+            "peak |alpha| rad/s²",
+            "peak |jerk| rad/s³",
+        ];
+        // Each column as wide as its widest cell (at least 24 characters).
+        let widths: [usize; 3] = std::array::from_fn(|c| {
+            cells
+                .iter()
+                .map(|row| row[c].chars().count())
+                .chain([24, heads[c].chars().count()])
+                .max()
+                .unwrap_or(24)
+        });
         writeln!(
             f,
-            "joint       {:<24}  {:<24}  {:<24}  range rad",
-            "peak |omega| rad/s", "peak |alpha| rad/s²", "peak |jerk| rad/s³"
+            "joint       {:<w0$}  {:<w1$}  {:<w2$}  range rad",
+            heads[0],
+            heads[1],
+            heads[2],
+            w0 = widths[0],
+            w1 = widths[1],
+            w2 = widths[2]
         )?;
-        for i in 0..3 {
-            // The limits as written (all their digits: a limit of 0.4999999999 is
-            // not 0.5), in scientific form from 1e7.
-            let cell = |j: &JointSummary| match (j.step_at, j.limit, j.margin) {
-                // Infinite at a step: no peak nor margin to print.
-                (Some(t), Some(l), _) => format!("∞ at t={t:.4} / {}", limit(l)),
-                (Some(t), None, _) => format!("∞ at t={t:.4}"),
-                // Significant digits where four decimals would print ±0.0000.
-                (None, Some(l), Some(m)) if m != 0.0 && m.abs() < 5e-5 => {
-                    format!("{} / {} ({:+.2e})", four(j.peak), limit(l), m)
-                }
-                (None, Some(l), Some(m)) => {
-                    format!("{} / {} ({})", four(j.peak), limit(l), signed4(m))
-                }
-                _ => four(j.peak),
-            };
+        for (i, row) in cells.iter().enumerate() {
             writeln!(
                 f,
-                "theta{}      {:<24}  {:<24}  {:<24}  [{:.4}, {:.4}]",
+                "theta{}      {:<w0$}  {:<w1$}  {:<w2$}  [{:.4}, {:.4}]",
                 i + 1,
-                cell(&self.omega[i]),
-                cell(&self.alpha[i]),
-                cell(&self.jerk[i]),
+                row[0],
+                row[1],
+                row[2],
                 self.theta_range[i][0],
-                self.theta_range[i][1]
+                self.theta_range[i][1],
+                w0 = widths[0],
+                w1 = widths[1],
+                w2 = widths[2]
             )?;
         }
         writeln!(
