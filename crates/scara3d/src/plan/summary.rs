@@ -319,9 +319,8 @@ impl std::fmt::Display for Summary {
             }
             _ => four(j.peak),
         };
-        let cells: [[String; 3]; 3] = std::array::from_fn(|i| {
-            [&self.omega[i], &self.alpha[i], &self.jerk[i]].map(|j| cell(j))
-        });
+        let cells: [[String; 3]; 3] =
+            std::array::from_fn(|i| [&self.omega[i], &self.alpha[i], &self.jerk[i]].map(&cell));
         let heads = [
             "peak |omega| rad/s",
             "peak |alpha| rad/s²",
