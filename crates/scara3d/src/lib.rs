@@ -41,6 +41,7 @@ pub mod plan;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod profile;
+mod serde_arrays;
 
 pub use error::Error;
 pub use math::{CartesianState, JointState, Joints, Mat3, Vec3};

@@ -685,6 +685,77 @@ fn unknown_key_is_rejected_with_line_and_column() {
     }
 }
 
+/// An array with more numbers than its key takes is refused like one with fewer,
+/// naming the line and the key (found by review: serde's fixed-size arrays read the
+/// first numbers and toml ignored the rest, so `tool = [0.02, 0.0, 0.05]`, meant as a
+/// height offset too, planned as `[0.02, 0.0]`).
+#[test]
+fn an_array_longer_than_its_key_takes_is_refused() {
+    const ARM: &str = "[arm]\nl1 = 0.30\nl2 = 0.25\n";
+    const LINE: &str =
+        "[path]\ntype = \"line\"\nfrom = [0.25, 0.15, 0.05]\nto = [-0.10, 0.35, 0.20]\n";
+    const PROFILE: &str = "[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+    let good = format!("{ARM}{LINE}{PROFILE}");
+    JobSpec::from_toml(&good).unwrap();
+    let spline = "[path]\ntype = \"spline\"\npoints = [[0.25, 0.15, 0.05], [0.1, 0.3, 0.1, 9.0], [-0.1, 0.35, 0.2]]\n";
+    let param = "[path]\ntype = \"parametric\"\nx = \"0.2\"\ny = \"0.2 + 0.1*t\"\nz = \"0.1\"\nt = [0.0, 1.0, 2.0]\n";
+    for (text, key, len, want) in [
+        (
+            format!("{ARM}tool = [0.02, 0.0, 0.05]\n{LINE}{PROFILE}"),
+            "tool",
+            3,
+            2,
+        ),
+        (
+            format!("{ARM}base = [0.0, 0.0, 0.1, 0.0]\n{LINE}{PROFILE}"),
+            "base",
+            4,
+            3,
+        ),
+        (
+            format!(
+                "{ARM}[arm.limits]\nomega = [1.0, 2.0, 2.0, 2.0]\ntheta3 = [-3.0, 3.0, 0.0]\n{LINE}{PROFILE}"
+            ),
+            "omega",
+            4,
+            3,
+        ),
+        (
+            good.replace(
+                "from = [0.25, 0.15, 0.05]",
+                "from = [0.25, 0.15, 0.05, 1.0]",
+            ),
+            "from",
+            4,
+            3,
+        ),
+        (format!("{ARM}{spline}{PROFILE}"), "points", 4, 3),
+        (format!("{ARM}{param}{PROFILE}"), "t =", 3, 2),
+    ] {
+        let e = JobSpec::from_toml(&text).unwrap_err().to_string();
+        let line = text.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+        assert!(
+            e.contains(&format!(
+                "invalid length {len}, expected an array of length {want}"
+            )) && e.contains(&format!("line {line}")),
+            "{e}"
+        );
+        assert!(!e.contains('\n'), "one line: {e}");
+    }
+    // Which point of a list.
+    let e = JobSpec::from_toml(&format!("{ARM}{spline}{PROFILE}"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("item 1 of the list"), "{e}");
+    // A string in a list of numbers is refused too (it was dropped unread).
+    let e = JobSpec::from_toml(&format!(
+        "{ARM}[arm.limits]\nomega = [1.0, 2.0, 2.0, \"x\"]\n{LINE}{PROFILE}"
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("omega") && e.contains("line 5"), "{e}");
+}
+
 // ---------------------------------------------------------------------------------
 // Formulas.
 

@@ -31,9 +31,11 @@ pub struct ArmSpec {
     pub l2: f64,
     /// Shoulder point `[x0, y0, z0]`, m (default origin).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub base: Option<[f64; 3]>,
     /// Tool offset `[d_r, d_z]`, m (default `[0, 0]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub tool: Option<[f64; 2]>,
     /// Elbow branch (default up).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -70,39 +72,51 @@ impl Default for ArmSpec {
 pub struct LimitsSpec {
     /// θ1 range, rad.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub theta1: Option<[f64; 2]>,
     /// θ2 range, rad.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub theta2: Option<[f64; 2]>,
     /// θ3 range, rad.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub theta3: Option<[f64; 2]>,
     /// θ1 range, degrees.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub theta1_deg: Option<[f64; 2]>,
     /// θ2 range, degrees.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub theta2_deg: Option<[f64; 2]>,
     /// θ3 range, degrees.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub theta3_deg: Option<[f64; 2]>,
     /// Max |joint velocity| per joint, rad/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub omega: Option<[f64; 3]>,
     /// Max |joint acceleration| per joint, rad/s².
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub alpha: Option<[f64; 3]>,
     /// Max |joint jerk| per joint, rad/s³.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub jerk: Option<[f64; 3]>,
     /// Max |joint velocity| per joint, deg/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub omega_deg: Option<[f64; 3]>,
     /// Max |joint acceleration| per joint, deg/s².
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub alpha_deg: Option<[f64; 3]>,
     /// Max |joint jerk| per joint, deg/s³.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "crate::serde_arrays::option")]
     pub jerk_deg: Option<[f64; 3]>,
 }
 

@@ -69,16 +69,22 @@ pub struct PathSpec {
     /// Relative arc-length tolerance (top-level table only), default 1e-10.
     pub tolerance: Option<f64>,
     /// line: start point, m.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub from: Option<[f64; 3]>,
     /// line: end point, m.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub to: Option<[f64; 3]>,
     /// arc: three points, start, via, end, m.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option_list")]
     pub through: Option<Vec<[f64; 3]>>,
     /// arc, helix, spherical, spherical-spline: centre, m.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub center: Option<[f64; 3]>,
     /// arc: plane normal (any length).
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub normal: Option<[f64; 3]>,
     /// arc: start point, m.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub start: Option<[f64; 3]>,
     /// arc: swept angle, rad (positive = counter-clockwise about `normal`).
     pub angle: Option<f64>,
@@ -95,6 +101,7 @@ pub struct PathSpec {
     /// helix: start angle, degrees.
     pub start_angle_deg: Option<f64>,
     /// helix: axis direction, default `[0, 0, 1]`.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub axis: Option<[f64; 3]>,
     /// parametric: x(t) formula, m.
     pub x: Option<String>,
@@ -103,6 +110,7 @@ pub struct PathSpec {
     /// parametric: z(t) formula, m.
     pub z: Option<String>,
     /// parametric, spherical: parameter domain `[t0, t1]`.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub t: Option<[f64; 2]>,
     /// spherical: ρ(t) formula, m.
     pub rho: Option<String>,
@@ -111,6 +119,7 @@ pub struct PathSpec {
     /// spherical: θ(t) formula (elevation), rad.
     pub theta: Option<String>,
     /// bezier: control points; splines: waypoints; m.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option_list")]
     pub points: Option<Vec<[f64; 3]>>,
     /// bezier: end of the domain (default 1; > 1 extrapolates).
     pub u_end: Option<f64>,
@@ -119,8 +128,10 @@ pub struct PathSpec {
     /// splines: `"natural"` (default) or `"clamped"`.
     pub end: Option<String>,
     /// splines, clamped: dC/du at the first waypoint.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub start_tangent: Option<[f64; 3]>,
     /// splines, clamped: dC/du at the last waypoint.
+    #[serde(default, deserialize_with = "crate::serde_arrays::option")]
     pub end_tangent: Option<[f64; 3]>,
     /// composite: the segments, in order.
     pub segments: Option<Vec<PathSpec>>,
