@@ -360,6 +360,77 @@ fn csv_nan_and_inf_are_errors_with_their_place() {
     }
 }
 
+/// Values whose axis would span more than the largest float are refused with their
+/// place (found by review: x from −1.7e308 to 1.7e308 made `plot` hang), and values
+/// up to 1e300 are drawn, in bounded time.
+#[test]
+fn values_too_large_to_plot_are_errors_and_large_ones_are_drawn() {
+    let dir = TempDir::new("csv-huge");
+    let good = "0,0,0.1,0.2,0.3,0,0,0,0,0,0,0.1,0.2,0.3,0,0,0,0,0,0";
+    for (value, column, name) in [
+        ("-1.7e308", 3, "x"),
+        ("9e307", 1, "t"),
+        ("2e300", 15, "omega1"),
+    ] {
+        let mut fields: Vec<&str> = good.split(',').collect();
+        fields[column - 1] = value;
+        let bad = fields.join(",");
+        let path = write_file(&dir, "h.csv", &format!("{HEADER}\n{good}\n{bad}\n"));
+        let e = PlotData::from_csv_path(&path).unwrap_err();
+        assert!(
+            matches!(&e, PlotError::Field { line: 3, column: c, name: n, .. } if *c == column && n == name),
+            "{e}"
+        );
+        assert!(e.to_string().contains("too large to plot"), "{e}");
+    }
+    let mut data = synthetic(50, 1.0);
+    data.push(1.1, [-1.7e308, 0.0, 0.0], [0.0; 3], [0.0; 3], [0.0; 3]);
+    let e = render(&data, &PlotOptions::default(), &dir.path("h.svg")).unwrap_err();
+    assert!(
+        e.to_string().contains("sample 50: x = ") && e.to_string().contains("too large"),
+        "{e}"
+    );
+    // Time goes forward: a row before the one above it is refused (it overflowed
+    // the pixel coordinates: the time axis spans the first to the last row).
+    let back = format!("{HEADER}\n{good}\n{}\n", good.replacen('0', "-1", 1));
+    let e = PlotData::from_csv_path(&write_file(&dir, "b.csv", &back)).unwrap_err();
+    assert!(
+        e.to_string().contains("line 3, column 1 (`t`)") && e.to_string().contains("time order"),
+        "{e}"
+    );
+    let mut data = synthetic(50, 1.0);
+    data.push(0.5, [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+    let e = render(&data, &PlotOptions::default(), &dir.path("b.svg")).unwrap_err();
+    assert!(
+        e.to_string().contains("sample 50: t = 0.5") && e.to_string().contains("time order"),
+        "{e}"
+    );
+    let mut d = PlotDecimator::new();
+    d.push(1.0, [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]).unwrap();
+    assert!(d.push(0.5, [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]).is_err());
+    // The largest accepted values, at both ends of every axis, are drawn.
+    let mut data = synthetic(50, 1.0);
+    data.push(1e300, [1e300; 3], [1e300; 3], [-1e300; 3], [1e300; 3]);
+    data.push(
+        2e300_f64.min(1e300),
+        [-1e300; 3],
+        [-1e300; 3],
+        [1e300; 3],
+        [-1e300; 3],
+    );
+    let out = dir.path("extreme.svg");
+    let (tx, rx) = std::sync::mpsc::channel();
+    let target = out.clone();
+    std::thread::spawn(move || tx.send(render(&data, &PlotOptions::default(), &target).is_ok()));
+    let done = rx.recv_timeout(std::time::Duration::from_secs(120));
+    assert_eq!(
+        done,
+        Ok(true),
+        "the plot of values of ±1e300 did not finish"
+    );
+    assert!(out.exists());
+}
+
 #[test]
 fn csv_missing_file_names_the_path() {
     let msg = PlotData::from_csv_path(Path::new("/nonexistent/dir/traj.csv"))

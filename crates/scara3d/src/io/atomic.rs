@@ -222,8 +222,16 @@ impl Write for AtomicFile {
     }
 }
 
+/// Puts `temp` on the list of live temporary files that [`remove_temporary_files`]
+/// deletes: for the other writers of this crate that write beside a target and
+/// rename (the plot), so that a signal leaves none of their files behind either.
+/// Call it before creating the file, and [`forget`] after renaming or removing it.
+pub(crate) fn track(temp: PathBuf) {
+    live().push(temp);
+}
+
 /// Takes `temp` off the list of live temporary files.
-fn forget(temp: &Path) {
+pub(crate) fn forget(temp: &Path) {
     let mut files = live();
     if let Some(i) = files.iter().position(|p| p == temp) {
         files.swap_remove(i);

@@ -1,7 +1,7 @@
 //! Input and output: job files, and trajectory writers (CSV, JSON, NPY) that stream
 //! samples to a file written atomically.
 
-mod atomic;
+pub(crate) mod atomic;
 mod job;
 mod writers;
 

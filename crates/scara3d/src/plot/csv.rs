@@ -4,7 +4,7 @@ use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use super::data::{DEFAULT_MAX_POINTS, PlotData, PlotDecimator, WIDTH};
+use super::data::{DEFAULT_MAX_POINTS, MAX_MAGNITUDE, PlotData, PlotDecimator, WIDTH};
 use super::{JERK_COLUMNS, PlotError, REQUIRED_COLUMNS};
 
 impl PlotData {
@@ -127,6 +127,7 @@ pub(super) fn read_csv<R: BufRead>(
     let mut decimator = PlotDecimator::with_max_points(max_points);
     decimator.jerk = Some(jerk);
     let mut row = [0.0_f64; WIDTH];
+    let mut previous_t: Option<f64> = None;
     loop {
         buf.clear();
         let n = reader
@@ -169,6 +170,11 @@ pub(super) fn read_csv<R: BufRead>(
                     "`{field}` is not finite; expected a finite decimal number"
                 )));
             }
+            if !(value.abs() <= MAX_MAGNITUDE) {
+                return Err(field_err(format!(
+                    "`{field}` is too large to plot; expected a magnitude of at most {MAX_MAGNITUDE:e}"
+                )));
+            }
             row[*slot] = value;
         }
         if count != header.len() {
@@ -180,6 +186,22 @@ pub(super) fn read_csv<R: BufRead>(
                 ),
             ));
         }
+        if let Some(before) = previous_t
+            && row[0] < before
+        {
+            let column = slot_of.iter().position(|s| *s == Some(0)).unwrap_or(0);
+            return Err(PlotError::Field {
+                path: path.to_path_buf(),
+                line: line_no,
+                column: column + 1,
+                name: "t".to_string(),
+                reason: format!(
+                    "t = {} comes after t = {before}: the rows must be in time order (t must not decrease)",
+                    row[0]
+                ),
+            });
+        }
+        previous_t = Some(row[0]);
         decimator.push_row(row);
     }
     Ok(decimator.finish())

@@ -116,6 +116,9 @@ impl PlotData {
         }
         for i in 0..n {
             check_finite(i, &self.row(i))?;
+            if i > 0 {
+                check_order(i, self.t[i - 1], self.t[i])?;
+            }
         }
         Ok(())
     }
@@ -164,14 +167,40 @@ impl PlotData {
     }
 }
 
+/// The error for sample `index` at time `t` after one at `before` (s), if t
+/// decreases: the time axis spans the first to the last sample (found by review: a
+/// sample outside that span overflowed the plot's pixel coordinates).
+pub(super) fn check_order(index: usize, before: f64, t: f64) -> Result<(), PlotError> {
+    if t >= before {
+        return Ok(());
+    }
+    Err(PlotError::Sample {
+        index,
+        field: "t".to_string(),
+        value: t.to_string(),
+        reason: format!(
+            "the samples must be in time order: t must not decrease, and the sample before has t = {before}"
+        ),
+    })
+}
+
+/// The largest magnitude of a value that can be plotted: an axis spans up to twice
+/// it, and a span beyond the largest float (about 1.8e308) is infinite (found by
+/// review: a column from −1.7e308 to 1.7e308 made the plot hang).
+pub(super) const MAX_MAGNITUDE: f64 = 1e300;
+
 fn check_finite(index: usize, v: &[f64; WIDTH]) -> Result<(), PlotError> {
-    match v.iter().position(|x| !x.is_finite()) {
+    match v.iter().position(|x| !(x.abs() <= MAX_MAGNITUDE)) {
         None => Ok(()),
         Some(k) => Err(PlotError::Sample {
             index,
             field: NAMES[k].to_string(),
             value: v[k].to_string(),
-            reason: "must be a finite number".to_string(),
+            reason: if v[k].is_finite() {
+                format!("too large to plot: give a magnitude of at most {MAX_MAGNITUDE:e}")
+            } else {
+                "must be a finite number".to_string()
+            },
         }),
     }
 }
@@ -311,6 +340,9 @@ impl PlotDecimator {
             });
         }
         check_finite(index, &v)?;
+        if let Some(last) = &self.last {
+            check_order(index, last.v[0], v[0])?;
+        }
         self.push_row(v);
         Ok(())
     }

@@ -162,15 +162,20 @@ impl TempFile {
             format.extension()
         ));
         let path = dir.join(temp_name);
+        // On the list that a signal handler deletes (`io::remove_temporary_files`)
+        // before the file exists, so that no instant leaves it behind (found by
+        // review: an interrupted plot left its temporary file).
+        crate::io::atomic::track(path.clone());
+        let file = TempFile {
+            path,
+            committed: false,
+        };
         std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
-            .open(&path)
+            .open(&file.path)
             .map_err(io)?;
-        Ok(TempFile {
-            path,
-            committed: false,
-        })
+        Ok(file)
     }
 
     fn commit(mut self, target: &Path) -> Result<(), PlotError> {
@@ -188,6 +193,7 @@ impl Drop for TempFile {
         if !self.committed {
             let _ = std::fs::remove_file(&self.path);
         }
+        crate::io::atomic::forget(&self.path);
     }
 }
 
