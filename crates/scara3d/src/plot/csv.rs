@@ -170,7 +170,7 @@ pub(super) fn read_csv<R: BufRead>(
                     "`{field}` is not finite; expected a finite decimal number"
                 )));
             }
-            if !(value.abs() <= MAX_MAGNITUDE) {
+            if value.abs() > MAX_MAGNITUDE {
                 return Err(field_err(format!(
                     "`{field}` is too large to plot; expected a magnitude of at most {MAX_MAGNITUDE:e}"
                 )));

@@ -190,7 +190,10 @@ pub(super) fn check_order(index: usize, before: f64, t: f64) -> Result<(), PlotE
 pub(super) const MAX_MAGNITUDE: f64 = 1e300;
 
 fn check_finite(index: usize, v: &[f64; WIDTH]) -> Result<(), PlotError> {
-    match v.iter().position(|x| !(x.abs() <= MAX_MAGNITUDE)) {
+    match v
+        .iter()
+        .position(|x| !x.is_finite() || x.abs() > MAX_MAGNITUDE)
+    {
         None => Ok(()),
         Some(k) => Err(PlotError::Sample {
             index,
