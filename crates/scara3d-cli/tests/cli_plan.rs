@@ -306,10 +306,12 @@ fn infinite_rates_at_steps_are_shown_as_such() {
     let v = &j["violations"][0];
     assert_eq!(v["kind"], "position", "{v}");
     assert_eq!(v["first"]["t"].as_f64(), Some(0.0), "{v}");
-    // (job, the quantity that is infinite, its JSON key, the first step's time)
-    for (job, keys, t0) in [
-        (&trap, &["jerk"][..], 0.0),
-        (&corner, &["alpha", "jerk"][..], 0.6),
+    // (job, the quantities that are infinite: their JSON keys and first steps'
+    // times). The corner's trapezoid steps its acceleration from the start: the
+    // jerk is infinite there first, with no jerk limit too.
+    for (job, keys) in [
+        (&trap, &[("jerk", 0.0)][..]),
+        (&corner, &[("alpha", 0.6), ("jerk", 0.0)][..]),
     ] {
         let job = job.to_str().unwrap();
         let o = run(&["check", job]);
@@ -318,7 +320,9 @@ fn infinite_rates_at_steps_are_shown_as_such() {
         let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("theta")).collect();
         assert_eq!(rows.len(), 3, "{text}");
         for row in rows {
-            assert!(row.contains(&format!("∞ at t={t0:.4}")), "{row}");
+            for (_, t0) in keys {
+                assert!(row.contains(&format!("∞ at t={t0:.4}")), "{row}");
+            }
             assert!(
                 !row.contains("(+"),
                 "no positive margin beside a step: {row}"
@@ -331,7 +335,7 @@ fn infinite_rates_at_steps_are_shown_as_such() {
         }
         let o = run(&["check", job, "--json"]);
         let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        for &key in keys {
+        for &(key, t0) in keys {
             for q in j[key].as_array().unwrap() {
                 let at = q["step_at"].as_f64().unwrap();
                 assert!((at - t0).abs() < 1e-12, "{key}: {q}");

@@ -439,3 +439,45 @@ fn the_summary_marks_peaks_that_are_only_lower_bounds() {
         }
     }
 }
+
+/// A trapezoid's acceleration steps at its switch times: the joint jerks are
+/// infinite there, also on joints without a jerk limit, where that breaks nothing
+/// (found by review: the line example's jerk read 6.13 rad/s³, a number someone
+/// would choose jerk limits by). The summary says "∞ at" the first one, the start
+/// (t = 0: from rest to a_max at once), where the same job with jerk limits (a
+/// second route) reports the step as a violation; an s-curve has no such step.
+#[test]
+fn an_acceleration_step_reads_as_infinite_jerk_without_a_jerk_limit() {
+    let line = include_str!("../../../examples/01-line.toml");
+    let run = |text: &str| {
+        let (traj, mut opts) = trajectory(text);
+        opts.rate = 1000.0;
+        let outcome = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
+        plan::Summary::new(&traj, &outcome, 1000.0, false)
+    };
+    let free = run(line);
+    assert!(free.violations.is_empty(), "{free}");
+    let limited = run(&line.replace(
+        "reach = \"front\"",
+        "reach = \"front\"\n[arm.limits]\njerk = [1e6, 1e6, 1e6]",
+    ));
+    for i in 0..3 {
+        let t = free.jerk[i].step_at.expect("an infinite jerk");
+        assert_eq!(t, 0.0);
+        assert!(free.jerk[i].limit.is_none() && free.alpha[i].step_at.is_none());
+        let v = of_kind(
+            &limited.violations,
+            ViolationKind::AccelerationJump,
+            i as u8 + 1,
+        );
+        assert!((v.first.t - t).abs() < 1e-12, "{v}");
+        assert_eq!(limited.jerk[i].step_at, Some(t));
+    }
+    assert_eq!(
+        free.to_string().matches("∞ at t=0.0000").count(),
+        3,
+        "{free}"
+    );
+    let helix = run(include_str!("../../../examples/03-helix.toml"));
+    assert!(helix.jerk.iter().all(|j| j.step_at.is_none()), "{helix}");
+}

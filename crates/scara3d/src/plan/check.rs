@@ -456,6 +456,13 @@ pub struct Report {
     /// resolve the motion ([`ViolationKind::Unresolved`]) or stepped. 0 for an
     /// output whose own samples resolve it, and for a checker's own report.
     pub dense_instants: u64,
+    /// Per joint without a jerk limit, the first instant (s) where its acceleration
+    /// steps (a profile's acceleration step, such as a trapezoid's, or a curvature
+    /// step of the path): its jerk is infinite there, which `peak_jerk` (of the
+    /// finite values either side) does not show. On a joint with a jerk limit such a
+    /// step is a violation ([`ViolationKind::AccelerationJump`]) instead. `None`
+    /// where there is none.
+    pub acceleration_steps: [Option<f64>; 3],
     /// Every limit broken: in the order first broken at the samples, then those
     /// broken first at the two sides of an instant where the motion may change
     /// abruptly (a corner, a curvature or acceleration step), then those broken only
@@ -865,6 +872,7 @@ impl Checker {
                 max_position_error: 0.0,
                 max_speed_error: 0.0,
                 dense_instants: 0,
+                acceleration_steps: [None; 3],
                 violations: Vec::new(),
                 flagged: Some(Vec::new()),
             },
@@ -1014,10 +1022,10 @@ impl Checker {
                     place,
                 );
             }
-            if let Some(jmax) = self.limits.jerk[i] {
-                let da = (b.qdd[i] - a.qdd[i]).abs();
-                if da > step_allowance(width, [a.qdd[i], b.qdd[i]], [a.qddd[i], b.qddd[i]]) {
-                    self.record(
+            let da = (b.qdd[i] - a.qdd[i]).abs();
+            if da > step_allowance(width, [a.qdd[i], b.qdd[i]], [a.qddd[i], b.qddd[i]]) {
+                match self.limits.jerk[i] {
+                    Some(jmax) => self.record(
                         20 + i,
                         ViolationKind::AccelerationJump,
                         joint,
@@ -1025,7 +1033,10 @@ impl Checker {
                         da,
                         da,
                         place,
-                    );
+                    ),
+                    // No limit to break, but the jerk is infinite there: the summary
+                    // says so (found by review: a trapezoid's jerk read 6.13).
+                    None => earliest(&mut self.report.acceleration_steps[i], at),
                 }
             }
         }
@@ -2177,6 +2188,13 @@ fn slot_of(kind: ViolationKind, joint: Option<u8>) -> usize {
     }
 }
 
+/// `slot` lowered to `t` (s), or set to it when empty.
+fn earliest(slot: &mut Option<f64>, t: f64) {
+    if slot.is_none_or(|s| t < s) {
+        *slot = Some(t);
+    }
+}
+
 impl Report {
     /// Folds in `dense`, the report of a check pass over the same motion on a
     /// denser grid of instants (a coarse output's check between its samples): the
@@ -2272,6 +2290,9 @@ impl Report {
     /// wider ranges, the smaller margins (ties keep this report's place).
     fn fold_extrema(&mut self, o: &Report) {
         for i in 0..3 {
+            if let Some(t) = o.acceleration_steps[i] {
+                earliest(&mut self.acceleration_steps[i], t);
+            }
             raise(&mut self.peak_omega[i], o.peak_omega[i]);
             raise(&mut self.peak_alpha[i], o.peak_alpha[i]);
             raise(&mut self.peak_jerk[i], o.peak_jerk[i]);

@@ -17,8 +17,9 @@ pub struct JointSummary {
     pub margin: Option<f64>,
     /// The first time (s) at which the quantity is infinite, because one it is a
     /// rate of steps there: a velocity jump ([`ViolationKind::VelocityJump`]) for
-    /// the acceleration and the jerk, an acceleration jump
-    /// ([`ViolationKind::AccelerationJump`]) for the jerk. Absent when there is none.
+    /// the acceleration and the jerk, an acceleration jump for the jerk (a violation,
+    /// [`ViolationKind::AccelerationJump`], on a joint with a jerk limit; else
+    /// [`super::Report::acceleration_steps`]). Absent when there is none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub step_at: Option<f64>,
     /// The first time (s) of a violation on this joint that says the quantity is
@@ -195,20 +196,30 @@ impl Summary {
             // A velocity step makes the jerk infinite too (the derivative of the
             // acceleration's impulse; found by review: a corner's jerk read 16.64).
             // So does one between samples, which nothing at the samples shows.
-            jerk: per(
-                r.peak_jerk,
-                l.jerk,
-                Kinds {
-                    steps: &[VelocityJump, AccelerationJump],
-                    between: &[
-                        VelocityStepBetweenSamples,
-                        AccelerationStepBetweenSamples,
-                        AccelerationBetweenSamples,
-                        JerkBetweenSamples,
-                        Unresolved,
-                    ],
-                },
-            ),
+            jerk: {
+                let mut jerk = per(
+                    r.peak_jerk,
+                    l.jerk,
+                    Kinds {
+                        steps: &[VelocityJump, AccelerationJump],
+                        between: &[
+                            VelocityStepBetweenSamples,
+                            AccelerationStepBetweenSamples,
+                            AccelerationBetweenSamples,
+                            JerkBetweenSamples,
+                            Unresolved,
+                        ],
+                    },
+                );
+                // An acceleration step on a joint without a jerk limit: infinite jerk
+                // there too, though no violation.
+                for (j, step) in jerk.iter_mut().zip(r.acceleration_steps) {
+                    if let Some(t) = step {
+                        j.step_at = Some(j.step_at.map_or(t, |s| s.min(t)));
+                    }
+                }
+                jerk
+            },
             theta_range: r.theta_range,
             peak_speed: r.peak_speed,
             peak_acceleration: r.peak_acceleration,
