@@ -14,7 +14,7 @@ use std::time::Duration;
 use proptest::prelude::*;
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 use scara3d::expr::Formula;
-use scara3d::io::JobSpec;
+use scara3d::io::{Job, JobSpec};
 use scara3d::plan::{self, Summary, ViolationKind};
 
 /// Sampling rate used to plan mutated jobs, Hz (low: the point is the values, not
@@ -754,6 +754,46 @@ fn an_array_longer_than_its_key_takes_is_refused() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("omega") && e.contains("line 5"), "{e}");
+}
+
+/// |sin(θ2 − θ1)| is at most 1: an elbow threshold of 1 or more, which would refuse
+/// every pose, is refused naming the key (found by review: 5 was accepted, and every
+/// sample broke it); just below 1 is kept, and so is the radius's any size.
+#[test]
+fn an_elbow_threshold_of_one_or_more_is_refused() {
+    let text = examples()
+        .iter()
+        .find(|(n, _)| n.starts_with("01-"))
+        .map(|(_, t)| t.clone())
+        .unwrap();
+    for (value, ok) in [
+        ("1.0", false),
+        ("5", false),
+        ("-0.1", false),
+        ("0.999", true),
+    ] {
+        let job =
+            format!("{text}\n[checks]\nsingularity_elbow = {value}\nsingularity_radius = 10.0\n");
+        match Job::from_toml(&job) {
+            Ok(_) => assert!(ok, "{value} was accepted"),
+            Err(e) => {
+                let e = e.to_string();
+                assert!(!ok, "{value}: {e}");
+                assert!(
+                    e.contains("checks.singularity_elbow") && e.contains("[0, 1)"),
+                    "{e}"
+                );
+            }
+        }
+    }
+    // The run's own validation says the same.
+    let (_, mut opts) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
+    opts.thresholds.elbow = 1.0;
+    let e = opts.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("checks.singularity_elbow") && e.contains("[0, 1)"),
+        "{e}"
+    );
 }
 
 // ---------------------------------------------------------------------------------

@@ -172,24 +172,28 @@ impl JobSpec {
             });
         }
         let mut th = SingularityThresholds::default();
-        for (field, given, target) in [
+        for (field, given, target, top, valid) in [
             (
                 "checks.singularity_radius",
                 self.checks.singularity_radius,
                 &mut th.radius,
+                f64::INFINITY,
+                "a finite number >= 0",
             ),
             (
                 "checks.singularity_elbow",
                 self.checks.singularity_elbow,
                 &mut th.elbow,
+                1.0,
+                crate::plan::ELBOW_VALID,
             ),
         ] {
             if let Some(v) = given {
-                if !(v.is_finite() && v >= 0.0) {
+                if !(v.is_finite() && v >= 0.0 && v < top) {
                     return Err(JobError::Field {
                         field,
                         value: v.to_string(),
-                        valid: "a finite number >= 0",
+                        valid,
                     });
                 }
                 *target = v;

@@ -280,15 +280,23 @@ impl Default for SingularityGuard {
 }
 
 impl SingularityGuard {
-    /// Checks that both thresholds are finite and ≥ 0.
+    /// Checks that both thresholds are finite and ≥ 0, and `min_elbow` < 1 (a
+    /// threshold on |sin(θ2 − θ1)| ≤ 1 of 1 or more refuses every pose; found by
+    /// review: 5 was accepted, and every sample then broke it).
     pub fn validate(&self) -> Result<(), KinematicsError> {
-        for (field, value) in [
-            ("min_radius", self.min_radius),
-            ("min_elbow", self.min_elbow),
-        ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(KinematicsError::InvalidGuard { field, value });
-            }
+        if !(self.min_radius.is_finite() && self.min_radius >= 0.0) {
+            return Err(KinematicsError::InvalidGuard {
+                field: "min_radius",
+                value: self.min_radius,
+                valid: "a finite distance >= 0 (m)",
+            });
+        }
+        if !(self.min_elbow >= 0.0 && self.min_elbow < 1.0) {
+            return Err(KinematicsError::InvalidGuard {
+                field: "min_elbow",
+                value: self.min_elbow,
+                valid: "a threshold on |sin(theta2 - theta1)| in [0, 1)",
+            });
         }
         Ok(())
     }

@@ -119,13 +119,16 @@ pub enum KinematicsError {
         /// Upper bound, as given.
         max: f64,
     },
-    /// A [`super::SingularityGuard`] threshold that is negative or not finite.
-    #[error("singularity guard {field} = {value} is invalid: need a finite threshold >= 0", value = Num(*value))]
+    /// A [`super::SingularityGuard`] threshold that is negative or not finite, or a
+    /// `min_elbow` of 1 or more (|sin(θ2 − θ1)| ≤ 1: every pose would be refused).
+    #[error("singularity guard {field} = {value} is invalid: need {valid}", value = Num(*value))]
     InvalidGuard {
         /// `min_radius` (m) or `min_elbow`.
         field: &'static str,
         /// The value given.
         value: f64,
+        /// What would be valid.
+        valid: &'static str,
     },
     /// An input value is NaN or infinite.
     #[error("{field} = {value} is not a finite number; give a finite value")]

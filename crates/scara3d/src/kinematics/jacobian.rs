@@ -295,6 +295,30 @@ mod tests {
         };
         let e = g.validate().unwrap_err();
         assert!(e.to_string().contains("min_elbow = -1"), "{e}");
+        // |sin(θ2 − θ1)| ≤ 1: a threshold of 1 or more would refuse every pose.
+        for min_elbow in [1.0, 5.0, f64::NAN] {
+            let g = SingularityGuard {
+                min_radius: 1e-6,
+                min_elbow,
+            };
+            let e = g.validate().unwrap_err().to_string();
+            assert!(e.contains("min_elbow") && e.contains("in [0, 1)"), "{e}");
+        }
+        let g = SingularityGuard {
+            min_radius: f64::INFINITY,
+            min_elbow: 0.5,
+        };
+        assert!(
+            g.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("min_radius = inf")
+        );
+        let g = SingularityGuard {
+            min_radius: 0.0,
+            min_elbow: 0.999,
+        };
+        g.validate().unwrap();
     }
 
     #[test]

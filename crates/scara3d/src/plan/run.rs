@@ -69,22 +69,38 @@ impl Default for RunOptions {
     }
 }
 
+/// What `checks.singularity_elbow` may be: a threshold on |sin(θ2 − θ1)|, which is
+/// at most 1, so that 1 or more would refuse every pose (found by review: 5 was
+/// accepted, and every sample broke it).
+pub(crate) const ELBOW_VALID: &str =
+    "a number in [0, 1) (a threshold on |sin(theta2 - theta1)|, which is at most 1)";
+
 impl RunOptions {
     /// Checks the options: rate in [[`MIN_RATE`], [`MAX_RATE`]] Hz, thresholds
-    /// non-negative.
+    /// non-negative, the elbow's below 1.
     pub fn validate(&self) -> Result<(), PlanError> {
         if !(MIN_RATE..=MAX_RATE).contains(&self.rate) {
             return Err(PlanError::InvalidRate { value: self.rate });
         }
-        for (field, v) in [
-            ("checks.singularity_radius", self.thresholds.radius),
-            ("checks.singularity_elbow", self.thresholds.elbow),
+        for (field, v, top, valid) in [
+            (
+                "checks.singularity_radius",
+                self.thresholds.radius,
+                f64::INFINITY,
+                "a finite number >= 0",
+            ),
+            (
+                "checks.singularity_elbow",
+                self.thresholds.elbow,
+                1.0,
+                ELBOW_VALID,
+            ),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
+            if !(v.is_finite() && v >= 0.0 && v < top) {
                 return Err(PlanError::InvalidOption {
                     field,
                     value: v,
-                    valid: "a finite number >= 0",
+                    valid,
                 });
             }
         }
