@@ -1343,8 +1343,13 @@ fn huge_and_tiny_numbers_in_messages_print_short() {
         ),
         (
             line("[0.2, 0.3, 0.1]", "[0.2, 0.35, 0.1]"),
+            "[profile]\ntype = \"trapezoidal\"\nv_max = 1e-12\na_max = 1.0\n",
+            "2.000e12 samples (5.000e10 s at 40 Hz)",
+        ),
+        (
+            line("[0.2, 0.3, 0.1]", "[0.2, 0.35, 0.1]"),
             "[profile]\ntype = \"trapezoidal\"\nv_max = 1e-300\na_max = 1.0\n",
-            "about 2.000e300 samples (5.000e298 s at 40 Hz)",
+            "profile.v_max = 1e-300 m/s is out of range: give a value between 1e-12 and 1e12 m/s",
         ),
     ];
     for (path, profile, want) in cases {

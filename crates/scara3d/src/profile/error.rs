@@ -5,13 +5,32 @@
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ProfileError {
     /// A limit or duration that is zero, negative, NaN or infinite.
-    #[error("profile.{field} = {value} {unit} is invalid: it must be a finite number > 0")]
+    #[error("profile.{field} = {value} {unit} is invalid: it must be a finite number > 0", value = crate::math::Num(*value))]
     InvalidLimit {
         /// The field, e.g. `"a_max"`.
         field: &'static str,
         /// The value given, in `unit`.
         value: f64,
         /// The unit of the field, e.g. `"m/s²"`.
+        unit: &'static str,
+    },
+    /// A limit or duration of a profile table outside [[`MIN_VALUE`], [`MAX_VALUE`]]
+    /// (SI units): beyond it the law's times and peaks (products of up to three of
+    /// them) leave the range of floating point or of the checks' grids (found by
+    /// review: v_max = a_max = 1e155 planned with an infinite peak acceleration,
+    /// 1e250 failed with a NaN jerk, j_max = 1e-300 read as a duration of 0).
+    #[error(
+        "profile.{field} = {value} {unit} is out of range: give a value between {:e} and {:e} {unit}",
+        MIN_VALUE,
+        MAX_VALUE,
+        value = crate::math::Num(*value)
+    )]
+    OutOfRange {
+        /// The field, e.g. `"v_max"`.
+        field: &'static str,
+        /// The value given, in `unit`.
+        value: f64,
+        /// The unit of the field.
         unit: &'static str,
     },
     /// A path length that is negative, NaN or infinite (0 is a valid zero-length move).
@@ -84,6 +103,12 @@ pub enum ProfileError {
         shortest: f64,
     },
 }
+
+/// The smallest limit or duration a profile table takes, in SI units (m/s, m/s²,
+/// m/s³, s).
+pub const MIN_VALUE: f64 = 1e-12;
+/// The largest limit or duration a profile table takes, in SI units.
+pub const MAX_VALUE: f64 = 1e12;
 
 /// Checks that a limit or duration is finite and > 0.
 pub(crate) fn check_positive(

@@ -84,7 +84,7 @@ mod trapezoidal;
 
 pub use cam::CamLimits;
 pub use cycloidal::Cycloidal;
-pub use error::ProfileError;
+pub use error::{MAX_VALUE, MIN_VALUE, ProfileError};
 pub use modified_trapezoidal::{CLASSIC_RAMP_FRACTION, ModifiedTrapezoidal};
 pub use polynomial::{Polynomial, PolynomialOrder};
 pub use scurve::SCurve;

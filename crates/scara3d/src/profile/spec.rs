@@ -25,7 +25,7 @@
 //! against the limits.
 
 use super::cam::CamLimits;
-use super::error::{ProfileError, check_positive};
+use super::error::{MAX_VALUE, MIN_VALUE, ProfileError, check_positive};
 use super::polynomial::PolynomialOrder;
 use super::traits::Profile;
 use super::{Cycloidal, ModifiedTrapezoidal, Polynomial, SCurve, Trapezoidal};
@@ -227,11 +227,13 @@ impl ProfileSpec {
     }
 
     /// Checks the keys without a length: no key the type does not use, every key it
-    /// requires present, every value given finite and > 0.
+    /// requires present, every value given finite, > 0 and within [[`MIN_VALUE`],
+    /// [`MAX_VALUE`]] in SI units.
     ///
     /// # Errors
     /// [`ProfileError::UnusedKey`], [`ProfileError::MissingKey`] or
-    /// [`ProfileError::InvalidLimit`], each naming the field.
+    /// [`ProfileError::InvalidLimit`] or [`ProfileError::OutOfRange`], each naming
+    /// the field.
     pub fn validate(&self) -> Result<(), ProfileError> {
         let kind = self.kind.name();
         for field in Field::ALL {
@@ -270,6 +272,13 @@ impl ProfileSpec {
         for field in Field::ALL {
             if let Some(value) = self.get(field) {
                 check_positive(field.name(), value, field.unit())?;
+                if !(MIN_VALUE..=MAX_VALUE).contains(&value) {
+                    return Err(ProfileError::OutOfRange {
+                        field: field.name(),
+                        value,
+                        unit: field.unit(),
+                    });
+                }
             }
         }
         Ok(())
@@ -448,6 +457,32 @@ mod tests {
             let e = parse(&text).unwrap().build(1.0).unwrap_err().to_string();
             assert!(e.starts_with(&format!("profile.{field} = ")), "{e}");
             assert!(e.contains("must be a finite number > 0"), "{e}");
+        }
+        // Beyond what the law's products of up to three values represent (found by
+        // review: 1e155 gave an infinite acceleration, 1e250 a NaN, 1e-300 a
+        // duration of 0); the bounds themselves are kept.
+        for (field, bad) in [
+            ("v_max", "1e155"),
+            ("a_max", "1e250"),
+            ("j_max", "1e-300"),
+            ("d_max", "2e12"),
+        ] {
+            let text = "type = \"s-curve\"\nv_max = 1.0\na_max = 1.0\nj_max = 1.0\n".to_owned();
+            let text =
+                text.replace(&format!("{field} = 1.0\n"), "") + &format!("{field} = {bad}\n");
+            let e = parse(&text).unwrap().build(1.0).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("profile.{field} = ")), "{e}");
+            assert!(
+                e.contains("out of range") && e.contains("between 1e-12 and 1e12"),
+                "{e}"
+            );
+        }
+        for (v, a, j) in [
+            (MIN_VALUE, MIN_VALUE, MIN_VALUE),
+            (MAX_VALUE, MAX_VALUE, MAX_VALUE),
+        ] {
+            let text = format!("type = \"s-curve\"\nv_max = {v:e}\na_max = {a:e}\nj_max = {j:e}\n");
+            parse(&text).unwrap().validate().unwrap();
         }
         let spec = parse("type = \"polynomial-345\"\nduration = -2.0\n").unwrap();
         assert!(
