@@ -549,24 +549,30 @@ fn unwritable_plot_fails_before_the_trajectory_is_written() {
     assert_eq!(entries(&d), ["out.csv"]);
 }
 
-/// A motion of ~1e300 s: refused, naming the real limit, in a readable line.
+/// A motion of ~1e12 s (at the smallest v_max a profile takes): refused, naming the
+/// real limit, in a readable line; a v_max below that range is refused naming it.
 #[test]
-
 fn endless_motion_is_refused_with_the_real_limit() {
     let d = tmp("endless");
     let job = d.join("endless.toml");
-    std::fs::write(
-        &job,
-        example_text("01-").replace("v_max = 0.20", "v_max = 1e-300"),
-    )
-    .unwrap();
-    for cmd in ["check", "plan"] {
-        let e = one_line_error(
-            &run(&[cmd, s(&job), "-o", s(&d.join("o.csv"))][..if cmd == "check" { 2 } else { 4 }]),
-            1,
-        );
-        assert!(e.contains("20000000"), "{cmd}: {e}");
-        assert!(e.len() < 400, "{cmd}: {} characters: {e}", e.len());
+    for (v_max, want) in [
+        ("1e-12", "20000000"),
+        ("1e-300", "profile.v_max = 1e-300 m/s is out of range"),
+    ] {
+        std::fs::write(
+            &job,
+            example_text("01-").replace("v_max = 0.20", &format!("v_max = {v_max}")),
+        )
+        .unwrap();
+        for cmd in ["check", "plan"] {
+            let e = one_line_error(
+                &run(&[cmd, s(&job), "-o", s(&d.join("o.csv"))]
+                    [..if cmd == "check" { 2 } else { 4 }]),
+                1,
+            );
+            assert!(e.contains(want), "{cmd}: {e}");
+            assert!(e.len() < 400, "{cmd}: {} characters: {e}", e.len());
+        }
     }
 }
 
