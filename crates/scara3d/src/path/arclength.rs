@@ -218,13 +218,22 @@ impl Path {
                 domain,
                 detail: c.diagnose(u).unwrap_or_else(|| {
                     let p = c.eval(u);
-                    format!(
+                    let values = format!(
                         "C = {:?}, C' = {:?}, C'' = {:?}, C''' = {:?}",
                         p.p.as_slice(),
                         p.d1.as_slice(),
                         p.d2.as_slice(),
                         p.d3.as_slice()
-                    )
+                    );
+                    if p.is_finite() && !c.tangent(u).norm().is_finite() {
+                        // Finite derivatives whose length overflows (found by review:
+                        // "not finite" beside finite values).
+                        format!(
+                            "its speed |C'| overflows there ({values}): the parametrisation moves too fast for floating point (about 1e154 per unit of the parameter or more); rescale its parameter"
+                        )
+                    } else {
+                        values
+                    }
                 }),
             }
         };
@@ -232,7 +241,10 @@ impl Path {
             // Where the trouble begins, not a quadrature node: the first failing point
             // of a uniform scan from the start, then bisection against the last good one.
             let at = |i: u32| u0 + (bad - u0) * (f64::from(i) / 1024.0);
-            let fails = |u: f64| !c.eval(u).is_finite();
+            // What the quadrature found: a point that is not finite, or a speed |C'|
+            // that is not (its length overflows; found by review: the scan looked for
+            // the first only, found none and named the start).
+            let fails = |u: f64| !c.eval(u).is_finite() || !c.tangent(u).norm().is_finite();
             let u = match (0..=1024).find(|&i| fails(at(i))) {
                 Some(0) | None => at(0).min(bad),
                 Some(i) => {

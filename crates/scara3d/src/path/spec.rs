@@ -658,6 +658,17 @@ mod tests {
                 "not finite at t = 0: sqrt of a negative number (-0.5) in x = \"sqrt(t - 0.5)\"; it must be finite, with finite derivatives, on its whole domain t = [0, 1]",
             ),
             (
+                // Finite values whose speed |C'| overflows: named as such, where it
+                // starts, t = ln(sqrt(f64::MAX) / 0.1) = 357.193942 (closed form; found
+                // by review: "not finite at t = 0" beside finite values).
+                "type = \"parametric\"\nx = \"0.1*exp(t)\"\ny = \"0.3\"\nz = \"0.1\"\nt = [0, 1000]\n",
+                "not finite at t = 357.193942: its speed |C'| overflows there",
+            ),
+            (
+                "type = \"parametric\"\nx = \"0.1*t\"\ny = \"0.3\"\nz = \"0.1 + 1e200*t\"\nt = [0, 1]\n",
+                "not finite at t = 0: its speed |C'| overflows there (C = [0.0, 0.3, 0.1], C' = [0.1, 0.0, 1e200]",
+            ),
+            (
                 // The trouble starts at t = 1 exactly (ln 0), found by bisection.
                 "type = \"parametric\"\nx = \"t\"\ny = \"0.3\"\nz = \"ln(1 - t)\"\nt = [0, 2]\n",
                 "not finite at t = 1: ln of a non-positive number (0) in z = \"ln(1 - t)\"",
