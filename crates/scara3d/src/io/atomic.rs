@@ -116,10 +116,7 @@ impl AtomicFile {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let mut temp_name = std::ffi::OsString::from(".");
-        temp_name.push(name);
-        temp_name.push(format!(".{}.tmp", std::process::id()));
-        let temp = dir.join(temp_name);
+        let temp = dir.join(temp_name(name, &format!(".{}.tmp", std::process::id())));
         // Registered before it exists, so that a signal handler running at any
         // moment after the creation finds it.
         live().push(temp.clone());
@@ -222,6 +219,32 @@ impl Write for AtomicFile {
     }
 }
 
+/// Most bytes of a file name on the common file systems (ext4, XFS, APFS, NTFS in
+/// UTF-16 units).
+const NAME_MAX: usize = 255;
+
+/// The name of the temporary file beside a target named `name`: `.` + `name` +
+/// `suffix`, with `name` shortened (at a character boundary) when the whole would be
+/// longer than [`NAME_MAX`] bytes, so that a target whose own name is valid gets a
+/// valid temporary name (found by review: a 250-character name failed with "File
+/// name too long" because of the suffix).
+pub(crate) fn temp_name(name: &std::ffi::OsStr, suffix: &str) -> std::ffi::OsString {
+    let mut out = std::ffi::OsString::from(".");
+    if 1 + name.len() + suffix.len() <= NAME_MAX {
+        out.push(name);
+    } else {
+        let text = name.to_string_lossy();
+        let room = NAME_MAX.saturating_sub(1 + suffix.len());
+        let cut = (0..=room.min(text.len()))
+            .rev()
+            .find(|&i| text.is_char_boundary(i))
+            .unwrap_or(0);
+        out.push(&text[..cut]);
+    }
+    out.push(suffix);
+    out
+}
+
 /// Puts `temp` on the list of live temporary files that [`remove_temporary_files`]
 /// deletes: for the other writers of this crate that write beside a target and
 /// rename (the plot), so that a signal leaves none of their files behind either.
@@ -281,6 +304,38 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    /// A target whose name is as long as a name may be (255 bytes) is written: its
+    /// temporary name is shortened (found by review: "File name too long" for a
+    /// valid 250-character name), at a character boundary; short names are kept.
+    #[test]
+    fn a_name_of_the_longest_length_gets_a_valid_temporary_name() {
+        let d = tmpdir("long");
+        for name in [
+            format!("{}.csv", "a".repeat(251)),
+            format!("{}.csv", "é".repeat(125)),
+        ] {
+            assert!(name.len() <= NAME_MAX, "{}", name.len());
+            let target = d.join(&name);
+            let temp = temp_name(target.file_name().unwrap(), ".12345.tmp");
+            let temp = temp.to_str().unwrap();
+            assert!(
+                temp.len() <= NAME_MAX && (temp.starts_with(".a") || temp.starts_with(".é")),
+                "{temp}"
+            );
+            assert!(temp.ends_with(".12345.tmp"), "{temp}");
+            let mut f = AtomicFile::create(&target).unwrap();
+            f.write_all(b"x").unwrap();
+            f.commit().unwrap();
+            assert_eq!(std::fs::read_to_string(&target).unwrap(), "x");
+            assert_eq!(entries(&d), vec![name.clone()]);
+            std::fs::remove_file(&target).unwrap();
+        }
+        assert_eq!(
+            temp_name(std::ffi::OsStr::new("out.csv"), ".7.tmp"),
+            std::ffi::OsString::from(".out.csv.7.tmp")
+        );
     }
 
     #[test]

@@ -31,6 +31,19 @@ impl Format {
             Some("csv") => Ok(Format::Csv),
             Some("json") => Ok(Format::Json),
             Some("npy") => Ok(Format::Npy),
+            // `.csv` alone is a hidden file's name with no extension (found by
+            // review: it was told to end in .csv).
+            None if path.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+                [".csv", ".json", ".npy"].contains(&n.to_ascii_lowercase().as_str())
+            }) =>
+            {
+                Err(IoError::Invalid {
+                    path: path.to_path_buf(),
+                    reason:
+                        "the file name is only an extension: give a name before it, such as out.csv"
+                            .into(),
+                })
+            }
             _ => Err(IoError::Invalid {
                 path: path.to_path_buf(),
                 reason: "unknown output format: the file name must end in .csv, .json or .npy"
@@ -807,6 +820,13 @@ mod tests {
         );
         let e = Format::from_path(Path::new("a.txt")).unwrap_err();
         assert!(e.to_string().contains(".csv, .json or .npy"));
+        for only in ["x/.csv", ".NPY", ".json"] {
+            let e = Format::from_path(Path::new(only)).unwrap_err().to_string();
+            assert!(
+                e.contains("only an extension") && e.contains("out.csv"),
+                "{e}"
+            );
+        }
     }
 
     /// splitmix64 from `seed`: a reproducible stream of bit patterns.

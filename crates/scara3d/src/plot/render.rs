@@ -152,16 +152,14 @@ impl TempFile {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let mut temp_name = std::ffi::OsString::from(".");
-        temp_name.push(name);
-        temp_name.push(format!(
+        let suffix = format!(
             ".{}-{}.tmp.{}",
             std::process::id(),
             COUNTER.fetch_add(1, Ordering::Relaxed),
             // The bitmap encoder picks the format from the extension.
             format.extension()
-        ));
-        let path = dir.join(temp_name);
+        );
+        let path = dir.join(crate::io::atomic::temp_name(name, &suffix));
         // On the list that a signal handler deletes (`io::remove_temporary_files`)
         // before the file exists, so that no instant leaves it behind (found by
         // review: an interrupted plot left its temporary file).
