@@ -331,14 +331,20 @@ fn csv_bad_number_names_line_and_column() {
     assert!(msg.contains("0.2x"), "{msg}");
 }
 
+/// NaN, infinities and values whose axis would span more than the largest float
+/// are refused with their place (found by review: x from −1.7e308 to 1.7e308 made
+/// `plot` hang).
 #[test]
-fn csv_nan_and_inf_are_errors_with_their_place() {
+fn csv_nan_inf_and_huge_values_are_errors_with_their_place() {
     let dir = TempDir::new("csv-nan");
     let good = "0,0,0.1,0.2,0.3,0,0,0,0,0,0,0.1,0.2,0.3,0,0,0,0,0,0";
-    for (value, column, name) in [
-        ("NaN", 5, "z"),
-        ("inf", 19, "alpha2"),
-        ("-Infinity", 1, "t"),
+    for (value, column, name, why) in [
+        ("NaN", 5, "z", "not finite"),
+        ("inf", 19, "alpha2", "not finite"),
+        ("-Infinity", 1, "t", "not finite"),
+        ("-1.7e308", 3, "x", "too large to plot"),
+        ("9e307", 1, "t", "too large to plot"),
+        ("2e300", 15, "omega1", "too large to plot"),
     ] {
         let mut fields: Vec<&str> = good.split(',').collect();
         fields[column - 1] = value;
@@ -356,33 +362,16 @@ fn csv_nan_and_inf_are_errors_with_their_place() {
             }
             other => panic!("expected a field error, got {other:?}"),
         }
-        assert!(e.to_string().contains("not finite"), "{e}");
+        assert!(e.to_string().contains(why), "{e}");
     }
 }
 
-/// Values whose axis would span more than the largest float are refused with their
-/// place (found by review: x from −1.7e308 to 1.7e308 made `plot` hang), and values
-/// up to 1e300 are drawn, in bounded time.
+/// Samples given to `render` are refused beyond 1e300 and out of time order (with
+/// their place), and values up to 1e300 are drawn, in bounded time.
 #[test]
 fn values_too_large_to_plot_are_errors_and_large_ones_are_drawn() {
     let dir = TempDir::new("csv-huge");
     let good = "0,0,0.1,0.2,0.3,0,0,0,0,0,0,0.1,0.2,0.3,0,0,0,0,0,0";
-    for (value, column, name) in [
-        ("-1.7e308", 3, "x"),
-        ("9e307", 1, "t"),
-        ("2e300", 15, "omega1"),
-    ] {
-        let mut fields: Vec<&str> = good.split(',').collect();
-        fields[column - 1] = value;
-        let bad = fields.join(",");
-        let path = write_file(&dir, "h.csv", &format!("{HEADER}\n{good}\n{bad}\n"));
-        let e = PlotData::from_csv_path(&path).unwrap_err();
-        assert!(
-            matches!(&e, PlotError::Field { line: 3, column: c, name: n, .. } if *c == column && n == name),
-            "{e}"
-        );
-        assert!(e.to_string().contains("too large to plot"), "{e}");
-    }
     let mut data = synthetic(50, 1.0);
     data.push(1.1, [-1.7e308, 0.0, 0.0], [0.0; 3], [0.0; 3], [0.0; 3]);
     let e = render(&data, &PlotOptions::default(), &dir.path("h.svg")).unwrap_err();

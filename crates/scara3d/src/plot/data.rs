@@ -167,6 +167,19 @@ impl PlotData {
     }
 }
 
+/// A sample as one row in storage order (see `NAMES`): `[omega, alpha, jerk]` in
+/// `rates`.
+fn row_of(t: f64, position: [f64; 3], theta: [f64; 3], rates: [[f64; 3]; 3]) -> [f64; WIDTH] {
+    let mut v = [0.0; WIDTH];
+    v[0] = t;
+    v[1..4].copy_from_slice(&position);
+    v[4..7].copy_from_slice(&theta);
+    for (k, r) in rates.iter().enumerate() {
+        v[7 + 3 * k..10 + 3 * k].copy_from_slice(r);
+    }
+    v
+}
+
 /// The error for sample `index` at time `t` after one at `before` (s), if t
 /// decreases: the time axis spans the first to the last sample (found by review: a
 /// sample outside that span overflowed the plot's pixel coordinates).
@@ -289,8 +302,9 @@ impl PlotDecimator {
     }
 
     /// Adds one sample: t in s, position in m, θ in rad, ω in rad/s, α in rad/s².
-    /// A value that is NaN or infinite is an error naming the sample and the field
-    /// (the sample is then not added).
+    /// A value that is NaN, infinite or larger in magnitude than 1e300, or a t before
+    /// the last sample's, is an error naming the sample and the field (the sample is
+    /// then not added).
     pub fn push(
         &mut self,
         t: f64,
@@ -299,13 +313,7 @@ impl PlotDecimator {
         omega: [f64; 3],
         alpha: [f64; 3],
     ) -> Result<(), PlotError> {
-        let mut v = [0.0; WIDTH];
-        v[0] = t;
-        v[1..4].copy_from_slice(&position);
-        v[4..7].copy_from_slice(&theta);
-        v[7..10].copy_from_slice(&omega);
-        v[10..13].copy_from_slice(&alpha);
-        self.push_checked(v, false)
+        self.push_checked(row_of(t, position, theta, [omega, alpha, [0.0; 3]]), false)
     }
 
     /// [`PlotDecimator::push`] with the joint jerks, rad/s³. Errors as `push`, and
@@ -315,16 +323,9 @@ impl PlotDecimator {
         t: f64,
         position: [f64; 3],
         theta: [f64; 3],
-        [omega, alpha, jerk]: [[f64; 3]; 3],
+        rates: [[f64; 3]; 3],
     ) -> Result<(), PlotError> {
-        let mut v = [0.0; WIDTH];
-        v[0] = t;
-        v[1..4].copy_from_slice(&position);
-        v[4..7].copy_from_slice(&theta);
-        v[7..10].copy_from_slice(&omega);
-        v[10..13].copy_from_slice(&alpha);
-        v[13..16].copy_from_slice(&jerk);
-        self.push_checked(v, true)
+        self.push_checked(row_of(t, position, theta, rates), true)
     }
 
     /// Adds a row after checking it is finite and that it carries jerks as the
