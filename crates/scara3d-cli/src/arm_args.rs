@@ -40,8 +40,8 @@ impl ArmArgs {
     pub(crate) fn resolve(&self) -> Result<(Arm, Branch), Failure> {
         let (arm, mut branch) = match &self.arm {
             Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| Failure::failed(format_args!("--arm {}: {e}", path.display())))?;
+                let text = scara3d::io::read_job_text(path)
+                    .map_err(|e| Failure::failed(format_args!("--arm {e}")))?;
                 arm_from_toml(&text)
                     .map_err(|e| Failure::failed(format_args!("{}: {e}", path.display())))?
             }

@@ -49,8 +49,8 @@ pub(crate) struct PlotArgs {
 pub(crate) fn plot(a: PlotArgs) -> Result<(), Failure> {
     let (arm, limits) = match (&a.arm, a.l1, a.l2) {
         (Some(path), _, _) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| Failure::failed(format_args!("--arm {}: {e}", path.display())))?;
+            let text = scara3d::io::read_job_text(path)
+                .map_err(|e| Failure::failed(format_args!("--arm {e}")))?;
             let (arm, _branch) = arm_from_toml(&text)
                 .map_err(|e| Failure::failed(format_args!("{}: {e}", path.display())))?;
             let limits = if a.no_limits {

@@ -796,6 +796,44 @@ fn an_elbow_threshold_of_one_or_more_is_refused() {
     );
 }
 
+/// A job file is read only up to its size limit: a stream without end (`/dev/zero`)
+/// is refused after 1 MiB (found by review: `check /dev/zero` read 2 GB before
+/// running out of memory), a regular file by its size before it is read.
+#[cfg(unix)]
+#[test]
+fn a_job_stream_is_read_only_up_to_the_size_limit() {
+    use scara3d::io::{JobError, MAX_JOB_BYTES, read_job_text};
+    match read_job_text(std::path::Path::new("/dev/zero")) {
+        Err(e @ JobError::TooLarge { exact: false, .. }) => {
+            let m = e.to_string();
+            assert!(m.contains("/dev/zero: more than 1048576 bytes"), "{m}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let dir = std::env::temp_dir().join(format!("scara3d-big-job-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let big = dir.join("big.toml");
+    std::fs::write(&big, "#".repeat(MAX_JOB_BYTES as usize + 10)).unwrap();
+    match read_job_text(&big) {
+        Err(
+            e @ JobError::TooLarge {
+                exact: true, bytes, ..
+            },
+        ) => {
+            assert_eq!(bytes, MAX_JOB_BYTES + 10);
+            assert!(
+                e.to_string().contains(": 1048586 bytes is too large"),
+                "{e}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    let small = dir.join("small.toml");
+    std::fs::write(&small, "# at the limit\n").unwrap();
+    assert_eq!(read_job_text(&small).unwrap(), "# at the limit\n");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 // ---------------------------------------------------------------------------------
 // Formulas.
 

@@ -49,12 +49,15 @@ pub enum JobError {
         source: std::io::Error,
     },
     /// The file is larger than [`MAX_JOB_BYTES`].
-    #[error("{}: {bytes} bytes is too large for a job file (at most {MAX_JOB_BYTES})", path.display())]
+    #[error("{}: {}{bytes} bytes is too large for a job file (at most {MAX_JOB_BYTES})", path.display(), if *exact { "" } else { "more than " }, bytes = if *exact { *bytes } else { MAX_JOB_BYTES })]
     TooLarge {
         /// The file.
         path: PathBuf,
-        /// Its size.
+        /// Its size, or [`MAX_JOB_BYTES`] + 1 for a stream (a pipe, `/dev/stdin`) read
+        /// until it passed the limit.
         bytes: u64,
+        /// Whether `bytes` is the file's size.
+        exact: bool,
     },
     /// Not valid TOML, or a key or value the job format does not allow (the message
     /// carries the line and column).
@@ -211,6 +214,44 @@ impl JobSpec {
     }
 }
 
+/// The text of the job (or arm) file at `path`, at most [`MAX_JOB_BYTES`] long
+/// (UTF-8): a regular file is refused by its size before it is read, and any other
+/// (a pipe, `/dev/stdin`, `/dev/zero`) is read only until it passes the limit
+/// (found by review: `check /dev/zero` read 2 GB before running out of memory).
+///
+/// # Errors
+/// [`JobError::Read`] when the file cannot be read or is not UTF-8,
+/// [`JobError::TooLarge`] beyond the limit.
+pub fn read_job_text(path: &FsPath) -> Result<String, JobError> {
+    use std::io::Read as _;
+    let read_err = |e| JobError::Read {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let meta = std::fs::metadata(path).map_err(read_err)?;
+    if meta.is_file() && meta.len() > MAX_JOB_BYTES {
+        return Err(JobError::TooLarge {
+            path: path.to_path_buf(),
+            bytes: meta.len(),
+            exact: true,
+        });
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .map_err(read_err)?
+        .take(MAX_JOB_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(read_err)?;
+    if text.len() as u64 > MAX_JOB_BYTES {
+        return Err(JobError::TooLarge {
+            path: path.to_path_buf(),
+            bytes: MAX_JOB_BYTES + 1,
+            exact: false,
+        });
+    }
+    Ok(text)
+}
+
 impl Job {
     /// Parses and validates TOML text.
     pub fn from_toml(text: &str) -> Result<Job, JobError> {
@@ -219,19 +260,7 @@ impl Job {
 
     /// Reads, parses and validates a job file.
     pub fn load(path: &FsPath) -> Result<Job, JobError> {
-        let read_err = |e| JobError::Read {
-            path: path.to_path_buf(),
-            source: e,
-        };
-        let meta = std::fs::metadata(path).map_err(read_err)?;
-        if meta.len() > MAX_JOB_BYTES {
-            return Err(JobError::TooLarge {
-                path: path.to_path_buf(),
-                bytes: meta.len(),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(read_err)?;
-        Job::from_toml(&text)
+        Job::from_toml(&read_job_text(path)?)
     }
 
     /// Joins the parts into a trajectory (this also proves every point of the path

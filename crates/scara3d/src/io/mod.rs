@@ -6,7 +6,7 @@ mod job;
 mod writers;
 
 pub use atomic::{AtomicFile, remove_temporary_files, same_file};
-pub use job::{ChecksSpec, Job, JobError, JobSpec, MAX_JOB_BYTES, OutputSpec};
+pub use job::{ChecksSpec, Job, JobError, JobSpec, MAX_JOB_BYTES, OutputSpec, read_job_text};
 pub use writers::{Format, TrajectoryWriter};
 
 use std::path::PathBuf;
