@@ -1,7 +1,7 @@
 //! Reading a trajectory CSV by its header names, streaming and decimating.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 use super::data::{DEFAULT_MAX_POINTS, MAX_MAGNITUDE, PlotData, PlotDecimator, WIDTH};
@@ -36,6 +36,47 @@ impl PlotData {
     }
 }
 
+/// The longest line a trajectory CSV may have, bytes (a row of `plan` is under 1 KiB).
+const MAX_LINE: usize = 1 << 20;
+
+/// Reads line `line_no` (1-based) of `reader` into `buf`, up to [`MAX_LINE`] bytes
+/// (found by review: a file without newlines, such as `/dev/zero`, was read whole
+/// until memory ran out); returns the bytes read, 0 at the end.
+fn read_line<R: BufRead>(
+    reader: &mut R,
+    buf: &mut Vec<u8>,
+    path: &Path,
+    line_no: u64,
+) -> Result<usize, PlotError> {
+    let n = reader
+        .by_ref()
+        .take(MAX_LINE as u64 + 1)
+        .read_until(b'\n', buf)
+        .map_err(|source| PlotError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    if buf.len() > MAX_LINE {
+        return Err(PlotError::Line {
+            path: path.to_path_buf(),
+            line: line_no,
+            reason: format!(
+                "longer than {MAX_LINE} bytes: not a trajectory CSV (a row of `plan` is under 1 KiB)"
+            ),
+        });
+    }
+    Ok(n)
+}
+
+/// A field as a message shows it: at most 40 characters (found by review: a 300 MB
+/// field was printed whole).
+fn excerpt(field: &str) -> String {
+    match field.char_indices().nth(40) {
+        Some((cut, _)) => format!("{}…", &field[..cut]),
+        None => field.to_string(),
+    }
+}
+
 /// Streams CSV text from `reader` (named `path` in errors) into a decimator bounded by
 /// `max_points`.
 pub(super) fn read_csv<R: BufRead>(
@@ -54,12 +95,7 @@ pub(super) fn read_csv<R: BufRead>(
     // The header: the first non-blank line.
     let header: Vec<String> = loop {
         buf.clear();
-        let n = reader
-            .read_until(b'\n', &mut buf)
-            .map_err(|source| PlotError::Io {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        let n = read_line(&mut reader, &mut buf, path, line_no + 1)?;
         line_no += 1;
         if n == 0 {
             return Err(line_err(
@@ -130,12 +166,7 @@ pub(super) fn read_csv<R: BufRead>(
     let mut previous_t: Option<f64> = None;
     loop {
         buf.clear();
-        let n = reader
-            .read_until(b'\n', &mut buf)
-            .map_err(|source| PlotError::Io {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        let n = read_line(&mut reader, &mut buf, path, line_no + 1)?;
         if n == 0 {
             break;
         }
@@ -162,17 +193,20 @@ pub(super) fn read_csv<R: BufRead>(
             };
             let value: f64 = field.parse().map_err(|_| {
                 field_err(format!(
-                    "`{field}` is not a number; expected a finite decimal number"
+                    "`{}` is not a number; expected a finite decimal number",
+                    excerpt(field)
                 ))
             })?;
             if !value.is_finite() {
                 return Err(field_err(format!(
-                    "`{field}` is not finite; expected a finite decimal number"
+                    "`{}` is not finite; expected a finite decimal number",
+                    excerpt(field)
                 )));
             }
             if value.abs() > MAX_MAGNITUDE {
                 return Err(field_err(format!(
-                    "`{field}` is too large to plot; expected a magnitude of at most {MAX_MAGNITUDE:e}"
+                    "`{}` is too large to plot; expected a magnitude of at most {MAX_MAGNITUDE:e}",
+                    excerpt(field)
                 )));
             }
             row[*slot] = value;
@@ -261,6 +295,32 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("`jerk2` appears twice"), "{e}");
+    }
+
+    /// A stream without newlines ends in an error, not in reading it whole (found by
+    /// review: `plot /dev/zero` ran out of memory); so does a row past the limit, on
+    /// its line; a long field is shown in part.
+    #[test]
+    fn lines_are_bounded_and_long_fields_are_shown_in_part() {
+        let endless = std::io::BufReader::new(std::io::repeat(b'0'));
+        let e = read_csv(endless, Path::new("zero"), DEFAULT_MAX_POINTS)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 1: longer than 1048576 bytes"), "{e}");
+        let row = "0,".repeat(MAX_LINE / 2 + 1);
+        let e = read(&format!("{HEADER}\n{row}\n")).unwrap_err().to_string();
+        assert!(e.contains("line 2: longer than"), "{e}");
+        let field = "x".repeat(1000);
+        let e = read(&format!(
+            "{HEADER}\n{field},0,1,2,3,0,0,0,0,0,0,0.1,0.2,0.3,1,2,3,10,20,30\n"
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains(&format!("`{}…` is not a number", "x".repeat(40))),
+            "{e}"
+        );
+        assert!(e.len() < 300, "{e}");
     }
 
     #[test]
