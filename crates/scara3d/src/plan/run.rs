@@ -52,8 +52,8 @@ pub struct RunOptions {
     /// Nearness to a singularity that the checks report.
     pub thresholds: SingularityThresholds,
     /// Worker threads for sampling, checking and encoding; 0 = one per available
-    /// core. The output does not depend on it: chunks are cut at fixed sample
-    /// indices and handed on in time order.
+    /// core; at most 32 are started. The output does not depend on it: chunks are
+    /// cut at fixed sample indices and handed on in time order.
     pub threads: usize,
 }
 
@@ -569,10 +569,23 @@ fn resolve_threads(threads: usize) -> usize {
 
 /// Chunks that may be done but not yet delivered with `threads` workers: each
 /// worker's current chunk, and as many again finished ahead of the oldest one
-/// still being computed. Bounds memory to a few chunks per thread.
+/// still being computed, at most [`MAX_WINDOW`]. Bounds memory to a few chunks per
+/// thread, and to [`MAX_WINDOW`] chunks however many threads are asked for (found
+/// by review: 1024 threads on 2 cores held 1.44 GB; workers beyond the window wait).
 fn window(threads: usize) -> u64 {
-    2 * threads as u64 + 1
+    (2 * threads as u64 + 1).min(MAX_WINDOW)
 }
+
+/// The most chunks in flight, done or being computed (enough for [`MAX_WORKERS`]
+/// busy workers; about 0.7 MB each as CSV).
+const MAX_WINDOW: u64 = 2 * MAX_WORKERS as u64 + 1;
+
+/// The most worker threads a pass starts, whatever `RunOptions::threads` asks for:
+/// more would wait outside [`MAX_WINDOW`] holding their buffers. Each worker holds
+/// about 5.6 MB (its chunk, its checks, its encoded text): `plan` of 2 M samples to
+/// CSV peaks at 46 MB with 2 workers and 219 MB with 32 (1.44 GB with the 1024 that
+/// were started before; found by review).
+const MAX_WORKERS: usize = 32;
 
 /// What the workers and the delivering thread share.
 struct Window {
@@ -638,7 +651,9 @@ fn check_pass(
     type Buffers = (Vec<Sample>, Vec<u8>);
     let total = trajectory.sample_count(options.rate)?;
     let chunks = total.div_ceil(CHUNK);
-    let threads = resolve_threads(options.threads).min(chunks.max(1) as usize);
+    let threads = resolve_threads(options.threads)
+        .min(chunks.max(1) as usize)
+        .min(MAX_WORKERS);
     let ahead = window(threads);
     // Where the motion may change abruptly: both sides are checked after the pass,
     // and the tests between samples leave the intervals that hold them to that.
@@ -836,6 +851,9 @@ mod tests {
     /// (memory stays bounded), and a refusing sink stops the pass at once.
     #[test]
     fn work_ahead_is_bounded_and_a_sink_error_stops_the_pass() {
+        // Two chunks ahead per worker, and never more than MAX_WINDOW in all.
+        assert_eq!((window(1), window(3), window(32)), (3, 7, 65));
+        assert_eq!(window(1024), MAX_WINDOW);
         let (traj, mut options) = line();
         for threads in [1, 2, 3] {
             options.threads = threads;
