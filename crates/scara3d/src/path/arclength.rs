@@ -33,8 +33,13 @@ const MAX_DEPTH: u32 = 50;
 /// Most table intervals (about 2 MB of table); a curve that needs more (a formula
 /// oscillating tens of thousands of times, or a pole) is refused with
 /// [`PathError::NoConvergence`]. It also bounds the time a refusal takes (under a
-/// second in a release build; 1e6 intervals took 5 to 12 s).
+/// second in a release build; 1e6 intervals took 5 to 12 s). A curve whose
+/// evaluation costs more ([`Curve::evaluation_cost`], long formulas) gets
+/// proportionally fewer, at least 1024.
 pub const MAX_TABLE_INTERVALS: usize = 1 << 17;
+
+/// The fewest table intervals any curve may take, however costly its evaluation.
+const MIN_BUDGET: usize = 1 << 10;
 
 /// A curve with its arc-length table: length, s(u) and the inverse u(s).
 ///
@@ -336,6 +341,13 @@ impl Path {
                 })
         };
         let mut err = 0.0;
+        // The intervals this curve may take: fewer for costly formulas (see
+        // `Curve::evaluation_cost`), at least MIN_BUDGET and 128 per piece between
+        // breakpoints (a composite of many costly segments needs some in each).
+        let budget = (MAX_TABLE_INTERVALS / c.evaluation_cost().max(1))
+            .max(MIN_BUDGET)
+            .max(128 * (cuts.len() - 1))
+            .min(MAX_TABLE_INTERVALS);
         // Intervals still to settle: ends, bisection depth, and the quadrature when
         // the first pass has it already (the same rule on the same interval).
         let mut stack: Vec<(f64, f64, u32, Option<Gk15>)> = Vec::with_capacity(initial.len() + 64);
@@ -343,13 +355,20 @@ impl Path {
             stack.push((a, b, 0, Some(r)));
         }
         while let Some((a, b, depth, known)) = stack.pop() {
-            if us.len() + stack.len() > MAX_TABLE_INTERVALS {
+            if us.len() + stack.len() > budget {
+                let why = if budget < MAX_TABLE_INTERVALS {
+                    format!(
+                        ", the budget for formulas as long as these: {MAX_TABLE_INTERVALS} for short ones"
+                    )
+                } else {
+                    String::new()
+                };
                 return Err(PathError::NoConvergence {
                     field: c.segment_at(a).map(|(f, _, _)| f).unwrap_or_default(),
                     kind: kind.into(),
                     tolerance,
                     detail: format!(
-                        "more than {MAX_TABLE_INTERVALS} intervals would be needed (still refining near u = {})",
+                        "more than {budget} intervals would be needed{why} (still refining near u = {})",
                         Num(a)
                     ),
                 });

@@ -236,6 +236,14 @@ impl Curve for Composite {
         "composite"
     }
 
+    fn evaluation_cost(&self) -> usize {
+        self.segments
+            .iter()
+            .map(|s| s.evaluation_cost())
+            .max()
+            .unwrap_or(1)
+    }
+
     fn segment_at(&self, u: f64) -> Option<(String, &dyn Curve, f64)> {
         let (j, v) = self.local(u);
         let seg = self.segments[j].as_ref();

@@ -175,7 +175,22 @@ pub(crate) fn point_from_jets(x: Jet3, y: Jet3, z: Jet3, origin: Vec3) -> CurveP
     }
 }
 
+/// [`Curve::evaluation_cost`] of a curve made of `formulas`: their compiled
+/// instructions per 16, at least 1.
+pub(crate) fn formula_cost(formulas: &[&Formula]) -> usize {
+    (formulas
+        .iter()
+        .map(|f| f.instruction_count())
+        .sum::<usize>()
+        / 16)
+        .max(1)
+}
+
 impl Curve for Parametric {
+    fn evaluation_cost(&self) -> usize {
+        formula_cost(&[&self.x, &self.y, &self.z])
+    }
+
     fn domain(&self) -> (f64, f64) {
         (self.t0, self.t1)
     }

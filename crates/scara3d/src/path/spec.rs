@@ -463,7 +463,7 @@ impl PathSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::path::Continuity;
+    use crate::path::{Continuity, MAX_TABLE_INTERVALS};
     use std::f64::consts::{PI, TAU};
 
     #[derive(Debug, Deserialize)]
@@ -480,6 +480,43 @@ mod tests {
 
     fn build(text: &str) -> Result<Path, String> {
         parse(text)?.build().map_err(|e| e.to_string())
+    }
+
+    /// The arc-length table of a costly formula gets fewer intervals (found by
+    /// review: 100 terms of `t^t` beside a fast ripple took 42 s to be refused at
+    /// 131072 intervals; now a budget of MAX_TABLE_INTERVALS over the formula's cost);
+    /// the same ripple alone keeps the whole budget, and a costly formula that needs
+    /// few intervals still builds, to the same length as its short form.
+    #[test]
+    fn a_costly_formula_gets_a_smaller_table_budget() {
+        let job = |x: &str| {
+            format!(
+                "[path]\ntype = \"parametric\"\nx = \"{x}\"\ny = \"0.35\"\nz = \"0.1\"\nt = [1, 2]\n"
+            )
+        };
+        let pad = format!("1e-12*({})", vec!["t^t"; 100].join("+"));
+        let ripple = "0.05*t+1e-5*sin(1e5*t)";
+        let e = build(&job(&format!("{ripple}+{pad}"))).unwrap_err();
+        assert!(
+            e.contains("the budget for formulas as long as these"),
+            "{e}"
+        );
+        let e = build(&job(ripple)).unwrap_err();
+        assert!(
+            e.contains(&format!("more than {MAX_TABLE_INTERVALS} intervals")),
+            "{e}"
+        );
+        assert!(!e.contains("budget"), "{e}");
+        let slow = build(&job(&format!("0.05*t+{pad}"))).unwrap();
+        let plain = build(&job("0.05*t")).unwrap();
+        // A straight line along x, monotone: its length is x(2) − x(1), 0.05 plus
+        // 100 · 1e-12 · (2² − 1¹) = 3e-10 for the padding (closed form).
+        assert!((plain.length() - 0.05).abs() < 1e-15, "{}", plain.length());
+        assert!(
+            (slow.length() - (0.05 + 3e-10)).abs() < 1e-15,
+            "{}",
+            slow.length()
+        );
     }
 
     #[test]

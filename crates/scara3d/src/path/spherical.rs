@@ -121,6 +121,10 @@ impl Spherical {
 }
 
 impl Curve for Spherical {
+    fn evaluation_cost(&self) -> usize {
+        super::parametric::formula_cost(&[&self.rho, &self.phi, &self.theta])
+    }
+
     fn domain(&self) -> (f64, f64) {
         (self.t0, self.t1)
     }
