@@ -158,19 +158,24 @@ fn renders_png_with_the_requested_size() {
     assert_eq!(png_size(&std::fs::read(&small).unwrap()), (800, 600));
 }
 
-#[test]
-fn renders_svg_with_text_as_text() {
-    let dir = TempDir::new("svg");
-    let data = synthetic(500, 2.0);
-    let out = dir.path("helix.svg");
+/// `data` drawn as an SVG named `name` in `dir` with [`limits`] and [`ARM`], and its
+/// text.
+fn svg_of(dir: &TempDir, data: &PlotData, name: &str) -> String {
+    let out = dir.path(name);
     let options = PlotOptions {
         limits: limits(),
         arm: Some(ARM),
         ..PlotOptions::default()
     };
-    render(&data, &options, &out).unwrap();
+    render(data, &options, &out).unwrap();
     keep(&out);
-    let text = std::fs::read_to_string(&out).unwrap();
+    std::fs::read_to_string(&out).unwrap()
+}
+
+#[test]
+fn renders_svg_with_text_as_text() {
+    let dir = TempDir::new("svg");
+    let text = svg_of(&dir, &synthetic(500, 2.0), "helix.svg");
     assert!(text.contains("<svg"));
     assert!(text.trim_end().ends_with("</svg>"));
     for label in [
@@ -192,15 +197,7 @@ fn renders_svg_with_text_as_text() {
 fn samples_with_jerks_get_a_jerk_panel_with_its_limits() {
     let dir = TempDir::new("svg-jerk");
     let data = synthetic_with_jerk(500, 2.0);
-    let out = dir.path("jerk.svg");
-    let options = PlotOptions {
-        limits: limits(),
-        arm: Some(ARM),
-        ..PlotOptions::default()
-    };
-    render(&data, &options, &out).unwrap();
-    keep(&out);
-    let text = std::fs::read_to_string(&out).unwrap();
+    let text = svg_of(&dir, &data, "jerk.svg");
     for label in [
         "Joint jerks",
         "jerk [rad/s³]",
@@ -215,9 +212,11 @@ fn samples_with_jerks_get_a_jerk_panel_with_its_limits() {
     // The PNG too, at the smallest size.
     let png = dir.path("jerk.png");
     let options = PlotOptions {
+        limits: limits(),
+        arm: Some(ARM),
         width: 600,
         height: 600,
-        ..options
+        ..PlotOptions::default()
     };
     render(&data, &options, &png).unwrap();
     keep(&png);
