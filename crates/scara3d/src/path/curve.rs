@@ -127,9 +127,10 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     /// The cost of one `eval` relative to the closed-form paths' (1, the default):
     /// for the formula paths, their compiled instructions per 16. The arc-length
     /// table's budget of intervals is [`super::MAX_TABLE_INTERVALS`] divided by it
-    /// (at least 1024, and 128 per piece between breakpoints), so that a refusal or a table of long formulas takes seconds,
-    /// not minutes (found by review: 100 terms of `t^t` took 42 s to be refused).
-    /// A composite's is its costliest segment's.
+    /// (at least 1024, and 128 per piece between breakpoints), so that a refusal or
+    /// a table of long formulas takes seconds, not minutes (found by review: 100
+    /// terms of `t^t` took 42 s to be refused). A composite's is its costliest
+    /// segment's.
     fn evaluation_cost(&self) -> usize {
         1
     }
