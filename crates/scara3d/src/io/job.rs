@@ -174,33 +174,17 @@ impl JobSpec {
                 valid: "at least 1",
             });
         }
-        let mut th = SingularityThresholds::default();
-        for (field, given, target, top, valid) in [
-            (
-                "checks.singularity_radius",
-                self.checks.singularity_radius,
-                &mut th.radius,
-                f64::INFINITY,
-                "a finite number >= 0",
-            ),
-            (
-                "checks.singularity_elbow",
-                self.checks.singularity_elbow,
-                &mut th.elbow,
-                1.0,
-                crate::plan::ELBOW_VALID,
-            ),
-        ] {
-            if let Some(v) = given {
-                if !(v.is_finite() && v >= 0.0 && v < top) {
-                    return Err(JobError::Field {
-                        field,
-                        value: v.to_string(),
-                        valid,
-                    });
-                }
-                *target = v;
-            }
+        let defaults = SingularityThresholds::default();
+        let th = SingularityThresholds {
+            radius: self.checks.singularity_radius.unwrap_or(defaults.radius),
+            elbow: self.checks.singularity_elbow.unwrap_or(defaults.elbow),
+        };
+        if let Some((field, value, valid)) = crate::plan::invalid_threshold(&th) {
+            return Err(JobError::Field {
+                field,
+                value: value.to_string(),
+                valid,
+            });
         }
         options.thresholds = th;
         debug_assert!(options.rate > 0.0 || options.rate == DEFAULT_RATE);

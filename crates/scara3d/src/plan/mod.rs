@@ -16,7 +16,7 @@ pub use check::{
     Checker, Place, RESOLUTION, Report, STEP_FACTOR, SingularityMargin, SingularityThresholds,
     Violation, ViolationKind,
 };
-pub(crate) use run::ELBOW_VALID;
+pub(crate) use run::invalid_threshold;
 pub use run::{
     CHECK_INSTANTS, DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome,
     RunOptions, Sink, check_rate, fit, guard_count, run,

@@ -69,11 +69,30 @@ impl Default for RunOptions {
     }
 }
 
-/// What `checks.singularity_elbow` may be: a threshold on |sin(θ2 − θ1)|, which is
-/// at most 1, so that 1 or more would refuse every pose (found by review: 5 was
-/// accepted, and every sample broke it).
-pub(crate) const ELBOW_VALID: &str =
-    "a number in [0, 1) (a threshold on |sin(theta2 - theta1)|, which is at most 1)";
+/// The first singularity threshold of `t` out of its range, as (its job key, its
+/// value, what is valid); the one rule of the job file and of
+/// [`RunOptions::validate`]. The radius is a finite distance ≥ 0; the elbow's a
+/// threshold on |sin(θ2 − θ1)|, which is at most 1, so in [0, 1): 1 or more would
+/// refuse every pose (found by review: 5 was accepted, and every sample broke it).
+pub(crate) fn invalid_threshold(
+    t: &SingularityThresholds,
+) -> Option<(&'static str, f64, &'static str)> {
+    if !(t.radius.is_finite() && t.radius >= 0.0) {
+        return Some((
+            "checks.singularity_radius",
+            t.radius,
+            "a finite number >= 0",
+        ));
+    }
+    if !(t.elbow >= 0.0 && t.elbow < 1.0) {
+        return Some((
+            "checks.singularity_elbow",
+            t.elbow,
+            "a number in [0, 1) (a threshold on |sin(theta2 - theta1)|, which is at most 1)",
+        ));
+    }
+    None
+}
 
 impl RunOptions {
     /// Checks the options: rate in [[`MIN_RATE`], [`MAX_RATE`]] Hz, thresholds
@@ -82,27 +101,12 @@ impl RunOptions {
         if !(MIN_RATE..=MAX_RATE).contains(&self.rate) {
             return Err(PlanError::InvalidRate { value: self.rate });
         }
-        for (field, v, top, valid) in [
-            (
-                "checks.singularity_radius",
-                self.thresholds.radius,
-                f64::INFINITY,
-                "a finite number >= 0",
-            ),
-            (
-                "checks.singularity_elbow",
-                self.thresholds.elbow,
-                1.0,
-                ELBOW_VALID,
-            ),
-        ] {
-            if !(v.is_finite() && v >= 0.0 && v < top) {
-                return Err(PlanError::InvalidOption {
-                    field,
-                    value: v,
-                    valid,
-                });
-            }
+        if let Some((field, value, valid)) = invalid_threshold(&self.thresholds) {
+            return Err(PlanError::InvalidOption {
+                field,
+                value,
+                valid,
+            });
         }
         Ok(())
     }
