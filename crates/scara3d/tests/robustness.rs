@@ -73,6 +73,15 @@ impl Stage {
     }
 }
 
+/// The text of the example whose file name starts with `prefix` (`"01-"`).
+fn example(prefix: &str) -> String {
+    examples()
+        .iter()
+        .find(|(n, _)| n.starts_with(prefix))
+        .map(|(_, t)| t.clone())
+        .unwrap_or_else(|| panic!("no example {prefix}"))
+}
+
 /// Runs `text` through the whole pipeline at a low rate with a small sample cap,
 /// asserting that every error has a message and every sample (and the summary) is
 /// finite. Panics (fails the test) on a non-finite value.
@@ -665,11 +674,7 @@ proptest! {
 
 #[test]
 fn unknown_key_is_rejected_with_line_and_column() {
-    let text = examples()
-        .iter()
-        .find(|(n, _)| n.starts_with("01-"))
-        .map(|(_, t)| t.clone())
-        .unwrap();
+    let text = example("01-");
     let typo = text.replacen("v_max", "v_mx", 1);
     let line = typo.lines().position(|l| l.starts_with("v_mx")).unwrap() + 1;
     let e = JobSpec::from_toml(&typo).unwrap_err().to_string();
@@ -761,11 +766,7 @@ fn an_array_longer_than_its_key_takes_is_refused() {
 /// sample broke it); just below 1 is kept, and so is the radius's any size.
 #[test]
 fn an_elbow_threshold_of_one_or_more_is_refused() {
-    let text = examples()
-        .iter()
-        .find(|(n, _)| n.starts_with("01-"))
-        .map(|(_, t)| t.clone())
-        .unwrap();
+    let text = example("01-");
     for (value, ok) in [
         ("1.0", false),
         ("5", false),
@@ -1109,11 +1110,7 @@ proptest! {
 
 #[test]
 fn absurd_sample_counts_are_refused_before_any_work() {
-    let line = examples()
-        .iter()
-        .find(|(n, _)| n.starts_with("01-"))
-        .map(|(_, t)| t.clone())
-        .unwrap();
+    let line = example("01-");
     // 1e7 Hz over a slow motion: far more than the default 20 million samples.
     let slow = line
         .replace("v_max = 0.20", "v_max = 0.0001")
@@ -1148,11 +1145,7 @@ fn absurd_sample_counts_are_refused_before_any_work() {
 fn tiny_speed_gives_a_sane_refusal_message() {
     // A speed limit of 1e-300 m/s makes the motion last ~1e300 s: refused, with the
     // real limit and a readable message (not a 300-digit number).
-    let line = examples()
-        .iter()
-        .find(|(n, _)| n.starts_with("01-"))
-        .map(|(_, t)| t.clone())
-        .unwrap();
+    let line = example("01-");
     let text = line.replace("v_max = 0.20", "v_max = 1e-300");
     let e = match exercise_timed(text) {
         Stage::Run(e) | Stage::Build(e) => e,
@@ -1218,11 +1211,7 @@ fn untabulatable_paths_are_refused_quickly() {
 /// A limit given in degrees is reported under the key the user wrote, in degrees.
 #[test]
 fn deg_limits_are_named_as_written() {
-    let helix = examples()
-        .iter()
-        .find(|(n, _)| n.starts_with("03-"))
-        .map(|(_, t)| t.clone())
-        .unwrap();
+    let helix = example("03-");
     for (from, to) in [
         ("theta1_deg = [-10, 120]", "theta1_deg = [nan, 120]"),
         ("theta1_deg = [-10, 120]", "theta1_deg = [120, -10]"),
@@ -1262,11 +1251,7 @@ fn fuzz_formula_min_max_tie_of_signed_zeros() {
 /// A rate so low that 1/rate overflows: the second sample was at t = inf.
 #[test]
 fn denormal_rate_never_yields_an_infinite_time() {
-    let line = examples()
-        .iter()
-        .find(|(n, _)| n.starts_with("01-"))
-        .map(|(_, t)| t.clone())
-        .unwrap();
+    let line = example("01-");
     for rate in ["5e-324", "1e-310", "1e-300"] {
         let text = line.replace("rate = 1000", &format!("rate = {rate}"));
         // Refused when the job is loaded (naming the rate), or planned finitely.
@@ -1299,11 +1284,7 @@ fn denormal_rate_never_yields_an_infinite_time() {
 /// jumped 13 cm between two samples of a smooth helix, with "violations none".
 #[test]
 fn huge_helix_start_angle_plans_a_smooth_motion() {
-    let helix = examples()
-        .iter()
-        .find(|(n, _)| n.starts_with("03-"))
-        .map(|(_, t)| t.clone())
-        .unwrap();
+    let helix = example("03-");
     for angle in [
         "1e16",
         "9223372036854775807",

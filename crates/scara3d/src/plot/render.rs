@@ -408,6 +408,15 @@ fn padded_range(values: impl Iterator<Item = f64>, floor_half: f64) -> (f64, f64
     (lo - 0.06 * span, hi + 0.06 * span)
 }
 
+/// The legend of a time panel, pixels at the reference size: the first row's
+/// offset, a joint's or the limit's row, the two header rows of the limits off
+/// scale ("limits off", "scale:") together, and one such limit's row. The drawing
+/// and the test of whether the list fits use the same numbers.
+const LEGEND_TOP: f64 = 16.0;
+const LEGEND_ROW: f64 = 24.0;
+const OFF_HEAD_ROWS: f64 = 36.0;
+const OFF_ROW: f64 = 17.0;
+
 struct TimePanel<'a> {
     title: &'a str,
     symbol: &'a str,
@@ -439,12 +448,12 @@ where
         .map(|(j, v)| (j, format!("{}{} {}", p.symbol, j + 1, limit_text(v))))
         .collect();
     let has_limit_row = shown.iter().any(|l| !l.is_empty());
-    let legend_needs = 16.0
-        + 24.0 * (3.0 + f64::from(u8::from(has_limit_row)))
+    let legend_needs = LEGEND_TOP
+        + LEGEND_ROW * (3.0 + f64::from(u8::from(has_limit_row)))
         + if off_lines.is_empty() {
             0.0
         } else {
-            36.0 + 17.0 * off_lines.len() as f64
+            OFF_HEAD_ROWS + OFF_ROW * off_lines.len() as f64
         };
     let (_, h) = area.dim_in_pixel();
     let in_title = !off_lines.is_empty() && sc.px(legend_needs + 34.0) > h;
@@ -527,8 +536,8 @@ where
     let font = sc.font(16.0);
     let x0 = sc.pxi(8.0);
     let line_len = sc.pxi(26.0);
-    let mut y = sc.pxi(16.0);
-    let dy = sc.pxi(24.0);
+    let mut y = sc.pxi(LEGEND_TOP);
+    let dy = sc.pxi(LEGEND_ROW);
     for (j, color) in JOINT_COLORS.iter().enumerate() {
         legend_area.draw(&PathElement::new(
             [(x0, y), (x0 + line_len, y)],
@@ -562,16 +571,16 @@ where
             (x0, y - sc.pxi(8.0)),
             small.clone(),
         ))?;
-        y += sc.pxi(17.0);
+        y += sc.pxi(OFF_ROW);
         legend_area.draw(&Text::new("scale:", (x0, y - sc.pxi(8.0)), small.clone()))?;
-        y += sc.pxi(19.0);
+        y += sc.pxi(OFF_HEAD_ROWS - OFF_ROW);
         for (j, line) in off_lines {
             legend_area.draw(&Text::new(
                 line,
                 (x0, y - sc.pxi(8.0)),
                 small.color(&JOINT_COLORS[j]),
             ))?;
-            y += sc.pxi(17.0);
+            y += sc.pxi(OFF_ROW);
         }
     }
     Ok(())

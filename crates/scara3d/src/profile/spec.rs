@@ -445,37 +445,27 @@ mod tests {
 
     #[test]
     fn bad_values_name_the_field_and_value() {
-        for (field, bad) in [
-            ("v_max", "0.0"),
-            ("a_max", "-1.0"),
-            ("d_max", "nan"),
-            ("j_max", "inf"),
+        // Not finite or not > 0; then beyond what the law's products of up to three
+        // values represent (found by review: 1e155 gave an infinite acceleration,
+        // 1e250 a NaN, 1e-300 a duration of 0); the bounds themselves are kept.
+        let invalid = "must be a finite number > 0";
+        let range = "is out of range: give a value between 1e-12 and 1e12";
+        for (field, bad, want) in [
+            ("v_max", "0.0", invalid),
+            ("a_max", "-1.0", invalid),
+            ("d_max", "nan", invalid),
+            ("j_max", "inf", invalid),
+            ("v_max", "1e155", range),
+            ("a_max", "1e250", range),
+            ("j_max", "1e-300", range),
+            ("d_max", "2e12", range),
         ] {
             let text = "type = \"s-curve\"\nv_max = 1.0\na_max = 1.0\nj_max = 1.0\n".to_owned();
             let text =
                 text.replace(&format!("{field} = 1.0\n"), "") + &format!("{field} = {bad}\n");
             let e = parse(&text).unwrap().build(1.0).unwrap_err().to_string();
             assert!(e.starts_with(&format!("profile.{field} = ")), "{e}");
-            assert!(e.contains("must be a finite number > 0"), "{e}");
-        }
-        // Beyond what the law's products of up to three values represent (found by
-        // review: 1e155 gave an infinite acceleration, 1e250 a NaN, 1e-300 a
-        // duration of 0); the bounds themselves are kept.
-        for (field, bad) in [
-            ("v_max", "1e155"),
-            ("a_max", "1e250"),
-            ("j_max", "1e-300"),
-            ("d_max", "2e12"),
-        ] {
-            let text = "type = \"s-curve\"\nv_max = 1.0\na_max = 1.0\nj_max = 1.0\n".to_owned();
-            let text =
-                text.replace(&format!("{field} = 1.0\n"), "") + &format!("{field} = {bad}\n");
-            let e = parse(&text).unwrap().build(1.0).unwrap_err().to_string();
-            assert!(e.starts_with(&format!("profile.{field} = ")), "{e}");
-            assert!(
-                e.contains("out of range") && e.contains("between 1e-12 and 1e12"),
-                "{e}"
-            );
+            assert!(e.contains(want), "{e}");
         }
         for (v, a, j) in [
             (MIN_VALUE, MIN_VALUE, MIN_VALUE),
