@@ -5,19 +5,26 @@
 //! 128 + the signal number after SIGINT, SIGTERM or SIGHUP (130 for Ctrl-C), which
 //! delete any partial output first: an interrupted run leaves no temporary file and
 //! never replaces an existing output; 141 (128 + SIGPIPE) when standard output is
-//! closed before everything is printed (`scara3d … | head`), after any output file
-//! has been written.
+//! closed before everything is printed (`scara3d … | head`) and the command
+//! otherwise succeeded, after any output file has been written. A command that
+//! fails keeps its own exit code and its reason on stderr whether or not standard
+//! output is still open (found by review: a broken limit behind `| true` exited 141
+//! with nothing said).
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
-/// `println!` that ends the process quietly with exit code 141 (128 + SIGPIPE, as a
-/// shell reports a process that SIGPIPE ended) when standard output is a closed pipe,
-/// where `println!` panics (Rust ignores SIGPIPE); any other write error ends it with
-/// 1 and the reason on stderr.
+/// `println!` for a standard output that may be a closed pipe, where `println!`
+/// panics (Rust ignores SIGPIPE): once a write finds the pipe closed, nothing more
+/// is written to it and the command goes on to its end, where `main` exits with 141
+/// (128 + SIGPIPE, as a shell reports a process that SIGPIPE ended) if it succeeded,
+/// else with its own failure. Any other write error ends the process with 1 and the
+/// reason on stderr.
 macro_rules! outln {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
-            $crate::stdout_failed(&e);
+        if !$crate::stdout_gone() {
+            if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+                $crate::stdout_failed(&e);
+            }
         }
     }};
 }
@@ -121,11 +128,21 @@ fn remove_partial_output_on_signals() {
         });
 }
 
-/// Ends the process after a failed write to standard output (see `outln!`).
-pub(crate) fn stdout_failed(e: &std::io::Error) -> ! {
+/// Set once a write to standard output has found its pipe closed.
+static STDOUT_GONE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether standard output has been found to be a closed pipe (see `outln!`).
+pub(crate) fn stdout_gone() -> bool {
+    STDOUT_GONE.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// After a failed write to standard output (see `outln!`): a closed pipe is noted
+/// and the command goes on; any other error ends the process with 1.
+pub(crate) fn stdout_failed(e: &std::io::Error) {
     use std::io::Write;
     if e.kind() == std::io::ErrorKind::BrokenPipe {
-        std::process::exit(141);
+        STDOUT_GONE.store(true, std::sync::atomic::Ordering::Relaxed);
+        return;
     }
     let _ = writeln!(
         std::io::stderr(),
@@ -183,6 +200,7 @@ fn main() -> ExitCode {
         Command::Plot(a) => plotting::plot(a),
     };
     match result {
+        Ok(()) if stdout_gone() => ExitCode::from(141),
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
             // Not `eprintln!`, which panics when stderr is closed.

@@ -742,3 +742,46 @@ fn a_closed_stdout_ends_quietly_with_141() {
         .unwrap();
     assert_eq!(text.lines().count(), n + 1, "header and every sample");
 }
+
+/// A command that fails behind a closed standard output keeps its exit code and
+/// its reason on stderr (found by review: a broken limit behind `| true` exited
+/// 141 with nothing said, as a success would have); one that fails before printing
+/// anything (a bad job) did so already.
+#[test]
+fn a_failure_behind_a_closed_stdout_still_says_why() {
+    let d = tmp("pipe-fail");
+    let out = d.join("line.csv");
+    let job = d.join("slow-joints.toml");
+    std::fs::write(
+        &job,
+        example_text("01-").replace("[path]", "[arm.limits]\nomega = [0.1, 0.1, 0.1]\n\n[path]"),
+    )
+    .unwrap();
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, example_text("01-").replace("l1 = 0.30", "l1 = -0.30")).unwrap();
+    let cases: [(Vec<&str>, &str); 4] = [
+        (vec!["check", s(&job)], "violation"),
+        (vec!["plan", s(&job), "-o", s(&out)], "nothing written"),
+        (vec!["check", s(&job), "--json"], "violation"),
+        (vec!["check", s(&bad)], "l1"),
+    ];
+    for (args, reason) in &cases {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = bin()
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+        assert!(
+            e.starts_with("error: ") && e.contains(reason),
+            "{args:?}: {e}"
+        );
+        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+    }
+    assert!(!out.exists());
+}
