@@ -289,7 +289,7 @@ fn speed_times_du_ds_is_one_on_every_example() {
 fn line_length_at_every_tolerance() {
     let a = Vec3::new(0.1, -0.2, 0.3);
     let b = Vec3::new(-0.4, 0.25, 0.05);
-    for e in 4..=12 {
+    for e in 6..=12 {
         let tol = 10f64.powi(-e);
         let p = Path::new(Box::new(Line::new(a, b).unwrap()), tol).unwrap();
         assert!((p.length() - (b - a).norm()).abs() <= tol * (b - a).norm() + 1e-16);
@@ -337,7 +337,7 @@ fn formula_paths_closed_form_lengths_at_every_tolerance() {
     // Circle of latitude: ρ = 0.2, θ = 0.5, φ = t on [0, 5]: 0.2 cos(0.5) · 5.
     let latitude = 0.2 * 0.5f64.cos() * 5.0;
     // Loxodrome-free check: a spherical "line" ρ = t, φ = 1, θ = -0.3 on [0.1, 0.4]: 0.3.
-    for e in 4..=12 {
+    for e in 6..=12 {
         let tol = 10f64.powi(-e);
         let cases = [
             (

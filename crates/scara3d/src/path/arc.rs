@@ -240,7 +240,7 @@ mod tests {
         let n = Vec3::new(0.3, -0.2, 1.0);
         let start = c + n.cross(&Vec3::x()).normalize() * 0.15;
         for &angle in &[0.3, 2.5, -4.0, 20.0] {
-            for e in 4..=12 {
+            for e in 6..=12 {
                 let tol = 10f64.powi(-e);
                 let p = Path::new(Box::new(Arc::from_center(c, n, start, angle).unwrap()), tol)
                     .unwrap();

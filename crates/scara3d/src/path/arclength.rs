@@ -18,8 +18,18 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-10;
 /// The inversion stops when |s(u) − s| ≤ `INVERSION_TOL · L`.
 pub const INVERSION_TOL: f64 = 1e-12;
 
-/// Smallest and largest accepted relative tolerance.
-const TOL_RANGE: (f64, f64) = (1e-14, 0.1);
+/// Smallest and largest accepted relative tolerance. Looser ones are refused (found
+/// by review): bisected to 1e-2, the table accepted intervals across which G7 and
+/// K15 agree by chance (a ripple of the speed sampled at the wrong phase), inside
+/// which s(u) was off by up to 57% of the interval's length and not monotone, so the
+/// inversion (to 1e-12 · L) ran its 100 Newton steps for nothing and the samples' u
+/// went backwards while s advanced; at 1e-3 and 1e-4 the checks still saw chords
+/// and arc lengths disagree. From 1e-5 to 1e-14 no such case is known.
+pub const TOL_RANGE: (f64, f64) = (1e-14, 1e-6);
+
+/// Newton steps of [`Path::locate`]'s cold route before a step that does not at
+/// least halve the previous one is replaced by a bisection.
+const NEWTON_FREE_STEPS: u32 = 4;
 
 /// Lengths below this are "zero", m.
 const ZERO_LENGTH: f64 = 1e-12;
@@ -49,7 +59,8 @@ const MIN_BUDGET: usize = 1 << 10;
 /// - The domain is split at the curve's [`Curve::breakpoints`] into smooth pieces.
 /// - Each piece is cut into 8 equal intervals and integrated with G7–K15 to get a
 ///   first length estimate L₀; then every interval [a, b] is bisected until its
-///   error estimate |K15 − G7| is at most `tolerance · L₀ · (b − a)/(u1 − u0) / 2`.
+///   error estimate |K15 − G7| is at most `tolerance · L₀ · (b − a)/(u1 − u0) / 2`
+///   (`tolerance` in [`TOL_RANGE`]).
 ///   The accepted intervals form the table (u_k, s_k) with s_k the cumulative K15
 ///   values, so the length satisfies |L − L_exact| ≤ Σ|K15 − G7| ≤ tolerance · L / 2
 ///   up to rounding (the bound is pessimistic: it is the error of the 7-point rule;
@@ -752,7 +763,10 @@ impl Path {
         let (mut lo, mut hi) = (self.u[k], self.u[k + 1]);
         let c = self.curve.as_ref();
         let mut s_u = self.s_in(k, u);
-        for _ in 0..100 {
+        // The previous step's length, for the guard below (Numerical Recipes'
+        // rtsafe): the bracket's width at first.
+        let mut last_step = hi - lo;
+        for i in 0..100 {
             if !s_u.is_finite() {
                 return self.not_finite(k, u);
             }
@@ -770,9 +784,16 @@ impl Path {
                 return self.not_finite(k, u);
             }
             let mut next = u - f / sp;
-            if !(next > lo && next < hi) {
+            // Bisect when the step leaves the bracket or, after a few steps, when
+            // it does not halve the previous one: |C'| is then not the slope of
+            // s(u) there, and Newton could wander inside the bracket for all its
+            // iterations (found by review: 100 iterations of 16 evaluations each and
+            // a result 4e-4 m off at path.tolerance = 1e-2).
+            let slow = i >= NEWTON_FREE_STEPS && 2.0 * (next - u).abs() > last_step;
+            if !(next > lo && next < hi) || slow {
                 next = 0.5 * (lo + hi);
             }
+            last_step = (next - u).abs();
             if next == u || !(hi > lo) {
                 break;
             }
@@ -1038,7 +1059,7 @@ mod tests {
     fn parabola_length_at_every_tolerance() {
         for &(a, x1) in &[(1.0, 1.0), (3.0, 2.0), (0.05, 10.0)] {
             let exact = parabola_length(a, x1);
-            for e in 4..=12 {
+            for e in 6..=12 {
                 let tol = 10f64.powi(-e);
                 let p = Path::new(Box::new(Parabola { a, x1 }), tol).unwrap();
                 let err = (p.length() - exact).abs();
@@ -1224,7 +1245,7 @@ mod tests {
             nan_above: f64::INFINITY,
             scale: 1.0,
         };
-        for tol in [0.0, -1.0, 1e-16, 0.5, f64::NAN] {
+        for tol in [0.0, -1.0, 1e-16, 0.5, 1e-2, 1.1e-6, f64::NAN] {
             assert!(matches!(
                 Path::new(Box::new(ok()), tol),
                 Err(PathError::BadTolerance { .. })

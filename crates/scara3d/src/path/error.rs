@@ -135,7 +135,7 @@ pub enum PathError {
         u1: f64,
     },
     /// Arc-length tolerance outside its range.
-    #[error("{field} = {}: the relative arc-length tolerance must lie in [1e-14, 0.1]", Num(*value))]
+    #[error("{field} = {}: the relative arc-length tolerance must lie in [1e-14, 1e-6] (a looser table need not resolve the speed |C'| between its nodes)", Num(*value))]
     BadTolerance {
         /// The field, `path.tolerance` or `tolerance`.
         field: String,
@@ -144,7 +144,7 @@ pub enum PathError {
     },
     /// The arc length could not be computed to the requested tolerance.
     #[error(
-        "{}the arc length of the {kind} path does not converge to the relative tolerance {}: {detail}; loosen path.tolerance or smooth the path",
+        "{}the arc length of the {kind} path does not converge to the relative tolerance {}: {detail}; loosen path.tolerance (at most 1e-6) or smooth the path",
         at(field),
         Num(*tolerance)
     )]

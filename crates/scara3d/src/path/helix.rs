@@ -184,7 +184,7 @@ mod tests {
     fn length_closed_form_at_every_tolerance() {
         for &(r, p, n) in &[(0.05, 0.02, 2.5), (0.1, 0.0, 1.0), (0.02, 0.3, 7.0)] {
             let exact = n * ((TAU * r) * (TAU * r) + p * p).sqrt();
-            for e in 4..=12 {
+            for e in 6..=12 {
                 let tol = 10f64.powi(-e);
                 let path = Path::new(
                     Box::new(Helix::new(Vec3::zeros(), r, p, n, 0.3, Vec3::z()).unwrap()),

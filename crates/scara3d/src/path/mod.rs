@@ -21,7 +21,7 @@ mod spline;
 
 pub use arc::Arc;
 pub use arclength::{
-    ArcCursor, DEFAULT_TOLERANCE, INVERSION_TOL, Located, MAX_TABLE_INTERVALS, Path,
+    ArcCursor, DEFAULT_TOLERANCE, INVERSION_TOL, Located, MAX_TABLE_INTERVALS, Path, TOL_RANGE,
 };
 pub use bezier::{Bezier, MAX_BEZIER_DEGREE};
 pub use bezier_spline::BezierSpline;
