@@ -1,11 +1,12 @@
-//! The arm options shared by `ik`, `fk` and `jacobian`, and the output options.
+//! The arm options shared by `ik`, `fk` and `jacobian`, the branch options of `ik`,
+//! and the output options.
 
 use crate::Failure;
 use scara3d::Vec3;
 use scara3d::kinematics::{Arm, Branch, Elbow, Reach, ToolOffset, arm_from_toml};
 use std::path::PathBuf;
 
-/// Which arm, and which IK branch.
+/// Which arm.
 #[derive(Debug, clap::Args)]
 pub(crate) struct ArmArgs {
     /// Read the arm from the [arm] table of this TOML file (a whole job file works).
@@ -23,6 +24,11 @@ pub(crate) struct ArmArgs {
     /// Tool offset from the wrist: DR further out radially, DZ higher, m [default: 0 0].
     #[arg(long, num_args = 2, value_names = ["DR", "DZ"], allow_negative_numbers = true)]
     pub(crate) tool: Option<Vec<f64>>,
+}
+
+/// Which IK branch (`ik` only: `fk` and `jacobian` take the angles, which fix it).
+#[derive(Debug, clap::Args)]
+pub(crate) struct BranchArgs {
     /// Elbow branch: up (theta2 - theta1 < 0) or down (theta2 - theta1 > 0), the
     /// difference taken in (-pi, pi]; with --reach back the arm plane faces the
     /// other way and "up" puts the elbow below the shoulder-wrist line [default: the
@@ -36,9 +42,10 @@ pub(crate) struct ArmArgs {
 }
 
 impl ArmArgs {
-    /// The validated arm and the branch these options describe.
+    /// The validated arm these options describe, and the branch its file names
+    /// (the default branch without a file).
     pub(crate) fn resolve(&self) -> Result<(Arm, Branch), Failure> {
-        let (arm, mut branch) = match &self.arm {
+        Ok(match &self.arm {
             Some(path) => {
                 let text = scara3d::io::read_job_text(path)
                     .map_err(|e| Failure::failed(format_args!("--arm {e}")))?;
@@ -62,14 +69,20 @@ impl ArmArgs {
                 arm.validate().map_err(Failure::failed)?;
                 (arm, Branch::default())
             }
-        };
+        })
+    }
+}
+
+impl BranchArgs {
+    /// `branch` with the options given here in place of its own.
+    pub(crate) fn over(&self, mut branch: Branch) -> Branch {
         if let Some(e) = self.elbow {
             branch.elbow = e;
         }
         if let Some(r) = self.reach {
             branch.reach = r;
         }
-        Ok((arm, branch))
+        branch
     }
 }
 

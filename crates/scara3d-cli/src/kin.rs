@@ -1,7 +1,7 @@
 //! `ik`, `fk`, `jacobian`: parse, call the library, print.
 
 use crate::Failure;
-use crate::arm_args::{ArmArgs, FormatArgs};
+use crate::arm_args::{ArmArgs, BranchArgs, FormatArgs};
 use scara3d::kinematics::{Num, check_finite3};
 use scara3d::{Joints, Mat3, Vec3};
 use serde_json::{Value, json};
@@ -24,6 +24,8 @@ pub(crate) struct IkArgs {
     all: bool,
     #[command(flatten)]
     arm: ArmArgs,
+    #[command(flatten)]
+    branch: BranchArgs,
     #[command(flatten)]
     fmt: FormatArgs,
 }
@@ -106,6 +108,7 @@ fn joints_in(fmt: &FormatArgs, t1: f64, t2: f64, t3: f64) -> Result<Joints, Fail
 /// `scara3d ik X Y Z`: joint angles on the chosen branch, or every solution with --all.
 pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
     let (arm, branch) = a.arm.resolve()?;
+    let branch = a.branch.over(branch);
     let p = Vec3::new(a.x, a.y, a.z);
     let f = &a.fmt;
     let u = f.angle_unit();
@@ -191,12 +194,14 @@ fn near_singularity(arm: &scara3d::kinematics::Arm, q: &Joints) -> String {
     }
 }
 
-/// `scara3d fk T1 T2 T3`: the tool point. Angles outside the arm's position limits
-/// (after any 2π shift) are refused naming the joint.
+/// `scara3d fk T1 T2 T3`: the tool point. Angles outside the arm's position limits,
+/// as given, are refused naming the joint: a joint limited to ±170° cannot stand at
+/// 6.2 rad, though 6.2 − 2π is within its range (found by review: the check took
+/// the 2π shift, as IK's choice of a turn does).
 pub(crate) fn fk(a: FkArgs) -> Result<(), Failure> {
     let (arm, _) = a.arm.resolve()?;
     let q = joints_in(&a.fmt, a.t1, a.t2, a.t3)?;
-    arm.limits.fit_position(&q).map_err(Failure::failed)?;
+    arm.limits.check_position(&q).map_err(Failure::failed)?;
     let p = arm.try_forward(&q).map_err(Failure::failed)?;
     if a.fmt.json {
         print_json(&json!({"x": p.x, "y": p.y, "z": p.z}));

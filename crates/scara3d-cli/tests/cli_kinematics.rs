@@ -309,9 +309,19 @@ fn arm_file_gives_lengths_branch_and_limits() {
         "ik", "0.35", "0.2", "0.3", "--arm", f, "--elbow", "up", "--json",
     ]);
     assert!((q_of(&v, 1.0)[1] - q_of(&v, 1.0)[0]).sin() < 0.0);
-    // fk refuses angles outside the limits, naming the joint.
+    // fk refuses angles outside the limits, naming the joint; as given, not after a
+    // 2π shift (found by review: 6.2 rad passed a ±80° joint, as 6.2 − 2π).
     let e = fails(&["fk", "1.5", "0", "0", "--arm", f], 1);
     assert!(e.contains("theta1"), "{e}");
+    let e = fails(&["fk", "6.2", "0", "0", "--arm", f], 1);
+    assert!(e.contains("theta1") && e.contains("6.2"), "{e}");
+    // The angles fix the branch: fk and jacobian take no branch options.
+    for cmd in ["fk", "jacobian"] {
+        let out = run(&[cmd, "0.5", "0.2", "0.1", "--elbow", "down"]);
+        assert_eq!(out.status.code(), Some(2), "{cmd}");
+        let out = run(&[cmd, "0.5", "0.2", "0.1", "--reach", "back"]);
+        assert_eq!(out.status.code(), Some(2), "{cmd}");
+    }
     // ik --all marks the solutions outside the limits.
     let v = ok_json(&["ik", "0.0", "0.2", "0.55", "--arm", f, "--all", "--json"]);
     let flags: Vec<bool> = v
