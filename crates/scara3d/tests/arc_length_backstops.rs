@@ -326,6 +326,10 @@ fn a_step_back_of_the_tool_is_an_arc_length_error() {
             .find(|v| v.kind == ViolationKind::ArcLengthError)
             .unwrap_or_else(|| panic!("{v:?}"));
         assert!(e.limit < 0.0, "the tool moved back: {e}");
+        // Said as such, not as a path of negative length (found by review).
+        let text = e.to_string();
+        assert!(text.contains("parameter goes back along 2.3"), "{text}");
+        assert!(!text.contains(" 1 output samples"), "{text}");
         let off = e.worst_value - e.limit;
         assert!(
             (off - table_error).abs() < 1e-7,
@@ -381,11 +385,49 @@ fn arc_between_is_the_closed_form_across_a_dip() {
         (0.1, 0.1003),
         (0.44399, 0.44399),
     ] {
-        let got = path.arc_between(x, y);
+        let got = path.arc_between(x, y).unwrap();
         assert!(
             (got - truth(x, y)).abs() < 1e-13,
             "[{x}, {y}]: {got} against {}",
             truth(x, y)
+        );
+    }
+}
+
+/// `Path::arc_between` over a long span of a rippled curve (hundreds of dips of
+/// |C'|), against composite Simpson with 2^20 panels and against the table: found by
+/// review, its budget was spent depth-first on the first of its 16 pieces and
+/// [0, 3] came out 2.3% short, which the checks would have reported as the table's
+/// error.
+#[test]
+fn arc_between_is_right_over_a_long_rippled_span() {
+    let c = scara3d::path::Parametric::new(
+        "0.25 + 0.05*t + 0.0002*sin(500*t)",
+        "0.15 + 0.1*t",
+        "0.05 + 0.05*t",
+        0.0,
+        3.0,
+    )
+    .unwrap();
+    let path = Path::new(Box::new(c), 1e-10).unwrap();
+    let speed = |u: f64| path.curve().tangent(u).norm();
+    for (a, b) in [(0.0, 3.0), (0.3, 2.9), (1.0, 1.5)] {
+        let n = 1 << 20;
+        let h = (b - a) / f64::from(n);
+        let mut sum = speed(a) + speed(b);
+        for j in 1..n {
+            sum += speed(a + h * f64::from(j)) * if j % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        let simpson = sum * h / 3.0;
+        let got = path.arc_between(a, b).unwrap();
+        assert!(
+            (got - simpson).abs() <= 1e-10 * simpson,
+            "[{a}, {b}]: {got} against Simpson's {simpson}"
+        );
+        let table = path.s_at(b) - path.s_at(a);
+        assert!(
+            (got - table).abs() <= 1e-9 * simpson,
+            "{got} against the table's {table}"
         );
     }
 }

@@ -570,43 +570,77 @@ impl Path {
     }
 
     /// The arc length from `a` to `b` (a ≤ b, both in the domain), m, integrated
-    /// afresh without the table: |C'| by adaptive G7–K15 from 16 equal pieces of
-    /// [a, b], each bisected until its error estimate is below 1e-10 of its value
-    /// (at most 24 levels deep and 2000 G7–K15 rules in all). A second algorithm
-    /// for the table's `s_at(b) − s_at(a)`, finer than the table's nodes across a
-    /// short stretch (e.g. between two samples): the checks use it where the motion
-    /// suggests the table is wrong. NaN where |C'| is not finite. No allocation.
+    /// afresh without the table's values: |C'| by adaptive G7–K15 from 16 equal
+    /// pieces of [a, b], cut again at every table node inside (so that a long span
+    /// starts no coarser than the table), each bisected until its error estimate is
+    /// below 1e-10 of its value (at most 24 levels deep, and at most 2000 G7–K15
+    /// rules plus 8 per table node inside). A second algorithm for the table's
+    /// `s_at(b) − s_at(a)`, finer than the table's nodes across a short stretch (e.g.
+    /// between two samples): the checks use it where the motion suggests the table
+    /// is wrong. `None` where |C'| is not finite, or where the rules ran out before
+    /// every piece met its tolerance: the length is then not known (found by
+    /// review: the budget, spent depth-first on the first pieces, left the rest
+    /// unrefined, and [0, 3] of a rippled curve came out 2.3% short, a false
+    /// disagreement with the table). No allocation.
     #[must_use]
-    pub fn arc_between(&self, a: f64, b: f64) -> f64 {
-        let c = self.curve.as_ref();
-        let mut speed = |v: f64| c.tangent(v).norm();
+    pub fn arc_between(&self, a: f64, b: f64) -> Option<f64> {
+        struct Budget {
+            rules: usize,
+            exhausted: bool,
+        }
         fn rec<F: FnMut(f64) -> f64>(
             f: &mut F,
             a: f64,
             b: f64,
             depth: u32,
-            budget: &mut u32,
+            budget: &mut Budget,
         ) -> f64 {
             let r = gk15(f, a, b);
             if !r.finite {
                 return f64::NAN;
             }
-            *budget = budget.saturating_sub(1);
-            if r.error <= 1e-10 * r.value.abs() || depth >= 24 || *budget == 0 {
+            budget.rules = budget.rules.saturating_sub(1);
+            if r.error <= 1e-10 * r.value.abs() || depth >= 24 {
+                return r.value;
+            }
+            if budget.rules == 0 {
+                budget.exhausted = true;
                 return r.value;
             }
             let m = 0.5 * (a + b);
             rec(f, a, m, depth + 1, budget) + rec(f, m, b, depth + 1, budget)
         }
-        let (pieces, mut budget) = (16, 2000);
+        let c = self.curve.as_ref();
+        let mut speed = |v: f64| c.tangent(v).norm();
+        // The table nodes strictly inside (a, b): indices first..last.
+        let first = self.u.partition_point(|&x| x <= a);
+        let last = self.u.partition_point(|&x| x < b).max(first);
+        let mut budget = Budget {
+            rules: 2000 + 8 * (last - first),
+            exhausted: false,
+        };
+        let pieces = 16u32;
         let h = (b - a) / f64::from(pieces);
-        (0..pieces)
-            .map(|i| {
-                let lo = a + h * f64::from(i);
-                let hi = if i + 1 == pieces { b } else { lo + h };
-                rec(&mut speed, lo, hi, 0, &mut budget)
-            })
-            .sum()
+        let (mut node, mut from, mut sum) = (first, a, 0.0);
+        for i in 0..pieces {
+            let to = if i + 1 == pieces {
+                b
+            } else {
+                a + h * f64::from(i + 1)
+            };
+            while node < last && self.u[node] < to {
+                if self.u[node] > from {
+                    sum += rec(&mut speed, from, self.u[node], 0, &mut budget);
+                    from = self.u[node];
+                }
+                node += 1;
+            }
+            if to > from {
+                sum += rec(&mut speed, from, to, 0, &mut budget);
+                from = to;
+            }
+        }
+        (sum.is_finite() && !budget.exhausted).then_some(sum)
     }
 
     /// A cursor at the start of the path, for sequential [`Path::locate`] calls.

@@ -287,6 +287,11 @@ impl std::fmt::Display for Violation {
                 fixed(self.worst_value, 6),
                 Num(self.limit),
             )?,
+            (ViolationKind::ArcLengthError, _) if self.limit < 0.0 => write!(
+                f,
+                "the arc length advances {:.9e} m between consecutive samples where the curve's parameter goes back along {:.9e} m of the path (integrated afresh): the arc-length table is wrong there (|C'| with a dip narrower than its spacing?), so the tool is not where the profile puts it",
+                self.worst_value, -self.limit,
+            )?,
             (ViolationKind::ArcLengthError, _) => write!(
                 f,
                 "the arc length advances {:.9e} m between consecutive samples where the path between them is {:.9e} m long (integrated afresh): the arc-length table is wrong there (|C'| with a dip narrower than its spacing?), so the tool is not where the profile puts it",
@@ -359,20 +364,27 @@ impl std::fmt::Display for Violation {
                 write!(f, "; largest at {}; first at {}", self.worst, self.first)
             };
         }
+        let breaks = match self.samples {
+            1 => "1 output sample breaks it".to_string(),
+            n => format!("{n} output samples break it"),
+        };
         match (self.between_samples, self.samples) {
             (true, 0) => write!(
                 f,
                 "; worst at {}; first at {}: only between the output samples (no output sample breaks it)",
                 self.worst, self.first
             ),
-            (true, n) => write!(
+            (true, _) => write!(
                 f,
-                "; worst at {}, between the output samples; first at {} ({n} output samples break it)",
+                "; worst at {}, between the output samples; first at {} ({breaks})",
                 self.worst, self.first
             ),
-            (false, n) => write!(
+            (false, _) if self.first == self.worst => {
+                write!(f, "; at {} ({breaks})", self.worst)
+            }
+            (false, _) => write!(
                 f,
-                "; worst at {}; first at {} ({n} output samples break it)",
+                "; worst at {}; first at {} ({breaks})",
                 self.worst, self.first
             ),
         }
@@ -1596,8 +1608,9 @@ impl Checker {
     /// their advance of s against the path's length between their parameters,
     /// integrated afresh ([`Path::arc_between`]), signed by the direction of u. A
     /// [`ViolationKind::ArcLengthError`] when they differ by more than 1e-6 of the
-    /// advance plus the slack of the chord tests; without the path, the suspicion
-    /// itself is one (with the chord as the length).
+    /// advance plus the slack of the chord tests; no verdict where that length is
+    /// not known; without the path, the suspicion itself is one (with the chord as
+    /// the length).
     #[cold]
     #[inline(never)]
     fn check_arc(&mut self, before: &Edge, after: &Edge, place: &Place) {
@@ -1605,7 +1618,11 @@ impl Checker {
         let length = match &self.path {
             Some(path) => {
                 let (a, b) = (before.u.min(after.u), before.u.max(after.u));
-                path.arc_between(a, b).copysign(after.u - before.u)
+                match path.arc_between(a, b) {
+                    Some(l) => l.copysign(after.u - before.u),
+                    // Not known (|C'| not finite, or the rules ran out): no verdict.
+                    None => return,
+                }
             }
             None => (after.p - before.p).norm(),
         };
