@@ -216,7 +216,7 @@ fn unknown_key_in_a_job_is_one_line_with_line_and_column() {
     for (text, want) in [
         (
             "[arm]\nl1 = 0.3\nl2 = \"x\"\n",
-            "line 3, column 6: invalid type: string \"x\", expected f64 (in `l2 = \"x\"`)",
+            "line 3, column 6: invalid type: string \"x\", expected a number (in `l2 = \"x\"`)",
         ),
         (
             "[arm\nl1 = 0.3\n",

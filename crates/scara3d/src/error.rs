@@ -44,7 +44,10 @@ pub(crate) fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
         .map(str::trim)
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
-        .join("; ");
+        .join("; ")
+        // serde's names of the number types, in the words of the job file.
+        .replace("expected f64", "expected a number")
+        .replace("expected u64", "expected a whole number");
     let Some(span) = e.span() else {
         return what;
     };
@@ -53,6 +56,28 @@ pub(crate) fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
     let line = before.matches('\n').count() + 1;
     let start = before.rfind('\n').map_or(0, |i| i + 1);
     let column = before[start..].chars().count() + 1;
+    // A missing table, or a link length missing from an `[arm]` that only a
+    // sub-table opened: toml points at the first table, or at the sub-table's
+    // header, which misled ("missing field `path` (in `[arm]`)", "missing field `l1`
+    // (in `[arm.limits]`)": found by review).
+    let missing = what
+        .strip_prefix("missing field `")
+        .and_then(|r| r.split_once('`'))
+        .map(|(field, _)| field);
+    match missing {
+        Some(table @ ("arm" | "path" | "profile")) => {
+            return format!(
+                "the file has no [{table}] table (a job needs [arm], [path] and [profile])"
+            );
+        }
+        Some(field @ ("l1" | "l2")) => {
+            let link = if field == "l1" { 1 } else { 2 };
+            return format!(
+                "line {line}, column {column}: [arm] has no {field}, the length of link {link} in m (e.g. {field} = 0.30)"
+            );
+        }
+        _ => {}
+    }
     let written = text[start..].lines().next().unwrap_or("").trim();
     // The line without its comment, and short.
     let written = written.split(" #").next().unwrap_or(written).trim_end();
@@ -81,5 +106,45 @@ mod tests {
         let e = job().unwrap_err();
         assert!(matches!(e, Error::Job(_)));
         assert!(e.to_string().contains("l2"), "{e}");
+    }
+
+    /// A missing table is named as such, and a link length missing from an `[arm]`
+    /// that only `[arm.limits]` opened as `[arm]`'s (found by review: "missing field
+    /// `path` (in `[arm]`)" and "missing field `l1` (in `[arm.limits]`)").
+    #[test]
+    fn missing_tables_and_link_lengths_are_named_where_they_belong() {
+        let arm = "[arm]\nl1 = 0.3\nl2 = 0.25\n";
+        let path = "[path]\ntype = \"line\"\nfrom = [0.2, 0.1, 0]\nto = [0.2, 0.2, 0]\n";
+        let profile = "[profile]\ntype = \"trapezoidal\"\nv_max = 0.1\na_max = 1\n";
+        for (text, table) in [
+            (format!("{arm}{profile}"), "path"),
+            (format!("{path}{profile}"), "arm"),
+            (format!("{arm}{path}"), "profile"),
+        ] {
+            let e = crate::io::JobSpec::from_toml(&text)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains(&format!("the file has no [{table}] table")) && !e.contains("(in `"),
+                "{e}"
+            );
+        }
+        let text = format!("[arm.limits]\nomega = [1, 1, 1]\n[arm]\nl2 = 0.25\n{path}{profile}");
+        let e = crate::io::JobSpec::from_toml(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("[arm] has no l1, the length of link 1 in m"),
+            "{e}"
+        );
+        // Numbers are "a number", not serde's f64.
+        let text = format!("{}{path}{profile}", arm.replace("0.3", "\"0.3\""));
+        let e = crate::io::JobSpec::from_toml(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("invalid type: string \"0.3\", expected a number"),
+            "{e}"
+        );
     }
 }

@@ -42,6 +42,7 @@ pub mod plan;
 pub mod plot;
 pub mod profile;
 mod serde_arrays;
+mod serde_names;
 
 pub use error::Error;
 pub use math::{CartesianState, JointState, Joints, Mat3, Vec3};

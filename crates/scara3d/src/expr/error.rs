@@ -20,13 +20,13 @@ pub enum ExprError {
         max: usize,
     },
     /// Parentheses, function calls, unary signs or powers nest deeper than the limit.
-    #[error("formula nests deeper than {max} levels at column {column}\n{snippet}")]
+    #[error("formula nests deeper than {max} levels at column {column}, near \"{snippet}\"")]
     TooDeep {
         /// Where the limit was crossed.
         column: usize,
         /// The limit ([`super::MAX_DEPTH`]).
         max: usize,
-        /// The formula excerpt with a caret.
+        /// The formula excerpt, `<here>` at the column.
         snippet: String,
     },
     /// The compiled formula is larger than the limit.
@@ -40,18 +40,18 @@ pub enum ExprError {
         max: usize,
     },
     /// A syntax error.
-    #[error("{message} at column {column}\n{snippet}")]
+    #[error("{message} at column {column}, near \"{snippet}\"")]
     Syntax {
         /// What is wrong, e.g. "unexpected ')'".
         message: String,
         /// Where.
         column: usize,
-        /// The formula excerpt with a caret.
+        /// The formula excerpt, `<here>` at the column.
         snippet: String,
     },
     /// A name that is neither the variable nor a constant.
     #[error(
-        "unknown variable '{name}' at column {column}; the only variable is '{allowed}' (constants: pi, e, tau)\n{snippet}"
+        "unknown variable '{name}' at column {column}; the only variable is '{allowed}' (constants: pi, e, tau); near \"{snippet}\""
     )]
     UnknownVariable {
         /// The name found.
@@ -60,11 +60,11 @@ pub enum ExprError {
         allowed: String,
         /// Where.
         column: usize,
-        /// The formula excerpt with a caret.
+        /// The formula excerpt, `<here>` at the column.
         snippet: String,
     },
     /// A function name that is not known.
-    #[error("unknown function '{name}' at column {column}{}; known: {}\n{snippet}",
+    #[error("unknown function '{name}' at column {column}{}, near \"{snippet}\"; known: {}",
         suggestion.map(|s| format!(" (did you mean '{s}'?)")).unwrap_or_default(), known_functions())]
     UnknownFunction {
         /// The name found.
@@ -73,11 +73,11 @@ pub enum ExprError {
         suggestion: Option<&'static str>,
         /// Where.
         column: usize,
-        /// The formula excerpt with a caret.
+        /// The formula excerpt, `<here>` at the column.
         snippet: String,
     },
     /// A known function called with the wrong number of arguments.
-    #[error("{name} takes {expected} argument{}, {found} given at column {column}\n{snippet}",
+    #[error("{name} takes {expected} argument{}, {found} given at column {column}, near \"{snippet}\"",
         if *expected == 1 { "" } else { "s" })]
     WrongArgCount {
         /// The function.
@@ -88,7 +88,7 @@ pub enum ExprError {
         found: usize,
         /// Where the call starts.
         column: usize,
-        /// The formula excerpt with a caret.
+        /// The formula excerpt, `<here>` at the column.
         snippet: String,
     },
     /// The variable name given to the parser is not usable.
@@ -132,48 +132,44 @@ impl ExprError {
         }
     }
 
-    /// The first line of the message only (no excerpt).
+    /// The message without the formula's excerpt.
     #[must_use]
     pub fn summary(&self) -> String {
         let full = self.to_string();
-        match full.split_once('\n') {
-            Some((first, _)) => first.to_string(),
-            None => full,
-        }
+        let snippet = match self {
+            ExprError::TooDeep { snippet, .. }
+            | ExprError::Syntax { snippet, .. }
+            | ExprError::UnknownVariable { snippet, .. }
+            | ExprError::UnknownFunction { snippet, .. }
+            | ExprError::WrongArgCount { snippet, .. } => snippet,
+            _ => return full,
+        };
+        [", near", "; near"]
+            .iter()
+            .map(|sep| format!("{sep} \"{snippet}\""))
+            .find(|part| full.contains(part.as_str()))
+            .map_or_else(|| full.clone(), |part| full.replacen(&part, "", 1))
     }
 }
 
 /// An excerpt of `src` (at most about 60 characters) around the 1-based `column`,
-/// indented by two spaces, with a caret line under it.
+/// on one line, with `<here>` at the column: `…sin(t) <here>cos(t)…` (the message
+/// stays one line: found by review, the excerpt and a caret under it made three).
 pub(crate) fn make_snippet(chars: &[char], column: usize) -> String {
     const HALF: usize = 30;
-    let idx = column.saturating_sub(1);
+    let idx = column.saturating_sub(1).min(chars.len());
     let start = idx.saturating_sub(HALF);
     let end = (idx + HALF).min(chars.len());
-    let mut line = String::from("  ");
+    let show = |c: &char| if c.is_control() { ' ' } else { *c };
+    let mut line = String::new();
     if start > 0 {
         line.push('…');
     }
-    let mut caret = String::from("  ");
-    if start > 0 {
-        caret.push(' ');
-    }
-    for (i, c) in chars[start..end].iter().enumerate() {
-        // Keep the caret aligned: control characters and tabs show as a space.
-        line.push(if c.is_control() { ' ' } else { *c });
-        if start + i < idx {
-            caret.push(' ');
-        }
-    }
+    line.extend(chars[start..idx].iter().map(show));
+    line.push_str("<here>");
+    line.extend(chars[idx..end].iter().map(show));
     if end < chars.len() {
         line.push('…');
     }
-    if idx >= end {
-        // The column is past the end (unexpected end of formula).
-        for _ in end..idx {
-            caret.push(' ');
-        }
-    }
-    caret.push('^');
-    format!("{line}\n{caret}")
+    line
 }

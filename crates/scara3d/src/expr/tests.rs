@@ -440,10 +440,16 @@ fn syntax_errors_have_columns() {
         let e = err(src);
         assert_eq!(e.column(), Some(col), "{src}: {e}");
         assert!(e.to_string().contains(msg), "{src}: got {e}");
-        // The excerpt has a caret under the column (2 spaces of indent, no ellipsis).
+        // One line, the excerpt marked at the column (short: no ellipsis).
         let s = e.to_string();
-        let caret_line = s.lines().last().unwrap();
-        assert_eq!(caret_line.find('^'), Some(col + 1), "{src}: {s}");
+        assert_eq!(s.lines().count(), 1, "{src}: {s}");
+        let at = src
+            .char_indices()
+            .nth(col - 1)
+            .map_or(src.len(), |(i, _)| i);
+        let marked = format!("near \"{}<here>{}\"", &src[..at], &src[at..]);
+        assert!(s.ends_with(&marked), "{src}: {s} (want {marked})");
+        assert!(!e.summary().contains("<here>"), "{src}: {}", e.summary());
     }
 }
 

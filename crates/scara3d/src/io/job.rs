@@ -89,7 +89,10 @@ pub enum JobError {
 
 /// The `[output]` table.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the [output] table (rate, max_samples)"
+)]
 pub struct OutputSpec {
     /// Sampling rate, Hz. Default 1000.
     pub rate: Option<f64>,
@@ -99,7 +102,10 @@ pub struct OutputSpec {
 
 /// The optional `[checks]` table.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the [checks] table (singularity_radius, singularity_elbow)"
+)]
 pub struct ChecksSpec {
     /// Report the tool nearer the yaw axis than this, m. Default 0.005.
     pub singularity_radius: Option<f64>,
@@ -109,7 +115,10 @@ pub struct ChecksSpec {
 
 /// A job file as written: the tables before validation.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a job: the tables [arm], [path] and [profile], and optionally [output] and [checks]"
+)]
 pub struct JobSpec {
     /// `[arm]`.
     pub arm: ArmSpec,

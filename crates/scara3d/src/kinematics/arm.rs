@@ -138,9 +138,7 @@ impl Arm {
 /// The name follows the front reach, where "up" puts the elbow above the line from
 /// the shoulder to the wrist. On the back reach the arm plane faces the other way, so
 /// the same sign (`Up`, θ2 − θ1 < 0) puts the elbow below that line in the world.
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Elbow {
     /// θ2 − θ1 < 0 (`"up"`).
@@ -151,9 +149,7 @@ pub enum Elbow {
 }
 
 /// Reach branch: on which side of the yaw axis the arm works.
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Reach {
     /// θ3 = atan2(dx, dy): the arm plane's heading points at the tool (`"front"`).
@@ -351,5 +347,17 @@ impl Trig {
         let (s2, c2) = q.y.sin_cos();
         let (s3, c3) = q.z.sin_cos();
         Trig::from_parts(arm, [s1, c1, s2, c2, s3, c3])
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Elbow {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        crate::serde_names::one_of(d, &["up", "down"], &[Elbow::Up, Elbow::Down])
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Reach {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        crate::serde_names::one_of(d, &["front", "back"], &[Reach::Front, Reach::Back])
     }
 }

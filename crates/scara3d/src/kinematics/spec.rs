@@ -23,7 +23,10 @@ use crate::math::Vec3;
 /// The `[arm]` table: link lengths (m), optional base point and tool offset (m),
 /// optional branch and limits. Unknown keys are rejected.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the [arm] table (l1, l2; optional base, tool, elbow, reach, limits)"
+)]
 pub struct ArmSpec {
     /// Link 1 length, m.
     pub l1: f64,
@@ -68,7 +71,10 @@ impl Default for ArmSpec {
 /// (`omega`, `alpha`, `jerk`) or deg/s^k (`…_deg`). Giving a key and its `_deg` twin
 /// is an error. Unknown keys are rejected.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a table of joint limits ([arm.limits]: theta1..theta3, omega, alpha, jerk)"
+)]
 pub struct LimitsSpec {
     /// θ1 range, rad.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -26,13 +26,14 @@ pub enum PathError {
         expected: String,
     },
     /// A key the path type needs is missing.
-    #[error("{field} is missing: a path of type \"{kind}\" needs it ({needs})")]
+    #[error("{field} is missing: a path of type \"{kind}\" needs {needs}")]
     Missing {
         /// The missing field, e.g. `path.to`.
         field: String,
         /// The path type.
         kind: String,
-        /// The keys this type takes.
+        /// The keys this type needs, then those it takes besides, e.g. "center,
+        /// radius, pitch and turns (optional: start_angle or start_angle_deg, axis)".
         needs: String,
     },
     /// A key that exists in the job-file schema but does not belong to this type.

@@ -285,7 +285,7 @@ mod tests {
         let s = e.to_string();
         assert!(
             s.starts_with(
-                "y: unknown function 'sine' at column 1 (did you mean 'sin'?); known: sin, cos"
+                "y: unknown function 'sine' at column 1 (did you mean 'sin'?), near \"<here>sine(t)\"; known: sin, cos"
             ),
             "{s}"
         );

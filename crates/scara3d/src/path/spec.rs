@@ -60,7 +60,10 @@ use crate::math::Vec3;
 /// type = "composite"               # [[path.segments]] tables, each a path of any type
 /// ```
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a path table with its type ([path], or one of a composite's [[path.segments]])"
+)]
 pub struct PathSpec {
     /// The path type: `line`, `arc`, `helix`, `parametric`, `spherical`, `bezier`,
     /// `spline`, `spherical-spline`, `bezier-spline` or `composite`.
@@ -168,6 +171,53 @@ fn allowed(kind: &str) -> Option<&'static [&'static str]> {
     })
 }
 
+/// The keys a path of type `kind` cannot do without (an arc has two forms, a clamped
+/// spline needs its tangents: said by their own messages).
+fn required(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "line" => &["from", "to"],
+        "helix" => &["center", "radius", "pitch", "turns"],
+        "parametric" => &["x", "y", "z", "t"],
+        "spherical" => &["center", "rho", "phi", "theta", "t"],
+        "spherical-spline" => &["center", "points"],
+        "bezier" | "spline" | "bezier-spline" => &["points"],
+        "composite" => &["segments"],
+        _ => &[],
+    }
+}
+
+/// What a [`PathError::Missing`] of `key` says a `kind` needs: its required keys,
+/// then the others it takes (`allowed`), a radian key and its `_deg` twin as one
+/// (found by review: one list of all the keys read as if all were needed).
+fn needs(kind: &str, key: &str, allowed: &[&str]) -> String {
+    if matches!(key, "start_tangent" | "end_tangent") {
+        return "start_tangent and end_tangent with end = \"clamped\"".into();
+    }
+    let req = required(kind);
+    let and = |names: &[&str]| match names {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    };
+    let optional: Vec<String> = allowed
+        .iter()
+        .filter(|k| !req.contains(k) && !k.ends_with("_deg"))
+        .map(|k| {
+            let twin = format!("{k}_deg");
+            if allowed.contains(&twin.as_str()) {
+                format!("{k} or {twin}")
+            } else {
+                (*k).to_string()
+            }
+        })
+        .collect();
+    let mut text = and(req);
+    if !optional.is_empty() {
+        text.push_str(&format!(" (optional: {})", optional.join(", ")));
+    }
+    text
+}
+
 fn v3(a: [f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
@@ -272,7 +322,7 @@ impl PathSpec {
         let missing = |key: &str| PathError::Missing {
             field: format!("{prefix}{key}"),
             kind: kind.into(),
-            needs: keys.join(", "),
+            needs: needs(kind, key, keys),
         };
         let req3 = |v: Option<[f64; 3]>, key: &str| v.map(v3).ok_or_else(|| missing(key));
         let reqf = |v: Option<f64>, key: &str| v.ok_or_else(|| missing(key));
@@ -480,6 +530,36 @@ mod tests {
 
     fn build(text: &str) -> Result<Path, String> {
         parse(text)?.build().map_err(|e| e.to_string())
+    }
+
+    /// A missing key's message names the keys the type needs, then the optional
+    /// ones (found by review: one list of every key read as if all were needed).
+    #[test]
+    fn a_missing_key_says_what_is_needed_and_what_is_optional() {
+        let e = build("[path]\ntype = \"helix\"\ncenter = [0, 0.3, 0]\npitch = 0.01\nturns = 1\n")
+            .unwrap_err();
+        assert_eq!(
+            e,
+            "path.radius is missing: a path of type \"helix\" needs center, radius, pitch and turns (optional: start_angle or start_angle_deg, axis)"
+        );
+        let e = build("[path]\ntype = \"line\"\nfrom = [0, 0.3, 0]\n").unwrap_err();
+        assert_eq!(
+            e,
+            "path.to is missing: a path of type \"line\" needs from and to"
+        );
+        let e = build("[path]\ntype = \"bezier\"\n").unwrap_err();
+        assert_eq!(
+            e,
+            "path.points is missing: a path of type \"bezier\" needs points (optional: u_end)"
+        );
+        let e = build(
+            "[path]\ntype = \"spline\"\npoints = [[0.2, 0, 0], [0.3, 0, 0], [0.3, 0.1, 0]]\nend = \"clamped\"\n",
+        )
+        .unwrap_err();
+        assert!(
+            e.ends_with("needs start_tangent and end_tangent with end = \"clamped\""),
+            "{e}"
+        );
     }
 
     /// The arc-length table of a costly formula gets fewer intervals (found by

@@ -32,7 +32,7 @@ use super::{Cycloidal, ModifiedTrapezoidal, Polynomial, SCurve, Trapezoidal};
 use serde::{Deserialize, Serialize};
 
 /// The profile types a job file can name (`type = "…"` in `[profile]`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
 pub enum ProfileKind {
     /// `"trapezoidal"`: [`Trapezoidal`].
     #[default]
@@ -68,7 +68,7 @@ impl ProfileKind {
 
     /// The job-file name, e.g. `"s-curve"` (equal to [`Profile::kind`] of the law).
     #[must_use]
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             ProfileKind::Trapezoidal => "trapezoidal",
             ProfileKind::ModifiedTrapezoidal => "modified-trapezoidal",
@@ -97,6 +97,21 @@ impl ProfileKind {
             | (ProfileKind::SCurve, Field::JMax) => Usage::Required,
             _ => Usage::Optional,
         }
+    }
+}
+
+impl<'de> Deserialize<'de> for ProfileKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        const NAMES: [&str; 6] = {
+            let mut names = [""; 6];
+            let mut i = 0;
+            while i < names.len() {
+                names[i] = ProfileKind::ALL[i].name();
+                i += 1;
+            }
+            names
+        };
+        crate::serde_names::one_of(d, &NAMES, &ProfileKind::ALL)
     }
 }
 
@@ -189,7 +204,7 @@ enum Usage {
 /// ));
 /// ```
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "the [profile] table with its type")]
 pub struct ProfileSpec {
     /// The law, `type = "…"`.
     #[serde(rename = "type")]
