@@ -133,4 +133,25 @@ impl FormatArgs {
     pub(crate) fn angle_unit(&self) -> &'static str {
         if self.deg { "deg" } else { "rad" }
     }
+
+    /// The message of a kinematics error, a joint's angle and limits in the unit of
+    /// the output (found by review: `ik … --deg` said "… rad is outside its limits
+    /// [-0.174532925, 2.0943951] rad" of a job whose limits were in degrees).
+    pub(crate) fn kinematics_error(&self, e: &scara3d::kinematics::KinematicsError) -> String {
+        use scara3d::kinematics::{KinematicsError, Num};
+        match *e {
+            KinematicsError::JointLimit {
+                joint,
+                value,
+                min,
+                max,
+            } if self.deg => format!(
+                "theta{joint} = {} deg is outside its limits [{}, {}] deg",
+                Num(value.to_degrees()),
+                Num(min.to_degrees()),
+                Num(max.to_degrees())
+            ),
+            _ => e.to_string(),
+        }
+    }
 }

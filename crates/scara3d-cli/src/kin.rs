@@ -113,7 +113,9 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
     let f = &a.fmt;
     let u = f.angle_unit();
     if !a.all {
-        let q = arm.inverse(&p, branch).map_err(Failure::failed)?;
+        let q = arm
+            .inverse(&p, branch)
+            .map_err(|e| Failure::failed(f.kinematics_error(&e)))?;
         if f.json {
             print_json(&Value::Object(f.angles_json(&q)));
         } else {
@@ -131,7 +133,7 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
     if sols.is_empty() {
         // Reachable on no branch: report why on the requested one.
         return Err(match arm.inverse(&p, branch) {
-            Err(e) => Failure::failed(e),
+            Err(e) => Failure::failed(f.kinematics_error(&e)),
             Ok(_) => Failure::failed("no inverse-kinematics solution"),
         });
     }
@@ -139,7 +141,7 @@ pub(crate) fn ik(a: IkArgs) -> Result<(), Failure> {
     for s in &sols {
         let (q, limit_error) = match arm.limits.fit_position(&s.q) {
             Ok(q) => (q, None),
-            Err(e) => (s.q, Some(e.to_string())),
+            Err(e) => (s.q, Some(f.kinematics_error(&e))),
         };
         if f.json {
             let mut m = f.angles_json(&q);
@@ -201,7 +203,9 @@ fn near_singularity(arm: &scara3d::kinematics::Arm, q: &Joints) -> String {
 pub(crate) fn fk(a: FkArgs) -> Result<(), Failure> {
     let (arm, _) = a.arm.resolve()?;
     let q = joints_in(&a.fmt, a.t1, a.t2, a.t3)?;
-    arm.limits.check_position(&q).map_err(Failure::failed)?;
+    arm.limits
+        .check_position(&q)
+        .map_err(|e| Failure::failed(a.fmt.kinematics_error(&e)))?;
     let p = arm.try_forward(&q).map_err(Failure::failed)?;
     if a.fmt.json {
         print_json(&json!({"x": p.x, "y": p.y, "z": p.z}));

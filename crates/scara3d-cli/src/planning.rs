@@ -13,7 +13,7 @@ use crate::Failure;
 /// Options shared by `plan` and `check`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct CommonArgs {
-    /// The job file (TOML with [arm], [path], [profile], [output]).
+    /// The job file (TOML with [arm], [path], [profile]; optional [output], [checks]).
     job: PathBuf,
     /// Sampling rate, Hz (default: [output] rate, else 1000).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
@@ -25,8 +25,9 @@ pub(crate) struct CommonArgs {
     /// Allow more samples than the default limit of 20 million.
     #[arg(long, value_name = "N")]
     max_samples: Option<u64>,
-    /// Worker threads for sampling, checking and writing (default: one per core).
-    /// The output is the same for any number.
+    /// Worker threads for sampling, checking and (plan) formatting, 1 to 1024, of
+    /// which at most 32 are started (default: one per core). The output is the same
+    /// for any number.
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
 }
@@ -228,7 +229,7 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     let summary = Summary::new(&traj, &outcome, options.rate, fitted);
     if !summary.violations.is_empty() && !a.allow_violations {
         drop(writer);
-        print_summary(&summary, a.json, None);
+        print_summary(&summary, a.json, &[]);
         return Err(violations_failure(&summary, None));
     }
     // The plot first: if it fails, the trajectory is not written either (and an
@@ -246,7 +247,10 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     writer
         .finish((format == Format::Json).then_some(json.as_str()))
         .map_err(Failure::failed)?;
-    print_summary(&summary, a.json, Some(&out));
+    let wrote: Vec<&Path> = std::iter::once(out.as_path())
+        .chain(a.plot.as_deref())
+        .collect();
+    print_summary(&summary, a.json, &wrote);
     if !summary.violations.is_empty() {
         return Err(violations_failure(&summary, Some(&out)));
     }
@@ -263,7 +267,7 @@ pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
     progress.finish();
     let outcome = outcome.map_err(Failure::failed)?;
     let summary = Summary::new(&traj, &outcome, options.rate, fitted);
-    print_summary(&summary, a.json, None);
+    print_summary(&summary, a.json, &[]);
     if !summary.violations.is_empty() {
         return Err(Failure::failed(format!(
             "{} violation(s): {}",
@@ -274,12 +278,14 @@ pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-fn print_summary(summary: &Summary, json: bool, wrote: Option<&Path>) {
+/// The summary, after the files written (the trajectory, then the plot).
+fn print_summary(summary: &Summary, json: bool, wrote: &[&Path]) {
     if json {
         outln!("{}", summary.to_json());
     } else {
-        if let Some(p) = wrote {
-            outln!("wrote       {}", p.display());
+        if !wrote.is_empty() {
+            let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
+            outln!("wrote       {}", names.join(", "));
         }
         outln!("{summary}");
     }

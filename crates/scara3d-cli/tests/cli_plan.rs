@@ -232,6 +232,14 @@ fn plan_with_plot_writes_a_png() {
     assert!(o.status.success(), "{}", stderr(&o));
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    // The summary names both files (found by review: the plot went unmentioned).
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let first = stdout.lines().next().unwrap_or("");
+    assert_eq!(
+        first,
+        format!("wrote       {}, {}", out.display(), png.display()),
+        "{stdout}"
+    );
 }
 
 /// A velocity peak between coarse output samples (the spline's |ω1| peaks at
