@@ -702,6 +702,19 @@ fn the_hint_names_fit_only_where_slowing_can_cure() {
     }
 }
 
+/// The binary run with `args`, its standard output a pipe whose reader is gone.
+fn run_with_closed_stdout(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    bin()
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(writer)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap()
+}
+
 /// Standard output closed before anything is printed (`scara3d … | head`): every
 /// command that prints ends with 141 (128 + SIGPIPE) and nothing on stderr, never a
 /// panic (Rust ignores SIGPIPE, so `println!` would panic with 101); `plan` has
@@ -719,15 +732,7 @@ fn a_closed_stdout_ends_quietly_with_141() {
         vec!["plan", s(&line), "-o", s(&out)],
     ];
     for args in &cases {
-        let (reader, writer) = std::io::pipe().unwrap();
-        drop(reader);
-        let o = bin()
-            .args(args)
-            .stdin(Stdio::null())
-            .stdout(writer)
-            .stderr(Stdio::piped())
-            .output()
-            .unwrap();
+        let o = run_with_closed_stdout(args);
         assert_eq!(o.status.code(), Some(141), "{args:?}: {}", stderr(&o));
         assert_eq!(stderr(&o), "", "{args:?}");
     }
@@ -766,15 +771,7 @@ fn a_failure_behind_a_closed_stdout_still_says_why() {
         (vec!["check", s(&bad)], "l1"),
     ];
     for (args, reason) in &cases {
-        let (reader, writer) = std::io::pipe().unwrap();
-        drop(reader);
-        let o = bin()
-            .args(args)
-            .stdin(Stdio::null())
-            .stdout(writer)
-            .stderr(Stdio::piped())
-            .output()
-            .unwrap();
+        let o = run_with_closed_stdout(args);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
         assert!(

@@ -65,7 +65,9 @@ pub(crate) fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
         .and_then(|r| r.split_once('`'))
         .map(|(field, _)| field);
     match missing {
-        Some(table @ ("arm" | "path" | "profile")) => {
+        // `[arm]` is also all that an `--arm` file needs.
+        Some("arm") => return "the file has no [arm] table".into(),
+        Some(table @ ("path" | "profile")) => {
             return format!(
                 "the file has no [{table}] table (a job needs [arm], [path] and [profile])"
             );

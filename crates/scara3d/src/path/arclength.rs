@@ -24,7 +24,8 @@ pub const INVERSION_TOL: f64 = 1e-12;
 /// which s(u) was off by up to 57% of the interval's length and not monotone, so the
 /// inversion (to 1e-12 · L) ran its 100 Newton steps for nothing and the samples' u
 /// went backwards while s advanced; at 1e-3 and 1e-4 the checks still saw chords
-/// and arc lengths disagree. From 1e-5 to 1e-14 no such case is known.
+/// and arc lengths disagree. From 1e-5 down no such case is known; the range keeps
+/// a decade of margin.
 pub const TOL_RANGE: (f64, f64) = (1e-14, 1e-6);
 
 /// Newton steps of [`Path::locate`]'s cold route before a step that does not at
@@ -187,7 +188,7 @@ impl Path {
     /// ([`DEFAULT_TOLERANCE`] is 1e-10).
     ///
     /// # Errors
-    /// [`PathError::BadTolerance`] outside [1e-14, 0.1]; [`PathError::BadDomain`] for an
+    /// [`PathError::BadTolerance`] outside [`TOL_RANGE`], [1e-14, 1e-6]; [`PathError::BadDomain`] for an
     /// empty, reversed or non-finite domain; [`PathError::NonFinite`] when C or a
     /// derivative is NaN/∞ somewhere the table samples (with the parameter and the
     /// curve's own diagnosis); [`PathError::ZeroLength`] when L < 1e-12 m;
