@@ -430,6 +430,16 @@ fn arc_between_is_right_over_a_long_rippled_span() {
             "{got} against the table's {table}"
         );
     }
+    // Reversed, NaN or outside the domain: not known.
+    for (a, b) in [
+        (2.0, 1.0),
+        (f64::NAN, 1.0),
+        (0.5, f64::NAN),
+        (-1.0, 2.0),
+        (0.0, 3.5),
+    ] {
+        assert_eq!(path.arc_between(a, b), None, "[{a}, {b}]");
+    }
 }
 
 /// The place where planning `text` is refused for a stationary parameter (panics on

@@ -41,7 +41,7 @@ pub enum IoError {
         t: f64,
     },
     /// The writer was told one sample count and given another.
-    #[error("wrote {written} samples but announced {announced}")]
+    #[error("the writer was given {written} samples where {announced} were announced")]
     CountMismatch {
         /// Samples announced in the header.
         announced: u64,

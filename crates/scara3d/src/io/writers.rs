@@ -399,13 +399,25 @@ impl TrajectoryWriter {
 
     /// Appends bytes made by [`Format::encode`] for the next `samples` samples (the
     /// first of them must have been encoded with index [`TrajectoryWriter::written`]).
+    /// [`IoError::CountMismatch`] when they would make more samples than announced
+    /// (found by review: the count wrapped past u64::MAX, and `finish` then took a
+    /// file of the header alone for one of 5 samples).
     pub fn write_encoded(&mut self, bytes: &[u8], samples: u64) -> Result<(), IoError> {
+        let written = match self.written.checked_add(samples) {
+            Some(w) if w <= self.announced => w,
+            other => {
+                return Err(IoError::CountMismatch {
+                    announced: self.announced,
+                    written: other.unwrap_or(u64::MAX),
+                });
+            }
+        };
         // The path is copied for an error only (not once per chunk or sample).
         self.file.write_all(bytes).map_err(|e| IoError::Io {
             path: self.file.target().to_path_buf(),
             source: e,
         })?;
-        self.written += samples;
+        self.written = written;
         Ok(())
     }
 
@@ -668,6 +680,29 @@ mod tests {
                 written: 1
             }
         ));
+        assert!(!path.exists());
+        // More than announced is refused when given, and a count that would wrap
+        // past u64::MAX too (found by review: it wrapped to 5 and passed `finish`).
+        let mut w = TrajectoryWriter::create(&path, Format::Csv, 5).unwrap();
+        w.write(&sample(0)).unwrap();
+        let e = w.write_encoded(b"", 5).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                IoError::CountMismatch {
+                    announced: 5,
+                    written: 6
+                }
+            ),
+            "{e}"
+        );
+        let e = w.write_encoded(b"", u64::MAX).unwrap_err();
+        assert!(
+            matches!(e, IoError::CountMismatch { announced: 5, .. }),
+            "{e}"
+        );
+        assert_eq!(w.written(), 1);
+        drop(w);
         assert!(!path.exists());
     }
 

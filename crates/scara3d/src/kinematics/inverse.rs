@@ -327,7 +327,27 @@ impl Arm {
             return Err(non_finite_point(p));
         }
         let raw = self.ik_raw(p, branch, 0.0)?;
-        self.limits.fit_position(&Vec3::from(raw.q))
+        let q = Vec3::from(raw.q);
+        if zeroed(&q) != 0.0 {
+            return Err(self.non_finite_solution());
+        }
+        self.limits.fit_position(&q)
+    }
+
+    /// Why IK gave a non-finite angle for a finite point: an arm that fails
+    /// [`Arm::validate`] (built by hand, e.g. links of 1e300 m, whose squares
+    /// overflow: found by review, the angles came back NaN inside an `Ok`), else the
+    /// angle itself (the slow path).
+    #[cold]
+    #[inline(never)]
+    fn non_finite_solution(&self) -> KinematicsError {
+        match self.validate() {
+            Err(e) => e,
+            Ok(()) => KinematicsError::NonFinite {
+                field: "inverse kinematics angle",
+                value: f64::NAN,
+            },
+        }
     }
 
     /// [`Arm::inverse`] of every point of `points` (world frame, m) on `branch`, into
@@ -381,7 +401,8 @@ impl Arm {
     /// Every IK solution for `p` (world frame, m), up to four, each with its branch, in
     /// the order of [`Branch::ALL`]; angles in (−π, π]. Position limits are NOT applied
     /// (use [`super::JointLimits::fit_position`] on each). Empty for an unreachable or
-    /// non-finite point. No heap.
+    /// non-finite point, and without the branches whose angles are not finite (an arm
+    /// that fails [`Arm::validate`]). No heap.
     #[must_use]
     pub fn solutions(&self, p: &Vec3) -> IkSolutions {
         let mut out = IkSolutions::default();
@@ -389,7 +410,9 @@ impl Arm {
             return out;
         }
         for branch in Branch::ALL {
-            if let Ok(raw) = self.ik_raw(p, branch, 0.0) {
+            if let Ok(raw) = self.ik_raw(p, branch, 0.0)
+                && zeroed(&Vec3::from(raw.q)) == 0.0
+            {
                 out.items[out.len] = IkSolution {
                     branch,
                     q: Vec3::from(raw.q),

@@ -61,7 +61,8 @@ impl JointLimits {
     /// `q` (rad) with each angle moved by the multiple of 2π (possibly 0) that brings it
     /// into its position range, the smallest such move; the angle is unchanged when it
     /// already fits or the joint has no range. Errors with [`KinematicsError::JointLimit`]
-    /// (naming the joint) when no shift fits.
+    /// (naming the joint) when no shift fits, [`KinematicsError::AngleTooLarge`] for
+    /// an angle that needs one and is beyond [`super::MAX_UNWRAPPED_ANGLE`] (NaN too).
     #[inline]
     pub fn fit_position(&self, q: &Joints) -> Result<Joints, KinematicsError> {
         let mut out = *q;
@@ -120,6 +121,16 @@ fn fit_angle(i: usize, v: f64, range: Option<[f64; 2]>) -> Result<f64, Kinematic
     if v >= lo && v <= hi {
         return Ok(v);
     }
+    // Beyond this the turns eat the angle's digits: 1e17 − 2π·k is rounding noise
+    // (found by review: fit_position(1e17) returned 0 as if it fitted).
+    if v.is_nan() || v.abs() > super::MAX_UNWRAPPED_ANGLE {
+        const FIELDS: [&str; 3] = ["theta1", "theta2", "theta3"];
+        return Err(KinematicsError::AngleTooLarge {
+            field: FIELDS[i],
+            value: v,
+            max: super::MAX_UNWRAPPED_ANGLE,
+        });
+    }
     let shifted = if v < lo {
         v + TAU * ((lo - v) / TAU).ceil()
     } else {
@@ -140,6 +151,40 @@ fn fit_angle(i: usize, v: f64, range: Option<[f64; 2]>) -> Result<f64, Kinematic
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An angle too large to shift is refused, not folded into the range by
+    /// rounding noise (found by review).
+    #[test]
+    fn fit_refuses_angles_too_large_to_shift() {
+        let lim = JointLimits {
+            position: [
+                Some([-std::f64::consts::PI, std::f64::consts::PI]),
+                None,
+                None,
+            ],
+            ..JointLimits::default()
+        };
+        for v in [1e17, -1e300, 1.000_001e6, f64::NAN] {
+            let e = lim.fit_position(&Joints::new(v, 0.0, 0.0)).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    KinematicsError::AngleTooLarge {
+                        field: "theta1",
+                        ..
+                    }
+                ),
+                "{v}: {e}"
+            );
+        }
+        // Within the bound: a whole number of turns (to rounding) into the range.
+        let q = lim.fit_position(&Joints::new(1e6, 0.0, 0.0)).unwrap();
+        let turns = (1e6 - q.x) / std::f64::consts::TAU;
+        assert!(
+            (turns - turns.round()).abs() < 1e-9 && q.x.abs() <= std::f64::consts::PI,
+            "{q:?}"
+        );
+    }
 
     #[test]
     fn fit_shifts_by_two_pi_only_when_needed() {

@@ -579,12 +579,19 @@ impl Path {
     /// `s_at(b) − s_at(a)`, finer than the table's nodes across a short stretch (e.g.
     /// between two samples): the checks use it where the motion suggests the table
     /// is wrong. `None` where |C'| is not finite, or where the rules ran out before
-    /// every piece met its tolerance: the length is then not known (found by
+    /// every piece met its tolerance, or for a span that is not inside the domain
+    /// in order (a NaN end too): the length is then not known (found by
     /// review: the budget, spent depth-first on the first pieces, left the rest
     /// unrefined, and [0, 3] of a rippled curve came out 2.3% short, a false
     /// disagreement with the table). No allocation.
     #[must_use]
     pub fn arc_between(&self, a: f64, b: f64) -> Option<f64> {
+        // Outside the domain, reversed, or NaN: not known (found by review: NaN gave
+        // 0, and a span beyond the ends integrated the curve's extrapolation).
+        let (u0, u1) = self.domain();
+        if !(u0 <= a && a <= b && b <= u1) {
+            return None;
+        }
         struct Budget {
             rules: usize,
             exhausted: bool,

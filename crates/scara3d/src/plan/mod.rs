@@ -69,6 +69,9 @@ pub enum PlanError {
         /// Angle change, rad.
         jump: f64,
     },
+    /// The arm, or the singularity guard, of a trajectory fails its `validate()`.
+    #[error("the arm: {0}")]
+    Arm(#[source] KinematicsError),
     /// The profile was built for another length than the path's.
     #[error("the profile covers {profile} m but the path is {path} m long")]
     LengthMismatch {
@@ -101,10 +104,11 @@ pub enum PlanError {
     },
     /// The run would produce more samples than allowed.
     #[error(
-        "the plan would produce {}{} samples ({} s at {rate} Hz), more than the limit of {limit}; lower the rate or raise the limit (output.max_samples or --max-samples)",
+        "the plan would produce {}{} samples ({} s at {} Hz), more than the limit of {limit}; lower the rate or raise the limit (output.max_samples or --max-samples)",
         if *samples >= u64::MAX as f64 { "about " } else { "" },
         short(*samples),
-        short(*duration)
+        short(*duration),
+        Num(*rate)
     )]
     TooManySamples {
         /// Samples the run would produce: exact below 2⁶⁴, else duration · rate

@@ -29,8 +29,12 @@ const REFERENCE_BLOCK: usize = 1024;
 const MIN_PARAMETER_SPEED: f64 = 1e-12;
 
 /// A planned motion: an arm, a branch, a path with its arc-length table, a profile on
-/// that length, and a uniform time scale. Evaluating it at a time is pure: the same
-/// t always gives the same sample, whether reached in sequence or directly.
+/// that length, and a uniform time scale. Evaluating it is reproducible: the same
+/// calls give the same samples to the bit. A sample reached in sequence
+/// ([`Sampler::at`], [`Trajectory::samples`]) and one taken directly
+/// ([`Trajectory::sample`], a fresh sampler) agree to the arc-length inversion's
+/// tolerance (|Δs| ≤ 1e-12 of the length), not to the bit: their inversions start
+/// from different places (found by review, the doc said "the same sample").
 #[derive(Debug)]
 pub struct Trajectory {
     arm: Arm,
@@ -60,6 +64,13 @@ impl Trajectory {
     /// whose length must be the path's. Builds the heading reference over the whole
     /// path, which also proves that every point of it is reachable on `branch`:
     /// otherwise the error names the first place where it leaves the workspace.
+    ///
+    /// Errors besides: [`PlanError::Arm`] when `arm` or `guard` fails its
+    /// `validate()`; [`PlanError::InvalidOption`] for a profile whose duration is
+    /// not finite and ≥ 0 (> 0 over a length > 0); [`PlanError::LengthMismatch`]
+    /// (also for a length that is not finite). Found by review: a profile of
+    /// duration −1 (the trait is public) made the checks panic, and an arm with a
+    /// NaN limit switched that check off.
     pub fn new(
         arm: Arm,
         branch: Branch,
@@ -67,8 +78,19 @@ impl Trajectory {
         profile: Box<dyn Profile>,
         guard: SingularityGuard,
     ) -> Result<Trajectory, PlanError> {
+        arm.validate().map_err(PlanError::Arm)?;
+        guard.validate().map_err(PlanError::Arm)?;
         let (l, lp) = (path.length(), profile.length());
-        if (l - lp).abs() > 1e-9 * l.max(1.0) {
+        let duration = profile.duration();
+        if !(duration.is_finite() && duration >= 0.0 && (duration > 0.0 || lp == 0.0)) {
+            return Err(PlanError::InvalidOption {
+                field: "the profile's duration",
+                value: duration,
+                valid: "a finite number of s, > 0 for a motion of non-zero length",
+            });
+        }
+        let gap = (l - lp).abs();
+        if gap.is_nan() || gap > 1e-9 * l.max(1.0) {
             return Err(PlanError::LengthMismatch {
                 path: l,
                 profile: lp,
@@ -102,9 +124,15 @@ impl Trajectory {
 
     /// The same motion run uniformly slower (`scale` < 1) or faster: s(t) becomes
     /// s(scale·t), so joint velocities scale by `scale`, accelerations by scale² and
-    /// jerks by scale³, and the duration by 1/scale. `scale` must be in (0, 1e6].
+    /// jerks by scale³, and the duration by 1/scale. `scale` must be in (0, 1e6],
+    /// and large enough that the duration stays finite (found by review: 5e-324
+    /// gave an infinite one).
     pub fn with_time_scale(mut self, scale: f64) -> Result<Trajectory, PlanError> {
-        if !(scale.is_finite() && scale > 0.0 && scale <= 1e6) {
+        if !(scale.is_finite()
+            && scale > 0.0
+            && scale <= 1e6
+            && (self.profile.duration() / scale).is_finite())
+        {
             return Err(PlanError::InvalidTimeScale { value: scale });
         }
         self.scale = scale;
@@ -168,16 +196,19 @@ impl Trajectory {
     }
 
     /// The sample at time `t` (s); before 0 and after the duration the motion rests
-    /// at its ends.
+    /// at its ends. [`PlanError::InvalidOption`] for a NaN `t`.
     pub fn sample(&self, t: f64) -> Result<Sample, PlanError> {
         self.sampler().at(t)
     }
 
     /// The number of samples at `rate` Hz: times i/rate for i = 0, 1, … up to the
     /// first at or after the duration (the last one is the rest state at the end);
-    /// `u64::MAX` when it would not fit.
+    /// `u64::MAX` when it would not fit. [`PlanError::InvalidRate`] for a rate
+    /// outside [[`MIN_RATE`](super::MIN_RATE), [`MAX_RATE`](super::MAX_RATE)] Hz, as
+    /// its message says (found by review: 5e-324 Hz was taken, and its second
+    /// sample came at t = ∞).
     pub fn sample_count(&self, rate: f64) -> Result<u64, PlanError> {
-        if !(rate.is_finite() && rate > 0.0) {
+        if !(super::MIN_RATE..=super::MAX_RATE).contains(&rate) {
             return Err(PlanError::InvalidRate { value: rate });
         }
         let steps = (self.duration() * rate * (1.0 - 1e-12)).ceil();
@@ -635,6 +666,13 @@ impl Sampler<'_> {
     /// [`Sampler::at`] written into `out` (for filling a buffer of samples without
     /// moving each one); on an error `out` is left partly written.
     pub fn at_into(&mut self, t: f64, out: &mut Sample) -> Result<(), PlanError> {
+        if t.is_nan() {
+            return Err(PlanError::InvalidOption {
+                field: "the sample's time t",
+                value: t,
+                valid: "a time in s (before 0 and after the end the motion rests)",
+            });
+        }
         if let Pending::Joints(reference) = self.cartesian_into(t, out)? {
             out.joints =
                 self.traj
@@ -651,11 +689,12 @@ impl Sampler<'_> {
     /// into `out`, in order: the same samples, to the bit, as [`Sampler::at_into`] at
     /// each time, with the joint states of four consecutive samples computed together
     /// in SIMD lanes. Errors as the first failing [`Sampler::at_into`] would (`out` is
-    /// then left partly written); [`PlanError::InvalidRate`] for a `rate` that is not
-    /// finite and > 0, [`PlanError::InvalidOption`] when `first` + `out.len()`
+    /// then left partly written); [`PlanError::InvalidRate`] for a `rate` outside
+    /// [[`MIN_RATE`](super::MIN_RATE), [`MAX_RATE`](super::MAX_RATE)] Hz,
+    /// [`PlanError::InvalidOption`] when `first` + `out.len()`
     /// overflows a u64.
     pub fn fill(&mut self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
-        if !(rate.is_finite() && rate > 0.0) {
+        if !(super::MIN_RATE..=super::MAX_RATE).contains(&rate) {
             return Err(PlanError::InvalidRate { value: rate });
         }
         if first.checked_add(out.len() as u64).is_none() {

@@ -211,7 +211,7 @@ fn check_finite(index: usize, v: &[f64; WIDTH]) -> Result<(), PlotError> {
         Some(k) => Err(PlotError::Sample {
             index,
             field: NAMES[k].to_string(),
-            value: v[k].to_string(),
+            value: crate::math::Num(v[k]).to_string(),
             reason: if v[k].is_finite() {
                 format!("too large to plot: give a magnitude of at most {MAX_MAGNITUDE:e}")
             } else {

@@ -34,7 +34,7 @@ pub enum ProfileError {
         unit: &'static str,
     },
     /// A path length that is negative, NaN or infinite (0 is a valid zero-length move).
-    #[error("the path length L = {value} m is invalid: it must be finite and >= 0")]
+    #[error("the path length L = {} m is invalid: it must be finite and >= 0", crate::math::Num(*value))]
     InvalidLength {
         /// The length given, m.
         value: f64,
@@ -72,8 +72,10 @@ pub enum ProfileError {
     /// Limits so far apart that the motion is not representable in `f64` (e.g. a
     /// duration or a peak that would overflow).
     #[error(
-        "the motion over L = {length} m is not representable: its {quantity} would be \
-         {value}; bring the limits (and the duration) closer to the length's scale"
+        "the motion over L = {} m is not representable: its {quantity} would be \
+         {}; bring the limits (and the duration) closer to the length's scale",
+        crate::math::Num(*length),
+        crate::math::Num(*value)
     )]
     NotRepresentable {
         /// The length, m.
@@ -85,8 +87,11 @@ pub enum ProfileError {
     },
     /// A given duration shorter than a given limit allows.
     #[error(
-        "profile.duration = {duration} s is too short for type \"{kind}\": \
-         profile.{limit} = {value} {unit} needs a duration of at least {shortest} s"
+        "profile.duration = {} s is too short for type \"{kind}\": \
+         profile.{limit} = {} {unit} needs a duration of at least {} s",
+        crate::math::Num(*duration),
+        crate::math::Num(*value),
+        crate::math::Num(*shortest)
     )]
     DurationTooShort {
         /// The job-file name of the profile type.
