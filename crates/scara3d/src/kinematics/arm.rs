@@ -24,6 +24,12 @@ pub struct ToolOffset {
 /// Forward kinematics (angles in rad, lengths in m):
 /// `r = l1 cos θ1 + l2 cos θ2 + d_r`, `x = x0 + r sin θ3`, `y = y0 + r cos θ3`,
 /// `z = z0 + l1 sin θ1 + l2 sin θ2 + d_z`.
+///
+/// The kinematics methods take the arm as valid ([`Arm::new`], a job file, or
+/// [`Arm::validate`] on one built by hand): they do not re-check it on every call
+/// (the IK is a hot path). On an arm that fails `validate` their results are
+/// unspecified, except that IK refuses an arm whose reach overflows rather than
+/// return NaN, and [`crate::plan::Trajectory::new`] validates its arm.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arm {
     /// Length of link 1 (shoulder to elbow), m, > 0.

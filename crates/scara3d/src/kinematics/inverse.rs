@@ -292,7 +292,10 @@ impl Arm {
         // so a reachable point's d² is far from overflow).
         let dist2 = w * w + dz * dz;
         let [near, far] = reach_squared(l1, l2);
-        if !(dist2 <= far && dist2 >= near) {
+        if !(dist2 <= far && dist2 >= near && far < f64::INFINITY) {
+            if !(far < f64::INFINITY) {
+                return Err(self.unbounded_reach());
+            }
             let (outer, inner) = (l1 + l2, (l1 - l2).abs());
             return Err(unreachable(p, branch, norm2(w, dz), inner, outer));
         }
@@ -327,24 +330,20 @@ impl Arm {
             return Err(non_finite_point(p));
         }
         let raw = self.ik_raw(p, branch, 0.0)?;
-        let q = Vec3::from(raw.q);
-        if zeroed(&q) != 0.0 {
-            return Err(self.non_finite_solution());
-        }
-        self.limits.fit_position(&q)
+        self.limits.fit_position(&Vec3::from(raw.q))
     }
 
-    /// Why IK gave a non-finite angle for a finite point: an arm that fails
-    /// [`Arm::validate`] (built by hand, e.g. links of 1e300 m, whose squares
-    /// overflow: found by review, the angles came back NaN inside an `Ok`), else the
-    /// angle itself (the slow path).
+    /// Why IK cannot solve for a finite point on an arm whose reach is not finite:
+    /// an arm that fails [`Arm::validate`] (built by hand, e.g. links of 1e300 m,
+    /// whose squares overflow: found by review, the angles came back NaN inside an
+    /// `Ok`), else the reach itself (the slow path).
     #[cold]
     #[inline(never)]
-    fn non_finite_solution(&self) -> KinematicsError {
+    fn unbounded_reach(&self) -> KinematicsError {
         match self.validate() {
             Err(e) => e,
             Ok(()) => KinematicsError::NonFinite {
-                field: "inverse kinematics angle",
+                field: "the arm's reach (L1 + L2)^2",
                 value: f64::NAN,
             },
         }
