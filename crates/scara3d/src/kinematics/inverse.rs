@@ -293,7 +293,7 @@ impl Arm {
         let dist2 = w * w + dz * dz;
         let [near, far] = reach_squared(l1, l2);
         if !(dist2 <= far && dist2 >= near && far < f64::INFINITY) {
-            if !(far < f64::INFINITY) {
+            if !far.is_finite() {
                 return Err(self.unbounded_reach());
             }
             let (outer, inner) = (l1 + l2, (l1 - l2).abs());
