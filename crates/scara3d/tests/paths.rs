@@ -387,3 +387,28 @@ fn s_is_continuous_and_increasing_across_breakpoints() {
         }
     }
 }
+
+/// Waypoints too close or too far apart for a spline are refused saying so (found
+/// by review: 1e-12 m apart read "the same point", and 1e300 m apart failed with the
+/// internal "domain = [0, inf]").
+#[test]
+fn spline_waypoints_too_close_or_too_far_apart_say_so() {
+    let job = |points: &str| format!("[path]\ntype = \"spline\"\npoints = {points}\n");
+    let e = spec(&job(
+        "[[0.2, 0.1, 0.0], [0.2, 0.1, 1e-13], [0.3, 0.1, 0.0]]",
+    ))
+    .build()
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("to 1e-12 m") && e.contains("points[0] and"),
+        "{e}"
+    );
+    let e = spec(&job(
+        "[[0.0, 0.0, 0.0], [1e300, 0.0, 0.0], [1e300, 1e300, 0.0]]",
+    ))
+    .build()
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("polyline") && !e.contains("inf]"), "{e}");
+}

@@ -77,7 +77,7 @@ pub enum PathError {
     /// Two consecutive waypoints coincide (a spline cannot pass twice through a point
     /// with a strictly increasing knot).
     #[error(
-        "{field}[{i}] and {field}[{j}] are the same point {point}: consecutive waypoints must differ"
+        "{field}[{i}] and {field}[{j}] are the same point {point}, to 1e-12 m: consecutive waypoints must be farther apart"
     )]
     RepeatedPoint {
         /// The field, e.g. `path.points`.

@@ -59,8 +59,9 @@ pub enum EndCondition {
 /// vector t₀ = 0 < t₁ < … < tₙ = Σ|Pᵢ₊₁ − Pᵢ| (m).
 ///
 /// # Errors
-/// [`PathError::TooFewPoints`], a non-finite point, or [`PathError::RepeatedPoint`]
-/// when two consecutive points are closer than 1e-12 m.
+/// [`PathError::TooFewPoints`], a non-finite point, [`PathError::RepeatedPoint`]
+/// when two consecutive points are closer than 1e-12 m, or [`PathError::Invalid`]
+/// when their polyline's length overflows.
 pub(crate) fn knot_vector(points: &[Vec3], knots: Knots) -> Result<Vec<f64>, PathError> {
     if points.len() < 2 {
         return Err(PathError::TooFewPoints {
@@ -86,6 +87,14 @@ pub(crate) fn knot_vector(points: &[Vec3], knots: Knots) -> Result<Vec<f64>, Pat
         chords.push(d);
     }
     let total: f64 = chords.iter().sum();
+    if !total.is_finite() {
+        // Found by review: waypoints 1e300 m apart came out as "domain = [0, inf]".
+        return Err(PathError::invalid(
+            "points",
+            "waypoints whose polyline is infinitely long",
+            "their polyline must be shorter than about 1e300 m",
+        ));
+    }
     let steps: Vec<f64> = chords
         .iter()
         .map(|&d| match knots {

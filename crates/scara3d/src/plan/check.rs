@@ -216,15 +216,16 @@ pub struct Violation {
     pub kind: ViolationKind,
     /// The joint (1, 2 or 3), for joint limits.
     pub joint: Option<u8>,
-    /// The limit: the bound crossed (position) or the largest allowed magnitude.
+    /// The limit: the bound crossed (position) or the largest allowed magnitude, in
+    /// the unit of [`ViolationKind::unit`] (rad, rad/s, …, m).
     pub limit: f64,
     /// The first sample where it broke.
     pub first: Place,
-    /// The value there.
+    /// The value there (the unit of `limit`).
     pub first_value: f64,
     /// The sample where it was worst.
     pub worst: Place,
-    /// The value there.
+    /// The value there (the unit of `limit`).
     pub worst_value: f64,
     /// Output samples that broke it; 0 when only instants between them did (the
     /// denser grid of a coarse output, a peak found between the samples, the two

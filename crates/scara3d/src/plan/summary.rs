@@ -9,10 +9,11 @@ use super::{Outcome, Place, Trajectory, Violation, ViolationKind};
 pub struct JointSummary {
     /// Largest magnitude over the samples (and the instants between coarse samples);
     /// with [`JointSummary::step_at`], of the finite values either side of the step.
+    /// In rad/s, rad/s² or rad/s³ for the velocity, acceleration or jerk it sums up.
     pub peak: f64,
-    /// The limit, if any.
+    /// The limit, if any (same unit as `peak`).
     pub limit: Option<f64>,
-    /// limit − peak (negative: over the limit), if limited; −∞ (`null` in JSON)
+    /// limit − peak (same unit; negative: over the limit), if limited; −∞ (`null` in JSON)
     /// when the quantity is infinite at an instant ([`JointSummary::step_at`]).
     pub margin: Option<f64>,
     /// The first time (s) at which the quantity is infinite, because one it is a
