@@ -186,7 +186,10 @@ impl ViolationKind {
         )
     }
 
-    fn unit(self) -> &'static str {
+    /// The unit of a violation's `limit` and values: rad, rad/s, rad/s², rad/s³, m,
+    /// m/s, or none (a ratio: the elbow's |sin(θ2 − θ1)|, the resolution's identities).
+    #[must_use]
+    pub fn unit(self) -> &'static str {
         match self {
             ViolationKind::Position => "rad",
             ViolationKind::Velocity => "rad/s",
