@@ -181,9 +181,12 @@ pub enum KinematicsError {
     },
     /// The configuration is at or too near a singularity for J⁻¹ to be used.
     #[error(
-        "configuration is singular: {kind}; measure {m} is below the threshold {t}",
-        m = Num(*measure),
-        t = Num(*threshold)
+        "configuration is singular: {kind}; {}",
+        if *measure == 0.0 {
+            "exactly (measure 0)".to_string()
+        } else {
+            format!("measure {} is below the threshold {}", Num(*measure), Num(*threshold))
+        }
     )]
     Singular {
         /// Which singularity.
@@ -247,4 +250,29 @@ pub enum KinematicsError {
     /// The arm description could not be parsed (TOML syntax, unknown key, wrong type).
     #[error("{0}")]
     Spec(String),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A measure of exactly 0 is said to be singular exactly, not "below the
+    /// threshold 0" (found by review, with a guard of 0).
+    #[test]
+    fn a_singular_measure_of_zero_reads_exactly() {
+        let e = |measure, threshold| {
+            KinematicsError::Singular {
+                kind: SingularityKind::YawAxis,
+                measure,
+                threshold,
+            }
+            .to_string()
+        };
+        assert!(
+            e(0.0, 0.0).ends_with("exactly (measure 0)"),
+            "{}",
+            e(0.0, 0.0)
+        );
+        assert!(e(0.001, 0.005).ends_with("measure 0.001 is below the threshold 0.005"));
+    }
 }
