@@ -147,7 +147,10 @@ impl FormatArgs {
                 max,
             } if self.deg => format!(
                 "theta{joint} = {} deg is outside its limits [{}, {}] deg",
-                Num(value.to_degrees()),
+                scara3d::math::apart(
+                    value.to_degrees(),
+                    if value < min { min } else { max }.to_degrees()
+                ),
                 Num(min.to_degrees()),
                 Num(max.to_degrees())
             ),

@@ -315,12 +315,18 @@ fn arm_file_gives_lengths_branch_and_limits() {
     assert!(e.contains("theta1"), "{e}");
     let e = fails(&["fk", "6.2", "0", "0", "--arm", f], 1);
     assert!(e.contains("theta1") && e.contains("6.2"), "{e}");
-    // With --deg, in degrees (found by review: the limits came back in radians).
+    // With --deg, in degrees (found by review: the limits came back in radians),
+    // and with the digits that tell the angle from the limit it crossed.
     let e = fails(&["fk", "100", "0", "0", "--arm", f, "--deg"], 1);
     assert!(
         e.contains("theta1 = 100 deg is outside its limits [-80, 80] deg"),
         "{e}"
     );
+    let e = fails(&["fk", "80.0000001", "0", "0", "--arm", f, "--deg"], 1);
+    assert!(e.contains("theta1 = 80.00000"), "{e}");
+    // Angles whose digits are lost to their turns are refused.
+    let e = fails(&["fk", "1e300", "0", "0"], 1);
+    assert!(e.contains("theta1 = 1e300 rad is too large"), "{e}");
     // The angles fix the branch: fk and jacobian take no branch options.
     for cmd in ["fk", "jacobian"] {
         let out = run(&[cmd, "0.5", "0.2", "0.1", "--elbow", "down"]);

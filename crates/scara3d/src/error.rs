@@ -73,9 +73,9 @@ pub(crate) fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
             );
         }
         Some(field @ ("l1" | "l2")) => {
-            let link = if field == "l1" { 1 } else { 2 };
+            let (link, e_g) = if field == "l1" { (1, 0.30) } else { (2, 0.25) };
             return format!(
-                "line {line}, column {column}: [arm] has no {field}, the length of link {link} in m (e.g. {field} = 0.30)"
+                "line {line}, column {column}: [arm] has no {field}, the length of link {link} in m (e.g. {field} = {e_g:.2})"
             );
         }
         _ => {}

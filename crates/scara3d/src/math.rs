@@ -153,6 +153,43 @@ pub(crate) fn fixed(x: f64, decimals: usize) -> String {
 /// A number in a short form for messages: plain when moderate, scientific when very
 /// large or small (a 1e300-second motion or a 5e-324 Hz rate must not print
 /// hundreds of digits).
+/// `value` as [`Num`] prints it, or with every digit (the shortest text that reads
+/// back to it) where [`Num`]'s nine digits would make it read as `bound` though it
+/// differs: a message saying "170 deg is outside [-170, 170]" or a duration "too
+/// short … at least" itself (found by review).
+#[must_use]
+pub fn apart(value: f64, bound: f64) -> String {
+    let (v, b) = (Num(value).to_string(), Num(bound).to_string());
+    if v == b && value != bound {
+        full(value)
+    } else {
+        v
+    }
+}
+
+/// `x` as [`Num`] prints it if that reads back to x or more, else with every digit:
+/// a minimum that the user may copy and have accepted (found by review: "at least
+/// 3.50638258 s", and 3.50638258 was refused as too short).
+#[must_use]
+pub fn up(x: f64) -> String {
+    let s = Num(x).to_string();
+    if s.parse::<f64>().is_ok_and(|p| p >= x) {
+        s
+    } else {
+        full(x)
+    }
+}
+
+/// Every digit of `x`: the shortest text that reads back to it, plain for ordinary
+/// magnitudes, scientific beyond.
+fn full(x: f64) -> String {
+    if (1e-4..1e9).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 pub(crate) fn short(x: f64) -> String {
     if x == 0.0 || (x.is_finite() && x.abs() >= 1e-4 && x.abs() < 1e6) {
         let s = format!("{x:.3}");
@@ -165,6 +202,19 @@ pub(crate) fn short(x: f64) -> String {
 
 #[cfg(test)]
 mod tests {
+    /// The digits that tell a value from its bound, and a minimum printed so that
+    /// it is accepted when copied.
+    #[test]
+    fn apart_and_up_keep_the_digits_that_matter() {
+        assert_eq!(super::apart(170.000_000_1, 170.0), "170.0000001");
+        assert_eq!(super::apart(171.0, 170.0), "171");
+        assert_eq!(super::apart(1.000_000_1e-6, 1e-6), "1.0000001e-6");
+        let min = 3.506_382_581_674_982_7;
+        let printed: f64 = super::up(min).parse().unwrap();
+        assert!(printed >= min, "{}", super::up(min));
+        assert_eq!(super::up(2.5), "2.5");
+    }
+
     use super::*;
 
     #[test]

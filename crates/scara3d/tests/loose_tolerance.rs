@@ -89,11 +89,27 @@ fn a_loose_tolerance_keeps_s_of_u_accurate_monotone_and_invertible() {
 
 #[test]
 fn tolerances_looser_than_the_range_are_refused_by_name() {
-    for tol in [1.01e-6, 1e-4, 1e-2, 0.1] {
+    // With the digits that tell it from the bound; the reason only when too loose.
+    let too_tight = Path::new(
+        Box::new(Parametric::new("t", "0.1", "0.1", 0.0, 1.0).unwrap()),
+        1e-16,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        too_tight.contains("tolerance = 1e-16") && !too_tight.contains("looser"),
+        "{too_tight}"
+    );
+    for tol in [1.000_000_1e-6, 1.01e-6, 1e-4, 1e-2, 0.1] {
         let c = Parametric::new("0.25 + 0.05*t", "0.15 + 0.1*t", "0.05", 0.0, 1.0).unwrap();
         let e = Path::new(Box::new(c), tol).unwrap_err();
         assert!(matches!(e, PathError::BadTolerance { .. }), "{e}");
         assert!(e.to_string().contains("[1e-14, 1e-6]"), "{e}");
+        assert!(
+            e.to_string().contains(&format!("tolerance = {tol:e}")),
+            "{e}"
+        );
+        assert!(e.to_string().contains("looser table"), "{e}");
     }
     let job =
         "[path]\ntype = \"line\"\nfrom = [0.2, 0.1, 0.1]\nto = [0.2, 0.3, 0.1]\ntolerance = 1e-3\n";
@@ -108,7 +124,7 @@ fn tolerances_looser_than_the_range_are_refused_by_name() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("path.tolerance = 0.001") && e.contains("[1e-14, 1e-6]"),
+        e.contains("path.tolerance = 1e-3") && e.contains("[1e-14, 1e-6]"),
         "{e}"
     );
 }

@@ -404,11 +404,15 @@ fn spline_waypoints_too_close_or_too_far_apart_say_so() {
         e.contains("to 1e-12 m") && e.contains("points[0] and"),
         "{e}"
     );
-    let e = spec(&job(
-        "[[0.0, 0.0, 0.0], [1e300, 0.0, 0.0], [1e300, 1e300, 0.0]]",
-    ))
-    .build()
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("polyline") && !e.contains("inf]"), "{e}");
+    // Distances that overflow (from about 1e154 m): 1e160 m was said to make an
+    // "infinitely long" polyline (found by review).
+    for far in ["1e300", "1e160"] {
+        let e = spec(&job(&format!(
+            "[[0.0, 0.0, 0.0], [{far}, 0.0, 0.0], [{far}, {far}, 0.0]]"
+        )))
+        .build()
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("too far apart") && !e.contains("inf]"), "{e}");
+    }
 }

@@ -199,7 +199,7 @@ pub enum KinematicsError {
     /// A joint angle outside its position limits (also after any 2π shift).
     #[error(
         "theta{joint} = {v} rad is outside its limits [{lo}, {hi}] rad",
-        v = Num(*value),
+        v = crate::math::apart(*value, if *value < *min { *min } else { *max }),
         lo = Num(*min),
         hi = Num(*max)
     )]

@@ -136,7 +136,10 @@ pub enum PathError {
         u1: f64,
     },
     /// Arc-length tolerance outside its range.
-    #[error("{field} = {}: the relative arc-length tolerance must lie in [1e-14, 1e-6] (a looser table need not resolve the speed |C'| between its nodes)", Num(*value))]
+    #[error(
+        "{field} = {value:e}: the relative arc-length tolerance must lie in [1e-14, 1e-6]{}",
+        if *value > 1e-6 { " (a looser table need not resolve the speed |C'| between its nodes)" } else { "" }
+    )]
     BadTolerance {
         /// The field, `path.tolerance` or `tolerance`.
         field: String,

@@ -91,8 +91,8 @@ pub(crate) fn knot_vector(points: &[Vec3], knots: Knots) -> Result<Vec<f64>, Pat
         // Found by review: waypoints 1e300 m apart came out as "domain = [0, inf]".
         return Err(PathError::invalid(
             "points",
-            "waypoints whose polyline is infinitely long",
-            "their polyline must be shorter than about 1e300 m",
+            "waypoints too far apart (their distances overflow)",
+            "keep the coordinates below about 1e150 m",
         ));
     }
     let steps: Vec<f64> = chords

@@ -252,20 +252,17 @@ fn four(x: f64) -> String {
 
 /// A limit in the table: as written while that is at most 12 characters (30,
 /// 0.25, 0.4999999999: a value typed, whose every digit may matter beside a peak
-/// just over it), else six decimals (a limit given in degrees, 100 deg/s, read
-/// 1.7453292519943295: found by review, now 1.745329), scientific from 1e7 (1e9,
-/// not 1000000000) and, when long, below 1e-3.
+/// just over it), else as the violations' messages print it, nine significant
+/// digits (a limit given in degrees, 100 deg/s, read 1.7453292519943295: found by
+/// review, now 1.74532925), scientific from 1e7 (1e9, not 1000000000).
 fn limit(l: f64) -> String {
     let plain = format!("{l}");
     if l.abs() >= 1e7 {
         format!("{l:e}")
     } else if plain.len() <= 12 {
         plain
-    } else if l.abs() < 1e-3 {
-        format!("{l:.3e}")
     } else {
-        let six = format!("{l:.6}");
-        six.trim_end_matches('0').trim_end_matches('.').to_string()
+        crate::math::Num(l).to_string()
     }
 }
 
@@ -416,10 +413,11 @@ mod tests {
             (0.25, "0.25"),
             (2000.0, "2000"),
             (1.234_567_8, "1.2345678"),
-            (1.234_567_891_234, "1.234568"),
-            (100f64.to_radians(), "1.745329"),
+            (1.234_567_891_234, "1.23456789"),
+            (100f64.to_radians(), "1.74532925"),
+            (0.390_045_678_901_234, "0.390045679"),
             (1.0e9, "1e9"),
-            (0.000_123_456_789_1, "1.235e-4"),
+            (0.000_123_456_789_1, "0.000123456789"),
             (3.5e-5, "0.000035"),
             (2.5, "2.5"),
         ];

@@ -89,9 +89,9 @@ pub enum ProfileError {
     #[error(
         "profile.duration = {} s is too short for type \"{kind}\": \
          profile.{limit} = {} {unit} needs a duration of at least {} s",
-        crate::math::Num(*duration),
+        crate::math::apart(*duration, *shortest),
         crate::math::Num(*value),
-        crate::math::Num(*shortest)
+        crate::math::up(*shortest)
     )]
     DurationTooShort {
         /// The job-file name of the profile type.

@@ -65,6 +65,50 @@ mod tests {
     use super::*;
     use crate::profile::Profile;
 
+    /// The shortest duration a too-short one is told of is accepted when copied
+    /// (found by review: "at least 3.50638258 s", and 3.50638258 was refused, as
+    /// the message's nine digits rounded it down); the duration given is printed
+    /// with the digits that tell it from that minimum.
+    #[test]
+    fn the_shortest_duration_said_is_accepted_when_copied() {
+        let limits = CamLimits {
+            v_max: Some(0.23),
+            ..CamLimits::default()
+        };
+        for length in [0.430_116_263_352_131_8, 1.0, 0.017] {
+            let e = Polynomial::new(PolynomialOrder::P345, length, Some(0.01), &limits)
+                .unwrap_err()
+                .to_string();
+            let shortest: f64 = e
+                .split("at least ")
+                .nth(1)
+                .and_then(|r| r.strip_suffix(" s"))
+                .and_then(|v| v.parse().ok())
+                .unwrap_or_else(|| panic!("{e}"));
+            assert!(
+                Polynomial::new(PolynomialOrder::P345, length, Some(shortest), &limits).is_ok(),
+                "{e}"
+            );
+            // Below the true minimum, which the printed one exceeds by at most 5e-9.
+            let just_under = shortest * (1.0 - 1e-8);
+            let e = Polynomial::new(PolynomialOrder::P345, length, Some(just_under), &limits)
+                .unwrap_err()
+                .to_string();
+            let given = e
+                .split("profile.duration = ")
+                .nth(1)
+                .unwrap()
+                .split(" s")
+                .next()
+                .unwrap();
+            assert_ne!(
+                format!("{given} s"),
+                format!("{} s", crate::math::up(shortest)),
+                "{e}"
+            );
+        }
+    }
+
     #[test]
     fn fastest_duration_for_a_speed_limit() {
         // 3-4-5 over 1.875 m at v_max = 1 m/s, a_max large: T = 1.875·1.875/1 s.
