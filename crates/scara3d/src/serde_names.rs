@@ -7,8 +7,8 @@ use serde::de::{Deserializer, Error, Visitor};
 use std::fmt;
 
 /// The value of `values` whose name in `names` (same order) the input is: a wrong
-/// type reads "invalid type: integer `1`, expected one of "up", "down"", an
-/// unknown name "unknown variant `left`, expected `up` or `down`".
+/// type reads "invalid type: integer `1`, expected `up` or `down`", an unknown name
+/// "unknown variant `left`, expected `up` or `down`".
 pub(crate) fn one_of<'de, D: Deserializer<'de>, T: Copy>(
     d: D,
     names: &'static [&'static str],
@@ -17,13 +17,21 @@ pub(crate) fn one_of<'de, D: Deserializer<'de>, T: Copy>(
     struct Names(&'static [&'static str]);
     impl Visitor<'_> for Names {
         type Value = usize;
+        /// As serde says it of an unknown name: "`up` or `down`", "one of `a`, `b`,
+        /// `c`" (found by review: a wrong type and an unknown name quoted them
+        /// differently).
         fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-            f.write_str("one of ")?;
-            for (i, n) in self.0.iter().enumerate() {
-                let sep = if i == 0 { "" } else { ", " };
-                write!(f, "{sep}\"{n}\"")?;
+            match self.0 {
+                [a, b] => write!(f, "`{a}` or `{b}`"),
+                names => {
+                    f.write_str("one of ")?;
+                    for (i, n) in names.iter().enumerate() {
+                        let sep = if i == 0 { "" } else { ", " };
+                        write!(f, "{sep}`{n}`")?;
+                    }
+                    Ok(())
+                }
             }
-            Ok(())
         }
         fn visit_str<E: Error>(self, v: &str) -> Result<usize, E> {
             self.0
@@ -49,7 +57,7 @@ mod tests {
     fn a_name_of_the_wrong_type_or_unknown_says_the_choices() {
         let e = toml::from_str::<Arm>("elbow = 1").unwrap_err().to_string();
         assert!(
-            e.contains("invalid type: integer `1`, expected one of \"up\", \"down\""),
+            e.contains("invalid type: integer `1`, expected `up` or `down`"),
             "{e}"
         );
         let e = toml::from_str::<Arm>("elbow = \"left\"")
@@ -62,7 +70,7 @@ mod tests {
         let e = toml::from_str::<Arm>("[elbow]\nx = 1")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("expected one of \"up\", \"down\""), "{e}");
+        assert!(e.contains("expected `up` or `down`"), "{e}");
         let a = toml::from_str::<Arm>("elbow = \"down\"").unwrap();
         assert_eq!(a.elbow, crate::kinematics::Elbow::Down);
     }
