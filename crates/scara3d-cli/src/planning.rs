@@ -146,7 +146,9 @@ impl Progress {
     }
 }
 
-fn violations_failure(summary: &Summary, wrote: Option<&Path>) -> Failure {
+/// The failure of a plan that breaks limits; `wrote`, the files written anyway
+/// (`--allow-violations`: the trajectory, then the plot), else empty.
+fn violations_failure(summary: &Summary, wrote: &[&Path]) -> Failure {
     let first = summary
         .violations
         .first()
@@ -162,18 +164,19 @@ fn violations_failure(summary: &Summary, wrote: Option<&Path>) -> Failure {
         )
     };
     let any = |f: &dyn Fn(ViolationKind) -> bool| summary.violations.iter().any(|v| f(v.kind));
+    let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
     let tail = match wrote {
-        Some(p) => format!("{} written anyway (--allow-violations)", p.display()),
-        None if summary.fit_scale.is_some() => {
+        [_, ..] => format!("{} written anyway (--allow-violations)", names.join(" and ")),
+        [] if summary.fit_scale.is_some() => {
             "nothing written (the fitted motion still breaks these); use --allow-violations to write anyway".into()
         }
-        None if any(&curable) => {
+        [] if any(&curable) => {
             "nothing written; use --fit to slow down to the limits, or --allow-violations to write anyway".into()
         }
-        None if any(&between) => {
+        [] if any(&between) => {
             "nothing written; --fit slows down to the limits if it is a peak between samples (not a corner), or use --allow-violations to write anyway".into()
         }
-        None => "nothing written (slowing down does not cure these); use --allow-violations to write anyway".into(),
+        [] => "nothing written (slowing down does not cure these); use --allow-violations to write anyway".into(),
     };
     Failure::failed(format!(
         "{} violation(s): {first}; {tail}",
@@ -230,7 +233,7 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     if !summary.violations.is_empty() && !a.allow_violations {
         drop(writer);
         print_summary(&summary, a.json, &[]);
-        return Err(violations_failure(&summary, None));
+        return Err(violations_failure(&summary, &[]));
     }
     // The plot first: if it fails, the trajectory is not written either (and an
     // earlier file at the target stays as it was).
@@ -252,7 +255,7 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
         .collect();
     print_summary(&summary, a.json, &wrote);
     if !summary.violations.is_empty() {
-        return Err(violations_failure(&summary, Some(&out)));
+        return Err(violations_failure(&summary, &wrote));
     }
     Ok(())
 }

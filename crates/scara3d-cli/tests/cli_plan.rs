@@ -366,3 +366,35 @@ fn infinite_rates_at_steps_are_shown_as_such() {
         );
     }
 }
+
+/// `--allow-violations` writes the trajectory and the plot, exits 1, and says that
+/// both were written (found by review: the message named the trajectory only).
+#[test]
+fn allow_violations_writes_and_names_every_file() {
+    let d = tmp("allow");
+    let job = std::fs::read_to_string(examples().join("01-line.toml"))
+        .unwrap()
+        .replace("[path]", "[arm.limits]\nomega = [0.1, 0.1, 0.1]\n\n[path]");
+    let path = d.join("slow.toml");
+    std::fs::write(&path, job).unwrap();
+    let (out, svg) = (d.join("slow.csv"), d.join("slow.svg"));
+    let o = run(&[
+        "plan",
+        path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+        "--allow-violations",
+    ]);
+    let e = one_line_error(&o, 1);
+    assert!(
+        e.contains(&format!(
+            "{} and {} written anyway (--allow-violations)",
+            out.display(),
+            svg.display()
+        )),
+        "{e}"
+    );
+    assert!(out.exists() && svg.exists());
+}
