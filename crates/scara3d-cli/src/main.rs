@@ -16,14 +16,16 @@
 /// panics (Rust ignores SIGPIPE): once a write finds the pipe closed, nothing more
 /// is written to it and the command goes on to its end, where `main` exits with 141
 /// (128 + SIGPIPE, as a shell reports a process that SIGPIPE ended) if it succeeded,
-/// else with its own failure. Any other write error ends the process with 1 and the
-/// reason on stderr.
+/// else with its own failure. Any other write error (a full disk) is kept the same
+/// way: the command goes on, and ends with its own failure if it has one, else with
+/// 1 and the write error on stderr (found by review: a broken limit with standard
+/// output on a full disk was reported as the write error).
 macro_rules! outln {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
         if !$crate::stdout_gone() {
             if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
-                $crate::stdout_failed(&e);
+                $crate::stdout_failed(e);
             }
         }
     }};
@@ -128,27 +130,22 @@ fn remove_partial_output_on_signals() {
         });
 }
 
-/// Set once a write to standard output has found its pipe closed.
-static STDOUT_GONE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// The first failed write to standard output: `None` while every write succeeded.
+static STDOUT_ERROR: std::sync::Mutex<Option<std::io::Error>> = std::sync::Mutex::new(None);
 
-/// Whether standard output has been found to be a closed pipe (see `outln!`).
+/// Whether a write to standard output has failed (see `outln!`).
 pub(crate) fn stdout_gone() -> bool {
-    STDOUT_GONE.load(std::sync::atomic::Ordering::Relaxed)
+    STDOUT_ERROR.lock().is_ok_and(|e| e.is_some())
 }
 
-/// After a failed write to standard output (see `outln!`): a closed pipe is noted
-/// and the command goes on; any other error ends the process with 1.
-pub(crate) fn stdout_failed(e: &std::io::Error) {
-    use std::io::Write;
-    if e.kind() == std::io::ErrorKind::BrokenPipe {
-        STDOUT_GONE.store(true, std::sync::atomic::Ordering::Relaxed);
-        return;
+/// After a failed write to standard output (see `outln!`): the error is kept (the
+/// first one) and the command goes on; `main` reports it at the end.
+pub(crate) fn stdout_failed(e: std::io::Error) {
+    if let Ok(mut first) = STDOUT_ERROR.lock()
+        && first.is_none()
+    {
+        *first = Some(e);
     }
-    let _ = writeln!(
-        std::io::stderr(),
-        "error: cannot write to standard output: {e}"
-    );
-    std::process::exit(1);
 }
 
 /// A command line clap refuses: help and version as clap prints them; any other
@@ -199,10 +196,19 @@ fn main() -> ExitCode {
         Command::Jacobian(a) => kin::jacobian(a),
         Command::Plot(a) => plotting::plot(a),
     };
-    match result {
-        Ok(()) if stdout_gone() => ExitCode::from(141),
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
+    let stdout_error = STDOUT_ERROR.lock().ok().and_then(|mut e| e.take());
+    match (result, stdout_error) {
+        (Ok(()), None) => ExitCode::SUCCESS,
+        (Ok(()), Some(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
+        (Ok(()), Some(e)) => {
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stderr(),
+                "error: cannot write to standard output: {e}"
+            );
+            ExitCode::from(1)
+        }
+        (Err(f), _) => {
             // Not `eprintln!`, which panics when stderr is closed.
             use std::io::Write;
             let _ = writeln!(std::io::stderr(), "error: {}", f.message);

@@ -702,6 +702,46 @@ fn the_hint_names_fit_only_where_slowing_can_cure() {
     }
 }
 
+/// Standard output on a full disk (`/dev/full`): a failing command still says why
+/// and keeps its exit code, a succeeding one exits 1 with the write error (found by
+/// review: a broken limit was reported as the write error).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_stdout_keeps_the_failure_or_reports_the_write() {
+    let d = tmp("full");
+    let job = d.join("slow-joints.toml");
+    std::fs::write(
+        &job,
+        example_text("01-").replace("[path]", "[arm.limits]\nomega = [0.1, 0.1, 0.1]\n\n[path]"),
+    )
+    .unwrap();
+    let full = |args: &[&str]| {
+        bin()
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(
+                std::fs::OpenOptions::new()
+                    .write(true)
+                    .open("/dev/full")
+                    .unwrap(),
+            )
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap()
+    };
+    let o = full(&["check", s(&job)]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("violation") && !e.contains("standard output"),
+        "{e}"
+    );
+    let o = full(&["fk", "0.5", "-0.3", "1"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("cannot write to standard output"), "{e}");
+}
+
 /// The binary run with `args`, its standard output a pipe whose reader is gone.
 fn run_with_closed_stdout(args: &[&str]) -> Output {
     let (reader, writer) = std::io::pipe().unwrap();
