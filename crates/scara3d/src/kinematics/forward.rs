@@ -34,11 +34,8 @@ impl Arm {
     /// [`MAX_UNWRAPPED_ANGLE`](super::MAX_UNWRAPPED_ANGLE), where the angle's
     /// digits are lost to its turns (found by review: `fk 1e300 0 0` printed noise).
     pub fn try_forward(&self, q: &Joints) -> Result<Vec3, KinematicsError> {
-        check_finite3(["theta1", "theta2", "theta3"], q)?;
-        for (field, v) in ["theta1", "theta2", "theta3"]
-            .into_iter()
-            .zip([q.x, q.y, q.z])
-        {
+        check_finite3(super::THETA, q)?;
+        for (field, v) in super::THETA.into_iter().zip([q.x, q.y, q.z]) {
             if v.abs() > super::MAX_UNWRAPPED_ANGLE {
                 return Err(KinematicsError::AngleTooLarge {
                     field,

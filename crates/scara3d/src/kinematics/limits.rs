@@ -124,9 +124,8 @@ fn fit_angle(i: usize, v: f64, range: Option<[f64; 2]>) -> Result<f64, Kinematic
     // Beyond this the turns eat the angle's digits: 1e17 − 2π·k is rounding noise
     // (found by review: fit_position(1e17) returned 0 as if it fitted).
     if v.is_nan() || v.abs() > super::MAX_UNWRAPPED_ANGLE {
-        const FIELDS: [&str; 3] = ["theta1", "theta2", "theta3"];
         return Err(KinematicsError::AngleTooLarge {
-            field: FIELDS[i],
+            field: super::THETA[i],
             value: v,
             max: super::MAX_UNWRAPPED_ANGLE,
         });

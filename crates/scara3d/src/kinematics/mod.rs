@@ -52,6 +52,9 @@ mod jacobian;
 pub(crate) mod lanes;
 mod limits;
 pub(crate) mod sincos_lanes;
+
+/// The joints' names in messages, joint 1 first.
+pub(crate) const THETA: [&str; 3] = ["theta1", "theta2", "theta3"];
 mod spec;
 #[cfg(test)]
 mod test_util;

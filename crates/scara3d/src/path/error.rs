@@ -137,8 +137,10 @@ pub enum PathError {
     },
     /// Arc-length tolerance outside its range.
     #[error(
-        "{field} = {value:e}: the relative arc-length tolerance must lie in [1e-14, 1e-6]{}",
-        if *value > 1e-6 { " (a looser table need not resolve the speed |C'| between its nodes)" } else { "" }
+        "{field} = {value:e}: the relative arc-length tolerance must lie in [{:e}, {:e}]{}",
+        super::TOL_RANGE.0,
+        super::TOL_RANGE.1,
+        if *value > super::TOL_RANGE.1 { " (a looser table need not resolve the speed |C'| between its nodes)" } else { "" }
     )]
     BadTolerance {
         /// The field, `path.tolerance` or `tolerance`.
@@ -148,9 +150,10 @@ pub enum PathError {
     },
     /// The arc length could not be computed to the requested tolerance.
     #[error(
-        "{}the arc length of the {kind} path does not converge to the relative tolerance {}: {detail}; loosen path.tolerance (at most 1e-6) or smooth the path",
+        "{}the arc length of the {kind} path does not converge to the relative tolerance {}: {detail}; loosen path.tolerance (at most {:e}) or smooth the path",
         at(field),
-        Num(*tolerance)
+        Num(*tolerance),
+        super::TOL_RANGE.1
     )]
     NoConvergence {
         /// The segment of a composite where it fails (`path.segments[2]`); empty for

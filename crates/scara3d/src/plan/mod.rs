@@ -87,7 +87,7 @@ pub enum PlanError {
         value: f64,
     },
     /// A sampling rate that is not a finite positive number.
-    #[error("output.rate = {} Hz is invalid: it must be a number of Hz in [1e-6, 1e7]", short(*value))]
+    #[error("output.rate = {} Hz is invalid: it must be a number of Hz in [{:e}, {:e}]", short(*value), MIN_RATE, MAX_RATE)]
     InvalidRate {
         /// The value, Hz.
         value: f64,

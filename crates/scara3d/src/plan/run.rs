@@ -94,13 +94,22 @@ pub(crate) fn invalid_threshold(
     None
 }
 
+/// [`PlanError::InvalidRate`] unless `rate` lies in [[`MIN_RATE`], [`MAX_RATE`]]
+/// Hz: the one rule of the run's options, of [`Trajectory::sample_count`] and of
+/// [`crate::plan::Sampler::fill`].
+pub(crate) fn valid_rate(rate: f64) -> Result<(), PlanError> {
+    if (MIN_RATE..=MAX_RATE).contains(&rate) {
+        Ok(())
+    } else {
+        Err(PlanError::InvalidRate { value: rate })
+    }
+}
+
 impl RunOptions {
     /// Checks the options: rate in [[`MIN_RATE`], [`MAX_RATE`]] Hz, thresholds
     /// non-negative, the elbow's below 1.
     pub fn validate(&self) -> Result<(), PlanError> {
-        if !(MIN_RATE..=MAX_RATE).contains(&self.rate) {
-            return Err(PlanError::InvalidRate { value: self.rate });
-        }
+        valid_rate(self.rate)?;
         if let Some((field, value, valid)) = invalid_threshold(&self.thresholds) {
             return Err(PlanError::InvalidOption {
                 field,

@@ -208,9 +208,7 @@ impl Trajectory {
     /// its message says (found by review: 5e-324 Hz was taken, and its second
     /// sample came at t = ∞).
     pub fn sample_count(&self, rate: f64) -> Result<u64, PlanError> {
-        if !(super::MIN_RATE..=super::MAX_RATE).contains(&rate) {
-            return Err(PlanError::InvalidRate { value: rate });
-        }
+        super::run::valid_rate(rate)?;
         let steps = (self.duration() * rate * (1.0 - 1e-12)).ceil();
         // Saturates: a count beyond u64 is refused by any sample limit anyway.
         if !(steps.is_finite() && steps < u64::MAX as f64) {
@@ -694,9 +692,7 @@ impl Sampler<'_> {
     /// [`PlanError::InvalidOption`] when `first` + `out.len()`
     /// overflows a u64.
     pub fn fill(&mut self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
-        if !(super::MIN_RATE..=super::MAX_RATE).contains(&rate) {
-            return Err(PlanError::InvalidRate { value: rate });
-        }
+        super::run::valid_rate(rate)?;
         if first.checked_add(out.len() as u64).is_none() {
             return Err(PlanError::InvalidOption {
                 field: "first sample index",
