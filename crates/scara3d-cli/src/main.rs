@@ -131,21 +131,17 @@ fn remove_partial_output_on_signals() {
 }
 
 /// The first failed write to standard output: `None` while every write succeeded.
-static STDOUT_ERROR: std::sync::Mutex<Option<std::io::Error>> = std::sync::Mutex::new(None);
+static STDOUT_ERROR: std::sync::OnceLock<std::io::Error> = std::sync::OnceLock::new();
 
 /// Whether a write to standard output has failed (see `outln!`).
 pub(crate) fn stdout_gone() -> bool {
-    STDOUT_ERROR.lock().is_ok_and(|e| e.is_some())
+    STDOUT_ERROR.get().is_some()
 }
 
 /// After a failed write to standard output (see `outln!`): the error is kept (the
 /// first one) and the command goes on; `main` reports it at the end.
 pub(crate) fn stdout_failed(e: std::io::Error) {
-    if let Ok(mut first) = STDOUT_ERROR.lock()
-        && first.is_none()
-    {
-        *first = Some(e);
-    }
+    let _ = STDOUT_ERROR.set(e);
 }
 
 /// A command line clap refuses: help and version as clap prints them; any other
@@ -196,8 +192,7 @@ fn main() -> ExitCode {
         Command::Jacobian(a) => kin::jacobian(a),
         Command::Plot(a) => plotting::plot(a),
     };
-    let stdout_error = STDOUT_ERROR.lock().ok().and_then(|mut e| e.take());
-    match (result, stdout_error) {
+    match (result, STDOUT_ERROR.get()) {
         (Ok(()), None) => ExitCode::SUCCESS,
         (Ok(()), Some(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
         (Ok(()), Some(e)) => {

@@ -164,9 +164,8 @@ fn violations_failure(summary: &Summary, wrote: &[&Path]) -> Failure {
         )
     };
     let any = |f: &dyn Fn(ViolationKind) -> bool| summary.violations.iter().any(|v| f(v.kind));
-    let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
     let tail = match wrote {
-        [_, ..] => format!("{} written anyway (--allow-violations)", names.join(" and ")),
+        [_, ..] => format!("{} written anyway (--allow-violations)", joined(wrote, " and ")),
         [] if summary.fit_scale.is_some() => {
             "nothing written (the fitted motion still breaks these); use --allow-violations to write anyway".into()
         }
@@ -281,14 +280,19 @@ pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The paths, shown, between `sep`.
+fn joined(paths: &[&Path], sep: &str) -> String {
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    names.join(sep)
+}
+
 /// The summary, after the files written (the trajectory, then the plot).
 fn print_summary(summary: &Summary, json: bool, wrote: &[&Path]) {
     if json {
         outln!("{}", summary.to_json());
     } else {
         if !wrote.is_empty() {
-            let names: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
-            outln!("wrote       {}", names.join(", "));
+            outln!("wrote       {}", joined(wrote, ", "));
         }
         outln!("{summary}");
     }
