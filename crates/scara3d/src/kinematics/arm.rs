@@ -347,11 +347,11 @@ impl SingularityGuard {
 pub(super) type Trig = super::lanes::TrigL<f64>;
 
 impl Trig {
-    #[inline]
+    #[inline(always)]
     pub(super) fn new(arm: &Arm, q: &Joints) -> Trig {
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
-        let (s3, c3) = q.z.sin_cos();
+        let (s1, c1) = super::trig::sin_cos(q.x);
+        let (s2, c2) = super::trig::sin_cos(q.y);
+        let (s3, c3) = super::trig::sin_cos(q.z);
         Trig::from_parts(arm, [s1, c1, s2, c2, s3, c3])
     }
 }

@@ -2,6 +2,7 @@
 
 use super::arm::Arm;
 use super::error::KinematicsError;
+use super::trig::sin_cos;
 use crate::math::{Joints, Vec3};
 
 impl Arm {
@@ -12,11 +13,11 @@ impl Arm {
     /// x = x0 + r sin θ3,  y = y0 + r cos θ3,  z = z0 + L1 sin θ1 + L2 sin θ2 + d_z
     /// ```
     #[must_use]
-    #[inline]
+    #[inline(always)]
     pub fn forward(&self, q: &Joints) -> Vec3 {
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
-        let (s3, c3) = q.z.sin_cos();
+        let (s1, c1) = sin_cos(q.x);
+        let (s2, c2) = sin_cos(q.y);
+        let (s3, c3) = sin_cos(q.z);
         let r = self.l1 * c1 + self.l2 * c2 + self.tool.d_r;
         Vec3::new(
             self.base.x + r * s3,

@@ -4,7 +4,7 @@
 use super::arm::{Arm, Branch, Reach, SingularityGuard};
 use super::error::{KinematicsError, Side};
 use super::lanes::{self, F4, IkLanes, LANES, StateLanes};
-use super::trig::atan2;
+use super::trig::{atan2, sin_cos};
 use crate::math::{CartesianState, JointState, Joints, Vec3};
 use std::f64::consts::PI;
 
@@ -283,7 +283,7 @@ impl Arm {
                 ),
             }
         } else {
-            let (s, c) = on_axis.sin_cos();
+            let (s, c) = sin_cos(on_axis);
             (on_axis, s, c, 0.0)
         };
         let w = r - self.tool.d_r;

@@ -59,6 +59,7 @@ mod spec;
 #[cfg(test)]
 mod test_util;
 mod trig;
+mod trig_tables;
 
 pub use arm::{
     Arm, Branch, Elbow, MAX_LINK, MIN_LINK, Reach, Singularity, SingularityGuard, ToolOffset,

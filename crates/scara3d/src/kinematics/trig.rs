@@ -1,26 +1,38 @@
-//! Fast arctangents for the kinematics hot paths (fdlibm's kernel, Sun
-//! Microsystems, 1993; freely distributable): [`atan2`] with branches for one point,
-//! [`atan2_select`] without, for SIMD lanes (`kinematics::lanes`), the same bits.
+//! Fast arctangent and sine/cosine for the kinematics hot paths:
 //!
-//! For one point the branchy version stays: a branch-free one (every range's
+//! - [`atan2`] with branches for one point, [`atan2_select`] without, for SIMD
+//!   lanes (`kinematics::lanes`), the same bits: fdlibm's kernel (Sun
+//!   Microsystems, 1993; freely distributable).
+//! - [`sin_cos`] by table: x = k·2π/256 + r by a three-part Cody–Waite reduction
+//!   (|r| ≤ π/256, exact products for |k| < 2²¹), then
+//!   sin x = S + (S_lo + (C·sin r + S·(cos r − 1))) and
+//!   cos x = C + (C_lo − (S·sin r − C·(cos r − 1))), with S, C the double-double
+//!   sine and cosine of k·2π/256 from [`super::trig_tables::SIN_COS`] (written by
+//!   `tools/gen_trig_tables.py`, checked entry by entry in the tests), and sin r,
+//!   cos r − 1 by their Taylor polynomials to r⁷ and r⁶ (truncation below 2⁻⁶⁵
+//!   relative). About 30 instructions where glibc's `sincos` takes 117
+//!   (thirteenth session, BENCHMARKS.md: `Arm::forward` 30.5 → 16.4 ns).
+//!
+//! For one point the branchy atan2 stays: a branch-free one (every range's
 //! reduction computed, one kept) was slower there, on random and on smooth inputs
 //! (second session: ik_one_branch min 85 vs 76 ns, ik_sweep 88 vs 80 ns; third:
 //! inverse_state 115 → 160 ns), its selects waiting for the comparisons where the
 //! branches are predicted; so was a two-lane version for θ1 and θ2 of one point
 //! (467 → 511 instructions). Across four points in lanes the branch-free one is the
-//! one that vectorises.
+//! one that vectorises. A table-driven atan2 (atan(k/64) from a table, then
+//! atan r for |r| ≤ 1/128, within 1 ulp) was tried in the thirteenth session and
+//! lost: its two divisions in a chain (the index needs t = num/den first) made
+//! ik_one_branch 47 → 71 ns.
 //!
-//! A fast sin_cos was tried for the FK side too (fdlibm's kernels with a Cody–Waite
-//! reduction, scalar and two lanes per SSE2 register, within 1 ulp of the library):
-//! glibc 2.36 picks its FMA `sincos` on this CPU, and at min-of-9 that was as fast
-//! or faster (Arm::forward 26.9 ns with glibc vs 28.6 ns paired, 30 ns scalar), so
-//! the library is kept there.
-//!
-//! Accuracy (tested against the standard library on 400 000 pseudo-random inputs, at
-//! the reduction boundaries and on the special values, see the tests): within 1 ulp
-//! of `f64::atan2`.
+//! Accuracy (tested against the platform's `f64::atan2`, `f64::sin` and `f64::cos`,
+//! independent implementations, on pseudo-random inputs over many magnitudes, at
+//! the reductions' boundaries and on the special values): atan2 within 1 ulp; sin
+//! and cos within 2 ulp (1 ulp or less for 99.99% of random angles; the 2 ulp
+//! cases are results small beside their table row's value, near a zero of either
+//! function).
 
 use super::lanes::Real;
+use super::trig_tables::{INV_STEP, SIN_COS, STEP};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 for max(|x|, |y|)
@@ -160,11 +172,63 @@ pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
     r.copysign(y)
 }
 
+/// 1.5·2⁵²: adding it to a double of magnitude below 2⁵¹ rounds it to an integer k
+/// (to nearest, ties to even), which then sits in the low bits of the sum's
+/// mantissa (two's complement for negative k); subtracting it again gives k as a
+/// double.
+const TOINT: f64 = 6_755_399_441_055_744.0;
+
+/// Largest |x| (rad) that [`sin_cos`] reduces itself: k = round(x·256/(2π)) stays
+/// below 2²¹, so k times each of the first two parts of 2π/256 (32 significant
+/// bits) is exact. Larger or infinite x goes to `f64::sin_cos`.
+pub(crate) const SIN_COS_MAX: f64 = 4.0e4;
+
+/// (sin x, cos x), within 2 ulp of the platform's `f64::sin` and `f64::cos` (1 ulp
+/// for 99.99% of random angles; tested), by the module's table method; x with
+/// |x| ≥ [`SIN_COS_MAX`] (or infinite) goes to `f64::sin_cos`. sin(−0) is +0 here
+/// (the platform gives −0).
+#[inline(always)]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    // The table's result is computed before the range test, for every x (any x
+    // reads a row of the table, none outside it): as arithmetic on x alone, LLVM
+    // shares it between calls on the same angle (forward, J and J⁻¹ of one q),
+    // which it could not do through a branch around it.
+    let fast = table_sin_cos(x);
+    // (A NaN x gives NaN by the table's arithmetic too.)
+    if x.abs() >= SIN_COS_MAX {
+        // The library's sin and cos, inline: a call LLVM knows to be pure, which
+        // keeps the sharing (an out-of-line function would be taken to write
+        // memory, and every later load of an angle redone).
+        std::hint::cold_path();
+        return x.sin_cos();
+    }
+    fast
+}
+
+/// [`sin_cos`]'s table method, right for |x| < [`SIN_COS_MAX`].
+#[inline(always)]
+fn table_sin_cos(x: f64) -> (f64, f64) {
+    let kb = x * INV_STEP + TOINT;
+    let k = kb - TOINT;
+    let [s, c, s_lo, c_lo] = SIN_COS[(kb.to_bits() & 255) as usize];
+    // x − k·2π/256: the first product and difference are exact.
+    let r = ((x - k * STEP[0]) - k * STEP[1]) - k * STEP[2];
+    let r2 = r * r;
+    let sin_r = r + r * r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 - r2 * (1.0 / 5040.0)));
+    let cos_r_1 = r2 * (-0.5 + r2 * (1.0 / 24.0 - r2 * (1.0 / 720.0)));
+    (
+        s + (s_lo + (c * sin_r + s * cos_r_1)),
+        c + (c_lo - (s * sin_r - c * cos_r_1)),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::lanes::F4;
     use super::super::test_util::{lcg, ulps};
     use super::*;
+    use std::cell::Cell;
+    use std::f64::consts::FRAC_PI_2;
 
     /// The fast atan2 against the platform's (independent implementation) on 400 000
     /// pseudo-random pairs over every octant and many magnitudes, at every range
@@ -236,6 +300,174 @@ mod tests {
         assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
         assert!(atan2(f64::NAN, f64::INFINITY).is_nan());
         assert!(worst <= 1);
+    }
+
+    /// Double-double arithmetic for the tables' reference: (hi, lo) with |lo| at most
+    /// half an ulp of hi; products exact by `mul_add` (a correctly rounded fused
+    /// multiply-add on every platform).
+    #[derive(Clone, Copy)]
+    struct Dd(f64, f64);
+
+    fn two_sum(a: f64, b: f64) -> Dd {
+        let s = a + b;
+        let v = s - a;
+        Dd(s, (a - (s - v)) + (b - v))
+    }
+
+    impl Dd {
+        fn add(self, o: Dd) -> Dd {
+            let Dd(s, e) = two_sum(self.0, o.0);
+            let e = e + self.1 + o.1;
+            two_sum(s, e)
+        }
+        fn mul(self, o: Dd) -> Dd {
+            let p = self.0 * o.0;
+            let e = self.0.mul_add(o.0, -p) + (self.0 * o.1 + self.1 * o.0);
+            two_sum(p, e)
+        }
+        fn div_small(self, n: f64) -> Dd {
+            // (hi + lo)/n with the quotient's remainder kept by mul_add.
+            let q = self.0 / n;
+            let rem = (-q).mul_add(n, self.0) + self.1;
+            two_sum(q, rem / n)
+        }
+        fn neg(self) -> Dd {
+            Dd(-self.0, -self.1)
+        }
+    }
+
+    /// sin and cos of x (a double-double, |x| ≤ 2π) by their Taylor series in
+    /// double-double arithmetic, to about 1e-30 absolute (the largest term is below
+    /// 100): the tables' independent reference.
+    fn dd_sin_cos(x: Dd) -> (Dd, Dd) {
+        let (mut sin, mut cos) = (Dd(0.0, 0.0), Dd(0.0, 0.0));
+        let mut term = Dd(1.0, 0.0); // x^n / n!
+        for n in 0..80 {
+            match n % 4 {
+                0 => cos = cos.add(term),
+                1 => sin = sin.add(term),
+                2 => cos = cos.add(term.neg()),
+                _ => sin = sin.add(term.neg()),
+            }
+            term = term.mul(x).div_small(f64::from(n + 1));
+        }
+        (sin, cos)
+    }
+
+    /// Every row of the sin/cos table against double-double Taylor series at
+    /// k·2π/256 (2π/256 = π/128 from π's double-double PI + PI_LO): each hi is the
+    /// double nearest the reference, each lo the rest to 1e-29.
+    #[test]
+    fn sin_cos_table_rows_are_the_double_doubles_of_their_angles() {
+        let pi = Dd(PI, PI_LO);
+        for (k, row) in SIN_COS.iter().enumerate() {
+            let x = pi.mul(Dd(k as f64, 0.0)).div_small(128.0);
+            let (s, c) = dd_sin_cos(x);
+            for (name, hi, lo, exact) in [("sin", row[0], row[2], s), ("cos", row[1], row[3], c)] {
+                // hi + lo within 1e-29 of the reference, and hi the nearest double:
+                // |lo| at most half an ulp of hi (so hi = round(hi + lo)).
+                let miss = Dd(hi, lo).add(exact.neg());
+                assert!(
+                    miss.0.abs() < 1e-29,
+                    "{name}(2π·{k}/256): table {hi:e} + {lo:e}, series {:e} + {:e}",
+                    exact.0,
+                    exact.1
+                );
+                let half_ulp = if hi == 0.0 {
+                    0.0
+                } else {
+                    hi.abs() * f64::EPSILON / 2.0
+                };
+                assert!(
+                    lo.abs() <= half_ulp,
+                    "{name}(2π·{k}/256): lo {lo:e} for hi {hi:e}"
+                );
+            }
+        }
+        // The step's three parts: their sum is π/128 to 1e-36 relative, and the
+        // first two have at most 32 significant bits (their products by k < 2²¹ exact).
+        let step = pi.div_small(128.0);
+        let parts = Dd(STEP[0], 0.0).add(Dd(STEP[1], 0.0)).add(Dd(STEP[2], 0.0));
+        assert!(parts.add(step.neg()).0.abs() < 1e-36 * step.0);
+        for part in &STEP[..2] {
+            assert_eq!(part.to_bits() & ((1 << 21) - 1), 0, "{part:e}");
+        }
+        assert!((INV_STEP - 128.0 / PI).abs() <= 128.0 / PI * f64::EPSILON);
+    }
+
+    /// The table sin/cos against the platform's (an independent implementation): on
+    /// 3 000 000 pseudo-random angles up to its range (within 1 ulp for 99.99% of
+    /// them), at both sides of every
+    /// 40th boundary between table rows (where k's rounding flips, |r| ≈ π/256) up
+    /// to 4e4 rad, at the doubles next to multiples of π/2 up to 4e4 (near a zero
+    /// of either function, where only the reduction's accuracy keeps the digits);
+    /// and the platform's bits beyond the range; NaN for non-finite angles.
+    #[test]
+    fn table_sin_cos_within_two_ulp_of_the_platform() {
+        let mut next = lcg(0x5851_f42d_4c95_7f2d);
+        let (one, total) = (Cell::new(0u64), Cell::new(0u64));
+        let check = |x: f64| {
+            let (s, c) = sin_cos(x);
+            let d = ulps(s, x.sin()).max(ulps(c, x.cos()));
+            assert!(
+                d <= 2,
+                "sin_cos({x:e}) = ({s:e}, {c:e}): {d} ulp from the platform's"
+            );
+            total.set(total.get() + 1);
+            one.set(one.get() + u64::from(d <= 1));
+        };
+        for i in 0..3_000_000u32 {
+            let span = [1.0, 4.0, 10.0, 100.0, 1e3, 3.99e4][i as usize % 6];
+            check((2.0 * next() - 1.0) * span);
+        }
+        // Two ulp only where the result is small beside its row's value (near a
+        // zero of sin or cos, |r| ≈ π/256): 165 of these 3 000 000.
+        let (one_random, random) = (one.get(), total.get());
+        assert!(
+            one_random as f64 >= 0.9999 * random as f64,
+            "{one_random} of {random} within 1 ulp"
+        );
+        let step = 2.0 * PI / 256.0;
+        let mut k = -1_600_000i64;
+        while k <= 1_600_000 {
+            let edge = (k as f64 + 0.5) * step;
+            for d in -2i64..=2 {
+                check(f64::from_bits(edge.to_bits().wrapping_add_signed(d)));
+            }
+            k += 40;
+        }
+        for m in -25_000i64..=25_000 {
+            let x = m as f64 * FRAC_PI_2;
+            for d in -1i64..=1 {
+                check(f64::from_bits(x.to_bits().wrapping_add_signed(d)));
+            }
+        }
+        for x in [0.0, 5e-324, -1e-300, 1e-8, -0.5, 1.0] {
+            check(x);
+        }
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(
+            sin_cos(-0.0).0.to_bits(),
+            0.0f64.to_bits(),
+            "sin(−0) is +0 here"
+        );
+        // Beyond the range, and non-finite: the platform's result, to the bit.
+        let edge = SIN_COS_MAX;
+        for x in [edge, -edge, 1e6, -3.3e7, 1e300, f64::MAX] {
+            let (s, c) = sin_cos(x);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (x.sin().to_bits(), x.cos().to_bits()),
+                "{x}"
+            );
+        }
+        let below = f64::from_bits(edge.to_bits() - 1);
+        check(below);
+        check(-below);
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let (s, c) = sin_cos(x);
+            assert!(s.is_nan() && c.is_nan(), "sin_cos({x}) = ({s}, {c})");
+        }
     }
 
     /// The branch-free atan2 against the branchy one, to the bit, on 1 000 000
