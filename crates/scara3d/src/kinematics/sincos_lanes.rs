@@ -24,6 +24,11 @@
 //! a few ulps either side of multiples of π/4 up to 1.6e6 rad, and at the doubles
 //! nearest to k·π/2 with the smallest remainders for every k up to 1e6): within 1 ulp,
 //! and equal to the library's in about 98% of cases.
+//!
+//! [`Arm::forward`] and the Jacobians take their sines and cosines from the table
+//! method of `trig::sin_cos` instead (faster for one angle at a time). The checks
+//! keep these kernels on purpose: the FK that verifies a plan is then a second
+//! implementation, not the planner's own (their agreement is tested, below).
 
 #![allow(
     clippy::needless_range_loop,
