@@ -2,6 +2,11 @@
 //!
 //! Every length is in metres, every time in seconds and every angle in radians.
 
+/// (sin x, cos x) for x in radians, within 2 ulp of the platform's (the table
+/// method of `kinematics::trig`, about a third of the cost): for the paths and the
+/// formula jets as for the kinematics.
+pub(crate) use crate::kinematics::trig::sin_cos;
+
 /// A 3-vector of `f64` (a point or a derivative of one, in metres and seconds).
 pub type Vec3 = nalgebra::Vector3<f64>;
 

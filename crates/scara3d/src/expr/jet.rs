@@ -18,6 +18,7 @@
 //! Each elementary function therefore only supplies g(u), g'(u), g''(u), g'''(u); the
 //! method doc comments state them.
 
+use crate::math::sin_cos;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// A value and its first three derivatives with respect to one parameter t:
@@ -183,14 +184,14 @@ impl Jet3 {
     /// sin: g = sin u, g' = cos u, g'' = -sin u, g''' = -cos u.
     #[must_use]
     pub fn sin(self) -> Jet3 {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = sin_cos(self.v);
         self.compose([s, c, -s, -c])
     }
 
     /// cos: g = cos u, g' = -sin u, g'' = -cos u, g''' = sin u.
     #[must_use]
     pub fn cos(self) -> Jet3 {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = sin_cos(self.v);
         self.compose([c, -s, -c, s])
     }
 

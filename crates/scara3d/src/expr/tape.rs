@@ -4,6 +4,7 @@
 //! that both give bit-identical values (NaN for NaN, whatever its sign bit).
 
 use super::jet::Jet3;
+use crate::math::sin_cos;
 
 /// A function of one argument.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -209,8 +210,10 @@ impl Scalar for f64 {
             Op::PowI(n) => powi_f64(u, n),
             Op::PowF(p) => u.powf(p),
             Op::F1(f) => match f {
-                Func1::Sin => u.sin(),
-                Func1::Cos => u.cos(),
+                // The jets' sin and cos (`Jet3::sin`), so that a value alone is the
+                // jet's value to the bit.
+                Func1::Sin => sin_cos(u).0,
+                Func1::Cos => sin_cos(u).1,
                 Func1::Tan => u.tan(),
                 Func1::Asin => u.asin(),
                 Func1::Acos => u.acos(),

@@ -58,7 +58,7 @@ pub(crate) const THETA: [&str; 3] = ["theta1", "theta2", "theta3"];
 mod spec;
 #[cfg(test)]
 mod test_util;
-mod trig;
+pub(crate) mod trig;
 mod trig_tables;
 
 pub use arm::{

@@ -7,7 +7,7 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_finite, check_point, fmt_point};
-use crate::math::{Num, Vec3, unit};
+use crate::math::{Num, Vec3, sin_cos, unit};
 use std::f64::consts::TAU;
 
 /// A circular arc C(u) = c + R (cos u · e1 + sin u · e2), u ∈ [0, α] (u is the swept
@@ -147,7 +147,7 @@ impl Curve for Arc {
     }
 
     fn eval(&self, u: f64) -> CurvePoint {
-        let (s, c) = u.sin_cos();
+        let (s, c) = sin_cos(u);
         let r = self.radius;
         let radial = self.e1 * c + self.e2 * s;
         let along = self.e2 * c - self.e1 * s;
@@ -160,7 +160,7 @@ impl Curve for Arc {
     }
 
     fn tangent(&self, u: f64) -> Vec3 {
-        let (s, c) = u.sin_cos();
+        let (s, c) = sin_cos(u);
         (self.e2 * c - self.e1 * s) * self.radius
     }
 

@@ -7,7 +7,7 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_finite, check_point, fmt_point};
-use crate::math::{Num, Vec3, unit};
+use crate::math::{Num, Vec3, sin_cos, unit};
 use std::f64::consts::TAU;
 
 /// A circular helix about an axis:
@@ -110,7 +110,7 @@ impl Curve for Helix {
     }
 
     fn eval(&self, u: f64) -> CurvePoint {
-        let (s, c) = (self.start_angle + u).sin_cos();
+        let (s, c) = sin_cos(self.start_angle + u);
         let r = self.radius;
         let rise = self.pitch / TAU;
         let radial = self.e1 * c + self.e2 * s;
@@ -124,7 +124,7 @@ impl Curve for Helix {
     }
 
     fn tangent(&self, u: f64) -> Vec3 {
-        let (s, c) = (self.start_angle + u).sin_cos();
+        let (s, c) = sin_cos(self.start_angle + u);
         (self.e2 * c - self.e1 * s) * self.radius + self.e3 * (self.pitch / TAU)
     }
 

@@ -2,7 +2,7 @@
 //! corrected: ρ(t), φ(t) (azimuth), θ(t) (elevation) about a centre.
 
 use crate::expr::{Formula, Jet3};
-use crate::math::Vec3;
+use crate::math::{Vec3, sin_cos};
 use crate::path::curve::{Continuity, Curve, CurvePoint};
 use crate::path::parametric::{
     ParametricError, VAR, check_domain, check_fields, diagnose_fields, kinks_of, parse_field,
@@ -135,8 +135,8 @@ impl Curve for Spherical {
 
     fn position(&self, t: f64) -> Vec3 {
         let (r, p, th) = (self.rho.value(t), self.phi.value(t), self.theta.value(t));
-        let (sp, cp) = p.sin_cos();
-        let (st, ct) = th.sin_cos();
+        let (sp, cp) = sin_cos(p);
+        let (st, ct) = sin_cos(th);
         self.center + Vec3::new(r * ct * cp, r * ct * sp, r * st)
     }
 

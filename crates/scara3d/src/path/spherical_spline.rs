@@ -8,7 +8,7 @@
 use super::curve::{Curve, CurvePoint};
 use super::error::{PathError, check_point, fmt_point};
 use super::spline::{EndCondition, Knots, MomentSpline, check_end, knot_vector};
-use crate::math::Vec3;
+use crate::math::{Vec3, sin_cos};
 use std::f64::consts::{PI, TAU};
 
 /// Waypoints closer than this to the centre are rejected, m.
@@ -54,7 +54,7 @@ impl Jet {
     /// (cos g, sin g) with derivatives by the chain rule.
     fn cos_sin(self) -> (Jet, Jet) {
         let [g, g1, g2, g3] = self.0;
-        let (s, c) = g.sin_cos();
+        let (s, c) = sin_cos(g);
         let cos = Jet([
             c,
             -s * g1,
@@ -188,8 +188,8 @@ impl SphericalSpline {
 /// (ρ', φ', θ') from a Cartesian velocity v at spherical point (ρ, φ, θ).
 fn to_spherical_rate(q: &Vec3, v: &Vec3) -> Vec3 {
     let (rho, phi, th) = (q.x, q.y, q.z);
-    let (sp, cp) = phi.sin_cos();
-    let (st, ct) = th.sin_cos();
+    let (sp, cp) = sin_cos(phi);
+    let (st, ct) = sin_cos(th);
     let e_rho = Vec3::new(ct * cp, ct * sp, st);
     let e_phi = Vec3::new(-sp, cp, 0.0);
     let e_th = Vec3::new(-st * cp, -st * sp, ct);
