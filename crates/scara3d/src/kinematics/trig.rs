@@ -3,8 +3,8 @@
 //! - [`atan2`] with branches for one point, [`atan2_select`] without, for SIMD
 //!   lanes (`kinematics::lanes`), the same bits: fdlibm's kernel (Sun
 //!   Microsystems, 1993; freely distributable).
-//! - [`sin_cos`] by table: x = k·2π/256 + r by a three-part Cody–Waite reduction
-//!   (|r| ≤ π/256, exact products for |k| < 2²¹), then
+//! - [`sin_cos`] by table, for |x| < 256 rad: x = k·2π/256 + r by a three-part
+//!   Cody–Waite reduction (|r| ≤ π/256), then
 //!   sin x = S + (S_lo + (C·sin r + S·(cos r − 1))) and
 //!   cos x = C + (C_lo − (S·sin r − C·(cos r − 1))), with S, C the double-double
 //!   sine and cosine of k·2π/256 from [`super::trig_tables::SIN_COS`] (written by
@@ -27,9 +27,12 @@
 //! Accuracy (tested against the platform's `f64::atan2`, `f64::sin` and `f64::cos`,
 //! independent implementations, on pseudo-random inputs over many magnitudes, at
 //! the reductions' boundaries and on the special values): atan2 within 1 ulp; sin
-//! and cos within 2 ulp (1 ulp or less for 99.99% of random angles; the 2 ulp
-//! cases are results small beside their table row's value, near a zero of either
-//! function).
+//! and cos within 2 ulp (1 ulp for all but about 1 in 10 000 random angles; the
+//! 2 ulp cases are results about half their table row's value, next to a zero of
+//! either function; 2.3 ulp from the exact value at worst, where glibc's is 0.52,
+//! measured with mpmath by a review). Unlike glibc's, the table's cos is not
+//! monotone to the last bit across a row boundary (it can rise by 1 ulp where it
+//! falls).
 
 use super::lanes::Real;
 use super::trig_tables::{INV_STEP, SIN_COS, STEP};
@@ -178,15 +181,18 @@ pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
 /// double.
 const TOINT: f64 = 6_755_399_441_055_744.0;
 
-/// Largest |x| (rad) that [`sin_cos`] reduces itself: k = round(x·256/(2π)) stays
-/// below 2²¹, so k times each of the first two parts of 2π/256 (32 significant
-/// bits) is exact. Larger or infinite x goes to `f64::sin_cos`.
-pub(crate) const SIN_COS_MAX: f64 = 4.0e4;
+/// Largest |x| (rad) that [`sin_cos`] reduces itself (about 40 turns); larger or
+/// infinite x goes to `f64::sin_cos`. The products k times the first two parts of
+/// 2π/256 are exact far beyond (k < 2²¹, 5e4 rad), but the reduction rounds r twice,
+/// and from about 300 rad on the second rounding brings results near 0.0125 to
+/// 3 ulp from the platform's (found by review: 2.59 ulp from the exact value at
+/// 2.4e4 rad; keeping the two rounding errors cost 3.5 ns of `Arm::forward`'s 16.4).
+pub(crate) const SIN_COS_MAX: f64 = 256.0;
 
 /// (sin x, cos x), within 2 ulp of the platform's `f64::sin` and `f64::cos` (1 ulp
-/// for 99.99% of random angles; tested), by the module's table method; x with
-/// |x| ≥ [`SIN_COS_MAX`] (or infinite) goes to `f64::sin_cos`. sin(−0) is +0 here
-/// (the platform gives −0).
+/// for all but about 1 in 10 000 random angles; tested), by the module's table
+/// method; x with |x| ≥ [`SIN_COS_MAX`] (or infinite) goes to `f64::sin_cos`.
+/// sin(−0) is +0 here (the platform gives −0).
 #[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     // The table's result is computed before the range test, for every x (any x
@@ -396,12 +402,15 @@ mod tests {
     }
 
     /// The table sin/cos against the platform's (an independent implementation): on
-    /// 3 000 000 pseudo-random angles up to its range (within 1 ulp for 99.99% of
-    /// them), at both sides of every
-    /// 40th boundary between table rows (where k's rounding flips, |r| ≈ π/256) up
-    /// to 4e4 rad, at the doubles next to multiples of π/2 up to 4e4 (near a zero
-    /// of either function, where only the reduction's accuracy keeps the digits);
-    /// and the platform's bits beyond the range; NaN for non-finite angles.
+    /// 3 000 000 pseudo-random angles up to its range (within 1 ulp for all but
+    /// about 1 in 10 000), on 2 000 000 in the bands where the 2 ulp cases lie (sin
+    /// or cos between 0.0122 and 0.0157, next to a zero: the result about half its
+    /// table row's value), at both sides of every boundary between table rows
+    /// (where k's rounding flips, |r| ≈ π/256), at the doubles next to multiples of
+    /// π/2 (near a zero of either function, where only the reduction's accuracy
+    /// keeps the digits), on the angles a review found 3 ulp off when the range
+    /// went to 4e4 rad; the platform's bits beyond the range; NaN for non-finite
+    /// angles.
     #[test]
     fn table_sin_cos_within_two_ulp_of_the_platform() {
         let mut next = lcg(0x5851_f42d_4c95_7f2d);
@@ -416,31 +425,53 @@ mod tests {
             total.set(total.get() + 1);
             one.set(one.get() + u64::from(d <= 1));
         };
+        let max = SIN_COS_MAX * (1.0 - f64::EPSILON);
         for i in 0..3_000_000u32 {
-            let span = [1.0, 4.0, 10.0, 100.0, 1e3, 3.99e4][i as usize % 6];
+            let span = [1.0, 4.0, 10.0, 100.0, max][i as usize % 5];
             check((2.0 * next() - 1.0) * span);
         }
-        // Two ulp only where the result is small beside its row's value (near a
-        // zero of sin or cos, |r| ≈ π/256): 165 of these 3 000 000.
         let (one_random, random) = (one.get(), total.get());
         assert!(
-            one_random as f64 >= 0.9999 * random as f64,
+            one_random as f64 >= 0.9998 * random as f64,
             "{one_random} of {random} within 1 ulp"
         );
-        let step = 2.0 * PI / 256.0;
-        let mut k = -1_600_000i64;
-        while k <= 1_600_000 {
-            let edge = (k as f64 + 0.5) * step;
-            for d in -2i64..=2 {
-                check(f64::from_bits(edge.to_bits().wrapping_add_signed(d)));
+        let quarter_turns = (SIN_COS_MAX / FRAC_PI_2) as u32;
+        for i in 0..2_000_000u32 {
+            let m = f64::from(i % (quarter_turns + 1));
+            let x =
+                m * FRAC_PI_2 + (0.0122 + 0.0035 * next()) * if i % 3 == 0 { -1.0 } else { 1.0 };
+            if x.abs() < SIN_COS_MAX {
+                check(if i % 2 == 0 { x } else { -x });
             }
-            k += 40;
         }
-        for m in -25_000i64..=25_000 {
+        let step = 2.0 * PI / 256.0;
+        let rows = (SIN_COS_MAX / step) as i64 + 1;
+        for k in -rows..=rows {
+            let edge = (k as f64 + 0.5) * step;
+            for d in -3i64..=3 {
+                let x = f64::from_bits(edge.to_bits().wrapping_add_signed(d));
+                if x.abs() < SIN_COS_MAX {
+                    check(x);
+                }
+            }
+        }
+        for m in -i64::from(quarter_turns)..=i64::from(quarter_turns) {
             let x = m as f64 * FRAC_PI_2;
-            for d in -1i64..=1 {
+            for d in -4i64..=4 {
                 check(f64::from_bits(x.to_bits().wrapping_add_signed(d)));
             }
+        }
+        // 3 ulp from the platform's with the range at 4e4 rad (found by review).
+        for bits in [
+            0x40e3_670d_82f6_cab0u64,
+            0x40d6_ffbb_ed82_79b7,
+            0x409d_9978_173e_ff20,
+            0xc0e2_c251_a0e1_3ecc,
+            0xc0d0_77a0_ba7d_9159,
+            0x4083_af03_03bd_18cb,
+            0xc082_5bb9_1346_60bc,
+        ] {
+            check(f64::from_bits(bits));
         }
         for x in [0.0, 5e-324, -1e-300, 1e-8, -0.5, 1.0] {
             check(x);
