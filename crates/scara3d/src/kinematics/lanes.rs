@@ -393,12 +393,16 @@ pub(crate) fn planar<T: Real>(
         .min(k(1.0));
     let a = (k(outer * outer) - dist2).max(k(0.0));
     let b = (dist2 - k(inner * inner)).max(k(0.0));
-    let s_abs = (a * b).sqrt() * k(inv_denom);
-    let s = match branch.elbow {
-        Elbow::Down => s_abs,
-        Elbow::Up => -s_abs,
+    let root = (a * b).sqrt();
+    let s_abs = root * k(inv_denom);
+    // L2 s as one product of the root (L2/(2 L1 L2) = 1/(2 L1) does not depend on
+    // the point): a multiplication fewer between the square root and the atan2s.
+    let y2_abs = root * k(0.5 / l1);
+    let (s, y2) = match branch.elbow {
+        Elbow::Down => (s_abs, y2_abs),
+        Elbow::Up => (-s_abs, -y2_abs),
     };
-    let (x2, y2) = (k(l1) + k(l2) * c, k(l2) * s);
+    let x2 = k(l1) + k(l2) * c;
     let (x, y) = (w * x2 + dz * y2, dz * x2 - w * y2);
     let zero = k(0.0);
     let nonzero = x.ne(zero) | y.ne(zero);

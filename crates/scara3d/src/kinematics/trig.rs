@@ -59,25 +59,44 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
         return y.atan2(x);
     }
     // t = num/den ∈ (0, 1]: t < 7/16 direct; t < 11/16 about 1/2; else about 1.
-    let (xr, hi, lo) = if 16.0 * num < 7.0 * den {
-        (num / den, 0.0, 0.0)
+    // α = atan t ∈ (0, π/4] = hi − ((xr·P(xr²) − lo) − xr), which is xr − xr·P for
+    // the direct range (hi = lo = 0: the same bits, two additions sooner).
+    let alpha = if 16.0 * num < 7.0 * den {
+        let xr = num / den;
+        xr - atan_tail(xr)
     } else if 16.0 * num < 11.0 * den {
-        ((2.0 * num - den) / (2.0 * den + num), HI[0], LO[0])
+        let xr = (2.0 * num - den) / (2.0 * den + num);
+        HI[0] - ((atan_tail(xr) - LO[0]) - xr)
     } else {
-        ((num - den) / (num + den), HI[1], LO[1])
+        let xr = (num - den) / (num + den);
+        HI[1] - ((atan_tail(xr) - LO[1]) - xr)
     };
-    let z = xr * xr;
-    let w = z * z;
-    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
-    let mut r = hi - ((xr * (s1 + s2) - lo) - xr);
-    if swap {
-        r = FRAC_PI_2 + (PIO2_LO - r);
-    }
-    if x.is_sign_negative() {
-        r = PI + (PI_LO - r);
-    }
+    // The octant in one step (fdlibm takes two for x < 0 swapped: π − (π/2 − α)).
+    let r = match (swap, x.is_sign_negative()) {
+        (false, false) => alpha,
+        (true, false) => FRAC_PI_2 + (PIO2_LO - alpha),
+        (false, true) => PI + (PI_LO - alpha),
+        (true, true) => FRAC_PI_2 + (PIO2_LO + alpha),
+    };
     if y.is_sign_negative() { -r } else { r }
+}
+
+/// xr · Σ AT[i] xr^(2i+2), the part of atan xr beyond xr (fdlibm's polynomial, by
+/// Estrin's scheme: about seven operations deep where fdlibm's two Horner chains
+/// are about fourteen, which the IK waits for; thirteenth session, BENCHMARKS.md).
+#[inline(always)]
+fn atan_tail<T: Real>(xr: T) -> T {
+    let k = |i: usize| T::splat(AT[i]);
+    let z = xr * xr;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let z8 = z4 * z4;
+    let a = |i: usize| k(i) + k(i + 1) * z;
+    let b0 = a(0) + a(2) * z2;
+    let b1 = a(4) + a(6) * z2;
+    let b2 = a(8) + k(10) * z2;
+    let q = (b0 + b1 * z4) + b2 * z8;
+    (xr * z) * q
 }
 
 /// fdlibm's atan coefficients aT[0..10] (|t| < 7/16).
@@ -156,21 +175,18 @@ pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
     let hi = pick(c(ATAN_ONE[0]), c(ATAN_HALF[0]), zero);
     let lo = pick(c(ATAN_ONE[1]), c(ATAN_HALF[1]), zero);
     let xr = a / b;
-    let z = xr * xr;
-    let w = z * z;
-    let k = |i: usize| c(AT[i]);
-    let s1 = z * (k(0) + w * (k(2) + w * (k(4) + w * (k(6) + w * (k(8) + w * k(10))))));
-    let s2 = w * (k(1) + w * (k(3) + w * (k(5) + w * (k(7) + w * k(9)))));
-    // atan(num/den) ∈ [0, π/4].
-    let alpha = hi - ((xr * (s1 + s2) - lo) - xr);
-    // The octant, as fdlibm's two steps (so the result is [`atan2`]'s to the bit):
-    // swapped, π/2 − α; then for x < 0, π − that.
-    let r = T::select(swap, c(FRAC_PI_2) + (c(PIO2_LO) - alpha), alpha);
-    // x = −0 counts as negative only with y = ±0 too (atan2(±0, −0) = ±π); with
-    // y ≠ 0 the angle is ±π/2 exactly, which the second step would round away. The
-    // sign test by copysign (an and of the sign bit).
+    let alpha = hi - ((atan_tail(xr) - lo) - xr);
+    // The octant in one step, as [`atan2`] takes it (so its result to the bit):
+    // swapped, π/2 − α; x < 0, π − α; both, π/2 + α. x = −0 counts as negative only
+    // with y = ±0 too (atan2(±0, −0) = ±π); with y ≠ 0 the angle is ±π/2. The sign
+    // test by copysign (an and of the sign bit).
     let x_neg = c(1.0).copysign(x).lt(zero) & (x.ne(zero) | !swap);
-    let r = T::select(x_neg, c(PI) + (c(PI_LO) - r), r);
+    let pio2 = |a: T| c(FRAC_PI_2) + (c(PIO2_LO) + a);
+    let r = T::select(
+        swap,
+        T::select(x_neg, pio2(alpha), pio2(-alpha)),
+        T::select(x_neg, c(PI) + (c(PI_LO) - alpha), alpha),
+    );
     // r ≥ +0: the sign is y's.
     r.copysign(y)
 }
