@@ -395,9 +395,9 @@ pub(crate) fn planar<T: Real>(
     let b = (dist2 - k(inner * inner)).max(k(0.0));
     let root = (a * b).sqrt();
     let s_abs = root * k(inv_denom);
-    // L2 s as one product of the root (L2/(2 L1 L2) = 1/(2 L1) does not depend on
-    // the point): a multiplication fewer between the square root and the atan2s.
-    let y2_abs = root * k(0.5 / l1);
+    // L2 s as one product of the root (L2/(2 L1 L2) does not depend on the point):
+    // a multiplication fewer between the square root and the atan2s.
+    let y2_abs = root * k(inv_denom * l2);
     let (s, y2) = match branch.elbow {
         Elbow::Down => (s_abs, y2_abs),
         Elbow::Up => (-s_abs, -y2_abs),

@@ -46,7 +46,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 /// reduction (2t − 1)/(2 + t) or (t − 1)/(t + 1) folded into the one division (its
 /// numerator is then exact by Sterbenz's lemma). Zero, infinite or NaN input goes to
 /// `f64::atan2`.
-#[inline]
+#[inline(always)]
 #[allow(
     clippy::excessive_precision,
     reason = "fdlibm's published digits, kept for traceability"
