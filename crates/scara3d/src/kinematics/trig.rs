@@ -1,8 +1,12 @@
 //! Fast arctangent and sine/cosine for the kinematics hot paths:
 //!
 //! - [`atan2`] with branches for one point, [`atan2_select`] without, for SIMD
-//!   lanes (`kinematics::lanes`), the same bits: fdlibm's kernel (Sun
-//!   Microsystems, 1993; freely distributable).
+//!   lanes (`kinematics::lanes`), the same bits: fdlibm's reduction and
+//!   coefficients (Sun Microsystems, 1993; freely distributable), with the
+//!   polynomial evaluated by Estrin's scheme and the octant taken in one step, so
+//!   that its dependency chain, which the IK waits for, is about half fdlibm's
+//!   (thirteenth session: `ik_one_branch` 47.3 → 39.4 ns with more instructions,
+//!   452 → 475).
 //! - [`sin_cos`] by table, for |x| < 256 rad: x = k·2π/256 + r by a three-part
 //!   Cody–Waite reduction (|r| ≤ π/256), then
 //!   sin x = S + (S_lo + (C·sin r + S·(cos r − 1))) and
@@ -41,7 +45,8 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 /// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 for max(|x|, |y|)
 /// up to 1e300 (checked in the tests; beyond ~1e307 the reduction's sums overflow)
 /// at about half its cost: the fdlibm arctangent (Sun Microsystems, 1993;
-/// freely distributable) with its coefficients, reduced to t = min(|x|, |y|) /
+/// freely distributable) with its coefficients (the polynomial by Estrin's scheme,
+/// [`atan_tail`]), reduced to t = min(|x|, |y|) /
 /// max(|x|, |y|) ≤ 1 so only three of fdlibm's ranges occur, with the range's
 /// reduction (2t − 1)/(2 + t) or (t − 1)/(t + 1) folded into the one division (its
 /// numerator is then exact by Sterbenz's lemma). Zero, infinite or NaN input goes to
@@ -136,7 +141,7 @@ const PI_LO: f64 = 1.224_646_799_147_353_207_17e-16;
 /// t = min(|x|, |y|) / max(|x|, |y|) ≤ 1 reduced by fdlibm's ranges (t < 7/16 as is;
 /// below 11/16 about 1/2 by (2t − 1)/(2 + t); else about 1 by (t − 1)/(t + 1)), each
 /// range's numerator and denominator picked by selects before the one division (the
-/// numerators are exact by Sterbenz's lemma), then fdlibm's octant steps as selects.
+/// numerators are exact by Sterbenz's lemma), then the octant as selects.
 ///
 /// For finite input with |x|, |y| up to 1e300 it returns [`atan2`]'s result to the
 /// bit (tested), so one point computed alone and in a batch agree exactly; that
