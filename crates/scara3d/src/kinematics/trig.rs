@@ -5,8 +5,8 @@
 //!   coefficients (Sun Microsystems, 1993; freely distributable), with the
 //!   polynomial evaluated by Estrin's scheme and the octant taken in one step, so
 //!   that its dependency chain, which the IK waits for, is about half fdlibm's
-//!   (thirteenth session: `ik_one_branch` 47.3 → 39.4 ns with more instructions,
-//!   452 → 475).
+//!   (thirteenth session: `ik_one_branch` 47.3 → 39.4 ns with as many
+//!   instructions, 452).
 //! - [`sin_cos`] by table, for |x| < 256 rad: x = k·2π/256 + r by a three-part
 //!   Cody–Waite reduction (|r| ≤ π/256), then
 //!   sin x = S + (S_lo + (C·sin r + S·(cos r − 1))) and
