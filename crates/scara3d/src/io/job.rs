@@ -166,13 +166,8 @@ impl JobSpec {
             ..RunOptions::default()
         };
         if let Some(rate) = self.output.rate {
-            if !(crate::plan::MIN_RATE..=crate::plan::MAX_RATE).contains(&rate) {
-                return Err(JobError::Field {
-                    field: "output.rate",
-                    value: crate::math::short(rate),
-                    valid: "a number of Hz in [1e-6, 1e7]",
-                });
-            }
+            // The planner's own rule and message ("output.rate = … Hz is invalid").
+            crate::plan::valid_rate(rate)?;
             options.rate = rate;
         }
         options.max_samples = self.output.max_samples.unwrap_or(DEFAULT_MAX_SAMPLES);

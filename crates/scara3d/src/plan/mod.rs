@@ -17,6 +17,7 @@ pub use check::{
     Violation, ViolationKind,
 };
 pub(crate) use run::invalid_threshold;
+pub(crate) use run::valid_rate;
 pub use run::{
     CHECK_INSTANTS, DEFAULT_MAX_SAMPLES, DEFAULT_RATE, Encoder, MAX_RATE, MIN_RATE, Outcome,
     RunOptions, Sink, check_rate, fit, guard_count, run,
