@@ -177,10 +177,30 @@ fn usage_error(e: clap::Error) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// A negative number written with a signed exponent (`-1e-5`, `-2.5E+3`) in its
+/// plain decimal form (`-0.00001`, `-2500`: Rust's `Display`, which reads back as
+/// the same double): clap takes a negative number for a value only without a sign
+/// in its exponent, and refused `ik 0.3 -1e-5 0.1` as an unknown option `-1`
+/// (found by review). Every other argument is passed as it is.
+fn plain_negative_number(arg: std::ffi::OsString) -> std::ffi::OsString {
+    let Some(text) = arg.to_str() else {
+        return arg;
+    };
+    let signed_exponent =
+        text.contains("e-") || text.contains("e+") || text.contains("E-") || text.contains("E+");
+    if !text.starts_with('-') || !signed_exponent {
+        return arg;
+    }
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => v.to_string().into(),
+        _ => arg,
+    }
+}
+
 fn main() -> ExitCode {
     #[cfg(unix)]
     remove_partial_output_on_signals();
-    let cli = match Cli::try_parse() {
+    let cli = match Cli::try_parse_from(std::env::args_os().map(plain_negative_number)) {
         Ok(cli) => cli,
         Err(e) => return usage_error(e),
     };

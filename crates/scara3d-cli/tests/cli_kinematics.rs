@@ -425,3 +425,29 @@ fn ik_notes_a_singularity() {
     let json = ok_json(&["ik", "0", "0", "0.1", "--json"]);
     assert_eq!(json.as_object().unwrap().len(), 3, "{json}");
 }
+
+/// A negative coordinate, angle or offset written with a signed exponent is a value,
+/// as `-0.00001` is (found by review: `ik 0.3 -1e-5 0.1` exited 2 with "unexpected
+/// argument '-1'"); the results equal those of the plain decimal form.
+#[test]
+fn negative_numbers_with_a_signed_exponent_are_values() {
+    let plain = ok_json(&["ik", "0.3", "-0.00001", "0.1", "--json"]);
+    for y in ["-1e-5", "-1E-5", "-1.0e-5", "-0.1e-4"] {
+        assert_eq!(ok_json(&["ik", "0.3", y, "0.1", "--json"]), plain, "{y}");
+    }
+    assert_eq!(
+        ok_json(&["fk", "0.1", "-2.5e+0", "-1e-3", "--json"]),
+        ok_json(&["fk", "0.1", "-2.5", "-0.001", "--json"])
+    );
+    assert_eq!(
+        ok_json(&[
+            "ik", "0.3", "0.1", "0.1", "--base", "-1e-3", "0", "0", "--json"
+        ]),
+        ok_json(&[
+            "ik", "0.3", "0.1", "0.1", "--base", "-0.001", "0", "0", "--json"
+        ])
+    );
+    // Not a number: still an unknown option, refused as a usage error.
+    let e = fails(&["ik", "0.3", "-1e-5x", "0.1"], 2);
+    assert!(e.contains("unexpected argument"), "{e}");
+}
