@@ -30,7 +30,11 @@
 //!
 //! Accuracy (tested against the platform's `f64::atan2`, `f64::sin` and `f64::cos`,
 //! independent implementations, on pseudo-random inputs over many magnitudes, at
-//! the reductions' boundaries and on the special values): atan2 within 1 ulp; sin
+//! the reductions' boundaries and on the special values): atan2 within 2 ulp (1 ulp
+//! for all but about 3 in 100 million random pairs, where t = num/den lies just
+//! above a power of two and its own rounding is a whole ulp of the result, as in
+//! fdlibm's; 1.54 ulp from the exact value at worst, where glibc's is 0.52, measured
+//! with mpmath by a review); sin
 //! and cos within 2 ulp (1 ulp for all but about 1 in 10 000 random angles; the
 //! 2 ulp cases are results about half their table row's value, next to a zero of
 //! either function; 2.3 ulp from the exact value at worst, where glibc's is 0.52,
@@ -42,8 +46,9 @@ use super::lanes::Real;
 use super::trig_tables::{INV_STEP, SIN_COS, STEP};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-/// atan2(y, x) in [−π, π], within 1 ulp of the platform's atan2 for max(|x|, |y|)
-/// up to 1e300 (checked in the tests; beyond ~1e307 the reduction's sums overflow)
+/// atan2(y, x) in [−π, π], within 2 ulp of the platform's atan2 (1 ulp but for about
+/// 3 in 100 million random pairs, see the module) for max(|x|, |y|) up to 1e300
+/// (checked in the tests; beyond ~1e307 the reduction's sums overflow)
 /// at about half its cost: the fdlibm arctangent (Sun Microsystems, 1993;
 /// freely distributable) with its coefficients (the polynomial by Estrin's scheme,
 /// [`atan_tail`]), reduced to t = min(|x|, |y|) /
@@ -258,10 +263,11 @@ mod tests {
     use std::f64::consts::FRAC_PI_2;
 
     /// The fast atan2 against the platform's (independent implementation) on 400 000
-    /// pseudo-random pairs over every octant and many magnitudes, at every range
-    /// boundary of its reduction, and on zeros, infinities and NaN.
+    /// pseudo-random pairs over every octant and many magnitudes (within 1 ulp), at
+    /// every range boundary of its reduction, on the rare pairs 2 ulp away, and on
+    /// zeros, infinities and NaN.
     #[test]
-    fn fast_atan2_matches_the_platform_to_one_ulp() {
+    fn fast_atan2_matches_the_platform() {
         let mut next = lcg(0x9e37_79b9_7f4a_7c15);
         let mut worst = 0;
         for i in 0..400_000i32 {
@@ -291,6 +297,23 @@ mod tests {
                     }
                 }
             }
+        }
+        // 2 ulp from the platform's, 1.5 ulp from the exact value (found by review,
+        // 7 of 240 million pairs; fdlibm's Horner form had them too): t just above
+        // 1/4, 1/8 or 1/16 in the direct range.
+        for (y, x) in [
+            (0x20d0_2479_4784_6428u64, 0x20f0_0c24_67aa_246eu64),
+            (0x3872_fd9b_f13f_4958, 0x3892_df15_25d9_b4b4),
+            (0x50c7_cc3c_249e_2d9c, 0x50e7_9a11_f4d5_5892),
+            (0x691f_aed5_000a_c98c, 0x693f_7202_ca38_9806),
+            (0x790c_e391_d69f_c2b0, 0x793c_cad0_234b_b26a),
+            (0x5a27_f84d_c966_0580, 0x5a67_f46f_7d36_430a),
+            (0xa873_6a55_2e4f_bd60, 0x28b3_67b8_d683_9417),
+        ] {
+            let (y, x) = (f64::from_bits(y), f64::from_bits(x));
+            let d = ulps(atan2(y, x), y.atan2(x));
+            assert!(d <= 2, "atan2({y:e}, {x:e}): {d} ulp");
+            assert_eq!(atan2_select(y, x).to_bits(), atan2(y, x).to_bits());
         }
         // Extreme ratios: tiny over huge, subnormal numerators.
         for (y, x) in [
