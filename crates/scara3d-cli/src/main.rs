@@ -181,14 +181,13 @@ fn usage_error(e: clap::Error) -> ExitCode {
 /// plain decimal form (`-0.00001`, `-2500`: Rust's `Display`, which reads back as
 /// the same double): clap takes a negative number for a value only without a sign
 /// in its exponent, and refused `ik 0.3 -1e-5 0.1` as an unknown option `-1`
-/// (found by review). Every other argument is passed as it is.
+/// (found by review). Any other argument is passed as it is (a negative number with
+/// an unsigned exponent comes out in the plain form too: the same double).
 fn plain_negative_number(arg: std::ffi::OsString) -> std::ffi::OsString {
     let Some(text) = arg.to_str() else {
         return arg;
     };
-    let signed_exponent =
-        text.contains("e-") || text.contains("e+") || text.contains("E-") || text.contains("E+");
-    if !text.starts_with('-') || !signed_exponent {
+    if !text.starts_with('-') || !text.contains(['e', 'E']) {
         return arg;
     }
     match text.parse::<f64>() {

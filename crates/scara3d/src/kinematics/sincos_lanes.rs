@@ -36,15 +36,13 @@
 )]
 
 use super::arm::Arm;
+use super::trig::TOINT;
 
 /// Largest |x| (rad) reduced by the lane arithmetic: the quadrant k ≤ 1.02e6 < 2²⁰, so
 /// every product k · (part of π/2) below is exact (the parts have 31, 32 and 28
 /// significant bits). Larger (or non-finite) inputs go to `f64::sin_cos`.
 pub(crate) const MAX_REDUCED: f64 = 1.6e6;
 
-/// 1.5·2⁵²: adding it rounds a non-negative double below 2⁵¹ to an integer (round to
-/// nearest, ties to even), which then sits in the low bits of the sum's mantissa.
-const TOINT: f64 = 6_755_399_441_055_744.0;
 /// 2/π (fdlibm `invpio2`, 0x3FE45F306DC9C883).
 const INVPIO2: f64 = f64::from_bits(0x3FE4_5F30_6DC9_C883);
 /// First 31 bits of π/2 (fdlibm `pio2_1`, 1.57079632673412561417).

@@ -69,18 +69,15 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
         return y.atan2(x);
     }
     // t = num/den ∈ (0, 1]: t < 7/16 direct; t < 11/16 about 1/2; else about 1.
-    // α = atan t ∈ (0, π/4] = hi − ((xr·P(xr²) − lo) − xr), which is xr − xr·P for
-    // the direct range (hi = lo = 0: the same bits, two additions sooner).
-    let alpha = if 16.0 * num < 7.0 * den {
-        let xr = num / den;
-        xr - atan_tail(xr)
+    let (xr, hi, lo) = if 16.0 * num < 7.0 * den {
+        (num / den, 0.0, 0.0)
     } else if 16.0 * num < 11.0 * den {
-        let xr = (2.0 * num - den) / (2.0 * den + num);
-        HI[0] - ((atan_tail(xr) - LO[0]) - xr)
+        ((2.0 * num - den) / (2.0 * den + num), HI[0], LO[0])
     } else {
-        let xr = (num - den) / (num + den);
-        HI[1] - ((atan_tail(xr) - LO[1]) - xr)
+        ((num - den) / (num + den), HI[1], LO[1])
     };
+    // α = atan t ∈ (0, π/4].
+    let alpha = hi - ((atan_tail(xr) - lo) - xr);
     // The octant in one step (fdlibm takes two for x < 0 swapped: π − (π/2 − α)).
     let r = match (swap, x.is_sign_negative()) {
         (false, false) => alpha,
@@ -205,7 +202,7 @@ pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
 /// (to nearest, ties to even), which then sits in the low bits of the sum's
 /// mantissa (two's complement for negative k); subtracting it again gives k as a
 /// double.
-const TOINT: f64 = 6_755_399_441_055_744.0;
+pub(super) const TOINT: f64 = 6_755_399_441_055_744.0;
 
 /// Largest |x| (rad) that [`sin_cos`] reduces itself (about 40 turns); larger or
 /// infinite x goes to `f64::sin_cos`. The products k times the first two parts of
