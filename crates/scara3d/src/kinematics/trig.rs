@@ -69,15 +69,19 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
         return y.atan2(x);
     }
     // t = num/den ∈ (0, 1]: t < 7/16 direct; t < 11/16 about 1/2; else about 1.
-    let (xr, hi, lo) = if 16.0 * num < 7.0 * den {
-        (num / den, 0.0, 0.0)
+    // α = atan t ∈ (0, π/4] = hi − ((xr·P(xr²) − lo) − xr), which is xr − xr·P for
+    // the direct range (hi = lo = 0: the same bits, two additions sooner; the IK
+    // 40.2 → 39.4 ns, alternating runs of the thirteenth session).
+    let alpha = if 16.0 * num < 7.0 * den {
+        let xr = num / den;
+        xr - atan_tail(xr)
     } else if 16.0 * num < 11.0 * den {
-        ((2.0 * num - den) / (2.0 * den + num), HI[0], LO[0])
+        let xr = (2.0 * num - den) / (2.0 * den + num);
+        HI[0] - ((atan_tail(xr) - LO[0]) - xr)
     } else {
-        ((num - den) / (num + den), HI[1], LO[1])
+        let xr = (num - den) / (num + den);
+        HI[1] - ((atan_tail(xr) - LO[1]) - xr)
     };
-    // α = atan t ∈ (0, π/4].
-    let alpha = hi - ((atan_tail(xr) - lo) - xr);
     // The octant in one step (fdlibm takes two for x < 0 swapped: π − (π/2 − α)).
     let r = match (swap, x.is_sign_negative()) {
         (false, false) => alpha,
