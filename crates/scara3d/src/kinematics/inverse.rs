@@ -3,7 +3,9 @@
 
 use super::arm::{Arm, Branch, Reach, SingularityGuard};
 use super::error::{KinematicsError, Side};
-use super::lanes::{self, F4, IkLanes, LANES, StateLanes};
+use super::lanes::{self, IkLanes, LANES, Lanes, StateLanes};
+#[cfg(target_arch = "x86_64")]
+use super::lanes_avx2::Avx2;
 use super::trig::{atan2, sin_cos};
 use crate::math::{CartesianState, JointState, Joints, Vec3};
 use std::f64::consts::PI;
@@ -92,6 +94,43 @@ impl<'a> IntoIterator for &'a IkSolutions {
     fn into_iter(self) -> Self::IntoIter {
         self.iter()
     }
+}
+
+/// [`Arm::inverse_many`] in the lanes of AVX2, as the function that
+/// [`pulp::x86::V3::vectorize`] compiles for AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+struct ManyIn<'a, 'p, 'o> {
+    arm: &'a Arm,
+    kind: Avx2,
+    points: &'p [Vec3],
+    branch: Branch,
+    out: &'o mut Vec<Joints>,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for ManyIn<'_, '_, '_> {
+    type Output = Result<(), BatchError>;
+    #[inline(always)]
+    fn call(self) -> Self::Output {
+        self.arm
+            .inverse_many_in(self.kind, self.points, self.branch, self.out)
+    }
+}
+
+/// The x, y and z of four vectors as three lane values of `kind`.
+#[inline(always)]
+fn load3<K: Lanes>(kind: K, v: [&Vec3; LANES]) -> [K::L; 3] {
+    [
+        kind.load([v[0].x, v[1].x, v[2].x, v[3].x]),
+        kind.load([v[0].y, v[1].y, v[2].y, v[3].y]),
+        kind.load([v[0].z, v[1].z, v[2].z, v[3].z]),
+    ]
+}
+
+/// The lanes of three lane values.
+#[inline(always)]
+fn store3<K: Lanes>(v: &[K::L; 3]) -> [[f64; LANES]; 3] {
+    [K::store(v[0]), K::store(v[1]), K::store(v[2])]
 }
 
 /// x·0 + y·0 + z·0: ±0 when every component is finite, NaN otherwise.
@@ -364,13 +403,36 @@ impl Arm {
     ) -> Result<(), BatchError> {
         out.clear();
         out.reserve(points.len());
+        // On a CPU with AVX2 and FMA, four lanes to a register (the same bits).
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = Avx2::detect() {
+            return avx2.0.vectorize(ManyIn {
+                arm: self,
+                kind: avx2,
+                points,
+                branch,
+                out,
+            });
+        }
+        self.inverse_many_in(lanes::Portable, points, branch, out)
+    }
+
+    /// [`Arm::inverse_many`] after `out` is cleared, in the lanes of `kind`.
+    #[inline(always)]
+    pub(super) fn inverse_many_in<K: Lanes>(
+        &self,
+        kind: K,
+        points: &[Vec3],
+        branch: Branch,
+        out: &mut Vec<Joints>,
+    ) -> Result<(), BatchError> {
         let mut fours = points.chunks_exact(LANES);
         for four in fours.by_ref() {
-            let p: [F4; 3] = std::array::from_fn(|k| F4::new(std::array::from_fn(|i| four[i][k])));
+            let p = load3(kind, [&four[0], &four[1], &four[2], &four[3]]);
             // The kernel declines NaN too (its range tests fail); its angles are
             // `ik_raw`'s to the bit, so the limits' verdict is `inverse`'s.
             if let Some(ik) = lanes::ik_kernel(self, branch, &p) {
-                let [t1, t2, t3] = ik.q.map(F4::to_array);
+                let [t1, t2, t3] = store3::<K>(&ik.q);
                 for i in 0..LANES {
                     let q = Joints::new(t1[i], t2[i], t3[i]);
                     let q = self
@@ -488,9 +550,23 @@ impl Arm {
     /// result for each, to the bit, as four calls; `None` when any of them needs the
     /// scalar path (an error, the yaw axis, non-finite input): the caller then makes
     /// the four calls, which name the error. For the planner's batches.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn inverse_state_x4(
         &self,
+        carts: &[CartesianState; LANES],
+        branch: Branch,
+        theta3_near: [f64; LANES],
+        guard: &SingularityGuard,
+    ) -> Option<[JointState; LANES]> {
+        self.inverse_state_lanes(lanes::Portable, carts, branch, theta3_near, guard)
+    }
+
+    /// [`Arm::inverse_state_x4`] in the lanes of `kind`: the same results, to the bit,
+    /// whichever lanes compute them.
+    #[inline(always)]
+    pub(crate) fn inverse_state_lanes<K: Lanes>(
+        &self,
+        kind: K,
         carts: &[CartesianState; LANES],
         branch: Branch,
         theta3_near: [f64; LANES],
@@ -504,25 +580,29 @@ impl Arm {
         if !fine {
             return None;
         }
-        let lanes3 = |f: fn(&CartesianState) -> &Vec3| -> [F4; 3] {
-            std::array::from_fn(|k| F4::new(std::array::from_fn(|i| f(&carts[i])[k])))
-        };
-        let (p, v, a, j) = (
-            lanes3(|c| &c.p),
-            lanes3(|c| &c.v),
-            lanes3(|c| &c.a),
-            lanes3(|c| &c.j),
+        // Written out, without closures over function pointers: inside a function
+        // compiled for other target features (`V3::vectorize`), LLVM left such
+        // closures out of line, and called the field accessors through pointers.
+        let [c0, c1, c2, c3] = carts;
+        let p = load3(kind, [&c0.p, &c1.p, &c2.p, &c3.p]);
+        let v = load3(kind, [&c0.v, &c1.v, &c2.v, &c3.v]);
+        let a = load3(kind, [&c0.a, &c1.a, &c2.a, &c3.a]);
+        let j = load3(kind, [&c0.j, &c1.j, &c2.j, &c3.j]);
+        let near = kind.load(theta3_near);
+        let out = lanes::state_kernel(self, branch, guard, [&p, &v, &a, &j], near)?;
+        let (q, qd, qdd, qddd) = (
+            store3::<K>(&out.q),
+            store3::<K>(&out.qd),
+            store3::<K>(&out.qdd),
+            store3::<K>(&out.qddd),
         );
-        let out = lanes::state_kernel(self, branch, guard, [&p, &v, &a, &j], F4::new(theta3_near))?;
-        let arr = |v: &[F4; 3]| v.map(F4::to_array);
-        let (q, qd, qdd, qddd) = (arr(&out.q), arr(&out.qd), arr(&out.qdd), arr(&out.qddd));
-        let at = |v: &[[f64; LANES]; 3], i: usize| Vec3::new(v[0][i], v[1][i], v[2][i]);
-        Some(std::array::from_fn(|i| JointState {
-            q: at(&q, i),
-            qd: at(&qd, i),
-            qdd: at(&qdd, i),
-            qddd: at(&qddd, i),
-        }))
+        let state = |i: usize| JointState {
+            q: Vec3::new(q[0][i], q[1][i], q[2][i]),
+            qd: Vec3::new(qd[0][i], qd[1][i], qd[2][i]),
+            qdd: Vec3::new(qdd[0][i], qdd[1][i], qdd[2][i]),
+            qddd: Vec3::new(qddd[0][i], qddd[1][i], qddd[2][i]),
+        };
+        Some([state(0), state(1), state(2), state(3)])
     }
 
     /// [`Arm::inverse_state`] where the kernel declines: on the yaw axis, or to name

@@ -35,8 +35,9 @@ pub(crate) trait Real:
         + BitAnd<Output = Self::Mask>
         + BitOr<Output = Self::Mask>
         + Not<Output = Self::Mask>;
-    /// Every lane `v`.
-    fn splat(v: f64) -> Self;
+    /// Every lane `v`, as a value of `self`'s type (`self` only carries the type's
+    /// context, such as a SIMD token: its lanes are not read).
+    fn lit(self, v: f64) -> Self;
     /// √x (IEEE, correctly rounded).
     fn sqrt(self) -> Self;
     /// |x|.
@@ -98,7 +99,7 @@ macro_rules! forward_inherent {
 impl Real for f64 {
     type Mask = bool;
     #[inline(always)]
-    fn splat(v: f64) -> f64 {
+    fn lit(self, v: f64) -> f64 {
         v
     }
     forward_inherent!(f64);
@@ -162,7 +163,7 @@ macro_rules! lane_comparisons {
 impl Real for F4 {
     type Mask = F4;
     #[inline(always)]
-    fn splat(v: f64) -> F4 {
+    fn lit(self, v: f64) -> F4 {
         F4::splat(v)
     }
     forward_inherent!(F4);
@@ -183,6 +184,34 @@ impl Real for F4 {
     fn zip(self, other: F4, f: impl Fn(f64, f64) -> f64) -> F4 {
         let (a, b) = (self.to_array(), other.to_array());
         F4::new(std::array::from_fn(|i| f(a[i], b[i])))
+    }
+}
+
+/// A lane type and how four `f64`s go in and out of it: [`Portable`] ([`F4`]), or
+/// `Avx2` (`lanes_avx2::Y4`, on CPUs that have AVX2 and FMA).
+pub(crate) trait Lanes: Copy {
+    /// The lane type.
+    type L: Real;
+    /// The lanes `a`.
+    fn load(self, a: [f64; LANES]) -> Self::L;
+    /// The lanes of `x`.
+    fn store(x: Self::L) -> [f64; LANES];
+}
+
+/// [`F4`]: `wide`'s lanes as the crate was compiled (two SSE2 registers on
+/// baseline x86-64).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Portable;
+
+impl Lanes for Portable {
+    type L = F4;
+    #[inline(always)]
+    fn load(self, a: [f64; LANES]) -> F4 {
+        F4::new(a)
+    }
+    #[inline(always)]
+    fn store(x: F4) -> [f64; LANES] {
+        x.to_array()
     }
 }
 
@@ -216,7 +245,7 @@ impl<T: Real> TrigL<T> {
     /// r = L1 C1 + L2 C2 + d_r, D = S2 C1 − C2 S1, cos(θ2 − θ1) = C2 C1 + S2 S1.
     #[inline(always)]
     pub(crate) fn from_parts(arm: &Arm, [s1, c1, s2, c2, s3, c3]: [T; 6]) -> TrigL<T> {
-        let k = T::splat;
+        let k = |v| s1.lit(v);
         TrigL {
             s1,
             c1,
@@ -234,7 +263,7 @@ impl<T: Real> TrigL<T> {
 /// The tool point FK(q) from shared trig, world frame, m.
 #[inline(always)]
 pub(crate) fn point_from<T: Real>(arm: &Arm, t: &TrigL<T>) -> V<T> {
-    let k = T::splat;
+    let k = |v| t.r.lit(v);
     [
         k(arm.base.x) + t.r * t.s3,
         k(arm.base.y) + t.r * t.c3,
@@ -246,7 +275,7 @@ pub(crate) fn point_from<T: Real>(arm: &Arm, t: &TrigL<T>) -> V<T> {
 /// jacobian.rs).
 #[inline(always)]
 pub(crate) fn j_entries<T: Real>(arm: &Arm, t: &TrigL<T>) -> [T; 9] {
-    let (l1, l2) = (T::splat(arm.l1), T::splat(arm.l2));
+    let (l1, l2) = (t.r.lit(arm.l1), t.r.lit(arm.l2));
     [
         -l1 * t.s3 * t.s1,
         -l2 * t.s3 * t.s2,
@@ -256,7 +285,7 @@ pub(crate) fn j_entries<T: Real>(arm: &Arm, t: &TrigL<T>) -> [T; 9] {
         -t.s3 * t.r,
         l1 * t.c1,
         l2 * t.c2,
-        T::splat(0.0),
+        t.r.lit(0.0),
     ]
 }
 
@@ -264,9 +293,9 @@ pub(crate) fn j_entries<T: Real>(arm: &Arm, t: &TrigL<T>) -> [T; 9] {
 /// r ≠ 0 and D ≠ 0.
 #[inline(always)]
 pub(crate) fn jinv_entries<T: Real>(arm: &Arm, t: &TrigL<T>) -> [T; 9] {
-    let one = T::splat(1.0);
-    let a = one / (T::splat(arm.l1) * t.d);
-    let b = one / (T::splat(arm.l2) * t.d);
+    let one = t.d.lit(1.0);
+    let a = one / (t.d.lit(arm.l1) * t.d);
+    let b = one / (t.d.lit(arm.l2) * t.d);
     let ir = one / t.r;
     [
         t.s3 * t.c2 * a,
@@ -277,7 +306,7 @@ pub(crate) fn jinv_entries<T: Real>(arm: &Arm, t: &TrigL<T>) -> [T; 9] {
         -t.s1 * b,
         t.c3 * ir,
         -t.s3 * ir,
-        T::splat(0.0),
+        t.r.lit(0.0),
     ]
 }
 
@@ -294,14 +323,14 @@ pub(crate) struct IkLanes<T> {
 /// atan2's −π (the cut approached from below) as π, so angles lie in (−π, π].
 #[inline(always)]
 fn fold_pi<T: Real>(a: T) -> T {
-    T::select(a.le(T::splat(-PI)), T::splat(PI), a)
+    T::select(a.le(a.lit(-PI)), a.lit(PI), a)
 }
 
 /// Whether every lane of the squared norm `q` lies where its plain square root is
 /// exact to rounding (elsewhere the scalar path uses `hypot`).
 #[inline(always)]
 fn plain_norm_range<T: Real>(q: T) -> bool {
-    T::all(q.gt(T::splat(1e-290)) & q.lt(T::splat(1e290)))
+    T::all(q.gt(q.lit(1e-290)) & q.lt(q.lit(1e290)))
 }
 
 /// The closed-form IK of `p` (world frame, m) on `branch`, lane by lane, or `None`
@@ -311,7 +340,7 @@ fn plain_norm_range<T: Real>(q: T) -> bool {
 /// which both share.
 #[inline(always)]
 pub(crate) fn ik_kernel<T: Real>(arm: &Arm, branch: Branch, p: &V<T>) -> Option<IkLanes<T>> {
-    let k = T::splat;
+    let k = |v| p[0].lit(v);
     let (l1, l2) = (arm.l1, arm.l2);
     let dx = p[0] - k(arm.base.x);
     let dy = p[1] - k(arm.base.y);
@@ -383,7 +412,7 @@ pub(crate) fn planar<T: Real>(
     dz: T,
     dist2: T,
 ) -> IkLanes<T> {
-    let k = T::splat;
+    let k = |v| w.lit(v);
     let (l1, l2) = (arm.l1, arm.l2);
     let outer = l1 + l2;
     let inner = (l1 - l2).abs();
@@ -456,10 +485,10 @@ struct JinvArm<T> {
 impl<T: Real> JinvArm<T> {
     #[inline(always)]
     fn new(arm: &Arm, t: &TrigL<T>) -> JinvArm<T> {
-        let one = T::splat(1.0);
+        let one = t.d.lit(1.0);
         JinvArm {
-            a: one / (T::splat(arm.l1) * t.d),
-            b: one / (T::splat(arm.l2) * t.d),
+            a: one / (t.d.lit(arm.l1) * t.d),
+            b: one / (t.d.lit(arm.l2) * t.d),
             ir: one / t.r,
         }
     }
@@ -478,12 +507,12 @@ impl<T: Real> JinvArm<T> {
 /// ṙ = −L1 S1 θ̇1 − L2 S2 θ̇2, J̇ q̇ = −L1 θ̇1² m1 − L2 θ̇2² m2 + 2 ṙ θ̇3 e − r θ̇3² u.
 #[inline(always)]
 fn jdot_qd_arm<T: Real>(arm: &Arm, t: &TrigL<T>, qd: &V<T>) -> V<T> {
-    let (k1, k2) = (T::splat(arm.l1) * qd[0], T::splat(arm.l2) * qd[1]);
+    let (k1, k2) = (qd[0].lit(arm.l1) * qd[0], qd[0].lit(arm.l2) * qd[1]);
     let (k1w, k2w) = (k1 * qd[0], k2 * qd[1]);
     let rd = -(k1 * t.s1) - k2 * t.s2;
     [
         -(k1w * t.c1) - k2w * t.c2 - t.r * qd[2] * qd[2],
-        T::splat(2.0) * rd * qd[2],
+        qd[0].lit(2.0) * rd * qd[2],
         -(k1w * t.s1) - k2w * t.s2,
     ]
 }
@@ -492,8 +521,8 @@ fn jdot_qd_arm<T: Real>(arm: &Arm, t: &TrigL<T>, qd: &V<T>) -> V<T> {
 /// derivation is in [`Arm::inverse_state`]'s documentation.
 #[inline(always)]
 pub(crate) fn third_order_arm<T: Real>(arm: &Arm, t: &TrigL<T>, qd: &V<T>, qdd: &V<T>) -> V<T> {
-    let (l1, l2) = (T::splat(arm.l1), T::splat(arm.l2));
-    let three = T::splat(3.0);
+    let (l1, l2) = (qd[0].lit(arm.l1), qd[0].lit(arm.l2));
+    let three = qd[0].lit(3.0);
     let [w1, w2, w3] = *qd;
     let [a1, a2, a3] = *qdd;
     let (s1, c1, s2, c2, r) = (t.s1, t.c1, t.s2, t.c2, t.r);
@@ -518,7 +547,7 @@ fn sub3<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
 /// Whether every lane of every component is finite.
 #[inline(always)]
 fn finite3<T: Real>(v: &V<T>) -> bool {
-    let zero = T::splat(0.0);
+    let zero = v[0].lit(0.0);
     let z = v[0] * zero + v[1] * zero + v[2] * zero;
     // z is ±0 where finite, NaN elsewhere (NaN ≠ 0 fails the test).
     T::all(!z.ne(zero))
@@ -567,13 +596,13 @@ pub(crate) fn state_kernel<T: Real>(
     let IkLanes { mut q, t } = ik_kernel(arm, branch, p)?;
     // The 2π turns: only where some lane is half a turn or more from `near` (rare:
     // the reference wraps), lane by lane with `round`.
-    let turns = (near - q[2]) * T::splat(1.0 / TAU);
-    if !T::all(turns.abs().lt(T::splat(0.5))) {
+    let turns = (near - q[2]) * near.lit(1.0 / TAU);
+    if !T::all(turns.abs().lt(near.lit(0.5))) {
         q[2] = q[2].zip(near, unwrap_theta3);
     }
-    let (min_r, min_e) = (T::splat(guard.min_radius), T::splat(guard.min_elbow));
+    let (min_r, min_e) = (near.lit(guard.min_radius), near.lit(guard.min_elbow));
     // |r| and |D| at least the minimum and not zero (NaN fails).
-    let zero = T::splat(0.0);
+    let zero = near.lit(0.0);
     let radius_ok = t.r.abs().ge(min_r) & t.r.ne(zero);
     let elbow_ok = t.d.abs().ge(min_e) & t.d.ne(zero);
     if !T::all(radius_ok & elbow_ok) {
@@ -659,6 +688,7 @@ mod tests {
         let guard = SingularityGuard::default();
         let st = states(4000);
         let (mut batched, mut declined) = (0, 0);
+        let mut avx2_compared = 0;
         for branch in Branch::ALL {
             for four in st.chunks_exact(LANES) {
                 let carts: [CartesianState; LANES] = std::array::from_fn(|i| four[i].0);
@@ -675,7 +705,24 @@ mod tests {
                         _ => panic!("{c:?} on {branch:?}: {one:?} vs {slow:?}"),
                     }
                 }
-                match arm.inverse_state_x4(&carts, branch, nears, &guard) {
+                let portable = arm.inverse_state_x4(&carts, branch, nears, &guard);
+                // The AVX2 lanes, where the CPU has them: the same bits, the same
+                // declines.
+                #[cfg(target_arch = "x86_64")]
+                if let Some(avx2) = super::super::lanes_avx2::Avx2::detect() {
+                    let wide = arm.inverse_state_lanes(avx2, &carts, branch, nears, &guard);
+                    match (&wide, &portable) {
+                        (Some(w), Some(p)) => {
+                            for (w, p) in w.iter().zip(p) {
+                                assert_eq!(bits(w), bits(p), "AVX2 on {branch:?}");
+                            }
+                        }
+                        (None, None) => {}
+                        _ => panic!("AVX2 and portable lanes disagree on {carts:?}"),
+                    }
+                    avx2_compared += 1;
+                }
+                match portable {
                     Some(lanes) => {
                         batched += 1;
                         for (l, one) in lanes.iter().zip(&single) {
@@ -693,6 +740,11 @@ mod tests {
         // Random states on a random branch: most are off the branch the state came
         // from, so both outcomes occur often.
         assert!(batched > 200 && declined > 200, "{batched} / {declined}");
+        // Every group, on a CPU with AVX2 (the machines CI runs on have it).
+        #[cfg(target_arch = "x86_64")]
+        if super::super::lanes_avx2::Avx2::detect().is_some() {
+            assert_eq!(avx2_compared, batched + declined);
+        }
     }
 
     fn bits(js: &JointState) -> [u64; 12] {
@@ -767,6 +819,18 @@ mod tests {
             for (got, want) in out.iter().zip(&want) {
                 let want = want.as_ref().expect("solved before the first error");
                 assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
+            }
+            // The portable lanes, which `inverse_many` leaves on a CPU with AVX2:
+            // the same solutions and the same error.
+            let mut portable = Vec::new();
+            let r = arm.inverse_many_in(Portable, &points, branch, &mut portable);
+            assert_eq!(
+                r.map_err(|e| e.index).err(),
+                want.iter().position(Result::is_err)
+            );
+            assert_eq!(portable.len(), out.len());
+            for (a, b) in portable.iter().zip(&out) {
+                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
             }
         }
         // An unreachable point at index 6 (inside a lane group), a NaN at 9.

@@ -50,6 +50,8 @@ mod forward;
 mod inverse;
 mod jacobian;
 pub(crate) mod lanes;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod lanes_avx2;
 mod limits;
 pub(crate) mod sincos_lanes;
 

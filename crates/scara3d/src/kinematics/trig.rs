@@ -97,7 +97,7 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
 /// are about fourteen, which the IK waits for; thirteenth session, BENCHMARKS.md).
 #[inline(always)]
 fn atan_tail<T: Real>(xr: T) -> T {
-    let k = |i: usize| T::splat(AT[i]);
+    let k = |i: usize| xr.lit(AT[i]);
     let z = xr * xr;
     let z2 = z * z;
     let z4 = z2 * z2;
@@ -165,7 +165,7 @@ pub(crate) fn atan2_select<T: Real>(y: T, x: T) -> T {
     // atan(1/2) and atan(1), high and low parts.
     const ATAN_HALF: [f64; 2] = [HI[0], LO[0]];
     const ATAN_ONE: [f64; 2] = [HI[1], LO[1]];
-    let c = T::splat;
+    let c = |v| y.lit(v);
     let zero = c(0.0);
     // Every candidate is computed and then picked by a select.
     let (ax, ay) = (x.abs(), y.abs());

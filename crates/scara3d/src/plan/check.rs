@@ -566,7 +566,7 @@ impl Edge {
 /// it plus 1e-12 m/s (the sampled tool speed agrees with it to about 1e-16).
 #[inline(always)]
 fn speed_slack<R: Real>(sd: R) -> R {
-    sd * R::splat(1e-6) + R::splat(1e-12)
+    sd * sd.lit(1e-6) + sd.lit(1e-12)
 }
 
 /// The curvature |v × a| / |v|³ (1/m) of a path travelled at velocity `v` (m/s) with
@@ -589,7 +589,7 @@ fn curvature<R: Real>(v: [R; 3], a: [R; 3]) -> R {
 /// does not depend on the path's curvature. The same operations for `f64` and lanes.
 #[inline(always)]
 fn maybe_short<R: Real>(chord: R, arc: R, slack: R) -> R::Mask {
-    Real::gt(arc - chord, arc * R::splat(1e-6) + slack)
+    Real::gt(arc - chord, arc * arc.lit(1e-6) + slack)
 }
 
 /// Whether the chord `chord` (m, the vector `d`) between two samples is shorter than
@@ -616,14 +616,14 @@ fn short_of_arc<R: Real>(
 ) -> R::Mask {
     let dot = |x: [R; 3], y: [R; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
     let (na, nb) = (dot(va, va).sqrt(), dot(vb, vb).sqrt());
-    let cos = R::splat(1.0 - 1.5e-4);
+    let cos = arc.lit(1.0 - 1.5e-4);
     let (da, db) = (dot(va, d), dot(vb, d));
     let forward = Real::gt(da, cos * na * chord) & Real::gt(db, cos * nb * chord);
     let back = Real::lt(da, -(cos * na * chord)) & Real::lt(db, -(cos * nb * chord));
     let aligned = Real::gt(dot(va, vb), cos * na * nb) & (forward | back);
     let bend = curvature(va, aa).max(curvature(vb, ab)) * arc;
     // (x + arc·1e-6) + slack ≥ arc·1e-6 + slack for x ≥ 0: implies `maybe_short`.
-    let room = arc * bend * bend * R::splat(100.0 / 24.0) + arc * R::splat(1e-6) + slack;
+    let room = arc * bend * bend * arc.lit(100.0 / 24.0) + arc * arc.lit(1e-6) + slack;
     aligned & Real::gt(arc - chord, room)
 }
 
@@ -695,9 +695,9 @@ pub const STEP_FACTOR: f64 = 100.0;
 /// arithmetic in lanes (so that the lane test passes on all the scalar one records).
 #[inline(always)]
 fn step_allowance<R: Real>(dt: R, [a, b]: [R; 2], [da, db]: [R; 2]) -> R {
-    R::splat(STEP_FACTOR) * dt * (da.abs() + db.abs())
-        + R::splat(1e-6) * (a.abs() + b.abs())
-        + R::splat(1e-12)
+    dt.lit(STEP_FACTOR) * dt * (da.abs() + db.abs())
+        + dt.lit(1e-6) * (a.abs() + b.abs())
+        + dt.lit(1e-12)
 }
 
 /// How far, relative to the size of their terms, the identities of
@@ -737,7 +737,7 @@ fn resolution<R: Real>(
     noise: R,
     far: R,
 ) -> [[R; 2]; 2] {
-    let k = R::splat;
+    let k = |v| h.lit(v);
     let (half, twelfth) = (h * k(0.5), h * h * k(1.0 / 12.0));
     let level = |x: [R; 2], d: [R; 2], dd: [R; 2], floor: R| {
         let defect = (x[1] - x[0]) - half * (d[0] + d[1]) + twelfth * (dd[1] - dd[0]);
@@ -774,7 +774,7 @@ fn inversion_noise<R: Real>(ds: R, qd: [R; 2], per_speed: R) -> R {
 /// from the tool's speeds `a`, `b` at two samples (m/s).
 #[inline(always)]
 fn per_speed<R: Real>(a: R, b: R) -> R {
-    R::splat(1.0) / (a + b + R::splat(f64::MIN_POSITIVE))
+    a.lit(1.0) / (a + b + a.lit(f64::MIN_POSITIVE))
 }
 
 /// The relative slack of the limits in the tests between samples (rounding of the

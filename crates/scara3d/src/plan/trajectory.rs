@@ -1,5 +1,8 @@
 //! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
 
+use crate::kinematics::lanes::{Lanes, Portable};
+#[cfg(target_arch = "x86_64")]
+use crate::kinematics::lanes_avx2::Avx2;
 use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, LANES, SingularityGuard};
 use crate::math::{CartesianState, JointState, Vec3};
 use crate::path::{ArcCursor, INVERSION_TOL, Path};
@@ -700,6 +703,31 @@ impl Sampler<'_> {
                 valid: "an index such that first + the buffer's length fits in a u64",
             });
         }
+        // On a CPU with AVX2 and FMA, the same operations four lanes to a register
+        // (`kinematics::lanes_avx2`; the same bits), compiled for those features.
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = Avx2::detect() {
+            return avx2.0.vectorize(FillIn {
+                sampler: self,
+                kind: avx2,
+                first,
+                rate,
+                out,
+            });
+        }
+        self.fill_in(Portable, first, rate, out)
+    }
+
+    /// [`Sampler::fill`] after its checks, with the joint states in the lanes of
+    /// `kind`.
+    #[inline(always)]
+    fn fill_in<K: Lanes>(
+        &mut self,
+        kind: K,
+        first: u64,
+        rate: f64,
+        out: &mut [Sample],
+    ) -> Result<(), PlanError> {
         let tr = self.traj;
         let time = |k: usize| (first + k as u64) as f64 / rate;
         let mut start = 0;
@@ -718,10 +746,11 @@ impl Sampler<'_> {
                     }
                 }
                 if pending {
-                    let carts = std::array::from_fn(|k| group[k].cart);
-                    let nears = near.map(|r| r[2]);
-                    if let Some(joints) =
-                        tr.arm.inverse_state_x4(&carts, tr.branch, nears, &tr.guard)
+                    let carts = [group[0].cart, group[1].cart, group[2].cart, group[3].cart];
+                    let nears = [near[0][2], near[1][2], near[2][2], near[3][2]];
+                    if let Some(joints) = tr
+                        .arm
+                        .inverse_state_lanes(kind, &carts, tr.branch, nears, &tr.guard)
                     {
                         for ((sample, mut js), r) in group.iter_mut().zip(joints).zip(near) {
                             js.q.x = unwrap_near(js.q.x, r[0]);
@@ -840,6 +869,28 @@ impl Sampler<'_> {
     }
 }
 
+/// [`Sampler::fill_in`] in the lanes of AVX2, as the function that
+/// [`pulp::x86::V3::vectorize`] compiles for AVX2 and FMA (everything it calls
+/// inline is compiled so too).
+#[cfg(target_arch = "x86_64")]
+struct FillIn<'s, 'a, 'o> {
+    sampler: &'s mut Sampler<'a>,
+    kind: Avx2,
+    first: u64,
+    rate: f64,
+    out: &'o mut [Sample],
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for FillIn<'_, '_, '_> {
+    type Output = Result<(), PlanError>;
+    #[inline(always)]
+    fn call(self) -> Self::Output {
+        self.sampler
+            .fill_in(self.kind, self.first, self.rate, self.out)
+    }
+}
+
 /// What [`Sampler::cartesian_into`] left to do.
 enum Pending {
     /// The joint state, unwrapped to these reference angles (rad).
@@ -944,5 +995,60 @@ impl Iterator for Samples<'_> {
     fn size_hint(&self) -> (usize, Option<usize>) {
         let left = usize::try_from(self.count - self.next).unwrap_or(usize::MAX);
         (left, Some(left))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::Job;
+
+    /// [`Sampler::fill`] (AVX2 lanes where the CPU has them) and its portable lanes
+    /// give the same samples to the bit, on every bundled example, also time-scaled
+    /// at a rate that does not divide a second, and in buffers that end inside a
+    /// four-sample group. (`tests/planner.rs` checks `fill` against `at_into`.)
+    #[test]
+    fn the_avx2_and_the_portable_lanes_fill_the_same_bits() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+        let mut paths: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        paths.sort();
+        assert!(paths.len() >= 11, "{paths:?}");
+        let bits = |s: &Sample| {
+            let (c, j) = (&s.cart, &s.joints);
+            let mut v = vec![s.t, s.s, s.sd, s.u];
+            for w in [c.p, c.v, c.a, c.j, j.q, j.qd, j.qdd, j.qddd] {
+                v.extend([w.x, w.y, w.z]);
+            }
+            v.into_iter().map(f64::to_bits).collect::<Vec<_>>()
+        };
+        let mut compared = 0;
+        for path in &paths {
+            let text = std::fs::read_to_string(path).unwrap();
+            for (scale, rate) in [(1.0, 250.0), (0.61, 997.3)] {
+                let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
+                let traj = traj.with_time_scale(scale).unwrap();
+                let n = traj.sample_count(rate).unwrap() as usize;
+                let (mut a, mut b) = (traj.sampler(), traj.sampler());
+                let mut first = 0;
+                while first < n {
+                    let len = 203.min(n - first);
+                    let mut dispatched = vec![Sample::default(); len];
+                    let mut portable = vec![Sample::default(); len];
+                    a.fill(first as u64, rate, &mut dispatched).unwrap();
+                    b.fill_in(Portable, first as u64, rate, &mut portable)
+                        .unwrap();
+                    for (k, (x, y)) in dispatched.iter().zip(&portable).enumerate() {
+                        assert_eq!(bits(x), bits(y), "{path:?}, sample {}", first + k);
+                    }
+                    compared += len;
+                    first += len;
+                }
+            }
+        }
+        assert!(compared > 20_000, "{compared}");
     }
 }
