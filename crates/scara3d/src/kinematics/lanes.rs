@@ -1,5 +1,8 @@
 //! The IK and the joint-state kernel written once over a number type [`Real`]: `f64`
-//! for one point, [`F4`] for four at a time.
+//! for one point, [`F4`] for four at a time, and on x86-64 CPUs with AVX2 and FMA
+//! `lanes_avx2::Y4`, the same four lanes in one 256-bit register (chosen at run
+//! time: [`Lanes`] says which, and the batch callers, `Sampler::fill` and
+//! `Arm::inverse_many`, pick `Avx2` where the CPU has it).
 //!
 //! [`F4`] is `wide::f64x4`: four `f64` lanes in explicit SIMD registers (two SSE2
 //! registers on baseline x86-64, one AVX register when built with
@@ -8,7 +11,9 @@
 //! with `f64::max`'s NaN rule). The kernels call them in the `f64` instance's order,
 //! so lane `i` of a result depends only on lane `i` of the inputs and equals, bit
 //! for bit, what the `f64` instance computes for that input: batching changes the
-//! speed, never a number (tested).
+//! speed, never a number (tested). `Y4` performs the same operations with the same
+//! result bits (tested op by op against [`F4`], NaN, zeros and infinities
+//! included), so which lanes a CPU has changes no number either.
 //!
 //! The kernels have no error paths: a point or state needing one (on the yaw axis,
 //! unreachable, near a singularity, coordinates beyond ~1e145, a rate that

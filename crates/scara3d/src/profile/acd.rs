@@ -343,6 +343,7 @@ impl Acd {
     }
 
     /// [s, v, a, j] in `phase` at the local time `u` ∈ [0, len] (clamped).
+    #[inline(always)]
     fn eval_phase(&self, phase: &Phase, u: f64) -> [f64; 4] {
         let u = u.clamp(0.0, phase.len);
         let (half, g) = if phase.dec {
@@ -433,6 +434,7 @@ impl Acd {
         &self.switches[..self.n_switches]
     }
 
+    #[inline(always)]
     pub(crate) fn eval(&self, t: f64) -> ProfileSample {
         if t.is_nan() || t < 0.0 || self.n == 0 {
             return ProfileSample::default();
