@@ -390,8 +390,10 @@ impl Arm {
 
     /// [`Arm::inverse`] of every point of `points` (world frame, m) on `branch`, into
     /// `out` (cleared first; it grows only when its capacity is short, so a reused
-    /// `Vec` costs no allocation), four points at a time in SIMD lanes. Each angle
-    /// (rad) is the one [`Arm::inverse`] returns for that point, to the bit.
+    /// `Vec` costs no allocation), four points at a time in SIMD lanes (one AVX
+    /// register on x86-64 CPUs with AVX2 and FMA, detected at run time; two SSE2
+    /// registers otherwise). Each angle (rad) is the one [`Arm::inverse`] returns for
+    /// that point, to the bit, whichever lanes compute it.
     ///
     /// Errors: the first point that [`Arm::inverse`] refuses, with its index
     /// ([`BatchError`]); `out` then holds the solutions of the points before it.

@@ -689,11 +689,12 @@ impl Sampler<'_> {
     /// The samples at t = (`first` + k) / `rate` (s; `rate` in Hz) for k = 0, 1, …
     /// into `out`, in order: the same samples, to the bit, as [`Sampler::at_into`] at
     /// each time, with the joint states of four consecutive samples computed together
-    /// in SIMD lanes. Errors as the first failing [`Sampler::at_into`] would (`out` is
-    /// then left partly written); [`PlanError::InvalidRate`] for a `rate` outside
-    /// [[`MIN_RATE`](super::MIN_RATE), [`MAX_RATE`](super::MAX_RATE)] Hz,
-    /// [`PlanError::InvalidOption`] when `first` + `out.len()`
-    /// overflows a u64.
+    /// in SIMD lanes (one AVX register on x86-64 CPUs with AVX2 and FMA, detected at
+    /// run time, two SSE2 registers otherwise: the same bits). Errors as the first
+    /// failing [`Sampler::at_into`] would (`out` is then left partly written);
+    /// [`PlanError::InvalidRate`] for a `rate` outside [[`MIN_RATE`](super::MIN_RATE),
+    /// [`MAX_RATE`](super::MAX_RATE)] Hz, [`PlanError::InvalidOption`] when `first` +
+    /// `out.len()` overflows a u64.
     pub fn fill(&mut self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
         super::run::valid_rate(rate)?;
         if first.checked_add(out.len() as u64).is_none() {
