@@ -693,6 +693,7 @@ mod tests {
         let guard = SingularityGuard::default();
         let st = states(4000);
         let (mut batched, mut declined) = (0, 0);
+        #[cfg(target_arch = "x86_64")]
         let mut avx2_compared = 0;
         for branch in Branch::ALL {
             for four in st.chunks_exact(LANES) {

@@ -151,6 +151,17 @@ impl ArcCursor {
     }
 }
 
+/// u at arc length `s` by linear interpolation in a table interval from
+/// [s_lo, s_hi] (m) to [u_lo, u_hi]: [`Path::locate`]'s start where the Taylor
+/// predictor falls outside the interval. Out of line: inline, LLVM computed its
+/// division for every call and selected the predictor afterwards (a division on
+/// every sample's path).
+#[cold]
+#[inline(never)]
+fn interpolated(s: f64, [s_lo, s_hi]: [f64; 2], [u_lo, u_hi]: [f64; 2]) -> f64 {
+    u_lo + (s - s_lo) / (s_hi - s_lo) * (u_hi - u_lo)
+}
+
 /// [v, v', v''] of the speed v = |C'| at a point (v' = C'·C''/v,
 /// v'' = (|C''|² + C'·C''' − v'²)/v); all 0 where v is not > 0 or any of them is
 /// not finite.
@@ -751,7 +762,7 @@ impl Path {
             f64::NAN
         };
         if !(u > lo && u < hi) {
-            u = lo + (s - s_lo) / (s_hi - s_lo) * (hi - lo);
+            u = interpolated(s, [s_lo, s_hi], [lo, hi]);
         }
         if let Some(done) = self.hermite_step(k, s, u, tol, cursor) {
             return done;
