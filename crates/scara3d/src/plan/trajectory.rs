@@ -57,6 +57,8 @@ pub struct Trajectory {
     domain: (f64, f64),
     /// (nodes − 1)/(u1 − u0): reference-table intervals per unit of u.
     reference_scale: f64,
+    /// nodes − 1, as a float (below 2²¹).
+    reference_top: f64,
     /// The parameters of the sharp local minima of |C'| inside the path (see
     /// [`speed_minima`]): where a near-cusp bends the path hardest.
     speed_minima: Vec<f64>,
@@ -110,7 +112,8 @@ impl Trajectory {
         };
         let reference = reference_table(&arm, branch, &path)?;
         let domain = path.domain();
-        let reference_scale = (reference.len() - 1) as f64 / (domain.1 - domain.0);
+        let reference_top = (reference.len() - 1) as f64;
+        let reference_scale = reference_top / (domain.1 - domain.0);
         Ok(Trajectory {
             arm,
             branch,
@@ -121,6 +124,7 @@ impl Trajectory {
             reference,
             domain,
             reference_scale,
+            reference_top,
             speed_minima,
         })
     }
@@ -321,9 +325,11 @@ impl Trajectory {
     #[inline]
     fn reference_at(&self, u: f64) -> [f64; 3] {
         let n = self.reference.len() - 1;
-        let x = ((u - self.domain.0) * self.reference_scale).clamp(0.0, n as f64);
-        let i = (x as usize).min(n - 1);
-        let f = x - i as f64;
+        // The table has at most REFERENCE_NODES_MAX (2²⁰) nodes, so x and i fit a
+        // u32, whose conversions to and from f64 are cheaper than a usize's on x86-64.
+        let x = ((u - self.domain.0) * self.reference_scale).clamp(0.0, self.reference_top);
+        let k = (x as u32).min(n as u32 - 1);
+        let (i, f) = (k as usize, x - f64::from(k));
         let (a, b) = (self.reference[i], self.reference[i + 1]);
         [
             a[0] + f * (b[0] - a[0]),
