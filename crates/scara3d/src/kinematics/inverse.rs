@@ -97,7 +97,7 @@ impl<'a> IntoIterator for &'a IkSolutions {
 }
 
 /// [`Arm::inverse_many`] in the lanes of AVX2, as the function that
-/// [`pulp::x86::V3::vectorize`] compiles for AVX2 and FMA.
+/// [`pulp::x86::V3::vectorize`] compiles for AVX2, FMA and the rest of pulp's V3.
 #[cfg(target_arch = "x86_64")]
 struct ManyIn<'a, 'p, 'o> {
     arm: &'a Arm,
@@ -391,8 +391,8 @@ impl Arm {
     /// [`Arm::inverse`] of every point of `points` (world frame, m) on `branch`, into
     /// `out` (cleared first; it grows only when its capacity is short, so a reused
     /// `Vec` costs no allocation), four points at a time in SIMD lanes (one AVX
-    /// register on x86-64 CPUs with AVX2 and FMA, detected at run time; two SSE2
-    /// registers otherwise). Each angle (rad) is the one [`Arm::inverse`] returns for
+    /// register on x86-64 CPUs with AVX2, FMA, BMI1/2 and LZCNT, detected at run
+    /// time; two SSE2 registers otherwise). Each angle (rad) is the one [`Arm::inverse`] returns for
     /// that point, to the bit, whichever lanes compute it.
     ///
     /// Errors: the first point that [`Arm::inverse`] refuses, with its index
@@ -405,7 +405,7 @@ impl Arm {
     ) -> Result<(), BatchError> {
         out.clear();
         out.reserve(points.len());
-        // On a CPU with AVX2 and FMA, four lanes to a register (the same bits).
+        // On a CPU with AVX2 (pulp's V3), four lanes to a register (the same bits).
         #[cfg(target_arch = "x86_64")]
         if let Some(avx2) = Avx2::detect() {
             return avx2.0.vectorize(ManyIn {
@@ -563,8 +563,9 @@ impl Arm {
         self.inverse_state_lanes(lanes::Portable, carts, branch, theta3_near, guard)
     }
 
-    /// [`Arm::inverse_state_x4`] in the lanes of `kind`: the same results, to the bit,
-    /// whichever lanes compute them.
+    /// [`Arm::inverse_state`] of four states in the lanes of `kind`: the same results,
+    /// to the bit, as four calls, whichever lanes compute them; `None` as the portable
+    /// lanes decline (an error, the yaw axis, non-finite input).
     #[inline(always)]
     pub(crate) fn inverse_state_lanes<K: Lanes>(
         &self,

@@ -1,5 +1,5 @@
 //! The IK and the joint-state kernel written once over a number type [`Real`]: `f64`
-//! for one point, [`F4`] for four at a time, and on x86-64 CPUs with AVX2 and FMA
+//! for one point, [`F4`] for four at a time, and on x86-64 CPUs with AVX2 (pulp's V3)
 //! `lanes_avx2::Y4`, the same four lanes in one 256-bit register (chosen at run
 //! time: [`Lanes`] says which, and the batch callers, `Sampler::fill` and
 //! `Arm::inverse_many`, pick `Avx2` where the CPU has it).
@@ -193,7 +193,7 @@ impl Real for F4 {
 }
 
 /// A lane type and how four `f64`s go in and out of it: [`Portable`] ([`F4`]), or
-/// `Avx2` (`lanes_avx2::Y4`, on CPUs that have AVX2 and FMA).
+/// `Avx2` (`lanes_avx2::Y4`, on CPUs that have AVX2, FMA, BMI1/2 and LZCNT).
 pub(crate) trait Lanes: Copy {
     /// The lane type.
     type L: Real;

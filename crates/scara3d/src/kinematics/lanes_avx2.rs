@@ -1,13 +1,16 @@
-//! Four `f64` lanes in one 256-bit AVX register ([`Y4`]), for CPUs of the x86-64-v3
-//! level (AVX2 and FMA: Intel since 2013, AMD since 2015), detected at run time.
+//! Four `f64` lanes in one 256-bit AVX register ([`Y4`]), for CPUs of `pulp`'s V3
+//! level (AVX, AVX2, FMA, BMI1/2, LZCNT, SSE4.2 and earlier; every x86-64-v3 CPU:
+//! Intel Core since Haswell, 2013, AMD since Excavator, 2015), detected at run time.
+//! (The lanes use AVX instructions only, but pulp has no token for AVX alone.)
 //!
 //! [`super::lanes::F4`] (`wide::f64x4`) chooses its implementation when the crate is
 //! compiled: on baseline x86-64 it is two SSE2 registers, whatever CPU runs the
 //! binary. [`Y4`] is the same four lanes in one register, written with the AVX
 //! intrinsics through `pulp`'s safe wrappers: a [`V3`] token, which exists only
 //! where the CPU has the features, proves them, and each value carries it (it is
-//! zero-sized). The code that uses [`Y4`] must run inside [`V3::vectorize`], so that
-//! it is compiled for those features and the wrappers inline into it.
+//! zero-sized). The code that uses [`Y4`] should run inside [`V3::vectorize`], so
+//! that it is compiled for those features and the wrappers inline into it: outside
+//! it every operation is a call (the same bits, slowly; the tests do that).
 //!
 //! Every operation is the one [`F4`](super::lanes::F4) performs on baseline x86-64,
 //! lane by lane, with the same result bits: IEEE add, sub, mul, div and sqrt (no
@@ -195,12 +198,14 @@ impl Real for Y4 {
     }
 }
 
-/// [`Y4`], with the token that proves the CPU has AVX2 and FMA.
+/// [`Y4`], with the token that proves the CPU has the V3 level (AVX2, FMA, …).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Avx2(pub(crate) V3);
 
 impl Avx2 {
-    /// The lanes of this CPU, when it has AVX2 and FMA (detected once, then cached).
+    /// The lanes of this CPU, when it has the V3 level (detected once with std's
+    /// `is_x86_feature_detected!`, which also checks that the OS saves the AVX
+    /// registers; then cached).
     #[inline]
     pub(crate) fn detect() -> Option<Avx2> {
         V3::try_new().map(Avx2)
@@ -246,6 +251,9 @@ mod tests {
             f64::NEG_INFINITY,
             f64::NAN,
             -f64::NAN,
+            // A signalling NaN and a quiet one with a payload.
+            f64::from_bits(0x7ff0_0000_0000_0001),
+            f64::from_bits(0xfff8_dead_beef_0001),
             1e154,
             -7e-17,
         ];
@@ -267,7 +275,7 @@ mod tests {
     /// (each lane a different pair), masks included; a CPU without AVX2 skips it.
     #[test]
     fn every_operation_matches_the_portable_lanes_to_the_bit() {
-        // (On a CPU without AVX2 and FMA nothing uses these lanes.)
+        // (On a CPU without the V3 level nothing uses these lanes.)
         let Some(avx2) = Avx2::detect() else {
             return;
         };

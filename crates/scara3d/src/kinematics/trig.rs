@@ -92,7 +92,7 @@ pub(super) fn atan2(y: f64, x: f64) -> f64 {
     if y.is_sign_negative() { -r } else { r }
 }
 
-/// xr · Σ AT[i] xr^(2i+2), the part of atan xr beyond xr (fdlibm's polynomial, by
+/// xr · Σ AT\[i\] xr^(2i+2), the part of atan xr beyond xr (fdlibm's polynomial, by
 /// Estrin's scheme: about seven operations deep where fdlibm's two Horner chains
 /// are about fourteen, which the IK waits for; thirteenth session, BENCHMARKS.md).
 #[inline(always)]

@@ -695,8 +695,8 @@ impl Sampler<'_> {
     /// The samples at t = (`first` + k) / `rate` (s; `rate` in Hz) for k = 0, 1, …
     /// into `out`, in order: the same samples, to the bit, as [`Sampler::at_into`] at
     /// each time, with the joint states of four consecutive samples computed together
-    /// in SIMD lanes (one AVX register on x86-64 CPUs with AVX2 and FMA, detected at
-    /// run time, two SSE2 registers otherwise: the same bits). Errors as the first
+    /// in SIMD lanes (one AVX register on x86-64 CPUs with AVX2, FMA, BMI1/2 and
+    /// LZCNT, detected at run time, two SSE2 registers otherwise: the same bits). Errors as the first
     /// failing [`Sampler::at_into`] would (`out` is then left partly written);
     /// [`PlanError::InvalidRate`] for a `rate` outside [[`MIN_RATE`](super::MIN_RATE),
     /// [`MAX_RATE`](super::MAX_RATE)] Hz, [`PlanError::InvalidOption`] when `first` +
@@ -710,7 +710,7 @@ impl Sampler<'_> {
                 valid: "an index such that first + the buffer's length fits in a u64",
             });
         }
-        // On a CPU with AVX2 and FMA, the same operations four lanes to a register
+        // On a CPU with AVX2 (pulp's V3), the same operations four lanes to a register
         // (`kinematics::lanes_avx2`; the same bits), compiled for those features.
         #[cfg(target_arch = "x86_64")]
         if let Some(avx2) = Avx2::detect() {
@@ -877,8 +877,8 @@ impl Sampler<'_> {
 }
 
 /// [`Sampler::fill_in`] in the lanes of AVX2, as the function that
-/// [`pulp::x86::V3::vectorize`] compiles for AVX2 and FMA (everything it calls
-/// inline is compiled so too).
+/// [`pulp::x86::V3::vectorize`] compiles for AVX2, FMA and the rest of pulp's V3
+/// (everything it calls inline is compiled so too).
 #[cfg(target_arch = "x86_64")]
 struct FillIn<'s, 'a, 'o> {
     sampler: &'s mut Sampler<'a>,
