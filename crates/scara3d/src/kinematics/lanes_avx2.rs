@@ -202,13 +202,27 @@ impl Real for Y4 {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Avx2(pub(crate) V3);
 
+/// The environment variable that, set to anything but `0` or the empty string,
+/// keeps the portable lanes on a CPU that has AVX2 (read once per process): for
+/// comparing the two, and for running the tests on the portable lanes. The results
+/// are the same either way; only the speed differs.
+pub(crate) const DISABLE_AVX2_VAR: &str = "SCARA3D_DISABLE_AVX2";
+
 impl Avx2 {
     /// The lanes of this CPU, when it has the V3 level (detected once with std's
     /// `is_x86_feature_detected!`, which also checks that the OS saves the AVX
-    /// registers; then cached).
+    /// registers; then cached) and [`DISABLE_AVX2_VAR`] does not turn them off.
     #[inline]
     pub(crate) fn detect() -> Option<Avx2> {
-        V3::try_new().map(Avx2)
+        static ALLOWED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        let allowed = *ALLOWED.get_or_init(|| {
+            std::env::var_os(DISABLE_AVX2_VAR).is_none_or(|v| v.is_empty() || v == "0")
+        });
+        if allowed {
+            V3::try_new().map(Avx2)
+        } else {
+            None
+        }
     }
 }
 
