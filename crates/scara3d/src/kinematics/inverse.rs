@@ -3,9 +3,7 @@
 
 use super::arm::{Arm, Branch, Reach, SingularityGuard};
 use super::error::{KinematicsError, Side};
-use super::lanes::{self, IkLanes, LANES, Lanes, StateLanes};
-#[cfg(target_arch = "x86_64")]
-use super::lanes_avx2::Avx2;
+use super::lanes::{self, IkLanes, LANES, Lanes, LanesOp, StateLanes};
 use super::trig::{atan2, sin_cos};
 use crate::math::{CartesianState, JointState, Joints, Vec3};
 use std::f64::consts::PI;
@@ -96,24 +94,20 @@ impl<'a> IntoIterator for &'a IkSolutions {
     }
 }
 
-/// [`Arm::inverse_many`] in the lanes of AVX2, as the function that
-/// [`pulp::x86::V3::vectorize`] compiles for AVX2, FMA and the rest of pulp's V3.
-#[cfg(target_arch = "x86_64")]
-struct ManyIn<'a, 'p, 'o> {
+/// [`Arm::inverse_many`]'s loop, for [`lanes::run_in_best_lanes`].
+struct Many<'a, 'p, 'o> {
     arm: &'a Arm,
-    kind: Avx2,
     points: &'p [Vec3],
     branch: Branch,
     out: &'o mut Vec<Joints>,
 }
 
-#[cfg(target_arch = "x86_64")]
-impl pulp::NullaryFnOnce for ManyIn<'_, '_, '_> {
+impl LanesOp for Many<'_, '_, '_> {
     type Output = Result<(), BatchError>;
     #[inline(always)]
-    fn call(self) -> Self::Output {
+    fn run<K: Lanes>(self, kind: K) -> Self::Output {
         self.arm
-            .inverse_many_in(self.kind, self.points, self.branch, self.out)
+            .inverse_many_in(kind, self.points, self.branch, self.out)
     }
 }
 
@@ -392,8 +386,9 @@ impl Arm {
     /// `out` (cleared first; it grows only when its capacity is short, so a reused
     /// `Vec` costs no allocation), four points at a time in SIMD lanes (one AVX
     /// register on x86-64 CPUs with AVX2, FMA, BMI1/2 and LZCNT, detected at run
-    /// time; two SSE2 registers otherwise). Each angle (rad) is the one [`Arm::inverse`] returns for
-    /// that point, to the bit, whichever lanes compute it.
+    /// time; two SSE2 registers otherwise). Each angle (rad) is the one
+    /// [`Arm::inverse`] returns for that point, to the bit, whichever lanes compute
+    /// it.
     ///
     /// Errors: the first point that [`Arm::inverse`] refuses, with its index
     /// ([`BatchError`]); `out` then holds the solutions of the points before it.
@@ -405,18 +400,12 @@ impl Arm {
     ) -> Result<(), BatchError> {
         out.clear();
         out.reserve(points.len());
-        // On a CPU with AVX2 (pulp's V3), four lanes to a register (the same bits).
-        #[cfg(target_arch = "x86_64")]
-        if let Some(avx2) = Avx2::detect() {
-            return avx2.0.vectorize(ManyIn {
-                arm: self,
-                kind: avx2,
-                points,
-                branch,
-                out,
-            });
-        }
-        self.inverse_many_in(lanes::Portable, points, branch, out)
+        lanes::run_in_best_lanes(Many {
+            arm: self,
+            points,
+            branch,
+            out,
+        })
     }
 
     /// [`Arm::inverse_many`] after `out` is cleared, in the lanes of `kind`.

@@ -2,7 +2,8 @@
 //! for one point, [`F4`] for four at a time, and on x86-64 CPUs with AVX2 (pulp's V3)
 //! `lanes_avx2::Y4`, the same four lanes in one 256-bit register (chosen at run
 //! time: [`Lanes`] says which, and the batch callers, `Sampler::fill` and
-//! `Arm::inverse_many`, pick `Avx2` where the CPU has it).
+//! `Arm::inverse_many`, go through [`run_in_best_lanes`], which picks `Avx2` where
+//! the CPU has it).
 //!
 //! [`F4`] is `wide::f64x4`: four `f64` lanes in explicit SIMD registers (two SSE2
 //! registers on baseline x86-64, one AVX register when built with
@@ -217,6 +218,45 @@ impl Lanes for Portable {
     #[inline(always)]
     fn store(x: F4) -> [f64; LANES] {
         x.to_array()
+    }
+}
+
+/// A batch computation written once for any [`Lanes`]: what
+/// [`run_in_best_lanes`] runs.
+pub(crate) trait LanesOp {
+    /// The result.
+    type Output;
+    /// The computation in the lanes of `kind` (`#[inline(always)]` in every impl,
+    /// so that inside `V3::vectorize` it is compiled for AVX2).
+    fn run<K: Lanes>(self, kind: K) -> Self::Output;
+}
+
+/// Runs `op` in the lanes of this CPU: AVX2's inside `pulp::x86::V3::vectorize`
+/// (so that `op`'s inline code is compiled for those features) where
+/// `lanes_avx2::Avx2::detect` finds them, else [`Portable`]. The same results
+/// either way, to the bit.
+#[inline]
+pub(crate) fn run_in_best_lanes<Op: LanesOp>(op: Op) -> Op::Output {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(avx2) = super::lanes_avx2::Avx2::detect() {
+        return avx2.0.vectorize(InAvx2 { op, avx2 });
+    }
+    op.run(Portable)
+}
+
+/// `op` in the AVX2 lanes, as the function `V3::vectorize` compiles for them.
+#[cfg(target_arch = "x86_64")]
+struct InAvx2<Op> {
+    op: Op,
+    avx2: super::lanes_avx2::Avx2,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<Op: LanesOp> pulp::NullaryFnOnce for InAvx2<Op> {
+    type Output = Op::Output;
+    #[inline(always)]
+    fn call(self) -> Op::Output {
+        self.op.run(self.avx2)
     }
 }
 

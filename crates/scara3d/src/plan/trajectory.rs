@@ -1,8 +1,6 @@
 //! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
 
-use crate::kinematics::lanes::{Lanes, Portable};
-#[cfg(target_arch = "x86_64")]
-use crate::kinematics::lanes_avx2::Avx2;
+use crate::kinematics::lanes::{Lanes, LanesOp, run_in_best_lanes};
 use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, LANES, SingularityGuard};
 use crate::math::{CartesianState, JointState, Vec3};
 use crate::path::{ArcCursor, INVERSION_TOL, Path};
@@ -696,8 +694,9 @@ impl Sampler<'_> {
     /// into `out`, in order: the same samples, to the bit, as [`Sampler::at_into`] at
     /// each time, with the joint states of four consecutive samples computed together
     /// in SIMD lanes (one AVX register on x86-64 CPUs with AVX2, FMA, BMI1/2 and
-    /// LZCNT, detected at run time, two SSE2 registers otherwise: the same bits). Errors as the first
-    /// failing [`Sampler::at_into`] would (`out` is then left partly written);
+    /// LZCNT, detected at run time, two SSE2 registers otherwise: the same bits).
+    /// Errors as the first failing [`Sampler::at_into`] would (`out` is then left
+    /// partly written);
     /// [`PlanError::InvalidRate`] for a `rate` outside [[`MIN_RATE`](super::MIN_RATE),
     /// [`MAX_RATE`](super::MAX_RATE)] Hz, [`PlanError::InvalidOption`] when `first` +
     /// `out.len()` overflows a u64.
@@ -710,19 +709,12 @@ impl Sampler<'_> {
                 valid: "an index such that first + the buffer's length fits in a u64",
             });
         }
-        // On a CPU with AVX2 (pulp's V3), the same operations four lanes to a register
-        // (`kinematics::lanes_avx2`; the same bits), compiled for those features.
-        #[cfg(target_arch = "x86_64")]
-        if let Some(avx2) = Avx2::detect() {
-            return avx2.0.vectorize(FillIn {
-                sampler: self,
-                kind: avx2,
-                first,
-                rate,
-                out,
-            });
-        }
-        self.fill_in(Portable, first, rate, out)
+        run_in_best_lanes(Fill {
+            sampler: self,
+            first,
+            rate,
+            out,
+        })
     }
 
     /// [`Sampler::fill`] after its checks, with the joint states in the lanes of
@@ -876,25 +868,19 @@ impl Sampler<'_> {
     }
 }
 
-/// [`Sampler::fill_in`] in the lanes of AVX2, as the function that
-/// [`pulp::x86::V3::vectorize`] compiles for AVX2, FMA and the rest of pulp's V3
-/// (everything it calls inline is compiled so too).
-#[cfg(target_arch = "x86_64")]
-struct FillIn<'s, 'a, 'o> {
+/// [`Sampler::fill`]'s loop, for [`run_in_best_lanes`].
+struct Fill<'s, 'a, 'o> {
     sampler: &'s mut Sampler<'a>,
-    kind: Avx2,
     first: u64,
     rate: f64,
     out: &'o mut [Sample],
 }
 
-#[cfg(target_arch = "x86_64")]
-impl pulp::NullaryFnOnce for FillIn<'_, '_, '_> {
+impl LanesOp for Fill<'_, '_, '_> {
     type Output = Result<(), PlanError>;
     #[inline(always)]
-    fn call(self) -> Self::Output {
-        self.sampler
-            .fill_in(self.kind, self.first, self.rate, self.out)
+    fn run<K: Lanes>(self, kind: K) -> Self::Output {
+        self.sampler.fill_in(kind, self.first, self.rate, self.out)
     }
 }
 
@@ -1046,8 +1032,13 @@ mod tests {
                     let mut dispatched = vec![Sample::default(); len];
                     let mut portable = vec![Sample::default(); len];
                     a.fill(first as u64, rate, &mut dispatched).unwrap();
-                    b.fill_in(Portable, first as u64, rate, &mut portable)
-                        .unwrap();
+                    b.fill_in(
+                        crate::kinematics::lanes::Portable,
+                        first as u64,
+                        rate,
+                        &mut portable,
+                    )
+                    .unwrap();
                     for (k, (x, y)) in dispatched.iter().zip(&portable).enumerate() {
                         assert_eq!(bits(x), bits(y), "{path:?}, sample {}", first + k);
                     }
