@@ -95,27 +95,22 @@ impl Neg for Y4 {
     }
 }
 
-impl BitAnd for M4 {
-    type Output = M4;
-    #[inline(always)]
-    fn bitand(self, rhs: M4) -> M4 {
-        M4 {
-            m: self.s.avx._mm256_and_pd(self.m, rhs.m),
-            s: self.s,
+macro_rules! mask_binary {
+    ($tr:ident $f:ident $op:ident) => {
+        impl $tr for M4 {
+            type Output = M4;
+            #[inline(always)]
+            fn $f(self, rhs: M4) -> M4 {
+                M4 {
+                    m: self.s.avx.$op(self.m, rhs.m),
+                    s: self.s,
+                }
+            }
         }
-    }
+    };
 }
-
-impl BitOr for M4 {
-    type Output = M4;
-    #[inline(always)]
-    fn bitor(self, rhs: M4) -> M4 {
-        M4 {
-            m: self.s.avx._mm256_or_pd(self.m, rhs.m),
-            s: self.s,
-        }
-    }
-}
+mask_binary!(BitAnd bitand _mm256_and_pd);
+mask_binary!(BitOr bitor _mm256_or_pd);
 
 impl Not for M4 {
     type Output = M4;
