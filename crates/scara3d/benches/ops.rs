@@ -227,6 +227,27 @@ fn op_pipeline_fill(traj: &Trajectory, n: usize) {
     }
 }
 
+/// The pipeline as the planner's chunks run it: `Trajectory::fill_split` of
+/// 4096-sample buffers (four runs of 1024 from fresh cursors, one sample of each in
+/// SIMD lanes), `n` samples in all.
+#[inline(never)]
+fn op_pipeline_split(traj: &Trajectory, n: usize) {
+    let count = traj.sample_count(1000.0).expect("count");
+    let mut buf = vec![scara3d::plan::Sample::default(); 4096];
+    let (mut done, mut first) = (0, 0u64);
+    while done < n {
+        if first >= count {
+            first = 0;
+        }
+        let len = (n - done).min(4096).min((count - first) as usize);
+        traj.fill_split(first, 1000.0, black_box(&mut buf[..len]))
+            .expect("samples");
+        black_box(&buf);
+        first += len as u64;
+        done += len;
+    }
+}
+
 /// The pipeline through the public stream, `Trajectory::samples` (blocks of 64
 /// computed ahead with `Sampler::fill`), `n` samples in all.
 #[inline(never)]
@@ -393,6 +414,16 @@ fn main() {
             "pipeline_fill/spline-trapezoidal",
             n,
             Box::new(|k| op_pipeline_fill(&t_spline, k)),
+        ),
+        (
+            "pipeline_split/line-trapezoidal",
+            n,
+            Box::new(|k| op_pipeline_split(&t_line, k)),
+        ),
+        (
+            "pipeline_split/spline-trapezoidal",
+            n,
+            Box::new(|k| op_pipeline_split(&t_spline, k)),
         ),
         (
             "pipeline_stream/spline-trapezoidal",

@@ -303,8 +303,12 @@ fn a_fine_ripple_on_a_line_passes_at_every_rate() {
 /// Found by review: a dip right after the start (c = 3 µ in u, from rest) makes the
 /// table 12 µm too long; at 10 kHz the tool then moved back 2.3 µm in the step where
 /// the sampler re-anchors on the table, with both velocities forward, which neither
-/// chord test looked at. The step is now an `ArcLengthError` whose disagreement is
-/// the table's error (the closed form).
+/// chord test looked at. The step is now an `ArcLengthError`. Its disagreement is
+/// the change of the table's error e(u) = s_table(u) − s(u) (s(u) in closed form)
+/// over the run of samples that ends there: a run starts from a cold cursor on
+/// the table and then follows the true arc length, and the planner samples its
+/// chunks as runs of 1024 samples (`Trajectory::fill_split`), so the worst step
+/// is where a run starts, and the run before it started 1024 samples earlier.
 #[test]
 fn a_step_back_of_the_tool_is_an_arc_length_error() {
     let phi = "t - 2.7e-5*tanh((t - 3e-6)/3e-5)";
@@ -328,12 +332,19 @@ fn a_step_back_of_the_tool_is_an_arc_length_error() {
         assert!(e.limit < 0.0, "the tool moved back: {e}");
         // Said as such, not as a path of negative length (found by review).
         let text = e.to_string();
-        assert!(text.contains("parameter goes back along 2.3"), "{text}");
+        assert!(text.contains("parameter goes back along "), "{text}");
         assert!(!text.contains(" 1 output samples"), "{text}");
+        let rate = 10_000.0;
+        let index = (e.worst.t * rate).round();
+        assert_eq!(index % 1024.0, 0.0, "{text}");
+        let start = traj.sample((index - 1024.0) / rate).unwrap().u;
+        let exact = |u: f64| (b - a).norm() * (curve.phi(u)[0] - curve.phi(0.0)[0]);
+        let error = |u: f64| traj.path().s_at(u) - exact(u);
+        let expected = error(e.worst.u) - error(start);
         let off = e.worst_value - e.limit;
         assert!(
-            (off - table_error).abs() < 1e-7,
-            "{off} against {table_error}"
+            (off - expected).abs() < 1e-7 && expected > 1e-6,
+            "{off} against {expected} (the table's error at the end {table_error})"
         );
     }
 }

@@ -3,7 +3,7 @@
 
 use super::arm::{Arm, Branch, Reach, SingularityGuard};
 use super::error::{KinematicsError, Side};
-use super::lanes::{self, IkLanes, LANES, Lanes, LanesOp, StateLanes};
+use super::lanes::{self, IkLanes, LANES, Lanes, LanesOp, Real, StateLanes, V, load3, store3};
 use super::trig::{atan2, sin_cos};
 use crate::math::{CartesianState, JointState, Joints, Vec3};
 use std::f64::consts::PI;
@@ -109,22 +109,6 @@ impl LanesOp for Many<'_, '_, '_> {
         self.arm
             .inverse_many_in(kind, self.points, self.branch, self.out)
     }
-}
-
-/// The x, y and z of four vectors as three lane values of `kind`.
-#[inline(always)]
-fn load3<K: Lanes>(kind: K, v: [&Vec3; LANES]) -> [K::L; 3] {
-    [
-        kind.load([v[0].x, v[1].x, v[2].x, v[3].x]),
-        kind.load([v[0].y, v[1].y, v[2].y, v[3].y]),
-        kind.load([v[0].z, v[1].z, v[2].z, v[3].z]),
-    ]
-}
-
-/// The lanes of three lane values.
-#[inline(always)]
-fn store3<K: Lanes>(v: &[K::L; 3]) -> [[f64; LANES]; 3] {
-    [K::store(v[0]), K::store(v[1]), K::store(v[2])]
 }
 
 /// x·0 + y·0 + z·0: ±0 when every component is finite, NaN otherwise.
@@ -564,14 +548,6 @@ impl Arm {
         theta3_near: [f64; LANES],
         guard: &SingularityGuard,
     ) -> Option<[JointState; LANES]> {
-        let mut fine = true;
-        for (c, near) in carts.iter().zip(theta3_near) {
-            let z = zeroed(&c.p) + zeroed(&c.v) + zeroed(&c.a) + zeroed(&c.j) + near * 0.0;
-            fine &= (z == 0.0) & (near.abs() <= MAX_UNWRAPPED_ANGLE);
-        }
-        if !fine {
-            return None;
-        }
         // Written out, without closures over function pointers: inside a function
         // compiled for other target features (`V3::vectorize`), LLVM left such
         // closures out of line, and called the field accessors through pointers.
@@ -581,7 +557,7 @@ impl Arm {
         let a = load3(kind, [&c0.a, &c1.a, &c2.a, &c3.a]);
         let j = load3(kind, [&c0.j, &c1.j, &c2.j, &c3.j]);
         let near = kind.load(theta3_near);
-        let out = lanes::state_kernel(self, branch, guard, [&p, &v, &a, &j], near)?;
+        let out = self.inverse_state_of_lanes([&p, &v, &a, &j], branch, near, guard)?;
         let (q, qd, qdd, qddd) = (
             store3::<K>(&out.q),
             store3::<K>(&out.qd),
@@ -595,6 +571,28 @@ impl Arm {
             qddd: Vec3::new(qddd[0][i], qddd[1][i], qddd[2][i]),
         };
         Some([state(0), state(1), state(2), state(3)])
+    }
+
+    /// [`Arm::inverse_state_lanes`] of four states already in lanes: the point,
+    /// velocity, acceleration and jerk `[p, v, a, j]` and `theta3_near`.
+    #[inline(always)]
+    pub(crate) fn inverse_state_of_lanes<T: Real>(
+        &self,
+        [p, v, a, j]: [&V<T>; 4],
+        branch: Branch,
+        theta3_near: T,
+        guard: &SingularityGuard,
+    ) -> Option<StateLanes<T>> {
+        // Every coordinate finite (x·0 is ±0 for a finite x, NaN otherwise), and
+        // the reference within the unwrapping's range.
+        let zero = theta3_near.lit(0.0);
+        let z3 = |x: &V<T>| x[0] * zero + x[1] * zero + x[2] * zero;
+        let z = z3(p) + z3(v) + z3(a) + z3(j) + theta3_near * zero;
+        let max = theta3_near.lit(MAX_UNWRAPPED_ANGLE);
+        if !T::all(!z.ne(zero) & theta3_near.abs().le(max)) {
+            return None;
+        }
+        lanes::state_kernel(self, branch, guard, [p, v, a, j], theta3_near)
     }
 
     /// [`Arm::inverse_state`] where the kernel declines: on the yaw axis, or to name

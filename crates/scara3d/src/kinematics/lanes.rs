@@ -23,6 +23,7 @@
 
 use super::arm::{Arm, Branch, Elbow, Reach, SingularityGuard};
 use super::trig::{atan2, atan2_select};
+use crate::math::Vec3;
 use std::f64::consts::{PI, TAU};
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
@@ -262,6 +263,22 @@ impl<Op: LanesOp> pulp::NullaryFnOnce for InAvx2<Op> {
 
 /// A vector of three [`Real`]s (x, y, z, or the arm-frame u, e, z).
 pub(crate) type V<T> = [T; 3];
+
+/// The x, y and z of four vectors as three lane values of `kind`.
+#[inline(always)]
+pub(crate) fn load3<K: Lanes>(kind: K, v: [&Vec3; LANES]) -> [K::L; 3] {
+    [
+        kind.load([v[0].x, v[1].x, v[2].x, v[3].x]),
+        kind.load([v[0].y, v[1].y, v[2].y, v[3].y]),
+        kind.load([v[0].z, v[1].z, v[2].z, v[3].z]),
+    ]
+}
+
+/// The lanes of three lane values.
+#[inline(always)]
+pub(crate) fn store3<K: Lanes>(v: &[K::L; 3]) -> [[f64; LANES]; 3] {
+    [K::store(v[0]), K::store(v[1]), K::store(v[2])]
+}
 
 /// Sines, cosines and the two singular factors of one configuration (per lane),
 /// computed once and shared by J, J⁻¹, J̇ and the differential maps; `Trig` in

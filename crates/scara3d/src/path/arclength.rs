@@ -10,7 +10,8 @@
 use super::curve::{Continuity, Curve, CurvePoint};
 use super::error::PathError;
 use super::quadrature::{Gk15, gk15, k15};
-use crate::math::Num;
+use crate::kinematics::lanes::{LANES, Lanes, Real, V, load3};
+use crate::math::{Num, Vec3};
 
 /// The default relative tolerance of the arc length: |L − L_exact| ≤ 1e-10 · L.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
@@ -111,6 +112,8 @@ pub struct Path {
     /// ([`Curve::constant_speed_between`]), else 0. On such an interval
     /// [`Path::locate`] is u = u_k + (s − s_k)/g.
     uniform: Vec<f64>,
+    /// Whether every table interval has a constant speed (`uniform` > 0 throughout).
+    uniform_everywhere: bool,
 }
 
 /// Warm-start state for sequential [`Path::locate`] calls: the last interval, the
@@ -138,7 +141,13 @@ pub struct ArcCursor {
 impl ArcCursor {
     /// The cursor after a result at parameter u with arc length s and point `p`.
     fn at(k: usize, u: f64, s: f64, p: &CurvePoint) -> ArcCursor {
-        let [speed, dspeed, ddspeed] = speed_derivatives(p);
+        ArcCursor::after(k, u, s, speed_derivatives(p), 0.0)
+    }
+
+    /// The cursor after a result in interval `k` at parameter u with arc length s,
+    /// speed derivatives `[v, v', v'']` and accumulated `drift`.
+    #[inline]
+    fn after(k: usize, u: f64, s: f64, [speed, dspeed, ddspeed]: [f64; 3], drift: f64) -> Self {
         ArcCursor {
             k,
             u,
@@ -146,7 +155,7 @@ impl ArcCursor {
             speed,
             dspeed,
             ddspeed,
-            drift: 0.0,
+            drift,
         }
     }
 }
@@ -167,17 +176,66 @@ fn interpolated(s: f64, [s_lo, s_hi]: [f64; 2], [u_lo, u_hi]: [f64; 2]) -> f64 {
 /// not finite.
 #[inline]
 fn speed_derivatives(p: &CurvePoint) -> [f64; 3] {
-    let speed = p.d1.norm();
-    if !(speed > 0.0) {
-        return [0.0; 3];
-    }
-    let inv = 1.0 / speed;
-    let dspeed = p.d1.dot(&p.d2) * inv;
-    let ddspeed = (p.d2.norm_squared() + p.d1.dot(&p.d3) - dspeed * dspeed) * inv;
-    if !(speed + dspeed + ddspeed).is_finite() {
-        return [0.0; 3];
-    }
-    [speed, dspeed, ddspeed]
+    let v = |a: &Vec3| [a.x, a.y, a.z];
+    speed_derivatives_of(&v(&p.d1), &v(&p.d2), &v(&p.d3))
+}
+
+/// [`speed_derivatives`] of C' = `d1`, C'' = `d2`, C''' = `d3`, in any [`Real`]
+/// (lane by lane: the `f64` instance's operations, in its order; the dot products
+/// are nalgebra's, (x x' + y y') + z z').
+#[inline(always)]
+fn speed_derivatives_of<T: Real>(d1: &V<T>, d2: &V<T>, d3: &V<T>) -> [T; 3] {
+    let dot = |a: &V<T>, b: &V<T>| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let speed = dot(d1, d1).sqrt();
+    let zero = speed.lit(0.0);
+    let inv = speed.lit(1.0) / speed;
+    let dspeed = dot(d1, d2) * inv;
+    let ddspeed = (dot(d2, d2) + dot(d1, d3) - dspeed * dspeed) * inv;
+    // v > 0 (not NaN) and the sum finite (x·0 is 0 exactly for a finite x).
+    let fine = speed.gt(zero) & !((speed + dspeed + ddspeed) * zero).ne(zero);
+    [speed, dspeed, ddspeed].map(|x| T::select(fine, x, zero))
+}
+
+/// One iterate of [`Path::locate`]'s Hermite step, from the cursor's end a (speed
+/// derivatives `a` = [v, v', v''], arc length `s_a`, accumulated `drift_a`) to
+/// u = u_a + `h`, whose speed derivatives are `b`: [s(u), the drift bound there],
+/// in any [`Real`] (see [`Path::hermite_step`]).
+#[inline(always)]
+fn hermite_rule<T: Real>(h: T, a: [T; 3], b: [T; 3], s_a: T, drift_a: T) -> [T; 2] {
+    let trap = h.lit(0.5) * h * (a[0] + b[0]);
+    let d1 = h * h * (a[1] - b[1]);
+    let d2 = h * h * h * (a[2] + b[2]);
+    let q5 = trap + d1 * h.lit(1.0 / 10.0) + d2 * h.lit(1.0 / 120.0);
+    let est = (d1 * h.lit(1.0 / 60.0) + d2 * h.lit(1.0 / 120.0)).abs();
+    let s_u = s_a + q5;
+    // Rounding of the sum and of the rule (a few ulps of each term).
+    let round = h.lit(2.0 * f64::EPSILON) * s_u.abs() + h.lit(16.0 * f64::EPSILON) * q5.abs();
+    [s_u, drift_a + est + round]
+}
+
+/// The route [`Path::locate`] takes for a clamped arc length `s` from a cursor.
+#[derive(Clone, Copy, Debug)]
+enum Route {
+    /// A constant-speed interval `k` (speed `g`): u = u_k + (s − s_k)/g.
+    Uniform { k: usize, g: f64, s: f64 },
+    /// Within the tolerance of a node of interval `k`: u there, at arc length `s_u`.
+    Node { k: usize, u: f64, s_u: f64 },
+    /// Inside interval `k`: from the first iterate `u`, Hermite steps, else Newton,
+    /// to |s(u) − s| ≤ `tol`.
+    Inside { k: usize, s: f64, u: f64, tol: f64 },
+}
+
+/// Four results of [`Path::locate_lanes`]: u, the curve point and the speed
+/// derivatives in lanes (lane i is lane i's result where `done[i]`).
+pub(crate) struct LocatedLanes<T> {
+    /// The parameters u.
+    pub(crate) u: T,
+    /// C(u), C'(u), C''(u), C'''(u).
+    pub(crate) point: [V<T>; 4],
+    /// [v, v', v''] at u, as [`Located::speed`].
+    pub(crate) speed: [T; 3],
+    /// Which lanes hold their own result (and had their cursor advanced).
+    pub(crate) done: [bool; LANES],
 }
 
 /// The result of [`Path::locate`]: the parameter u(s), the curve point there and the
@@ -455,6 +513,7 @@ impl Path {
             u: us,
             s: ss,
             error_bound: err,
+            uniform_everywhere: uniform.iter().all(|&g| g > 0.0),
             uniform,
         })
     }
@@ -513,6 +572,13 @@ impl Path {
     pub fn constant_speed_at(&self, s: f64) -> Option<f64> {
         let g = self.uniform[self.interval_of_s(self.clamp_s(s), 0)];
         (g > 0.0).then_some(g)
+    }
+
+    /// Whether every table interval has a constant speed, so that [`Path::locate`]
+    /// is in closed form everywhere (a line, an arc, a helix, a composite of lines
+    /// and arcs).
+    pub(crate) fn uniform_everywhere(&self) -> bool {
+        self.uniform_everywhere
     }
 
     /// Number of table intervals.
@@ -730,22 +796,136 @@ impl Path {
     /// `point.is_finite()` (the planner does, and names the place).
     #[inline]
     pub fn locate(&self, s: f64, cursor: &mut ArcCursor) -> Located {
+        match self.route(s, cursor) {
+            Route::Uniform { k, g, s } => self.locate_uniform(k, g, s, cursor),
+            Route::Node { k, u, s_u } => self.settle(k, u, s_u, cursor),
+            Route::Inside { k, s, u, tol } => match self.hermite_step(k, s, u, tol, cursor) {
+                Some(done) => done,
+                None => self.newton(k, s, u, tol, cursor),
+            },
+        }
+    }
+
+    /// [`Path::locate`] of four arc lengths `s`, lane i from `cursors[i]`, with the
+    /// arithmetic of the warm routes (a constant-speed interval, or a Hermite step
+    /// accepted at its first iterate) in the lanes of `kind`: where `done[i]`, lane i
+    /// of the result is `locate(s[i], &mut cursors[i])`'s, to the bit, and
+    /// `cursors[i]` is advanced as that call advances it. The other lanes need
+    /// another route: their cursors are left as they were, and their lanes hold a
+    /// copy of a done lane's values (valid numbers, for the caller's lane
+    /// arithmetic); when no lane is done, nothing is evaluated and the lanes hold
+    /// no result.
+    #[inline(always)]
+    pub(crate) fn locate_lanes<K: Lanes>(
+        &self,
+        kind: K,
+        s: [f64; LANES],
+        cursors: &mut [ArcCursor; LANES],
+    ) -> LocatedLanes<K::L> {
+        // Per lane: [u, s, tol, u_a, s_a, v_a, v_a', v_a'', drift_a, g] (g > 0 on a
+        // constant-speed interval, else 0), and the interval.
+        let mut input = [[0.0; 10]; LANES];
+        let mut interval = [0; LANES];
+        let mut done = [false; LANES];
+        for (i, cur) in cursors.iter().enumerate() {
+            let c = [cur.u, cur.s, cur.speed, cur.dspeed, cur.ddspeed, cur.drift];
+            match self.route(s[i], cur) {
+                Route::Uniform { k, g, s } => {
+                    let u = self.uniform_u(k, g, s);
+                    input[i] = [u, s, 0.0, c[0], c[1], c[2], c[3], c[4], c[5], g];
+                    (interval[i], done[i]) = (k, true);
+                }
+                Route::Inside { k, s, u, tol } if self.hermite_applies(k, s, cur) => {
+                    input[i] = [u, s, tol, c[0], c[1], c[2], c[3], c[4], c[5], 0.0];
+                    let hi = self.u[k + 1];
+                    (interval[i], done[i]) = (k, u >= cur.u && u < hi);
+                }
+                _ => {}
+            }
+        }
+        let mut points = [CurvePoint::default(); LANES];
+        if let Some(model) = done.iter().position(|&d| d) {
+            for i in 0..LANES {
+                if !done[i] {
+                    input[i] = input[model];
+                }
+                points[i] = self.curve.eval(input[i][0]);
+            }
+        }
+        let col = |j: usize| kind.load([input[0][j], input[1][j], input[2][j], input[3][j]]);
+        // Written out (see `lanes::load3`).
+        let [p0, p1, p2, p3] = &points;
+        let point = [
+            load3(kind, [&p0.p, &p1.p, &p2.p, &p3.p]),
+            load3(kind, [&p0.d1, &p1.d1, &p2.d1, &p3.d1]),
+            load3(kind, [&p0.d2, &p1.d2, &p2.d2, &p3.d2]),
+            load3(kind, [&p0.d3, &p1.d3, &p2.d3, &p3.d3]),
+        ];
+        let (u, s_l, tol) = (col(0), col(1), col(2));
+        let b = speed_derivatives_of(&point[1], &point[2], &point[3]);
+        let a = [col(5), col(6), col(7)];
+        let [s_u, drift] = hermite_rule(u - col(3), a, b, col(4), col(8));
+        let f = s_u - s_l;
+        let accepted = b[0].gt(u.lit(0.0)) & drift.le(u.lit(0.5) * tol) & f.abs().le(tol - drift);
+        let g = col(9);
+        let uniform = g.gt(u.lit(0.0));
+        let zero = u.lit(0.0);
+        let speed = [
+            K::L::select(uniform, g, b[0]),
+            K::L::select(uniform, zero, b[1]),
+            K::L::select(uniform, zero, b[2]),
+        ];
+        let ok = K::store(K::L::select(accepted | uniform, u.lit(1.0), zero));
+        let (s_u, drift) = (K::store(s_u), K::store(drift));
+        let sp = [K::store(speed[0]), K::store(speed[1]), K::store(speed[2])];
+        for i in 0..LANES {
+            done[i] &= ok[i] == 1.0;
+            if done[i] {
+                let g = input[i][9];
+                let (s_i, drift_i) = if g > 0.0 {
+                    (input[i][1], 0.0)
+                } else {
+                    (s_u[i], drift[i])
+                };
+                let speed_i = [sp[0][i], sp[1][i], sp[2][i]];
+                cursors[i] = ArcCursor::after(interval[i], input[i][0], s_i, speed_i, drift_i);
+            }
+        }
+        LocatedLanes {
+            u,
+            point,
+            speed,
+            done,
+        }
+    }
+
+    /// The route of [`Path::locate`] for `s` (clamped to [0, L]) from `cursor`.
+    #[inline(always)]
+    fn route(&self, s: f64, cursor: &ArcCursor) -> Route {
         let length = self.length();
         let s = self.clamp_s(s);
         let k = self.interval_of_s(s, cursor.k);
         let g = self.uniform[k];
         if g > 0.0 {
-            return self.locate_uniform(k, g, s, cursor);
+            return Route::Uniform { k, g, s };
         }
         let (lo, hi) = (self.u[k], self.u[k + 1]);
         let (s_lo, s_hi) = (self.s[k], self.s[k + 1]);
         let tol = INVERSION_TOL * length + 8.0 * f64::EPSILON * s.abs().max(length);
         let near = tol.min(0.5 * (s_hi - s_lo));
         if s - s_lo <= near {
-            return self.settle(k, lo, s_lo, cursor);
+            return Route::Node {
+                k,
+                u: lo,
+                s_u: s_lo,
+            };
         }
         if s_hi - s <= near {
-            return self.settle(k, hi, s_hi, cursor);
+            return Route::Node {
+                k,
+                u: hi,
+                s_u: s_hi,
+            };
         }
         // Third-order Taylor predictor of u(s) from the cursor: du/ds = 1/v,
         // d²u/ds² = −v'/v³, d³u/ds³ = (3v'² − v v'')/v⁵; falls back to linear
@@ -764,10 +944,15 @@ impl Path {
         if !(u > lo && u < hi) {
             u = interpolated(s, [s_lo, s_hi], [lo, hi]);
         }
-        if let Some(done) = self.hermite_step(k, s, u, tol, cursor) {
-            return done;
-        }
-        self.newton(k, s, u, tol, cursor)
+        Route::Inside { k, s, u, tol }
+    }
+
+    /// The parameter at arc length `s` in table interval `k`, where the curve's speed
+    /// is the constant `g` (see [`Path::locate_uniform`]).
+    #[inline(always)]
+    fn uniform_u(&self, k: usize, g: f64, s: f64) -> f64 {
+        let (lo, hi) = (self.u[k], self.u[k + 1]);
+        (lo + (s - self.s[k]) / g).clamp(lo, hi)
     }
 
     /// [`Path::locate`] in table interval `k`, where the curve's speed is the
@@ -775,18 +960,9 @@ impl Path {
     /// so u = u_k + (s − s_k)/g, and g' = g'' = 0.
     #[inline]
     fn locate_uniform(&self, k: usize, g: f64, s: f64, cursor: &mut ArcCursor) -> Located {
-        let (lo, hi) = (self.u[k], self.u[k + 1]);
-        let u = (lo + (s - self.s[k]) / g).clamp(lo, hi);
+        let u = self.uniform_u(k, g, s);
         let point = self.curve.eval(u);
-        *cursor = ArcCursor {
-            k,
-            u,
-            s,
-            speed: g,
-            dspeed: 0.0,
-            ddspeed: 0.0,
-            drift: 0.0,
-        };
+        *cursor = ArcCursor::after(k, u, s, [g, 0.0, 0.0], 0.0);
         Located {
             u,
             point,
@@ -906,53 +1082,39 @@ impl Path {
         cur: &mut ArcCursor,
     ) -> Option<Located> {
         let hi = self.u[k + 1];
-        if cur.k != k || !(cur.u > self.u[k] && cur.u < hi && cur.speed > 0.0 && s >= cur.s) {
+        if !self.hermite_applies(k, s, cur) {
             return None;
         }
         let budget = 0.5 * tol;
-        let (ga, ga1, ga2) = (cur.speed, cur.dspeed, cur.ddspeed);
+        let a = [cur.speed, cur.dspeed, cur.ddspeed];
         for _ in 0..3 {
             if !(u >= cur.u && u < hi) {
                 return None;
             }
             let point = self.curve.eval(u);
-            let [gb, gb1, gb2] = speed_derivatives(&point);
-            if !(gb > 0.0) {
+            let b = speed_derivatives(&point);
+            if !(b[0] > 0.0) {
                 return None;
             }
-            let h = u - cur.u;
-            let trap = 0.5 * h * (ga + gb);
-            let d1 = h * h * (ga1 - gb1);
-            let d2 = h * h * h * (ga2 + gb2);
-            let q5 = trap + d1 * (1.0 / 10.0) + d2 * (1.0 / 120.0);
-            let est = (d1 * (1.0 / 60.0) + d2 * (1.0 / 120.0)).abs();
-            let s_u = cur.s + q5;
-            // Rounding of the sum and of the rule (a few ulps of each term).
-            let round = 2.0 * f64::EPSILON * s_u.abs() + 16.0 * f64::EPSILON * q5.abs();
-            let drift = cur.drift + est + round;
+            let [s_u, drift] = hermite_rule(u - cur.u, a, b, cur.s, cur.drift);
             if !(drift <= budget) {
                 return None;
             }
             let f = s_u - s;
             if f.abs() <= tol - drift {
-                *cur = ArcCursor {
-                    k,
-                    u,
-                    s: s_u,
-                    speed: gb,
-                    dspeed: gb1,
-                    ddspeed: gb2,
-                    drift,
-                };
-                return Some(Located {
-                    u,
-                    point,
-                    speed: [gb, gb1, gb2],
-                });
+                *cur = ArcCursor::after(k, u, s_u, b, drift);
+                return Some(Located { u, point, speed: b });
             }
-            u -= f / gb;
+            u -= f / b[0];
         }
         None
+    }
+
+    /// Whether [`Path::hermite_step`] may start from `cur` for `s` in interval `k`:
+    /// the cursor inside that interval, with a speed > 0, and s not behind it.
+    #[inline(always)]
+    fn hermite_applies(&self, k: usize, s: f64, cur: &ArcCursor) -> bool {
+        cur.k == k && cur.u > self.u[k] && cur.u < self.u[k + 1] && cur.speed > 0.0 && s >= cur.s
     }
 
     /// u(s) from a cold start (a fresh cursor). See [`Path::locate`].

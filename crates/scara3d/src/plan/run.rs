@@ -459,9 +459,10 @@ pub fn guard_count(trajectory: &Trajectory, options: &RunOptions) -> Result<(), 
     Ok(())
 }
 
-/// Samples per chunk of work. Fixed, so that chunk boundaries (where sampling
-/// starts from a cold arc-length cursor) and hence every output bit do not depend
-/// on the number of threads.
+/// Samples per chunk of work. Fixed, so that chunk boundaries and hence every
+/// output bit do not depend on the number of threads. A chunk is sampled by
+/// [`Trajectory::fill_split`]: four runs of 1024 samples, each from a cold
+/// arc-length cursor, one sample of each at a time in SIMD lanes.
 const CHUNK: u64 = 4096;
 
 /// The instants where the motion may change abruptly, for the checkers.
@@ -546,9 +547,8 @@ fn process_chunk(
     (instants, scan): (&Instants, &Scan),
 ) -> Result<ChunkOut, PlanError> {
     let mut checker = instants.checker(trajectory, options);
-    let mut sampler = trajectory.sampler();
     // Written in place (no move of each sample out of a Result and into the Vec),
-    // four joint states, and four FK checks, at a time. `fill` writes every field
+    // four samples, and four FK checks, at a time. `fill_split` writes every field
     // of every sample, so a recycled buffer of the right length is not cleared
     // first (that was a second pass over 0.9 MB per chunk).
     let len = (end - first) as usize;
@@ -556,7 +556,7 @@ fn process_chunk(
         samples.clear();
         samples.resize(len, Sample::default());
     }
-    sampler.fill(first, options.rate, &mut samples)?;
+    trajectory.fill_split(first, options.rate, &mut samples)?;
     checker.observe_chunk(&samples);
     let candidates = Box::new(scan.locate(&samples, checker.report()));
     bytes.clear();

@@ -1,6 +1,6 @@
 //! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
 
-use crate::kinematics::lanes::{Lanes, LanesOp, run_in_best_lanes};
+use crate::kinematics::lanes::{Lanes, LanesOp, Real, V, run_in_best_lanes, store3};
 use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, LANES, SingularityGuard};
 use crate::math::{CartesianState, JointState, Vec3};
 use crate::path::{ArcCursor, INVERSION_TOL, Path};
@@ -204,6 +204,208 @@ impl Trajectory {
     /// at its ends. [`PlanError::InvalidOption`] for a NaN `t`.
     pub fn sample(&self, t: f64) -> Result<Sample, PlanError> {
         self.sampler().at(t)
+    }
+
+    /// The samples at t = (`first` + k) / `rate` (s; `rate` in Hz) for k = 0, 1, …
+    /// into `out`, as four runs: `out` is cut into four consecutive parts of
+    /// ⌈len/4⌉ samples (the last one shorter, or empty), and each part is sampled
+    /// from a fresh cursor, the four together, one sample of each in SIMD lanes.
+    /// Each part's samples are, to the bit, those of a fresh
+    /// [`Trajectory::sampler`]'s [`Sampler::fill`] of that part alone. (Reached from
+    /// another cursor, a sample agrees to the arc-length inversion's tolerance,
+    /// |Δs| ≤ 1e-12 of the length, not to the bit: see [`Trajectory`].) The planner
+    /// samples its 4096-sample chunks this way.
+    ///
+    /// Errors as [`Sampler::fill`] of the parts in order would: the first failing
+    /// sample in time order (`out` is then left partly written).
+    pub fn fill_split(&self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
+        // The checks of `Sampler::fill`, for the whole buffer.
+        self.sampler().fill(first, rate, &mut [])?;
+        if first.checked_add(out.len() as u64).is_none() {
+            return self.sampler().fill(first, rate, out);
+        }
+        run_in_best_lanes(Split {
+            traj: self,
+            first,
+            rate,
+            out,
+        })
+    }
+
+    /// [`Trajectory::fill_split`] after its checks, in the lanes of `kind`.
+    #[inline(always)]
+    fn fill_split_in<K: Lanes>(
+        &self,
+        kind: K,
+        first: u64,
+        rate: f64,
+        out: &mut [Sample],
+    ) -> Result<(), PlanError> {
+        let n = out.len();
+        let part = n.div_ceil(LANES);
+        let (a, rest) = out.split_at_mut(part.min(n));
+        let (b, rest) = rest.split_at_mut(part.min(rest.len()));
+        let (c, d) = rest.split_at_mut(part.min(rest.len()));
+        let mut parts = [a, b, c, d];
+        let firsts: [u64; LANES] = std::array::from_fn(|i| first + (i * part).min(n) as u64);
+        if self.path.uniform_everywhere() {
+            // u(s) in closed form everywhere: the four parts one after the other
+            // (the same samples) cost less than their common lanes.
+            for (part, first) in parts.into_iter().zip(firsts) {
+                self.sampler().fill_in(kind, first, rate, part)?;
+            }
+            return Ok(());
+        }
+        // The last part is the shortest: the steps of all four together.
+        let steps = parts[LANES - 1].len();
+        let mut cursors = [self.path.cursor(); LANES];
+        if self
+            .split_steps(kind, (firsts, rate), &mut parts, &mut cursors, steps)
+            .is_err()
+        {
+            // The first error in time order: the first part that fails, alone.
+            for (part, first) in parts.into_iter().zip(firsts) {
+                self.sampler().fill_in(kind, first, rate, part)?;
+            }
+            return Ok(());
+        }
+        // The rest of the longer parts, each on from its cursor (in time order, so
+        // an error there is the first).
+        for ((part, first), cursor) in parts.into_iter().zip(firsts).zip(cursors) {
+            let mut sampler = Sampler { traj: self, cursor };
+            sampler.fill_in(kind, first + steps as u64, rate, &mut part[steps..])?;
+        }
+        Ok(())
+    }
+
+    /// The first `steps` samples of each of the four `parts` (part i starting at
+    /// sample index `firsts[i]`, at `rate` Hz), each from its cursor, one sample of
+    /// each at a time: the Cartesian state and the joint state in lanes where every
+    /// lane is on the common route, and a lane that is not (the first sample of a
+    /// table interval, a rejected Hermite iterate, a stationary point, an error) by
+    /// [`Sampler::at_into`] from its cursor. Errors as some failing sample's (not
+    /// necessarily the first in time order).
+    #[inline(always)]
+    #[allow(
+        clippy::needless_range_loop,
+        reason = "step k indexes four parts and their times"
+    )]
+    fn split_steps<K: Lanes>(
+        &self,
+        kind: K,
+        (firsts, rate): ([u64; LANES], f64),
+        parts: &mut [&mut [Sample]; LANES],
+        cursors: &mut [ArcCursor; LANES],
+        steps: usize,
+    ) -> Result<(), PlanError> {
+        let lambda = self.scale;
+        let min_speed = MIN_PARAMETER_SPEED * self.path.length().max(1e-300);
+        for k in 0..steps {
+            let saved = *cursors;
+            let t: [f64; LANES] = std::array::from_fn(|i| (firsts[i] + k as u64) as f64 / rate);
+            let ps = t.map(|t| self.profile.eval(lambda * t));
+            let rates = ps.map(|p| {
+                [
+                    lambda * p.v,
+                    lambda * lambda * p.a,
+                    lambda * lambda * lambda * p.j,
+                ]
+            });
+            let loc = self.path.locate_lanes(kind, ps.map(|p| p.s), cursors);
+            if !loc.done.contains(&true) {
+                for i in 0..LANES {
+                    self.sample_from(&mut cursors[i], t[i], &mut parts[i][k])?;
+                }
+                continue;
+            }
+            let [p, d1, d2, d3] = &loc.point;
+            let lane = |m: usize| kind.load([rates[0][m], rates[1][m], rates[2][m], rates[3][m]]);
+            let [vel, acc, jerk] =
+                cartesian_rates([lane(0), lane(1), lane(2)], loc.speed, [d1, d2, d3]);
+            // `cartesian_into`'s checks: a finite point (x·0 is ±0 for a finite x),
+            // and a speed above the stationary threshold.
+            let zero = loc.u.lit(0.0);
+            let z3 = |x: &V<K::L>| x[0] * zero + x[1] * zero + x[2] * zero;
+            let finite = !(z3(p) + z3(d1) + z3(d2) + z3(d3)).ne(zero);
+            let moving = loc.speed[0].gt(loc.u.lit(min_speed));
+            let common = K::store(K::L::select(finite & moving, loc.u.lit(1.0), zero));
+            let u = K::store(loc.u);
+            let near: [[f64; 3]; LANES] = std::array::from_fn(|i| self.reference_at(u[i]));
+            let near3 = kind.load([near[0][2], near[1][2], near[2][2], near[3][2]]);
+            let state = self.arm.inverse_state_of_lanes(
+                [p, &vel, &acc, &jerk],
+                self.branch,
+                near3,
+                &self.guard,
+            );
+            let Some(js) = state else {
+                // The kernel declines some lane: all four by the scalar path.
+                *cursors = saved;
+                for i in 0..LANES {
+                    self.sample_from(&mut cursors[i], t[i], &mut parts[i][k])?;
+                }
+                continue;
+            };
+            let (pp, vv, aa, jj) = (
+                store3::<K>(p),
+                store3::<K>(&vel),
+                store3::<K>(&acc),
+                store3::<K>(&jerk),
+            );
+            let (q, qd, qdd, qddd) = (
+                store3::<K>(&js.q),
+                store3::<K>(&js.qd),
+                store3::<K>(&js.qdd),
+                store3::<K>(&js.qddd),
+            );
+            for i in 0..LANES {
+                if loc.done[i] && common[i] == 1.0 {
+                    let at = |x: &[[f64; LANES]; 3]| Vec3::new(x[0][i], x[1][i], x[2][i]);
+                    parts[i][k] = Sample {
+                        t: t[i],
+                        s: ps[i].s,
+                        sd: rates[i][0],
+                        u: u[i],
+                        cart: CartesianState {
+                            p: at(&pp),
+                            v: at(&vv),
+                            a: at(&aa),
+                            j: at(&jj),
+                        },
+                        joints: JointState {
+                            q: Vec3::new(
+                                unwrap_near(q[0][i], near[i][0]),
+                                unwrap_near(q[1][i], near[i][1]),
+                                q[2][i],
+                            ),
+                            qd: at(&qd),
+                            qdd: at(&qdd),
+                            qddd: at(&qddd),
+                        },
+                    };
+                } else {
+                    cursors[i] = saved[i];
+                    self.sample_from(&mut cursors[i], t[i], &mut parts[i][k])?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Sampler::at_into`] of time `t` into `out` from `cursor`, which it advances.
+    fn sample_from(
+        &self,
+        cursor: &mut ArcCursor,
+        t: f64,
+        out: &mut Sample,
+    ) -> Result<(), PlanError> {
+        let mut sampler = Sampler {
+            traj: self,
+            cursor: *cursor,
+        };
+        let done = sampler.at_into(t, out);
+        *cursor = sampler.cursor;
+        done
     }
 
     /// The number of samples at `rate` Hz: times i/rate for i = 0, 1, … up to the
@@ -849,15 +1051,14 @@ impl Sampler<'_> {
             };
             return Ok(Pending::Nothing);
         }
-        let ig = 1.0 / g;
-        let ud = v * ig;
-        let udd = (a - g1 * ud * ud) * ig;
-        let uddd = (j - g2 * ud * ud * ud - 3.0 * g1 * ud * udd) * ig;
+        let v3 = |x: &Vec3| [x.x, x.y, x.z];
+        let (d1, d2, d3) = (v3(&c.d1), v3(&c.d2), v3(&c.d3));
+        let [vel, acc, jerk] = cartesian_rates([v, a, j], [g, g1, g2], [&d1, &d2, &d3]);
         let cart = CartesianState {
             p: c.p,
-            v: c.d1 * ud,
-            a: c.d2 * (ud * ud) + c.d1 * udd,
-            j: c.d3 * (ud * ud * ud) + c.d2 * (3.0 * ud * udd) + c.d1 * uddd,
+            v: Vec3::from(vel),
+            a: Vec3::from(acc),
+            j: Vec3::from(jerk),
         };
         out.t = t;
         out.s = ps.s;
@@ -866,6 +1067,35 @@ impl Sampler<'_> {
         out.cart = cart;
         Ok(Pending::Joints(tr.reference_at(loc.u)))
     }
+}
+
+/// ṗ, p̈, p⃛ (m/s, m/s², m/s³) from ṡ, s̈, s⃛ (`[v, a, j]`, the profile's after
+/// time scaling), the speed derivatives `[g, g', g'']` at u and C'(u), C''(u),
+/// C'''(u), in any [`Real`] (formulas at [`Sampler::at`]).
+#[inline(always)]
+fn cartesian_rates<T: Real>(
+    [v, a, j]: [T; 3],
+    [g, g1, g2]: [T; 3],
+    [d1, d2, d3]: [&V<T>; 3],
+) -> [V<T>; 3] {
+    let ig = v.lit(1.0) / g;
+    let ud = v * ig;
+    let udd = (a - g1 * ud * ud) * ig;
+    let uddd = (j - g2 * ud * ud * ud - v.lit(3.0) * g1 * ud * udd) * ig;
+    let (ud2, ud3, mixed) = (ud * ud, ud * ud * ud, v.lit(3.0) * ud * udd);
+    [
+        [d1[0] * ud, d1[1] * ud, d1[2] * ud],
+        [
+            d2[0] * ud2 + d1[0] * udd,
+            d2[1] * ud2 + d1[1] * udd,
+            d2[2] * ud2 + d1[2] * udd,
+        ],
+        [
+            d3[0] * ud3 + d2[0] * mixed + d1[0] * uddd,
+            d3[1] * ud3 + d2[1] * mixed + d1[1] * uddd,
+            d3[2] * ud3 + d2[2] * mixed + d1[2] * uddd,
+        ],
+    ]
 }
 
 /// [`Sampler::fill`]'s loop, for [`run_in_best_lanes`].
@@ -881,6 +1111,23 @@ impl LanesOp for Fill<'_, '_, '_> {
     #[inline(always)]
     fn run<K: Lanes>(self, kind: K) -> Self::Output {
         self.sampler.fill_in(kind, self.first, self.rate, self.out)
+    }
+}
+
+/// [`Trajectory::fill_split`]'s loop, for [`run_in_best_lanes`].
+struct Split<'a, 'o> {
+    traj: &'a Trajectory,
+    first: u64,
+    rate: f64,
+    out: &'o mut [Sample],
+}
+
+impl LanesOp for Split<'_, '_> {
+    type Output = Result<(), PlanError>;
+    #[inline(always)]
+    fn run<K: Lanes>(self, kind: K) -> Self::Output {
+        self.traj
+            .fill_split_in(kind, self.first, self.rate, self.out)
     }
 }
 
@@ -996,12 +1243,8 @@ mod tests {
     use super::*;
     use crate::io::Job;
 
-    /// [`Sampler::fill`] (AVX2 lanes where the CPU has them) and its portable lanes
-    /// give the same samples to the bit, on every bundled example, also time-scaled
-    /// at a rate that does not divide a second, and in buffers that end inside a
-    /// four-sample group. (`tests/planner.rs` checks `fill` against `at_into`.)
-    #[test]
-    fn the_avx2_and_the_portable_lanes_fill_the_same_bits() {
+    /// The bundled examples' jobs.
+    fn examples() -> Vec<(std::path::PathBuf, String)> {
         let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
         let mut paths: Vec<_> = std::fs::read_dir(dir)
             .unwrap()
@@ -1010,17 +1253,178 @@ mod tests {
             .collect();
         paths.sort();
         assert!(paths.len() >= 11, "{paths:?}");
-        let bits = |s: &Sample| {
-            let (c, j) = (&s.cart, &s.joints);
-            let mut v = vec![s.t, s.s, s.sd, s.u];
-            for w in [c.p, c.v, c.a, c.j, j.q, j.qd, j.qdd, j.qddd] {
-                v.extend([w.x, w.y, w.z]);
+        paths
+            .into_iter()
+            .map(|p| {
+                let text = std::fs::read_to_string(&p).unwrap();
+                (p, text)
+            })
+            .collect()
+    }
+
+    /// Every number of a sample, as bits.
+    fn bits(s: &Sample) -> Vec<u64> {
+        let (c, j) = (&s.cart, &s.joints);
+        let mut v = vec![s.t, s.s, s.sd, s.u];
+        for w in [c.p, c.v, c.a, c.j, j.q, j.qd, j.qdd, j.qddd] {
+            v.extend([w.x, w.y, w.z]);
+        }
+        v.into_iter().map(f64::to_bits).collect()
+    }
+
+    /// [`Trajectory::fill_split`] of `traj` at `rate` over its samples in buffers of
+    /// `len`, against a fresh sampler's [`Sampler::fill`] of each part: the same
+    /// bits, or the same first error (the first failing part's). The number of
+    /// samples compared.
+    fn split_against_parts(traj: &Trajectory, rate: f64, len: usize) -> usize {
+        let n = traj.sample_count(rate).unwrap() as usize;
+        let mut first = 0;
+        while first < n {
+            let len = len.min(n - first);
+            let mut split = vec![Sample::default(); len];
+            let got = traj.fill_split(first as u64, rate, &mut split);
+            let part = len.div_ceil(LANES);
+            let mut want = Ok(());
+            for (i, chunk) in split.chunks(part).enumerate() {
+                let start = first + i * part;
+                let mut fresh = vec![Sample::default(); chunk.len()];
+                want = traj.sampler().fill(start as u64, rate, &mut fresh);
+                if want.is_err() {
+                    break;
+                }
+                for (k, (x, y)) in chunk.iter().zip(&fresh).enumerate() {
+                    assert_eq!(bits(x), bits(y), "sample {}", start + k);
+                }
             }
-            v.into_iter().map(f64::to_bits).collect::<Vec<_>>()
-        };
+            match (got, want) {
+                (Ok(()), Ok(())) => {}
+                (Err(a), Err(b)) => {
+                    assert_eq!(a.to_string(), b.to_string());
+                    return first;
+                }
+                (a, b) => panic!("split {a:?}, parts {b:?}"),
+            }
+            first += len;
+        }
+        n
+    }
+
+    /// [`Trajectory::fill_split`] where lanes leave the common route: a composite
+    /// whose lines (closed-form u(s)) meet a Bézier (Hermite steps), so that lanes
+    /// on either route share steps; a Bézier whose first two control points
+    /// coincide (a stationary start, whose samples take the scalar path); and a path
+    /// that passes within the singularity guard of the yaw axis, where sampling
+    /// fails: the error is the one of the first part that fails.
+    #[test]
+    fn a_split_fill_leaves_the_lanes_as_the_scalar_path_would() {
+        let arm = "[arm]\nl1 = 0.30\nl2 = 0.25\n";
+        let profile = "[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+        let mixed = format!(
+            "{arm}[path]\ntype = \"composite\"\n\
+             [[path.segments]]\ntype = \"line\"\nfrom = [0.2, 0.2, 0.1]\nto = [0.2, 0.3, 0.1]\n\
+             [[path.segments]]\ntype = \"bezier\"\n\
+             points = [[0.2, 0.3, 0.1], [0.2, 0.35, 0.1], [0.1, 0.4, 0.15], [0.0, 0.4, 0.1]]\n\
+             [[path.segments]]\ntype = \"line\"\nfrom = [0.0, 0.4, 0.1]\nto = [-0.1, 0.4, 0.1]\n\
+             {profile}"
+        );
+        let stationary = format!(
+            "{arm}[path]\ntype = \"bezier\"\n\
+             points = [[0.2, 0.2, 0.1], [0.2, 0.2, 0.1], [0.1, 0.4, 0.15], [0.0, 0.4, 0.1]]\n\
+             {profile}"
+        );
+        // Passing 0.1 m from the yaw axis, refused by a guard of 0.12 m.
+        let near_axis = format!(
+            "{arm}[path]\ntype = \"bezier\"\n\
+             points = [[-0.2, 0.1, 0.1], [-0.05, 0.1, 0.1], [0.2, 0.1, 0.1]]\n\
+             {profile}"
+        );
+        for (name, text, fails) in [
+            ("mixed", &mixed, false),
+            ("stationary", &stationary, false),
+            ("near the axis", &near_axis, true),
+        ] {
+            let traj = if fails {
+                let job = Job::from_toml(text).unwrap();
+                let guard = SingularityGuard {
+                    min_radius: 0.12,
+                    min_elbow: 1e-6,
+                };
+                Trajectory::new(job.arm, job.branch, job.path, job.profile, guard).unwrap()
+            } else {
+                Job::from_toml(text).unwrap().into_trajectory().unwrap().0
+            };
+            let n = traj.sample_count(1000.0).unwrap() as usize;
+            assert!(n > 500, "{name}: {n}");
+            for len in [4096, 333, 5] {
+                let reached = split_against_parts(&traj, 1000.0, len);
+                assert_eq!(
+                    reached < n,
+                    fails,
+                    "{name}, buffers of {len}: {reached} of {n}"
+                );
+            }
+        }
+    }
+
+    /// [`Trajectory::fill_split`] gives, to the bit, a fresh sampler's
+    /// [`Sampler::fill`] of each of its four parts (itself checked against
+    /// [`Sampler::at_into`] in `tests/planner.rs`), in the AVX2 lanes where the CPU
+    /// has them and in the portable lanes, on every bundled example, also
+    /// time-scaled at a rate that does not divide a second, for buffers of 4096
+    /// samples (a planner chunk) and of lengths that leave the parts unequal or
+    /// empty, wherever they start.
+    #[test]
+    fn a_split_fill_is_a_fresh_fill_of_each_part() {
         let mut compared = 0;
-        for path in &paths {
-            let text = std::fs::read_to_string(path).unwrap();
+        for (path, text) in examples() {
+            for (scale, rate) in [(1.0, 1000.0), (0.61, 997.3)] {
+                let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
+                let traj = traj.with_time_scale(scale).unwrap();
+                let n = traj.sample_count(rate).unwrap() as usize;
+                let mut first = 0;
+                for len in [4096, 0, 1, 2, 3, 5, 7, 10, 37, 1023].into_iter().cycle() {
+                    if first >= n {
+                        break;
+                    }
+                    let len = len.min(n - first);
+                    let mut split = vec![Sample::default(); len];
+                    traj.fill_split(first as u64, rate, &mut split).unwrap();
+                    let mut portable = vec![Sample::default(); len];
+                    traj.fill_split_in(
+                        crate::kinematics::lanes::Portable,
+                        first as u64,
+                        rate,
+                        &mut portable,
+                    )
+                    .unwrap();
+                    let part = len.div_ceil(LANES).max(1);
+                    for (i, chunk) in split.chunks(part).enumerate() {
+                        let start = first + i * part;
+                        let mut fresh = vec![Sample::default(); chunk.len()];
+                        traj.sampler().fill(start as u64, rate, &mut fresh).unwrap();
+                        for (k, (x, y)) in chunk.iter().zip(&fresh).enumerate() {
+                            assert_eq!(bits(x), bits(y), "{path:?}, sample {}", start + k);
+                        }
+                    }
+                    for (k, (x, y)) in split.iter().zip(&portable).enumerate() {
+                        assert_eq!(bits(x), bits(y), "{path:?} portable, sample {}", first + k);
+                    }
+                    compared += len;
+                    first += len;
+                }
+            }
+        }
+        assert!(compared > 50_000, "{compared}");
+    }
+
+    /// [`Sampler::fill`] (AVX2 lanes where the CPU has them) and its portable lanes
+    /// give the same samples to the bit, on every bundled example, also time-scaled
+    /// at a rate that does not divide a second, and in buffers that end inside a
+    /// four-sample group. (`tests/planner.rs` checks `fill` against `at_into`.)
+    #[test]
+    fn the_avx2_and_the_portable_lanes_fill_the_same_bits() {
+        let mut compared = 0;
+        for (path, text) in examples() {
             for (scale, rate) in [(1.0, 250.0), (0.61, 997.3)] {
                 let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
                 let traj = traj.with_time_scale(scale).unwrap();
