@@ -203,6 +203,8 @@ pub(crate) trait Lanes: Copy {
     fn load(self, a: [f64; LANES]) -> Self::L;
     /// The lanes of `x`.
     fn store(x: Self::L) -> [f64; LANES];
+    /// The 4×4 transpose of `rows`: lane j of result i is lane i of `rows[j]`.
+    fn transpose(self, rows: [Self::L; LANES]) -> [Self::L; LANES];
 }
 
 /// [`F4`]: `wide`'s lanes as the crate was compiled (two SSE2 registers on
@@ -219,6 +221,16 @@ impl Lanes for Portable {
     #[inline(always)]
     fn store(x: F4) -> [f64; LANES] {
         x.to_array()
+    }
+    #[inline(always)]
+    fn transpose(self, rows: [F4; LANES]) -> [F4; LANES] {
+        let [a, b, c, d] = rows.map(F4::to_array);
+        [
+            F4::new([a[0], b[0], c[0], d[0]]),
+            F4::new([a[1], b[1], c[1], d[1]]),
+            F4::new([a[2], b[2], c[2], d[2]]),
+            F4::new([a[3], b[3], c[3], d[3]]),
+        ]
     }
 }
 

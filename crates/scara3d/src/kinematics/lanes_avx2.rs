@@ -231,6 +231,25 @@ impl Lanes for Avx2 {
     fn store(x: Y4) -> [f64; LANES] {
         x.to_array()
     }
+    #[inline(always)]
+    fn transpose(self, [a, b, c, d]: [Y4; LANES]) -> [Y4; LANES] {
+        let x = self.0.avx;
+        // [a0 b0 a2 b2], [a1 b1 a3 b3], and the same of c and d; then their halves.
+        let (ab0, ab1) = (
+            x._mm256_unpacklo_pd(a.v, b.v),
+            x._mm256_unpackhi_pd(a.v, b.v),
+        );
+        let (cd0, cd1) = (
+            x._mm256_unpacklo_pd(c.v, d.v),
+            x._mm256_unpackhi_pd(c.v, d.v),
+        );
+        [
+            a.with(x._mm256_permute2f128_pd::<0x20>(ab0, cd0)),
+            a.with(x._mm256_permute2f128_pd::<0x20>(ab1, cd1)),
+            a.with(x._mm256_permute2f128_pd::<0x31>(ab0, cd0)),
+            a.with(x._mm256_permute2f128_pd::<0x31>(ab1, cd1)),
+        ]
+    }
 }
 
 #[cfg(test)]

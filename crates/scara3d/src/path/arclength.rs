@@ -7,10 +7,10 @@
     reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
 )]
 
-use super::curve::{Continuity, Curve, CurvePoint};
+use super::curve::{Continuity, Curve, CurvePoint, CurvePoints4};
 use super::error::PathError;
 use super::quadrature::{Gk15, gk15, k15};
-use crate::kinematics::lanes::{LANES, Lanes, Real, V, load3};
+use crate::kinematics::lanes::{LANES, Lanes, Real, V};
 use crate::math::{Num, Vec3};
 
 /// The default relative tolerance of the arc length: |L − L_exact| ≤ 1e-10 · L.
@@ -196,6 +196,17 @@ fn speed_derivatives_of<T: Real>(d1: &V<T>, d2: &V<T>, d3: &V<T>) -> [T; 3] {
     [speed, dspeed, ddspeed].map(|x| T::select(fine, x, zero))
 }
 
+/// The third-order Taylor predictor of u(s) from a cursor at parameter `u_a`, a
+/// step `ds` = s − s_a ahead, with speed derivatives `[v, v', v'']` there (v > 0):
+/// du/ds = 1/v, d²u/ds² = −v'/v³, d³u/ds³ = (3v'² − v v'')/v⁵; in any [`Real`].
+#[inline(always)]
+fn predictor<T: Real>(u_a: T, ds: T, [v, v1, v2]: [T; 3]) -> T {
+    let iv = v.lit(1.0) / v;
+    let w = ds * iv;
+    let third = w * (v.lit(3.0) * v1 * v1 - v * v2) * (iv * iv * v.lit(1.0 / 6.0));
+    u_a + w * (v.lit(1.0) + w * (v.lit(-0.5) * v1 * iv + third))
+}
+
 /// One iterate of [`Path::locate`]'s Hermite step, from the cursor's end a (speed
 /// derivatives `a` = [v, v', v''], arc length `s_a`, accumulated `drift_a`) to
 /// u = u_a + `h`, whose speed derivatives are `b`: [s(u), the drift bound there],
@@ -220,9 +231,9 @@ enum Route {
     Uniform { k: usize, g: f64, s: f64 },
     /// Within the tolerance of a node of interval `k`: u there, at arc length `s_u`.
     Node { k: usize, u: f64, s_u: f64 },
-    /// Inside interval `k`: from the first iterate `u`, Hermite steps, else Newton,
-    /// to |s(u) − s| ≤ `tol`.
-    Inside { k: usize, s: f64, u: f64, tol: f64 },
+    /// Inside interval `k`: from the first iterate ([`Path::first_iterate`]),
+    /// Hermite steps, else Newton, to |s(u) − s| ≤ `tol`.
+    Inside { k: usize, s: f64, tol: f64 },
 }
 
 /// Four results of [`Path::locate_lanes`]: u, the curve point and the speed
@@ -747,7 +758,7 @@ impl Path {
 
     /// The interval index k with s_k ≤ s < s_{k+1} (the last: s ≤ s_N), starting
     /// from the cursor's.
-    #[inline]
+    #[inline(always)]
     fn interval_of_s(&self, s: f64, hint: usize) -> usize {
         let n = self.u.len() - 1;
         if hint < n {
@@ -799,10 +810,15 @@ impl Path {
         match self.route(s, cursor) {
             Route::Uniform { k, g, s } => self.locate_uniform(k, g, s, cursor),
             Route::Node { k, u, s_u } => self.settle(k, u, s_u, cursor),
-            Route::Inside { k, s, u, tol } => match self.hermite_step(k, s, u, tol, cursor) {
-                Some(done) => done,
-                None => self.newton(k, s, u, tol, cursor),
-            },
+            Route::Inside { k, s, tol } => {
+                let (v, u_a, ds) = (cursor.speed, cursor.u, s - cursor.s);
+                let taylor = predictor(u_a, ds, [v, cursor.dspeed, cursor.ddspeed]);
+                let u = self.first_iterate(k, s, if v > 0.0 { taylor } else { f64::NAN });
+                match self.hermite_step(k, s, u, tol, cursor) {
+                    Some(done) => done,
+                    None => self.newton(k, s, u, tol, cursor),
+                }
+            }
         }
     }
 
@@ -827,6 +843,7 @@ impl Path {
         let mut input = [[0.0; 10]; LANES];
         let mut interval = [0; LANES];
         let mut done = [false; LANES];
+        let mut inside = [false; LANES];
         for (i, cur) in cursors.iter().enumerate() {
             let c = [cur.u, cur.s, cur.speed, cur.dspeed, cur.ddspeed, cur.drift];
             match self.route(s[i], cur) {
@@ -835,32 +852,45 @@ impl Path {
                     input[i] = [u, s, 0.0, c[0], c[1], c[2], c[3], c[4], c[5], g];
                     (interval[i], done[i]) = (k, true);
                 }
-                Route::Inside { k, s, u, tol } if self.hermite_applies(k, s, cur) => {
-                    input[i] = [u, s, tol, c[0], c[1], c[2], c[3], c[4], c[5], 0.0];
-                    let hi = self.u[k + 1];
-                    (interval[i], done[i]) = (k, u >= cur.u && u < hi);
+                Route::Inside { k, s, tol } if self.hermite_applies(k, s, cur) => {
+                    input[i] = [0.0, s, tol, c[0], c[1], c[2], c[3], c[4], c[5], 0.0];
+                    (interval[i], inside[i]) = (k, true);
                 }
                 _ => {}
             }
         }
-        let mut points = [CurvePoint::default(); LANES];
+        let col = |input: &[[f64; 10]; LANES], j: usize| {
+            kind.load([input[0][j], input[1][j], input[2][j], input[3][j]])
+        };
+        // The lanes inside an interval: the predictor (their cursors' speeds are > 0).
+        if inside.contains(&true) {
+            let (u_a, ds) = (col(&input, 3), col(&input, 1) - col(&input, 4));
+            let speed = [col(&input, 5), col(&input, 6), col(&input, 7)];
+            let taylor = K::store(predictor(u_a, ds, speed));
+            for i in 0..LANES {
+                if inside[i] {
+                    let (k, cur) = (interval[i], &cursors[i]);
+                    let u = self.first_iterate(k, input[i][1], taylor[i]);
+                    input[i][0] = u;
+                    done[i] = u >= cur.u && u < self.u[k + 1];
+                }
+            }
+        }
+        let mut c = CurvePoints4::default();
         if let Some(model) = done.iter().position(|&d| d) {
             for i in 0..LANES {
                 if !done[i] {
                     input[i] = input[model];
                 }
-                points[i] = self.curve.eval(input[i][0]);
             }
+            c = self
+                .curve
+                .eval4([input[0][0], input[1][0], input[2][0], input[3][0]]);
         }
-        let col = |j: usize| kind.load([input[0][j], input[1][j], input[2][j], input[3][j]]);
+        let col = |j: usize| col(&input, j);
         // Written out (see `lanes::load3`).
-        let [p0, p1, p2, p3] = &points;
-        let point = [
-            load3(kind, [&p0.p, &p1.p, &p2.p, &p3.p]),
-            load3(kind, [&p0.d1, &p1.d1, &p2.d1, &p3.d1]),
-            load3(kind, [&p0.d2, &p1.d2, &p2.d2, &p3.d2]),
-            load3(kind, [&p0.d3, &p1.d3, &p2.d3, &p3.d3]),
-        ];
+        let v = |x: &[[f64; LANES]; 3]| [kind.load(x[0]), kind.load(x[1]), kind.load(x[2])];
+        let point = [v(&c.p), v(&c.d1), v(&c.d2), v(&c.d3)];
         let (u, s_l, tol) = (col(0), col(1), col(2));
         let b = speed_derivatives_of(&point[1], &point[2], &point[3]);
         let a = [col(5), col(6), col(7)];
@@ -911,7 +941,8 @@ impl Path {
         }
         let (lo, hi) = (self.u[k], self.u[k + 1]);
         let (s_lo, s_hi) = (self.s[k], self.s[k + 1]);
-        let tol = INVERSION_TOL * length + 8.0 * f64::EPSILON * s.abs().max(length);
+        // (s is in [0, L], so max(|s|, L) is L.)
+        let tol = INVERSION_TOL * length + 8.0 * f64::EPSILON * length;
         let near = tol.min(0.5 * (s_hi - s_lo));
         if s - s_lo <= near {
             return Route::Node {
@@ -927,24 +958,20 @@ impl Path {
                 s_u: s_hi,
             };
         }
-        // Third-order Taylor predictor of u(s) from the cursor: du/ds = 1/v,
-        // d²u/ds² = −v'/v³, d³u/ds³ = (3v'² − v v'')/v⁵; falls back to linear
-        // interpolation in the interval.
-        let (v, v1, v2) = (cursor.speed, cursor.dspeed, cursor.ddspeed);
-        let ds = s - cursor.s;
-        let mut u = if v > 0.0 {
-            let iv = 1.0 / v;
-            let w = ds * iv;
-            cursor.u
-                + w * (1.0
-                    + w * (-0.5 * v1 * iv + w * (3.0 * v1 * v1 - v * v2) * (iv * iv * (1.0 / 6.0))))
+        Route::Inside { k, s, tol }
+    }
+
+    /// The first iterate for `s` inside interval `k`: the cursor's Taylor
+    /// prediction `taylor` ([`predictor`]; NaN where the cursor's speed is not > 0)
+    /// where it falls inside the interval, else linear interpolation in it.
+    #[inline(always)]
+    fn first_iterate(&self, k: usize, s: f64, taylor: f64) -> f64 {
+        let (lo, hi) = (self.u[k], self.u[k + 1]);
+        if taylor > lo && taylor < hi {
+            taylor
         } else {
-            f64::NAN
-        };
-        if !(u > lo && u < hi) {
-            u = interpolated(s, [s_lo, s_hi], [lo, hi]);
+            interpolated(s, [self.s[k], self.s[k + 1]], [lo, hi])
         }
-        Route::Inside { k, s, u, tol }
     }
 
     /// The parameter at arc length `s` in table interval `k`, where the curve's speed

@@ -17,6 +17,54 @@ pub struct CurvePoint {
     pub d3: Vec3,
 }
 
+/// Four curve points by component ([`Curve::eval4`]): `p[j][i]` is component j
+/// (x, y, z) of C at the i-th parameter, and likewise C', C'', C''' (units as
+/// [`CurvePoint`]'s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CurvePoints4 {
+    /// C, m.
+    pub p: [[f64; 4]; 3],
+    /// C'.
+    pub d1: [[f64; 4]; 3],
+    /// C''.
+    pub d2: [[f64; 4]; 3],
+    /// C'''.
+    pub d3: [[f64; 4]; 3],
+}
+
+impl CurvePoints4 {
+    /// The four points of `points`, by component.
+    #[must_use]
+    pub fn from_points(points: &[CurvePoint; 4]) -> CurvePoints4 {
+        let by = |v: [&Vec3; 4]| {
+            [
+                [v[0].x, v[1].x, v[2].x, v[3].x],
+                [v[0].y, v[1].y, v[2].y, v[3].y],
+                [v[0].z, v[1].z, v[2].z, v[3].z],
+            ]
+        };
+        let [a, b, c, d] = points;
+        CurvePoints4 {
+            p: by([&a.p, &b.p, &c.p, &d.p]),
+            d1: by([&a.d1, &b.d1, &c.d1, &d.d1]),
+            d2: by([&a.d2, &b.d2, &c.d2, &d.d2]),
+            d3: by([&a.d3, &b.d3, &c.d3, &d.d3]),
+        }
+    }
+
+    /// The i-th point (i < 4).
+    #[must_use]
+    pub fn point(&self, i: usize) -> CurvePoint {
+        let at = |v: &[[f64; 4]; 3]| Vec3::new(v[0][i], v[1][i], v[2][i]);
+        CurvePoint {
+            p: at(&self.p),
+            d1: at(&self.d1),
+            d2: at(&self.d2),
+            d3: at(&self.d3),
+        }
+    }
+}
+
 /// Smoothness of a curve over its whole domain (the lowest class at any joint).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Continuity {
@@ -54,6 +102,14 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     /// curve itself is undefined (a user formula such as `sqrt(t - 1)`); callers
     /// check with [`CurvePoint::is_finite`].
     fn eval(&self, u: f64) -> CurvePoint;
+
+    /// [`Curve::eval`] at four parameters, by component: the same numbers, to the
+    /// bit. The default calls `eval` four times; a curve may compute the four
+    /// together (the cubic spline does, in SIMD lanes). The planner's sampling
+    /// evaluates four runs of samples at a time with it.
+    fn eval4(&self, u: [f64; 4]) -> CurvePoints4 {
+        CurvePoints4::from_points(&u.map(|u| self.eval(u)))
+    }
 
     /// C(u) only. The default evaluates everything; override when cheaper.
     fn position(&self, u: f64) -> Vec3 {

@@ -26,7 +26,7 @@ pub use arclength::{
 pub use bezier::{Bezier, MAX_BEZIER_DEGREE};
 pub use bezier_spline::BezierSpline;
 pub use composite::{CURVATURE_TOL_ABS, CURVATURE_TOL_REL, Composite, Joint, MAX_GAP, TANGENT_TOL};
-pub use curve::{Continuity, Curve, CurvePoint};
+pub use curve::{Continuity, Curve, CurvePoint, CurvePoints4};
 pub use error::PathError;
 pub use helix::Helix;
 pub use line::Line;

@@ -6,8 +6,9 @@
     reason = "`!(x > 0.0)` is deliberate: it also rejects NaN"
 )]
 
-use super::curve::{Curve, CurvePoint};
+use super::curve::{Curve, CurvePoint, CurvePoints4};
 use super::error::{PathError, check_point, fmt_point};
+use crate::kinematics::lanes::{Lanes, LanesOp, Real, V, load3, run_in_best_lanes, store3};
 use crate::math::Vec3;
 
 /// How the spline parameter is spaced between consecutive waypoints. Whatever the
@@ -221,15 +222,16 @@ impl MomentSpline {
 
     /// S, S', S'', S''' at u using piece i's polynomial (also outside the piece: the
     /// one-sided limits at its ends).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn eval_piece(&self, i: usize, u: f64) -> [Vec3; 4] {
-        let b = u - self.t[i];
-        let [c0, c1, c2, c3] = self.coef[i];
+        let v = |c: &Vec3| [c.x, c.y, c.z];
+        let [c0, c1, c2, c3] = &self.coef[i];
+        let [p, d1, d2, d3] = piece_values(u - self.t[i], [v(c0), v(c1), v(c2), v(c3)]);
         [
-            c0 + (c1 + (c2 + c3 * b) * b) * b,
-            c1 + (c2 * 2.0 + c3 * (3.0 * b)) * b,
-            c2 * 2.0 + c3 * (6.0 * b),
-            c3 * 6.0,
+            Vec3::from(p),
+            Vec3::from(d1),
+            Vec3::from(d2),
+            Vec3::from(d3),
         ]
     }
 
@@ -261,6 +263,77 @@ impl MomentSpline {
     /// The interior knots.
     pub(crate) fn interior_knots(&self) -> Vec<f64> {
         self.t[1..self.t.len() - 1].to_vec()
+    }
+}
+
+/// S, S', S'', S''' of a piece with coefficients `c` (S = c₀ + c₁ b + c₂ b² + c₃ b³)
+/// at b = u − tᵢ, in any [`Real`] (lane by lane, the `f64` instance's operations).
+#[inline(always)]
+fn piece_values<T: Real>(b: T, c: [V<T>; 4]) -> [V<T>; 4] {
+    // (A named function per component, not a closure: inside `V3::vectorize` LLVM
+    // left the closure out of line, its lane operations as calls.)
+    let [x, y, z] = [
+        piece_component(b, [c[0][0], c[1][0], c[2][0], c[3][0]]),
+        piece_component(b, [c[0][1], c[1][1], c[2][1], c[3][1]]),
+        piece_component(b, [c[0][2], c[1][2], c[2][2], c[3][2]]),
+    ];
+    [
+        [x[0], y[0], z[0]],
+        [x[1], y[1], z[1]],
+        [x[2], y[2], z[2]],
+        [x[3], y[3], z[3]],
+    ]
+}
+
+/// One component of [`piece_values`]: the coefficients `[c0, c1, c2, c3]`.
+#[inline(always)]
+fn piece_component<T: Real>(b: T, [c0, c1, c2, c3]: [T; 4]) -> [T; 4] {
+    let (two, six) = (b.lit(2.0), b.lit(6.0));
+    [
+        c0 + (c1 + (c2 + c3 * b) * b) * b,
+        c1 + (c2 * two + c3 * (b.lit(3.0) * b)) * b,
+        c2 * two + c3 * (six * b),
+        c3 * six,
+    ]
+}
+
+/// [`CubicSpline`]'s [`Curve::eval4`], for [`run_in_best_lanes`].
+struct Four<'a> {
+    spline: &'a MomentSpline,
+    u: [f64; 4],
+}
+
+impl LanesOp for Four<'_> {
+    type Output = CurvePoints4;
+    #[inline(always)]
+    fn run<K: Lanes>(self, kind: K) -> CurvePoints4 {
+        let (sp, u) = (self.spline, self.u);
+        let i = [
+            sp.piece(u[0]),
+            sp.piece(u[1]),
+            sp.piece(u[2]),
+            sp.piece(u[3]),
+        ];
+        let b = kind.load(u) - kind.load([sp.t[i[0]], sp.t[i[1]], sp.t[i[2]], sp.t[i[3]]]);
+        let (c0, c1, c2, c3) = (
+            &sp.coef[i[0]],
+            &sp.coef[i[1]],
+            &sp.coef[i[2]],
+            &sp.coef[i[3]],
+        );
+        let c = [
+            load3(kind, [&c0[0], &c1[0], &c2[0], &c3[0]]),
+            load3(kind, [&c0[1], &c1[1], &c2[1], &c3[1]]),
+            load3(kind, [&c0[2], &c1[2], &c2[2], &c3[2]]),
+            load3(kind, [&c0[3], &c1[3], &c2[3], &c3[3]]),
+        ];
+        let v = piece_values(b, c);
+        CurvePoints4 {
+            p: store3::<K>(&v[0]),
+            d1: store3::<K>(&v[1]),
+            d2: store3::<K>(&v[2]),
+            d3: store3::<K>(&v[3]),
+        }
     }
 }
 
@@ -312,6 +385,11 @@ impl Curve for CubicSpline {
         CurvePoint { p, d1, d2, d3 }
     }
 
+    /// The four pieces' polynomials in SIMD lanes.
+    fn eval4(&self, u: [f64; 4]) -> CurvePoints4 {
+        run_in_best_lanes(Four { spline: &self.s, u })
+    }
+
     fn position(&self, u: f64) -> Vec3 {
         self.s.position(u)
     }
@@ -326,5 +404,97 @@ impl Curve for CubicSpline {
 
     fn kind(&self) -> &'static str {
         "spline"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::lanes::Portable;
+
+    /// Every number of four points, as bits.
+    fn bits(c: &CurvePoints4) -> Vec<u64> {
+        [c.p, c.d1, c.d2, c.d3]
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect()
+    }
+
+    /// The spline's [`Curve::eval4`] (AVX2 lanes where the CPU has them, and the
+    /// portable lanes) gives [`Curve::eval`]'s numbers at each parameter, to the bit:
+    /// on natural, clamped and two-point splines, at parameters inside the pieces,
+    /// on the knots, at both ends and beyond them (the end pieces' extrapolation),
+    /// four different pieces in one call included. And the default `eval4` of a
+    /// curve that does not override it is four `eval`s.
+    #[test]
+    fn four_parameters_at_once_give_the_bits_of_one_at_a_time() {
+        let p = |x: f64, y: f64, z: f64| Vec3::new(x, y, z);
+        let five = vec![
+            p(0.30, 0.10, 0.05),
+            p(0.20, 0.30, 0.15),
+            p(0.00, 0.40, 0.10),
+            p(-0.20, 0.30, 0.20),
+            p(-0.30, 0.10, 0.10),
+        ];
+        let clamped = EndCondition::Clamped {
+            start: p(0.0, 1.0, 0.0),
+            end: p(-1.0, 0.0, 0.5),
+        };
+        let splines = [
+            CubicSpline::new(five.clone(), Knots::Chord, EndCondition::Natural).unwrap(),
+            CubicSpline::new(five, Knots::Centripetal, clamped).unwrap(),
+            CubicSpline::new(
+                vec![p(0.1, 0.2, 0.3), p(0.2, 0.1, 0.0)],
+                Knots::Uniform,
+                clamped,
+            )
+            .unwrap(),
+        ];
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut compared = 0;
+        for spline in &splines {
+            let (u0, u1) = spline.domain();
+            let mut special = spline.s.t.clone();
+            special.extend([u0 - 0.3, u1 + 0.2, -0.0, f64::MIN_POSITIVE]);
+            for round in 0..2000 {
+                let u: [f64; 4] = std::array::from_fn(|i| {
+                    if round % 5 == 0 {
+                        special[(round + 3 * i) % special.len()]
+                    } else {
+                        u0 - 0.1 + (u1 - u0 + 0.2) * next()
+                    }
+                });
+                let want = CurvePoints4::from_points(&u.map(|u| spline.eval(u)));
+                let got = spline.eval4(u);
+                let portable = Four {
+                    spline: &spline.s,
+                    u,
+                }
+                .run(Portable);
+                assert_eq!(bits(&got), bits(&want), "{u:?}");
+                assert_eq!(bits(&portable), bits(&want), "{u:?}");
+                for (i, &ui) in u.iter().enumerate() {
+                    assert_eq!(got.point(i), spline.eval(ui));
+                }
+                compared += 4;
+            }
+        }
+        assert!(compared >= 24_000, "{compared}");
+        let bezier = crate::path::Bezier::new(
+            vec![p(0.2, 0.2, 0.05), p(0.25, 0.35, 0.1), p(0.1, 0.45, 0.15)],
+            1.0,
+        )
+        .unwrap();
+        let u = [0.0, 0.3, 0.71, 1.0];
+        let want = CurvePoints4::from_points(&u.map(|u| bezier.eval(u)));
+        assert_eq!(bits(&bezier.eval4(u)), bits(&want));
     }
 }

@@ -1,6 +1,6 @@
 //! The trajectory: time → s(t) → u(s) → C and its derivatives → p, ṗ, p̈, p⃛ → joints.
 
-use crate::kinematics::lanes::{Lanes, LanesOp, Real, V, run_in_best_lanes, store3};
+use crate::kinematics::lanes::{Lanes, LanesOp, Real, V, run_in_best_lanes};
 use crate::kinematics::{Arm, Branch, JointLimits, KinematicsError, LANES, SingularityGuard};
 use crate::math::{CartesianState, JointState, Vec3};
 use crate::path::{ArcCursor, INVERSION_TOL, Path};
@@ -329,13 +329,11 @@ impl Trajectory {
             let finite = !(z3(p) + z3(d1) + z3(d2) + z3(d3)).ne(zero);
             let moving = loc.speed[0].gt(loc.u.lit(min_speed));
             let common = K::store(K::L::select(finite & moving, loc.u.lit(1.0), zero));
-            let u = K::store(loc.u);
-            let near: [[f64; 3]; LANES] = std::array::from_fn(|i| self.reference_at(u[i]));
-            let near3 = kind.load([near[0][2], near[1][2], near[2][2], near[3][2]]);
+            let [n0, n1, n2] = self.reference_lanes(kind, loc.u);
             let state = self.arm.inverse_state_of_lanes(
                 [p, &vel, &acc, &jerk],
                 self.branch,
-                near3,
+                n2,
                 &self.guard,
             );
             let Some(js) = state else {
@@ -346,41 +344,56 @@ impl Trajectory {
                 }
                 continue;
             };
-            let (pp, vv, aa, jj) = (
-                store3::<K>(p),
-                store3::<K>(&vel),
-                store3::<K>(&acc),
-                store3::<K>(&jerk),
-            );
-            let (q, qd, qdd, qddd) = (
-                store3::<K>(&js.q),
-                store3::<K>(&js.qd),
-                store3::<K>(&js.qdd),
-                store3::<K>(&js.qddd),
-            );
+            // θ1 and θ2 unwrapped to their references as `unwrap_near` does: lane by
+            // lane only where some lane is half a turn or more away (rare).
+            let (inv_tau, half) = (zero.lit(1.0 / std::f64::consts::TAU), zero.lit(0.5));
+            let (q0, q1) = (js.q[0], js.q[1]);
+            let near_enough =
+                ((n0 - q0) * inv_tau).abs().lt(half) & ((n1 - q1) * inv_tau).abs().lt(half);
+            let (q0, q1) = if K::L::all(near_enough) {
+                (q0, q1)
+            } else {
+                (q0.zip(n0, unwrap_near), q1.zip(n1, unwrap_near))
+            };
+            // The samples' 28 numbers in field order, four at a time, transposed so
+            // that each lane value holds four consecutive numbers of one sample.
+            // (Written out: `[_; 7].map` left the transposes out of line.)
+            let rows = [
+                kind.transpose([kind.load(t), kind.load(ps.map(|p| p.s)), lane(0), loc.u]),
+                kind.transpose([p[0], p[1], p[2], vel[0]]),
+                kind.transpose([vel[1], vel[2], acc[0], acc[1]]),
+                kind.transpose([acc[2], jerk[0], jerk[1], jerk[2]]),
+                kind.transpose([q0, q1, js.q[2], js.qd[0]]),
+                kind.transpose([js.qd[1], js.qd[2], js.qdd[0], js.qdd[1]]),
+                kind.transpose([js.qdd[2], js.qddd[0], js.qddd[1], js.qddd[2]]),
+            ];
             for i in 0..LANES {
                 if loc.done[i] && common[i] == 1.0 {
-                    let at = |x: &[[f64; LANES]; 3]| Vec3::new(x[0][i], x[1][i], x[2][i]);
+                    let [r0, r1, r2, r3, r4, r5, r6] = [
+                        K::store(rows[0][i]),
+                        K::store(rows[1][i]),
+                        K::store(rows[2][i]),
+                        K::store(rows[3][i]),
+                        K::store(rows[4][i]),
+                        K::store(rows[5][i]),
+                        K::store(rows[6][i]),
+                    ];
                     parts[i][k] = Sample {
-                        t: t[i],
-                        s: ps[i].s,
-                        sd: rates[i][0],
-                        u: u[i],
+                        t: r0[0],
+                        s: r0[1],
+                        sd: r0[2],
+                        u: r0[3],
                         cart: CartesianState {
-                            p: at(&pp),
-                            v: at(&vv),
-                            a: at(&aa),
-                            j: at(&jj),
+                            p: Vec3::new(r1[0], r1[1], r1[2]),
+                            v: Vec3::new(r1[3], r2[0], r2[1]),
+                            a: Vec3::new(r2[2], r2[3], r3[0]),
+                            j: Vec3::new(r3[1], r3[2], r3[3]),
                         },
                         joints: JointState {
-                            q: Vec3::new(
-                                unwrap_near(q[0][i], near[i][0]),
-                                unwrap_near(q[1][i], near[i][1]),
-                                q[2][i],
-                            ),
-                            qd: at(&qd),
-                            qdd: at(&qdd),
-                            qddd: at(&qddd),
+                            q: Vec3::new(r4[0], r4[1], r4[2]),
+                            qd: Vec3::new(r4[3], r5[0], r5[1]),
+                            qdd: Vec3::new(r5[2], r5[3], r6[0]),
+                            qddd: Vec3::new(r6[1], r6[2], r6[3]),
                         },
                     };
                 } else {
@@ -531,6 +544,50 @@ impl Trajectory {
         let k = (x as u32).min(n as u32 - 1);
         let (i, f) = (k as usize, x - f64::from(k));
         let (a, b) = (self.reference[i], self.reference[i + 1]);
+        [
+            a[0] + f * (b[0] - a[0]),
+            a[1] + f * (b[1] - a[1]),
+            a[2] + f * (b[2] - a[2]),
+        ]
+    }
+
+    /// [`Trajectory::reference_at`] of four parameters `u` in the lanes of `kind`:
+    /// the same numbers, to the bit (the same operations; `f64::clamp` by its
+    /// comparisons, signed zeros and NaN included).
+    #[inline(always)]
+    fn reference_lanes<K: Lanes>(&self, kind: K, u: K::L) -> [K::L; 3] {
+        let n = self.reference.len() - 1;
+        let x = (u - u.lit(self.domain.0)) * u.lit(self.reference_scale);
+        let (zero, top) = (u.lit(0.0), u.lit(self.reference_top));
+        let x = K::L::select(x.lt(zero), zero, K::L::select(x.gt(top), top, x));
+        let xs = K::store(x);
+        let last = n as u32 - 1;
+        let k = [
+            (xs[0] as u32).min(last),
+            (xs[1] as u32).min(last),
+            (xs[2] as u32).min(last),
+            (xs[3] as u32).min(last),
+        ];
+        let f = x - kind.load([
+            f64::from(k[0]),
+            f64::from(k[1]),
+            f64::from(k[2]),
+            f64::from(k[3]),
+        ]);
+        let r = &self.reference;
+        let (i0, i1, i2, i3) = (k[0] as usize, k[1] as usize, k[2] as usize, k[3] as usize);
+        let (a0, a1, a2, a3) = (&r[i0], &r[i1], &r[i2], &r[i3]);
+        let (b0, b1, b2, b3) = (&r[i0 + 1], &r[i1 + 1], &r[i2 + 1], &r[i3 + 1]);
+        let a = [
+            kind.load([a0[0], a1[0], a2[0], a3[0]]),
+            kind.load([a0[1], a1[1], a2[1], a3[1]]),
+            kind.load([a0[2], a1[2], a2[2], a3[2]]),
+        ];
+        let b = [
+            kind.load([b0[0], b1[0], b2[0], b3[0]]),
+            kind.load([b0[1], b1[1], b2[1], b3[1]]),
+            kind.load([b0[2], b1[2], b2[2], b3[2]]),
+        ];
         [
             a[0] + f * (b[0] - a[0]),
             a[1] + f * (b[1] - a[1]),
@@ -1270,6 +1327,62 @@ mod tests {
             v.extend([w.x, w.y, w.z]);
         }
         v.into_iter().map(f64::to_bits).collect()
+    }
+
+    /// [`Trajectory::reference_lanes`] gives [`Trajectory::reference_at`]'s numbers
+    /// to the bit, in the portable lanes and in AVX2's where the CPU has them: at
+    /// random parameters, on the table's nodes, at both ends, beyond them, and at
+    /// signed zeros, on every bundled example.
+    #[test]
+    fn the_reference_angles_in_lanes_are_the_scalar_ones() {
+        use crate::kinematics::lanes::Portable;
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut compared = 0;
+        for (path, text) in examples() {
+            let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
+            let (u0, u1) = traj.domain;
+            let nodes = traj.reference.len() - 1;
+            let node = |k: usize| u0 + (u1 - u0) * k as f64 / nodes as f64;
+            let mut special = vec![
+                u0,
+                u1,
+                u0 - 1.0,
+                u1 + 1.0,
+                0.0,
+                -0.0,
+                node(1),
+                node(nodes - 1),
+            ];
+            special.push(f64::from_bits(u0.to_bits() + 1));
+            for round in 0..500 {
+                let u: [f64; LANES] = std::array::from_fn(|i| match round % 4 {
+                    0 => special[(round / 4 + i) % special.len()],
+                    1 => node((next() * nodes as f64) as usize),
+                    _ => u0 + (u1 - u0) * (1.2 * next() - 0.1),
+                });
+                let want = u.map(|u| traj.reference_at(u).map(f64::to_bits));
+                let lanes = |got: [[f64; LANES]; 3]| {
+                    std::array::from_fn::<_, LANES, _>(|i| [0, 1, 2].map(|j| got[j][i].to_bits()))
+                };
+                let portable = traj.reference_lanes(Portable, Portable.load(u));
+                let portable = lanes(portable.map(Portable::store));
+                assert_eq!(portable, want, "{path:?} {u:?}");
+                #[cfg(target_arch = "x86_64")]
+                if let Some(avx2) = crate::kinematics::lanes_avx2::Avx2::detect() {
+                    let got = traj.reference_lanes(avx2, avx2.load(u));
+                    let got = lanes(got.map(crate::kinematics::lanes_avx2::Avx2::store));
+                    assert_eq!(got, want, "{path:?} {u:?}");
+                }
+                compared += LANES;
+            }
+        }
+        assert!(compared >= 20_000, "{compared}");
     }
 
     /// [`Trajectory::fill_split`] of `traj` at `rate` over its samples in buffers of
