@@ -811,9 +811,13 @@ impl Path {
             Route::Uniform { k, g, s } => self.locate_uniform(k, g, s, cursor),
             Route::Node { k, u, s_u } => self.settle(k, u, s_u, cursor),
             Route::Inside { k, s, tol } => {
-                let (v, u_a, ds) = (cursor.speed, cursor.u, s - cursor.s);
-                let taylor = predictor(u_a, ds, [v, cursor.dspeed, cursor.ddspeed]);
-                let u = self.first_iterate(k, s, if v > 0.0 { taylor } else { f64::NAN });
+                if k == cursor.k + 1
+                    && s >= cursor.s
+                    && let Some(done) = self.step_from_node(k, s, tol, cursor)
+                {
+                    return done;
+                }
+                let u = self.warm_iterate(k, s, cursor);
                 match self.hermite_step(k, s, u, tol, cursor) {
                     Some(done) => done,
                     None => self.newton(k, s, u, tol, cursor),
@@ -959,6 +963,35 @@ impl Path {
             };
         }
         Route::Inside { k, s, tol }
+    }
+
+    /// [`Path::locate`] just past the node u_k, from the interval before (a Hermite
+    /// step does not cross a node): the Hermite step from the node itself, where s
+    /// is the table's, with `cursor` moved there on success; `None` (cursor left as
+    /// it was) where it declines, for the K15 route. Out of line, so that the common
+    /// route keeps its Hermite step inline.
+    #[inline(never)]
+    fn step_from_node(
+        &self,
+        k: usize,
+        s: f64,
+        tol: f64,
+        cursor: &mut ArcCursor,
+    ) -> Option<Located> {
+        let lo = self.u[k];
+        let mut node = ArcCursor::at(k, lo, self.s[k], &self.curve.eval(lo));
+        let u = self.warm_iterate(k, s, &node);
+        let done = self.hermite_step(k, s, u, tol, &mut node)?;
+        *cursor = node;
+        Some(done)
+    }
+
+    /// [`Path::first_iterate`] from `cursor`'s prediction.
+    #[inline(always)]
+    fn warm_iterate(&self, k: usize, s: f64, cursor: &ArcCursor) -> f64 {
+        let (v, u_a, ds) = (cursor.speed, cursor.u, s - cursor.s);
+        let taylor = predictor(u_a, ds, [v, cursor.dspeed, cursor.ddspeed]);
+        self.first_iterate(k, s, if v > 0.0 { taylor } else { f64::NAN })
     }
 
     /// The first iterate for `s` inside interval `k`: the cursor's Taylor
@@ -1138,10 +1171,11 @@ impl Path {
     }
 
     /// Whether [`Path::hermite_step`] may start from `cur` for `s` in interval `k`:
-    /// the cursor inside that interval, with a speed > 0, and s not behind it.
+    /// the cursor in that interval (its first node included), with a speed > 0, and
+    /// s not behind it.
     #[inline(always)]
     fn hermite_applies(&self, k: usize, s: f64, cur: &ArcCursor) -> bool {
-        cur.k == k && cur.u > self.u[k] && cur.u < self.u[k + 1] && cur.speed > 0.0 && s >= cur.s
+        cur.k == k && cur.u >= self.u[k] && cur.u < self.u[k + 1] && cur.speed > 0.0 && s >= cur.s
     }
 
     /// u(s) from a cold start (a fresh cursor). See [`Path::locate`].
