@@ -842,40 +842,56 @@ impl Path {
         s: [f64; LANES],
         cursors: &mut [ArcCursor; LANES],
     ) -> LocatedLanes<K::L> {
-        // Per lane: [u, s, tol, u_a, s_a, v_a, v_a', v_a'', drift_a, g] (g > 0 on a
-        // constant-speed interval, else 0), and the interval.
-        let mut input = [[0.0; 10]; LANES];
+        // By column, lane i in each: u, s, tol, u_a, s_a, v_a, v_a', v_a'', drift_a,
+        // g (g > 0 on a constant-speed interval, else 0); and the intervals.
+        const U: usize = 0;
+        const S: usize = 1;
+        const TOL: usize = 2;
+        const G: usize = 9;
+        let mut col = [[0.0; LANES]; 10];
         let mut interval = [0; LANES];
         let mut done = [false; LANES];
         let mut inside = [false; LANES];
         for (i, cur) in cursors.iter().enumerate() {
-            let c = [cur.u, cur.s, cur.speed, cur.dspeed, cur.ddspeed, cur.drift];
-            match self.route(s[i], cur) {
+            let route = self.route(s[i], cur);
+            let (u, s, tol, g) = match route {
                 Route::Uniform { k, g, s } => {
-                    let u = self.uniform_u(k, g, s);
-                    input[i] = [u, s, 0.0, c[0], c[1], c[2], c[3], c[4], c[5], g];
                     (interval[i], done[i]) = (k, true);
+                    (self.uniform_u(k, g, s), s, 0.0, g)
                 }
                 Route::Inside { k, s, tol } if self.hermite_applies(k, s, cur) => {
-                    input[i] = [0.0, s, tol, c[0], c[1], c[2], c[3], c[4], c[5], 0.0];
                     (interval[i], inside[i]) = (k, true);
+                    (0.0, s, tol, 0.0)
                 }
-                _ => {}
+                _ => continue,
+            };
+            let c = [
+                u,
+                s,
+                tol,
+                cur.u,
+                cur.s,
+                cur.speed,
+                cur.dspeed,
+                cur.ddspeed,
+                cur.drift,
+                g,
+            ];
+            for (column, c) in col.iter_mut().zip(c) {
+                column[i] = c;
             }
         }
-        let col = |input: &[[f64; 10]; LANES], j: usize| {
-            kind.load([input[0][j], input[1][j], input[2][j], input[3][j]])
-        };
+        let lanes = |col: &[[f64; LANES]; 10], j: usize| kind.load(col[j]);
         // The lanes inside an interval: the predictor (their cursors' speeds are > 0).
         if inside.contains(&true) {
-            let (u_a, ds) = (col(&input, 3), col(&input, 1) - col(&input, 4));
-            let speed = [col(&input, 5), col(&input, 6), col(&input, 7)];
+            let (u_a, ds) = (lanes(&col, 3), lanes(&col, S) - lanes(&col, 4));
+            let speed = [lanes(&col, 5), lanes(&col, 6), lanes(&col, 7)];
             let taylor = K::store(predictor(u_a, ds, speed));
             for i in 0..LANES {
                 if inside[i] {
                     let (k, cur) = (interval[i], &cursors[i]);
-                    let u = self.first_iterate(k, input[i][1], taylor[i]);
-                    input[i][0] = u;
+                    let u = self.first_iterate(k, col[S][i], taylor[i]);
+                    col[U][i] = u;
                     done[i] = u >= cur.u && u < self.u[k + 1];
                 }
             }
@@ -884,24 +900,24 @@ impl Path {
         if let Some(model) = done.iter().position(|&d| d) {
             for i in 0..LANES {
                 if !done[i] {
-                    input[i] = input[model];
+                    for column in &mut col {
+                        column[i] = column[model];
+                    }
                 }
             }
-            c = self
-                .curve
-                .eval4([input[0][0], input[1][0], input[2][0], input[3][0]]);
+            c = self.curve.eval4(col[U]);
         }
-        let col = |j: usize| col(&input, j);
+        let col_l = |j: usize| kind.load(col[j]);
         // Written out (see `lanes::load3`).
         let v = |x: &[[f64; LANES]; 3]| [kind.load(x[0]), kind.load(x[1]), kind.load(x[2])];
         let point = [v(&c.p), v(&c.d1), v(&c.d2), v(&c.d3)];
-        let (u, s_l, tol) = (col(0), col(1), col(2));
+        let (u, s_l, tol) = (col_l(U), col_l(S), col_l(TOL));
         let b = speed_derivatives_of(&point[1], &point[2], &point[3]);
-        let a = [col(5), col(6), col(7)];
-        let [s_u, drift] = hermite_rule(u - col(3), a, b, col(4), col(8));
+        let a = [col_l(5), col_l(6), col_l(7)];
+        let [s_u, drift] = hermite_rule(u - col_l(3), a, b, col_l(4), col_l(8));
         let f = s_u - s_l;
         let accepted = b[0].gt(u.lit(0.0)) & drift.le(u.lit(0.5) * tol) & f.abs().le(tol - drift);
-        let g = col(9);
+        let g = col_l(G);
         let uniform = g.gt(u.lit(0.0));
         let zero = u.lit(0.0);
         let speed = [
@@ -909,20 +925,16 @@ impl Path {
             K::L::select(uniform, zero, b[1]),
             K::L::select(uniform, zero, b[2]),
         ];
+        // The cursors' arc lengths and drifts: a constant-speed interval's are s and 0.
         let ok = K::store(K::L::select(accepted | uniform, u.lit(1.0), zero));
-        let (s_u, drift) = (K::store(s_u), K::store(drift));
+        let s_u = K::store(K::L::select(uniform, s_l, s_u));
+        let drift = K::store(K::L::select(uniform, zero, drift));
         let sp = [K::store(speed[0]), K::store(speed[1]), K::store(speed[2])];
         for i in 0..LANES {
             done[i] &= ok[i] == 1.0;
             if done[i] {
-                let g = input[i][9];
-                let (s_i, drift_i) = if g > 0.0 {
-                    (input[i][1], 0.0)
-                } else {
-                    (s_u[i], drift[i])
-                };
                 let speed_i = [sp[0][i], sp[1][i], sp[2][i]];
-                cursors[i] = ArcCursor::after(interval[i], input[i][0], s_i, speed_i, drift_i);
+                cursors[i] = ArcCursor::after(interval[i], col[U][i], s_u[i], speed_i, drift[i]);
             }
         }
         LocatedLanes {

@@ -212,12 +212,17 @@ impl MomentSpline {
     }
 
     /// The piece index i with tᵢ ≤ u < tᵢ₊₁ (clamped to the first/last piece).
+    #[inline]
     pub(crate) fn piece(&self, u: f64) -> usize {
         let n = self.t.len() - 1;
-        self.t
-            .partition_point(|&x| x <= u)
-            .saturating_sub(1)
-            .min(n - 1)
+        // The number of knots ≤ u (the knots increase): counted without branches
+        // over a few knots, by binary search over many.
+        let at_or_below = if self.t.len() <= 16 {
+            self.t.iter().map(|&x| usize::from(x <= u)).sum()
+        } else {
+            self.t.partition_point(|&x| x <= u)
+        };
+        at_or_below.saturating_sub(1).min(n - 1)
     }
 
     /// S, S', S'', S''' at u using piece i's polynomial (also outside the piece: the

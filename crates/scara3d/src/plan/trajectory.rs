@@ -303,7 +303,9 @@ impl Trajectory {
         for k in 0..steps {
             let saved = *cursors;
             let t: [f64; LANES] = std::array::from_fn(|i| (firsts[i] + k as u64) as f64 / rate);
-            let ps = t.map(|t| self.profile.eval(lambda * t));
+            let ps =
+                self.profile
+                    .eval4([lambda * t[0], lambda * t[1], lambda * t[2], lambda * t[3]]);
             let rates = ps.map(|p| {
                 [
                     lambda * p.v,

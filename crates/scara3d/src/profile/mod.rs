@@ -30,6 +30,10 @@ macro_rules! impl_profile_via_acd {
             fn eval(&self, t: f64) -> $crate::profile::ProfileSample {
                 self.acd.eval(t)
             }
+            fn eval4(&self, t: [f64; 4]) -> [$crate::profile::ProfileSample; 4] {
+                let x = &self.acd;
+                [x.eval(t[0]), x.eval(t[1]), x.eval(t[2]), x.eval(t[3])]
+            }
             fn peaks(&self) -> $crate::profile::ProfilePeaks {
                 self.acd.peaks()
             }
@@ -55,6 +59,10 @@ macro_rules! impl_profile_via_cam {
             }
             fn eval(&self, t: f64) -> $crate::profile::ProfileSample {
                 self.cam.eval(t)
+            }
+            fn eval4(&self, t: [f64; 4]) -> [$crate::profile::ProfileSample; 4] {
+                let x = &self.cam;
+                [x.eval(t[0]), x.eval(t[1]), x.eval(t[2]), x.eval(t[3])]
             }
             fn peaks(&self) -> $crate::profile::ProfilePeaks {
                 self.cam.peaks()

@@ -38,6 +38,18 @@ pub trait Profile: Send + Sync + std::fmt::Debug {
     fn duration(&self) -> f64;
     /// s, ṡ, s̈, s⃛ at time t (s).
     fn eval(&self, t: f64) -> ProfileSample;
+    /// [`Profile::eval`] at four times (s): the same samples, to the bit. The
+    /// default calls `eval` four times; the built-in profiles evaluate the four in
+    /// one call. The planner's sampling evaluates four runs of samples at a time
+    /// with it.
+    fn eval4(&self, t: [f64; 4]) -> [ProfileSample; 4] {
+        [
+            self.eval(t[0]),
+            self.eval(t[1]),
+            self.eval(t[2]),
+            self.eval(t[3]),
+        ]
+    }
     /// The largest speed, acceleration, deceleration and jerk over [0, T].
     fn peaks(&self) -> ProfilePeaks;
     /// The times (s), increasing, from 0 to T inclusive, where the law changes phase.
