@@ -6,6 +6,10 @@
 //!   the helix (examples/03-helix.toml), and the 5-waypoint spline of
 //!   examples/07-spline.toml with a trapezoidal profile (the comparison) and
 //!   with the example's own S-curve.
+//! - `pipeline_fill/*`, `pipeline_split/*`: the same jobs as the planner samples
+//!   them, per sample: `Sampler::fill` of 256-sample buffers (joint states four at a
+//!   time in SIMD lanes), and `Trajectory::fill_split` of 4096-sample chunks (four
+//!   runs of 1024, one sample of each at a time in lanes: the planner's way).
 //! - `planning/*`: for the spline job with the trapezoidal profile, parsing the TOML,
 //!   building the job (spline, arc-length table, profile), joining it into a
 //!   trajectory (the θ3 reference table), and all three in one.
@@ -94,6 +98,32 @@ fn pipeline(c: &mut Criterion) {
                     .fill(first, 1000.0, black_box(&mut buf))
                     .expect("samples");
                 first += 256;
+                black_box(&buf);
+            });
+        });
+    }
+    g.finish();
+
+    // As the planner samples its chunks: `Trajectory::fill_split` over buffers of
+    // 4096 (four runs of 1024 from fresh cursors, one sample of each at a time in
+    // SIMD lanes); throughput per sample.
+    // (Motions shorter than a chunk are one buffer of all their samples.)
+    let mut g = c.benchmark_group("pipeline_split");
+    for (name, toml) in jobs {
+        let traj = trajectory(toml);
+        let n = traj.sample_count(1000.0).expect("sample count");
+        let len = n.min(4096);
+        g.throughput(criterion::Throughput::Elements(len));
+        let mut buf = vec![scara3d::plan::Sample::default(); len as usize];
+        let mut first = 0u64;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                if first + len > n {
+                    first = 0;
+                }
+                traj.fill_split(first, 1000.0, black_box(&mut buf))
+                    .expect("samples");
+                first += len;
                 black_box(&buf);
             });
         });
