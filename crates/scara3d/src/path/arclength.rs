@@ -87,8 +87,10 @@ const MIN_BUDGET: usize = 1 << 10;
 ///   anyway), with the difference to the cubic Hermite rule as its error estimate.
 ///   Estimates and rounding accumulate in the cursor; a step is taken only while that
 ///   bound stays within half the inversion tolerance and the result meets
-///   |s(u) − s| ≤ tolerance − bound, so the guarantee is the K15 route's; otherwise
-///   the step re-anchors on the table with K15 as above. Measured on the examples at
+///   |s(u) − s| ≤ tolerance − bound, so the guarantee is the K15 route's. A step
+///   does not cross a table node: the first sample past one starts its step from
+///   the node (s is the table's there; one more evaluation of C). Otherwise the
+///   step re-anchors on the table with K15 as above. Measured on the examples at
 ///   4000 samples per path: 1.0 to 1.2 evaluations of C per sequential sample (was
 ///   about 16 with a K15 per sample), about 50 per cold call (two Newton steps).
 /// - The integrand |C'| is smooth inside a piece; at a cusp (|C'| = 0 with a kink)
@@ -112,8 +114,6 @@ pub struct Path {
     /// ([`Curve::constant_speed_between`]), else 0. On such an interval
     /// [`Path::locate`] is u = u_k + (s − s_k)/g.
     uniform: Vec<f64>,
-    /// Whether every table interval has a constant speed (`uniform` > 0 throughout).
-    uniform_everywhere: bool,
 }
 
 /// Warm-start state for sequential [`Path::locate`] calls: the last interval, the
@@ -524,7 +524,6 @@ impl Path {
             u: us,
             s: ss,
             error_bound: err,
-            uniform_everywhere: uniform.iter().all(|&g| g > 0.0),
             uniform,
         })
     }
@@ -583,13 +582,6 @@ impl Path {
     pub fn constant_speed_at(&self, s: f64) -> Option<f64> {
         let g = self.uniform[self.interval_of_s(self.clamp_s(s), 0)];
         (g > 0.0).then_some(g)
-    }
-
-    /// Whether every table interval has a constant speed, so that [`Path::locate`]
-    /// is in closed form everywhere (a line, an arc, a helix, a composite of lines
-    /// and arcs).
-    pub(crate) fn uniform_everywhere(&self) -> bool {
-        self.uniform_everywhere
     }
 
     /// Number of table intervals.
@@ -796,7 +788,8 @@ impl Path {
     /// `s` is clamped to [0, L] (NaN counts as 0). `cursor` is read as a warm start and
     /// updated; when s increases in steps of a few table intervals or less, a call
     /// costs O(1): usually one evaluation of C (the Hermite step of the type
-    /// documentation), else one or two Newton steps of 16 evaluations of C'. On a
+    /// documentation), two just past a table node (the node and the step), else one
+    /// or two Newton steps of 16 evaluations of C'. On a
     /// curve of constant speed g ([`Curve::constant_speed`]: a line, an arc, a helix)
     /// it is u = u0 + s/g and one evaluation of C, with g' = g'' = 0. Result:
     /// |s(u) − s| ≤ 1e-12 · L (+ rounding). No allocation.

@@ -219,11 +219,7 @@ impl Trajectory {
     /// Errors as [`Sampler::fill`] of the parts in order would: the first failing
     /// sample in time order (`out` is then left partly written).
     pub fn fill_split(&self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
-        // The checks of `Sampler::fill`, for the whole buffer.
-        self.sampler().fill(first, rate, &mut [])?;
-        if first.checked_add(out.len() as u64).is_none() {
-            return self.sampler().fill(first, rate, out);
-        }
+        fill_checks(first, rate, out.len())?;
         run_in_best_lanes(Split {
             traj: self,
             first,
@@ -248,14 +244,6 @@ impl Trajectory {
         let (c, d) = rest.split_at_mut(part.min(rest.len()));
         let mut parts = [a, b, c, d];
         let firsts: [u64; LANES] = std::array::from_fn(|i| first + (i * part).min(n) as u64);
-        if self.path.uniform_everywhere() {
-            // u(s) in closed form everywhere: the four parts one after the other
-            // (the same samples) cost less than their common lanes.
-            for (part, first) in parts.into_iter().zip(firsts) {
-                self.sampler().fill_in(kind, first, rate, part)?;
-            }
-            return Ok(());
-        }
         // The last part is the shortest: the steps of all four together.
         let steps = parts[LANES - 1].len();
         let mut cursors = [self.path.cursor(); LANES];
@@ -962,14 +950,7 @@ impl Sampler<'_> {
     /// [`MAX_RATE`](super::MAX_RATE)] Hz, [`PlanError::InvalidOption`] when `first` +
     /// `out.len()` overflows a u64.
     pub fn fill(&mut self, first: u64, rate: f64, out: &mut [Sample]) -> Result<(), PlanError> {
-        super::run::valid_rate(rate)?;
-        if first.checked_add(out.len() as u64).is_none() {
-            return Err(PlanError::InvalidOption {
-                field: "first sample index",
-                value: first as f64,
-                valid: "an index such that first + the buffer's length fits in a u64",
-            });
-        }
+        fill_checks(first, rate, out.len())?;
         run_in_best_lanes(Fill {
             sampler: self,
             first,
@@ -1155,6 +1136,20 @@ fn cartesian_rates<T: Real>(
             d3[2] * ud3 + d2[2] * mixed + d1[2] * uddd,
         ],
     ]
+}
+
+/// The checks of [`Sampler::fill`] and [`Trajectory::fill_split`]: `rate` (Hz) in
+/// the valid range, and `first` + `len` (the buffer's length) within a u64.
+fn fill_checks(first: u64, rate: f64, len: usize) -> Result<(), PlanError> {
+    super::run::valid_rate(rate)?;
+    if first.checked_add(len as u64).is_none() {
+        return Err(PlanError::InvalidOption {
+            field: "first sample index",
+            value: first as f64,
+            valid: "an index such that first + the buffer's length fits in a u64",
+        });
+    }
+    Ok(())
 }
 
 /// [`Sampler::fill`]'s loop, for [`run_in_best_lanes`].
