@@ -1,9 +1,12 @@
 //! The IK and the joint-state kernel written once over a number type [`Real`]: `f64`
 //! for one point, [`F4`] for four at a time, and on x86-64 CPUs with AVX2 (pulp's V3)
 //! `lanes_avx2::Y4`, the same four lanes in one 256-bit register (chosen at run
-//! time: [`Lanes`] says which, and the batch callers, `Sampler::fill` and
-//! `Arm::inverse_many`, go through [`run_in_best_lanes`], which picks `Avx2` where
-//! the CPU has it).
+//! time: [`Lanes`] says which, and the batch callers, `Sampler::fill`,
+//! `Trajectory::fill_split`, `Arm::inverse_many` and the cubic spline's
+//! `Curve::eval4`, go through [`run_in_best_lanes`], which picks `Avx2` where the
+//! CPU has it). The arc-length inversion's warm step, the Cartesian state and the
+//! reference angles of `fill_split` are written over [`Real`] too, next to their
+//! scalar uses (path/arclength.rs, plan/trajectory.rs).
 //!
 //! [`F4`] is `wide::f64x4`: four `f64` lanes in explicit SIMD registers (two SSE2
 //! registers on baseline x86-64, one AVX register when built with
