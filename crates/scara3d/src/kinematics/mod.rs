@@ -59,7 +59,7 @@ pub(crate) mod sincos_lanes;
 pub(crate) const THETA: [&str; 3] = ["theta1", "theta2", "theta3"];
 mod spec;
 #[cfg(test)]
-mod test_util;
+pub(crate) mod test_util;
 pub(crate) mod trig;
 mod trig_tables;
 

@@ -457,13 +457,7 @@ mod tests {
             )
             .unwrap(),
         ];
-        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut next = || {
-            x = x
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::kinematics::test_util::lcg(0x9e37_79b9_7f4a_7c15);
         let mut compared = 0;
         for spline in &splines {
             let (u0, u1) = spline.domain();

@@ -1333,13 +1333,7 @@ mod tests {
     #[test]
     fn the_reference_angles_in_lanes_are_the_scalar_ones() {
         use crate::kinematics::lanes::Portable;
-        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
-        let mut next = || {
-            x = x
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::kinematics::test_util::lcg(0x2545_f491_4f6c_dd1d);
         let mut compared = 0;
         for (path, text) in examples() {
             let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
