@@ -92,7 +92,9 @@ const MIN_BUDGET: usize = 1 << 10;
 ///   the node (s is the table's there; one more evaluation of C). Otherwise the
 ///   step re-anchors on the table with K15 as above. Measured on the examples at
 ///   4000 samples per path: 1.0 to 1.2 evaluations of C per sequential sample (was
-///   about 16 with a K15 per sample), about 50 per cold call (two Newton steps).
+///   about 16 with a K15 per sample), about 50 per cold call (two Newton steps;
+///   fewer in the first two intervals, which a fresh cursor at u0 reaches by Hermite
+///   steps from u0 or from the first node when they are short enough).
 /// - The integrand |C'| is smooth inside a piece; at a cusp (|C'| = 0 with a kink)
 ///   the bisection concentrates intervals there and the Newton safeguard bisects.
 /// - Limit: the table knows the curve only at its nodes. A feature of |C'| narrower
@@ -1133,10 +1135,11 @@ impl Path {
     /// is pessimistic); estimates and rounding add up in the cursor's `drift`, which
     /// must stay within half of `tol`, and the result must satisfy
     /// |s(u) − s| ≤ tol − drift, the K15 route's criterion with the drift included.
-    /// Otherwise (first sample of an interval, a backward step, a step too long for
+    /// Otherwise (a cursor in another interval, a backward step, a step too long for
     /// the rule, a stationary or non-finite point, or no convergence in three Newton
     /// steps) it returns None, leaving the cursor as it was, and the caller anchors
-    /// on the table with K15. On success the cursor is advanced to the result.
+    /// on the table with K15. (A cursor on the interval's first node may start it:
+    /// a fresh cursor at u0, or the node cursor of [`Path::step_from_node`].) On success the cursor is advanced to the result.
     #[inline]
     fn hermite_step(
         &self,

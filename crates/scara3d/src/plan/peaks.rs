@@ -427,7 +427,8 @@ impl PeakSources {
             let first = k as u64 * chunk_len;
             buffer.clear();
             buffer.resize(chunk_len.min(total - first) as usize, Sample::default());
-            trajectory.sampler().fill(first, rate, buffer)?;
+            // As the pass sampled the chunk (`process_chunk`): the same bits.
+            trajectory.fill_split(first, rate, buffer)?;
             let mut found = Box::new(Candidates::default());
             scan(buffer, any, &mut found);
             Ok::<_, PlanError>(found)

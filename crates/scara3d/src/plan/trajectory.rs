@@ -208,7 +208,8 @@ impl Trajectory {
 
     /// The samples at t = (`first` + k) / `rate` (s; `rate` in Hz) for k = 0, 1, …
     /// into `out`, as four runs: `out` is cut into four consecutive parts of
-    /// ⌈len/4⌉ samples (the last one shorter, or empty), and each part is sampled
+    /// ⌈len/4⌉ samples (the last ones shorter, or empty: 5 samples are parts of 2, 2,
+    /// 1 and 0, stepped together as far as the shortest), and each part is sampled
     /// from a fresh cursor, the four together, one sample of each in SIMD lanes.
     /// Each part's samples are, to the bit, those of a fresh
     /// [`Trajectory::sampler`]'s [`Sampler::fill`] of that part alone. (Reached from
@@ -1418,7 +1419,9 @@ mod tests {
     /// on either route share steps; a Bézier whose first two control points
     /// coincide (a stationary start, whose samples take the scalar path); and a path
     /// that passes within the singularity guard of the yaw axis, where sampling
-    /// fails: the error is the one of the first part that fails.
+    /// fails: the error is the one of the first part that fails. Also where θ2
+    /// crosses ±π (a line on the front reach, and a Bézier on the back reach: the
+    /// 2π unwrapping of θ1 and θ2 in lanes).
     #[test]
     fn a_split_fill_leaves_the_lanes_as_the_scalar_path_would() {
         let arm = "[arm]\nl1 = 0.30\nl2 = 0.25\n";
@@ -1442,10 +1445,21 @@ mod tests {
              points = [[-0.2, 0.1, 0.1], [-0.05, 0.1, 0.1], [0.2, 0.1, 0.1]]\n\
              {profile}"
         );
+        let across_pi = format!(
+            "{arm}[path]\ntype = \"line\"\nfrom = [0.0, 0.03, -0.08]\nto = [0.0, 0.03, -0.16]\n\
+             [profile]\ntype = \"trapezoidal\"\nv_max = 0.05\na_max = 0.5\n"
+        );
+        let back = format!(
+            "{arm}elbow = \"up\"\nreach = \"back\"\n[path]\ntype = \"bezier\"\n\
+             points = [[0.0, -0.35, 0.10], [0.02, -0.36, -0.05], [0.0, -0.35, -0.40]]\n\
+             {profile}"
+        );
         for (name, text, fails) in [
             ("mixed", &mixed, false),
             ("stationary", &stationary, false),
             ("near the axis", &near_axis, true),
+            ("θ2 across ±π", &across_pi, false),
+            ("back reach", &back, false),
         ] {
             let traj = if fails {
                 let job = Job::from_toml(text).unwrap();
@@ -1467,7 +1481,36 @@ mod tests {
                     "{name}, buffers of {len}: {reached} of {n}"
                 );
             }
+            if !fails {
+                let q = |s: &Sample| [s.joints.q.x, s.joints.q.y];
+                let mut all = vec![Sample::default(); n];
+                traj.fill_split(0, 1000.0, &mut all).unwrap();
+                let top = all.iter().flat_map(q).fold(0.0, f64::max);
+                let crosses = top > std::f64::consts::PI;
+                let expected = name.contains('π') || name == "back reach";
+                assert_eq!(crosses, expected, "{name}: largest θ1, θ2 {top}");
+            }
         }
+    }
+
+    /// [`Trajectory::fill_split`] of whole motions in one buffer at 20 kHz (runs of
+    /// tens of thousands of samples, over which the Hermite steps' drift reaches
+    /// its budget and the steps re-anchor on the table), against fresh fills of the
+    /// parts.
+    #[test]
+    fn a_split_fill_of_long_runs_is_a_fresh_fill_of_each_part() {
+        let mut compared = 0;
+        for (path, text) in examples() {
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            if !["06-", "07-", "09-"].iter().any(|p| name.starts_with(p)) {
+                continue;
+            }
+            let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
+            let n = traj.sample_count(20_000.0).unwrap() as usize;
+            assert!(n > 40_000, "{name}: {n}");
+            compared += split_against_parts(&traj, 20_000.0, n);
+        }
+        assert!(compared > 150_000, "{compared}");
     }
 
     /// [`Trajectory::fill_split`] gives, to the bit, a fresh sampler's
