@@ -1378,17 +1378,24 @@ mod tests {
     }
 
     /// [`Trajectory::fill_split`] of `traj` at `rate` over its samples in buffers of
-    /// `len`, against a fresh sampler's [`Sampler::fill`] of each part: the same
-    /// bits, or the same first error (the first failing part's). The number of
-    /// samples compared.
-    fn split_against_parts(traj: &Trajectory, rate: f64, len: usize) -> usize {
+    /// the lengths `lens` (cycled), against a fresh sampler's [`Sampler::fill`] of
+    /// each part and against its portable lanes: the same bits, or the same first
+    /// error (the first failing part's). The number of samples before the first
+    /// error (all of them when none).
+    fn split_against_parts(traj: &Trajectory, rate: f64, lens: &[usize]) -> usize {
         let n = traj.sample_count(rate).unwrap() as usize;
         let mut first = 0;
-        while first < n {
+        for &len in lens.iter().cycle() {
+            if first >= n {
+                break;
+            }
             let len = len.min(n - first);
             let mut split = vec![Sample::default(); len];
             let got = traj.fill_split(first as u64, rate, &mut split);
-            let part = len.div_ceil(LANES);
+            let mut portable = vec![Sample::default(); len];
+            let lanes = crate::kinematics::lanes::Portable;
+            let got_portable = traj.fill_split_in(lanes, first as u64, rate, &mut portable);
+            let part = len.div_ceil(LANES).max(1);
             let mut want = Ok(());
             for (i, chunk) in split.chunks(part).enumerate() {
                 let start = first + i * part;
@@ -1401,13 +1408,18 @@ mod tests {
                     assert_eq!(bits(x), bits(y), "sample {}", start + k);
                 }
             }
-            match (got, want) {
-                (Ok(()), Ok(())) => {}
-                (Err(a), Err(b)) => {
+            match (got, got_portable, want) {
+                (Ok(()), Ok(()), Ok(())) => {
+                    for (k, (x, y)) in split.iter().zip(&portable).enumerate() {
+                        assert_eq!(bits(x), bits(y), "portable lanes, sample {}", first + k);
+                    }
+                }
+                (Err(a), Err(p), Err(b)) => {
                     assert_eq!(a.to_string(), b.to_string());
+                    assert_eq!(p.to_string(), b.to_string());
                     return first;
                 }
-                (a, b) => panic!("split {a:?}, parts {b:?}"),
+                (a, p, b) => panic!("split {a:?}, portable {p:?}, parts {b:?}"),
             }
             first += len;
         }
@@ -1474,7 +1486,7 @@ mod tests {
             let n = traj.sample_count(1000.0).unwrap() as usize;
             assert!(n > 500, "{name}: {n}");
             for len in [4096, 333, 5] {
-                let reached = split_against_parts(&traj, 1000.0, len);
+                let reached = split_against_parts(&traj, 1000.0, &[len]);
                 assert_eq!(
                     reached < n,
                     fails,
@@ -1508,9 +1520,50 @@ mod tests {
             let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
             let n = traj.sample_count(20_000.0).unwrap() as usize;
             assert!(n > 40_000, "{name}: {n}");
-            compared += split_against_parts(&traj, 20_000.0, n);
+            compared += split_against_parts(&traj, 20_000.0, &[n]);
         }
         assert!(compared > 150_000, "{compared}");
+    }
+
+    /// [`Trajectory::fill_split`] refuses what [`Sampler::fill`] refuses, with its
+    /// errors: a rate outside the valid range (0, NaN, ∞, beyond the most), and a
+    /// first index whose buffer would run past u64::MAX, before sampling anything.
+    #[test]
+    fn a_split_fill_refuses_bad_rates_and_index_ranges() {
+        let (_, text) = examples().swap_remove(6);
+        let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
+        let mut buf = vec![Sample::default(); 8];
+        for rate in [
+            0.0,
+            -1.0,
+            f64::NAN,
+            f64::INFINITY,
+            2.0 * super::super::MAX_RATE,
+        ] {
+            let got = traj.fill_split(0, rate, &mut buf).unwrap_err();
+            let want = traj.sampler().fill(0, rate, &mut buf).unwrap_err();
+            assert!(
+                matches!(got, PlanError::InvalidRate { .. }),
+                "{rate}: {got}"
+            );
+            assert_eq!(got.to_string(), want.to_string());
+        }
+        let untouched = buf.clone();
+        let got = traj.fill_split(u64::MAX - 3, 1000.0, &mut buf).unwrap_err();
+        let text = got.to_string();
+        assert!(
+            matches!(
+                got,
+                PlanError::InvalidOption {
+                    field: "first sample index",
+                    ..
+                }
+            ),
+            "{text}"
+        );
+        assert!(text.contains("fits in a u64"), "{text}");
+        assert_eq!(buf, untouched, "nothing sampled");
+        traj.fill_split(u64::MAX - 8, 1000.0, &mut buf).unwrap();
     }
 
     /// [`Trajectory::fill_split`] gives, to the bit, a fresh sampler's
@@ -1528,37 +1581,10 @@ mod tests {
                 let (traj, _) = Job::from_toml(&text).unwrap().into_trajectory().unwrap();
                 let traj = traj.with_time_scale(scale).unwrap();
                 let n = traj.sample_count(rate).unwrap() as usize;
-                let mut first = 0;
-                for len in [4096, 0, 1, 2, 3, 5, 7, 10, 37, 1023].into_iter().cycle() {
-                    if first >= n {
-                        break;
-                    }
-                    let len = len.min(n - first);
-                    let mut split = vec![Sample::default(); len];
-                    traj.fill_split(first as u64, rate, &mut split).unwrap();
-                    let mut portable = vec![Sample::default(); len];
-                    traj.fill_split_in(
-                        crate::kinematics::lanes::Portable,
-                        first as u64,
-                        rate,
-                        &mut portable,
-                    )
-                    .unwrap();
-                    let part = len.div_ceil(LANES).max(1);
-                    for (i, chunk) in split.chunks(part).enumerate() {
-                        let start = first + i * part;
-                        let mut fresh = vec![Sample::default(); chunk.len()];
-                        traj.sampler().fill(start as u64, rate, &mut fresh).unwrap();
-                        for (k, (x, y)) in chunk.iter().zip(&fresh).enumerate() {
-                            assert_eq!(bits(x), bits(y), "{path:?}, sample {}", start + k);
-                        }
-                    }
-                    for (k, (x, y)) in split.iter().zip(&portable).enumerate() {
-                        assert_eq!(bits(x), bits(y), "{path:?} portable, sample {}", first + k);
-                    }
-                    compared += len;
-                    first += len;
-                }
+                let lens = [4096, 0, 1, 2, 3, 5, 7, 10, 37, 1023];
+                let done = split_against_parts(&traj, rate, &lens);
+                assert_eq!(done, n, "{path:?}");
+                compared += done;
             }
         }
         assert!(compared > 50_000, "{compared}");
