@@ -342,7 +342,27 @@ impl Arm {
     /// [`KinematicsError::Unreachable`] (with the distance outside the annulus
     /// |L1 − L2| ≤ |w, dz| ≤ L1 + L2, tolerance [`REACH_TOLERANCE`] · max(1, L1 + L2)),
     /// [`KinematicsError::JointLimit`] naming the joint.
+    ///
+    /// On x86-64 CPUs with AVX2 and FMA this runs a copy of the code compiled for
+    /// them (about 10% faster), with the same results to the bit.
+    #[inline]
     pub fn inverse(&self, p: &Vec3, branch: Branch) -> Result<Joints, KinematicsError> {
+        lanes::run_scalar_in_best(
+            #[inline(always)]
+            move || self.inverse_here(p, branch),
+            move || self.inverse_portable(p, branch),
+        )
+    }
+
+    /// [`Arm::inverse`] compiled for the crate's target (the CPUs without AVX2).
+    #[inline(never)]
+    fn inverse_portable(&self, p: &Vec3, branch: Branch) -> Result<Joints, KinematicsError> {
+        self.inverse_here(p, branch)
+    }
+
+    /// [`Arm::inverse`] as compiled for the caller's target features.
+    #[inline(always)]
+    fn inverse_here(&self, p: &Vec3, branch: Branch) -> Result<Joints, KinematicsError> {
         if zeroed(p) != 0.0 {
             return Err(non_finite_point(p));
         }
@@ -496,7 +516,40 @@ impl Arm {
     /// [`MAX_UNWRAPPED_ANGLE`] ([`KinematicsError::AngleTooLarge`]), unreachable point,
     /// [`KinematicsError::Singular`] when |r| < `guard.min_radius` or
     /// |sin(θ2 − θ1)| < `guard.min_elbow`, and `NonFinite` should a rate overflow.
+    ///
+    /// On x86-64 CPUs with AVX2 and FMA this runs a copy of the code compiled for
+    /// them (about 15% faster), with the same results to the bit.
+    #[inline]
     pub fn inverse_state(
+        &self,
+        cart: &CartesianState,
+        branch: Branch,
+        theta3_near: f64,
+        guard: &SingularityGuard,
+    ) -> Result<JointState, KinematicsError> {
+        lanes::run_scalar_in_best(
+            #[inline(always)]
+            move || self.inverse_state_here(cart, branch, theta3_near, guard),
+            move || self.inverse_state_portable(cart, branch, theta3_near, guard),
+        )
+    }
+
+    /// [`Arm::inverse_state`] compiled for the crate's target (the CPUs without
+    /// AVX2).
+    #[inline(never)]
+    fn inverse_state_portable(
+        &self,
+        cart: &CartesianState,
+        branch: Branch,
+        theta3_near: f64,
+        guard: &SingularityGuard,
+    ) -> Result<JointState, KinematicsError> {
+        self.inverse_state_here(cart, branch, theta3_near, guard)
+    }
+
+    /// [`Arm::inverse_state`] as compiled for the caller's target features.
+    #[inline(always)]
+    fn inverse_state_here(
         &self,
         cart: &CartesianState,
         branch: Branch,
@@ -795,5 +848,73 @@ mod tests {
             assert_eq!(sol.q.z, 0.0);
             assert!((arm.forward(&sol.q) - p).norm() < 1e-12);
         }
+    }
+
+    /// `inverse` and `inverse_state` run compiled for AVX2 where the CPU has it
+    /// (`lanes::run_scalar_in_best`); their results must be, to the bit, those of the
+    /// same code compiled for the crate's target (`*_portable`, which the CPUs
+    /// without AVX2 run), errors included: on random points inside, outside and at
+    /// the edge of the reach, on the yaw axis, NaN, on every branch, and on states
+    /// with a far reference angle. A fused multiply-add, or any code that depends on
+    /// the target's features, in either function fails it.
+    #[test]
+    fn the_avx2_build_of_the_one_point_calls_is_the_portable_one_to_the_bit() {
+        let arm = Arm {
+            l1: 0.32,
+            l2: 0.27,
+            base: Vec3::new(0.01, -0.02, 0.05),
+            tool: super::super::ToolOffset {
+                d_r: 0.03,
+                d_z: -0.04,
+            },
+            ..Arm::default()
+        };
+        let guard = SingularityGuard::default();
+        let mut next = super::super::test_util::lcg(0x0123_4567_89ab_cdef);
+        let mut rng = |lo: f64, hi: f64| lo + (hi - lo) * next();
+        let (mut solved, mut refused) = (0, 0);
+        for i in 0..6000 {
+            let mut p = Vec3::new(rng(-0.7, 0.7), rng(-0.7, 0.7), rng(-0.6, 0.7));
+            match i % 50 {
+                0 => p.y = f64::NAN,
+                1 => p = Vec3::new(arm.base.x, arm.base.y, p.z),
+                _ => {}
+            }
+            let branch = Branch::ALL[i % 4];
+            let (a, b) = (arm.inverse(&p, branch), arm.inverse_portable(&p, branch));
+            match (&a, &b) {
+                (Ok(a), Ok(b)) => {
+                    solved += 1;
+                    assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{p:?}");
+                }
+                (Err(a), Err(b)) => {
+                    refused += 1;
+                    assert_eq!(a.to_string(), b.to_string());
+                }
+                _ => panic!("{p:?} on {branch:?}: {a:?} vs {b:?}"),
+            }
+            let v = |k: f64, rng: &mut dyn FnMut(f64, f64) -> f64| {
+                Vec3::new(rng(-k, k), rng(-k, k), rng(-k, k))
+            };
+            let cart = CartesianState {
+                p,
+                v: v(1.0, &mut rng),
+                a: v(10.0, &mut rng),
+                j: v(100.0, &mut rng),
+            };
+            let near = if i % 3 == 0 { rng(-40.0, 40.0) } else { 0.0 };
+            let a = arm.inverse_state(&cart, branch, near, &guard);
+            let b = arm.inverse_state_portable(&cart, branch, near, &guard);
+            match (&a, &b) {
+                (Ok(a), Ok(b)) => {
+                    for (x, y) in [(a.q, b.q), (a.qd, b.qd), (a.qdd, b.qdd), (a.qddd, b.qddd)] {
+                        assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits), "{cart:?}");
+                    }
+                }
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                _ => panic!("{cart:?} on {branch:?}: {a:?} vs {b:?}"),
+            }
+        }
+        assert!(solved > 2000 && refused > 500, "{solved} / {refused}");
     }
 }

@@ -260,6 +260,31 @@ pub(crate) fn run_in_best_lanes<Op: LanesOp>(op: Op) -> Op::Output {
     op.run(Portable)
 }
 
+/// Runs the scalar code `f` compiled for the V3 level (AVX2, FMA, …) where
+/// `lanes_avx2::Avx2::detect` finds it, else as compiled for the crate's target.
+/// The one-point entry points `Arm::inverse` and `Arm::inverse_state` go through it:
+/// the VEX encoding's three-operand instructions save the register copies of SSE2's
+/// two-operand ones (sixteenth session, `ops` min: `ik_one_branch` 39.5 → 35.4 ns,
+/// 452 → 339 instructions; `inverse_state` 83.5 → 65–72 ns). The results are the
+/// same to the bit either way (Rust never contracts `a * b + c` into a fused
+/// multiply-add; tested against the crate-target build). Not `Arm::pose_jacobian`:
+/// its 168-byte result, returned through memory from a call it no longer inlines
+/// into, cost more than the encoding saved (31.0 → 36.6 ns by criterion).
+///
+/// Meant to be inlined into the public function's callers (one call either way):
+/// `f` for the V3 level inside `V3::vectorize`'s function, `portable` (an
+/// out-of-line function computing the same) otherwise.
+#[inline(always)]
+pub(crate) fn run_scalar_in_best<R>(f: impl FnOnce() -> R, portable: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(avx2) = super::lanes_avx2::Avx2::detect() {
+        return avx2.0.vectorize(f);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = f;
+    portable()
+}
+
 /// `op` in the AVX2 lanes, as the function `V3::vectorize` compiles for them.
 #[cfg(target_arch = "x86_64")]
 struct InAvx2<Op> {

@@ -207,17 +207,20 @@ impl Avx2 {
     /// The lanes of this CPU, when it has the V3 level (detected once with std's
     /// `is_x86_feature_detected!`, which also checks that the OS saves the AVX
     /// registers; then cached) and [`DISABLE_AVX2_VAR`] does not turn them off.
+    /// One load and one test once cached: the one-point entry points ask on every
+    /// call (`lanes::run_scalar_in_best`).
     #[inline]
     pub(crate) fn detect() -> Option<Avx2> {
-        static ALLOWED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        let allowed = *ALLOWED.get_or_init(|| {
-            std::env::var_os(DISABLE_AVX2_VAR).is_none_or(|v| v.is_empty() || v == "0")
-        });
-        if allowed {
-            V3::try_new().map(Avx2)
-        } else {
-            None
-        }
+        static LANES: std::sync::OnceLock<Option<Avx2>> = std::sync::OnceLock::new();
+        *LANES.get_or_init(|| {
+            let allowed =
+                std::env::var_os(DISABLE_AVX2_VAR).is_none_or(|v| v.is_empty() || v == "0");
+            if allowed {
+                V3::try_new().map(Avx2)
+            } else {
+                None
+            }
+        })
     }
 }
 
