@@ -1,7 +1,6 @@
 //! Benchmarks of the kinematics hot paths (issue 6): closed-form IK of one point on
 //! one branch, FK + J + J⁻¹ of one configuration (three calls, `fk_j_jinv`, or the
-//! combined `Arm::pose_jacobian`; `fk_j_jinv_in_place` keeps the three results in
-//! place instead of returning them), J̇, and `inverse_state`
+//! combined `Arm::pose_jacobian`), J̇, and `inverse_state`
 //! (IK + q̇ + q̈ + q⃛). Every input set is a fixed ring of 256 reachable states
 //! (a fixed-seed LCG), cycled so the branch predictor cannot learn a single input.
 //!
@@ -131,21 +130,6 @@ fn kinematics(c: &mut Criterion) {
             let j = arm.jacobian(q);
             let ji = arm.jacobian_inverse(q);
             black_box((p, j, ji))
-        });
-    });
-    // The same three calls with the results kept in place (`black_box` of a
-    // reference) instead of returned by value: criterion then copies the 176-byte
-    // tuple out of the closure on every iteration, about 4 ns of `fk_j_jinv`'s
-    // reading (sixteenth session, BENCHMARKS.md).
-    let mut i = 0usize;
-    g.bench_function("fk_j_jinv_in_place", |b| {
-        b.iter(|| {
-            i = (i + 1) % N;
-            let q = black_box(&qs[i]);
-            let p = arm.forward(q);
-            let j = arm.jacobian(q);
-            let ji = arm.jacobian_inverse(q);
-            black_box(&(p, j, ji));
         });
     });
     let mut i = 0usize;
