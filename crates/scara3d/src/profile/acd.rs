@@ -104,6 +104,16 @@ pub(crate) struct Half {
     v_r: f64,
 }
 
+/// `x` limited to [lo, hi] as `f64::clamp` limits it (lo below, hi above, x
+/// otherwise; NaN stays NaN), without its assertion that lo ≤ hi, which the
+/// profile's bounds satisfy by construction: on the sampler's hot path, three of
+/// them per evaluation.
+#[inline(always)]
+fn clamp_to(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if x < lo { lo } else { x };
+    if x > hi { hi } else { x }
+}
+
 /// x − sin x without cancellation for small x.
 pub(crate) fn x_minus_sin(x: f64) -> f64 {
     if x.abs() < 0.25 {
@@ -345,7 +355,7 @@ impl Acd {
     /// [s, v, a, j] in `phase` at the local time `u` ∈ [0, len] (clamped).
     #[inline(always)]
     fn eval_phase(&self, phase: &Phase, u: f64) -> [f64; 4] {
-        let u = u.clamp(0.0, phase.len);
+        let u = clamp_to(u, 0.0, phase.len);
         let (half, g) = if phase.dec {
             (&self.dec, -1.0)
         } else {
@@ -445,6 +455,7 @@ impl Acd {
                 ..ProfileSample::default()
             };
         }
+        // The last phase that has started.
         let mut k = 0;
         for i in (0..self.n).rev() {
             if self.phases[i].start <= t {
@@ -455,8 +466,8 @@ impl Acd {
         let phase = &self.phases[k];
         let [s, v, a, j] = self.eval_phase(phase, t - phase.start);
         ProfileSample {
-            s: s.clamp(0.0, self.length),
-            v: v.clamp(0.0, self.acc.vp),
+            s: clamp_to(s, 0.0, self.length),
+            v: clamp_to(v, 0.0, self.acc.vp),
             a,
             j,
         }
