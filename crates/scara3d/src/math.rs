@@ -45,6 +45,17 @@ pub struct JointState {
     pub qddd: Vec3,
 }
 
+/// `x` limited to [lo, hi] as `f64::clamp` limits it (lo below, hi above, x
+/// otherwise; NaN stays NaN), for bounds the caller knows to be ordered: without
+/// `f64::clamp`'s assertion that lo ≤ hi, whose test and panic path cost the
+/// sampler's hot paths a few instructions each time (sixteenth session: 8.6 per
+/// sample in the profile's evaluation alone).
+#[inline(always)]
+pub(crate) fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if x < lo { lo } else { x };
+    if x > hi { hi } else { x }
+}
+
 /// True when every component of `v` is finite (neither NaN nor ±∞).
 #[must_use]
 #[inline]

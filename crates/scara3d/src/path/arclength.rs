@@ -746,7 +746,7 @@ impl Path {
         if s.is_nan() {
             0.0
         } else {
-            s.clamp(0.0, self.length())
+            crate::math::clamp(s, 0.0, self.length())
         }
     }
 
@@ -1019,7 +1019,7 @@ impl Path {
     #[inline(always)]
     fn uniform_u(&self, k: usize, g: f64, s: f64) -> f64 {
         let (lo, hi) = (self.u[k], self.u[k + 1]);
-        (lo + (s - self.s[k]) / g).clamp(lo, hi)
+        crate::math::clamp(lo + (s - self.s[k]) / g, lo, hi)
     }
 
     /// [`Path::locate`] in table interval `k`, where the curve's speed is the

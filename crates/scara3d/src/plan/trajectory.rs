@@ -531,7 +531,11 @@ impl Trajectory {
         let n = self.reference.len() - 1;
         // The table has at most REFERENCE_NODES_MAX (2²⁰) nodes, so x and i fit a
         // u32, whose conversions to and from f64 are cheaper than a usize's on x86-64.
-        let x = ((u - self.domain.0) * self.reference_scale).clamp(0.0, self.reference_top);
+        let x = crate::math::clamp(
+            (u - self.domain.0) * self.reference_scale,
+            0.0,
+            self.reference_top,
+        );
         let k = (x as u32).min(n as u32 - 1);
         let (i, f) = (k as usize, x - f64::from(k));
         let (a, b) = (self.reference[i], self.reference[i + 1]);

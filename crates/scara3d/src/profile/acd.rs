@@ -44,6 +44,7 @@
 
 use super::error::ProfileError;
 use super::traits::{ProfilePeaks, ProfileSample};
+use crate::math::clamp;
 use std::f64::consts::PI;
 
 /// How the acceleration ramps between 0 and its peak.
@@ -102,16 +103,6 @@ pub(crate) struct Half {
     s_r: f64,
     /// Speed at the end of the ramp up, m/s.
     v_r: f64,
-}
-
-/// `x` limited to [lo, hi] as `f64::clamp` limits it (lo below, hi above, x
-/// otherwise; NaN stays NaN), without its assertion that lo ≤ hi, which the
-/// profile's bounds satisfy by construction: on the sampler's hot path, three of
-/// them per evaluation.
-#[inline(always)]
-fn clamp_to(x: f64, lo: f64, hi: f64) -> f64 {
-    let x = if x < lo { lo } else { x };
-    if x > hi { hi } else { x }
 }
 
 /// x − sin x without cancellation for small x.
@@ -192,7 +183,7 @@ impl Half {
         if self.step || self.t_r.is_nan() || self.t_r <= 0.0 {
             return [0.0; 4];
         }
-        let x = x.clamp(0.0, self.t_r);
+        let x = clamp(x, 0.0, self.t_r);
         let a = self.peak_a;
         if self.sine {
             let w = PI / (2.0 * self.t_r);
@@ -355,7 +346,7 @@ impl Acd {
     /// [s, v, a, j] in `phase` at the local time `u` ∈ [0, len] (clamped).
     #[inline(always)]
     fn eval_phase(&self, phase: &Phase, u: f64) -> [f64; 4] {
-        let u = clamp_to(u, 0.0, phase.len);
+        let u = clamp(u, 0.0, phase.len);
         let (half, g) = if phase.dec {
             (&self.dec, -1.0)
         } else {
@@ -466,8 +457,8 @@ impl Acd {
         let phase = &self.phases[k];
         let [s, v, a, j] = self.eval_phase(phase, t - phase.start);
         ProfileSample {
-            s: clamp_to(s, 0.0, self.length),
-            v: clamp_to(v, 0.0, self.acc.vp),
+            s: clamp(s, 0.0, self.length),
+            v: clamp(v, 0.0, self.acc.vp),
             a,
             j,
         }
