@@ -218,6 +218,35 @@ pub(crate) fn short(x: f64) -> String {
 
 #[cfg(test)]
 mod tests {
+    /// `clamp` is `f64::clamp` to the bit for ordered bounds: on random values
+    /// around and outside random ranges, and on ±0, equal bounds, infinities and
+    /// NaN.
+    #[test]
+    fn clamp_is_the_standard_clamp_for_ordered_bounds() {
+        let mut next = crate::kinematics::test_util::lcg(0x0bad_5eed);
+        let mut values: Vec<f64> = vec![0.0, -0.0, 1.0, -1.0, f64::INFINITY, f64::NEG_INFINITY];
+        values.extend((0..2000).map(|_| (next() - 0.5) * 10.0));
+        for &x in values.iter().chain([f64::NAN].iter()) {
+            for (lo, hi) in [
+                (0.0, 1.0),
+                (-0.0, 0.0),
+                (0.0, 0.0),
+                (-0.0, -0.0),
+                (-2.5, 3.0),
+                (1.0, 1.0),
+                (f64::NEG_INFINITY, 0.0),
+                (0.0, f64::INFINITY),
+                (next() - 1.0, next()),
+            ] {
+                assert_eq!(
+                    super::clamp(x, lo, hi).to_bits(),
+                    x.clamp(lo, hi).to_bits(),
+                    "{x} in [{lo}, {hi}]"
+                );
+            }
+        }
+    }
+
     /// The digits that tell a value from its bound, and a minimum printed so that
     /// it is accepted when copied.
     #[test]
