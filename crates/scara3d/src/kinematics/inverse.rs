@@ -344,20 +344,14 @@ impl Arm {
     /// [`KinematicsError::JointLimit`] naming the joint.
     ///
     /// On x86-64 CPUs with AVX2 and FMA this runs a copy of the code compiled for
-    /// them (about 10% faster), with the same results to the bit.
+    /// them (about 10% faster; not with `SCARA3D_DISABLE_AVX2=1`), with the same
+    /// results to the bit.
     #[inline]
     pub fn inverse(&self, p: &Vec3, branch: Branch) -> Result<Joints, KinematicsError> {
         lanes::run_scalar_in_best(
             #[inline(always)]
             move || self.inverse_here(p, branch),
-            move || self.inverse_portable(p, branch),
         )
-    }
-
-    /// [`Arm::inverse`] compiled for the crate's target (the CPUs without AVX2).
-    #[inline(never)]
-    fn inverse_portable(&self, p: &Vec3, branch: Branch) -> Result<Joints, KinematicsError> {
-        self.inverse_here(p, branch)
     }
 
     /// [`Arm::inverse`] as compiled for the caller's target features.
@@ -518,7 +512,8 @@ impl Arm {
     /// |sin(θ2 − θ1)| < `guard.min_elbow`, and `NonFinite` should a rate overflow.
     ///
     /// On x86-64 CPUs with AVX2 and FMA this runs a copy of the code compiled for
-    /// them (about 15% faster), with the same results to the bit.
+    /// them (about 20% faster; not with `SCARA3D_DISABLE_AVX2=1`), with the same
+    /// results to the bit.
     #[inline]
     pub fn inverse_state(
         &self,
@@ -530,21 +525,7 @@ impl Arm {
         lanes::run_scalar_in_best(
             #[inline(always)]
             move || self.inverse_state_here(cart, branch, theta3_near, guard),
-            move || self.inverse_state_portable(cart, branch, theta3_near, guard),
         )
-    }
-
-    /// [`Arm::inverse_state`] compiled for the crate's target (the CPUs without
-    /// AVX2).
-    #[inline(never)]
-    fn inverse_state_portable(
-        &self,
-        cart: &CartesianState,
-        branch: Branch,
-        theta3_near: f64,
-        guard: &SingularityGuard,
-    ) -> Result<JointState, KinematicsError> {
-        self.inverse_state_here(cart, branch, theta3_near, guard)
     }
 
     /// [`Arm::inverse_state`] as compiled for the caller's target features.
@@ -852,13 +833,22 @@ mod tests {
 
     /// `inverse` and `inverse_state` run compiled for AVX2 where the CPU has it
     /// (`lanes::run_scalar_in_best`); their results must be, to the bit, those of the
-    /// same code compiled for the crate's target (`*_portable`, which the CPUs
-    /// without AVX2 run), errors included: on random points inside, outside and at
-    /// the edge of the reach, on the yaw axis, NaN, on every branch, and on states
-    /// with a far reference angle. A fused multiply-add, or any code that depends on
-    /// the target's features, in either function fails it.
+    /// same code compiled for the crate's target (`lanes::out_of_line`, which the
+    /// CPUs without AVX2 run), errors included: on random points inside, outside and
+    /// at the edge of the reach, on the yaw axis, NaN, on every branch, and on
+    /// reachable states (from FK of random joint states) and random ones, with far
+    /// reference angles too. The two builds are made here directly (whatever
+    /// `SCARA3D_DISABLE_AVX2` says), so the comparison runs wherever the CPU has
+    /// AVX2. It guards against the compiler building the two differently (a
+    /// contraction into a fused multiply-add, another libm routine); an explicit
+    /// `mul_add` is correctly rounded by both and would not show.
+    #[cfg(target_arch = "x86_64")]
     #[test]
     fn the_avx2_build_of_the_one_point_calls_is_the_portable_one_to_the_bit() {
+        // (Without AVX2 there is one build only, and nothing to compare.)
+        let Some(v3) = pulp::x86::V3::try_new() else {
+            return;
+        };
         let arm = Arm {
             l1: 0.32,
             l2: 0.27,
@@ -872,7 +862,7 @@ mod tests {
         let guard = SingularityGuard::default();
         let mut next = super::super::test_util::lcg(0x0123_4567_89ab_cdef);
         let mut rng = |lo: f64, hi: f64| lo + (hi - lo) * next();
-        let (mut solved, mut refused) = (0, 0);
+        let (mut solved, mut refused, mut states) = (0, 0, 0);
         for i in 0..6000 {
             let mut p = Vec3::new(rng(-0.7, 0.7), rng(-0.7, 0.7), rng(-0.6, 0.7));
             match i % 50 {
@@ -881,7 +871,10 @@ mod tests {
                 _ => {}
             }
             let branch = Branch::ALL[i % 4];
-            let (a, b) = (arm.inverse(&p, branch), arm.inverse_portable(&p, branch));
+            let a = v3.vectorize(|| arm.inverse_here(&p, branch));
+            let b = lanes::out_of_line(|| arm.inverse_here(&p, branch));
+            // (Debug: NaN is not equal to itself; the digits round-trip.)
+            assert_eq!(format!("{:?}", arm.inverse(&p, branch)), format!("{b:?}"));
             match (&a, &b) {
                 (Ok(a), Ok(b)) => {
                     solved += 1;
@@ -896,17 +889,29 @@ mod tests {
             let v = |k: f64, rng: &mut dyn FnMut(f64, f64) -> f64| {
                 Vec3::new(rng(-k, k), rng(-k, k), rng(-k, k))
             };
-            let cart = CartesianState {
-                p,
-                v: v(1.0, &mut rng),
-                a: v(10.0, &mut rng),
-                j: v(100.0, &mut rng),
+            // Every other state from a joint state (mostly reachable on its branch).
+            let cart = if i % 2 == 0 {
+                let js = JointState {
+                    q: Vec3::new(rng(-3.0, 3.0), rng(-3.0, 3.0), rng(-3.1, 3.1)),
+                    qd: v(2.0, &mut rng),
+                    qdd: v(20.0, &mut rng),
+                    qddd: v(200.0, &mut rng),
+                };
+                arm.forward_state(&js)
+            } else {
+                CartesianState {
+                    p,
+                    v: v(1.0, &mut rng),
+                    a: v(10.0, &mut rng),
+                    j: v(100.0, &mut rng),
+                }
             };
             let near = if i % 3 == 0 { rng(-40.0, 40.0) } else { 0.0 };
-            let a = arm.inverse_state(&cart, branch, near, &guard);
-            let b = arm.inverse_state_portable(&cart, branch, near, &guard);
+            let a = v3.vectorize(|| arm.inverse_state_here(&cart, branch, near, &guard));
+            let b = lanes::out_of_line(|| arm.inverse_state_here(&cart, branch, near, &guard));
             match (&a, &b) {
                 (Ok(a), Ok(b)) => {
+                    states += 1;
                     for (x, y) in [(a.q, b.q), (a.qd, b.qd), (a.qdd, b.qdd), (a.qddd, b.qddd)] {
                         assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits), "{cart:?}");
                     }
@@ -915,6 +920,7 @@ mod tests {
                 _ => panic!("{cart:?} on {branch:?}: {a:?} vs {b:?}"),
             }
         }
-        assert!(solved > 2000 && refused > 500, "{solved} / {refused}");
+        assert!(solved > 1500 && refused > 1500, "{solved} / {refused}");
+        assert!(states > 1000, "{states} joint states compared");
     }
 }

@@ -261,28 +261,34 @@ pub(crate) fn run_in_best_lanes<Op: LanesOp>(op: Op) -> Op::Output {
 }
 
 /// Runs the scalar code `f` compiled for the V3 level (AVX2, FMA, …) where
-/// `lanes_avx2::Avx2::detect` finds it, else as compiled for the crate's target.
+/// `lanes_avx2::Avx2::detect` finds it (and `SCARA3D_DISABLE_AVX2` does not turn it
+/// off), else as compiled for the crate's target, out of line ([`out_of_line`]):
+/// one call either way, for a function inlined into its callers.
+///
 /// The one-point entry points `Arm::inverse` and `Arm::inverse_state` go through it:
 /// the VEX encoding's three-operand instructions save the register copies of SSE2's
-/// two-operand ones (sixteenth session, `ops` min: `ik_one_branch` 39.5 → 35.4 ns,
-/// 452 → 339 instructions; `inverse_state` 83.5 → 65–72 ns). The results are the
-/// same to the bit either way (Rust never contracts `a * b + c` into a fused
-/// multiply-add; tested against the crate-target build). Not `Arm::pose_jacobian`:
-/// its 168-byte result, returned through memory from a call it no longer inlines
-/// into, cost more than the encoding saved (31.0 → 36.6 ns by criterion).
-///
-/// Meant to be inlined into the public function's callers (one call either way):
-/// `f` for the V3 level inside `V3::vectorize`'s function, `portable` (an
-/// out-of-line function computing the same) otherwise.
+/// two-operand ones (sixteenth session: `ik_one_branch` 39.5 → 35.4 ns by `ops`,
+/// 452 → 339 instructions; `inverse_state` 83.4 → 65.3 ns by `ops`, 84 → 68–72 ns
+/// by criterion). The results are the same to the bit either way: Rust never
+/// contracts `a * b + c` into a fused multiply-add (an explicit `mul_add` is
+/// correctly rounded by either build), and a test compares the two builds. Not
+/// `Arm::pose_jacobian` nor `Arm::solutions`: their results (176 and 136 bytes),
+/// returned through memory from a call they are no longer inlined into, cost more
+/// than the encoding saved (`pose_jacobian` 31.0 → 36.6 ns by criterion).
 #[inline(always)]
-pub(crate) fn run_scalar_in_best<R>(f: impl FnOnce() -> R, portable: impl FnOnce() -> R) -> R {
+pub(crate) fn run_scalar_in_best<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     if let Some(avx2) = super::lanes_avx2::Avx2::detect() {
         return avx2.0.vectorize(f);
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = f;
-    portable()
+    out_of_line(f)
+}
+
+/// `f()` in a function of its own, compiled for the crate's target: the portable
+/// side of [`run_scalar_in_best`].
+#[inline(never)]
+pub(crate) fn out_of_line<R>(f: impl FnOnce() -> R) -> R {
+    f()
 }
 
 /// `op` in the AVX2 lanes, as the function `V3::vectorize` compiles for them.

@@ -198,9 +198,11 @@ impl Real for Y4 {
 pub(crate) struct Avx2(pub(crate) V3);
 
 /// The environment variable that, set to anything but `0` or the empty string,
-/// keeps the portable lanes on a CPU that has AVX2 (read once per process): for
-/// comparing the two, and for running the tests on the portable lanes. The results
-/// are the same either way; only the speed differs.
+/// keeps the portable lanes on a CPU that has AVX2 (read once per process), and the
+/// crate-target build of `Arm::inverse` and `Arm::inverse_state` instead of their
+/// AVX2 copies (`lanes::run_scalar_in_best`): for comparing the two, and for running
+/// the tests on the portable code. The results are the same either way; only the
+/// speed differs.
 pub(crate) const DISABLE_AVX2_VAR: &str = "SCARA3D_DISABLE_AVX2";
 
 impl Avx2 {

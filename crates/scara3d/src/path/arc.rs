@@ -6,7 +6,9 @@
 )]
 
 use super::curve::{Curve, CurvePoint};
-use super::error::{PathError, check_finite, check_point, fmt_point};
+use super::error::{
+    PathError, check_finite, check_perpendicular, check_point, check_unit, fmt_point,
+};
 use crate::math::{Num, Vec3, sin_cos, unit};
 use std::f64::consts::TAU;
 
@@ -144,6 +146,34 @@ impl Arc {
 impl Curve for Arc {
     fn domain(&self) -> (f64, f64) {
         (0.0, self.sweep)
+    }
+
+    /// What the constructors establish: a finite `center` (m), a finite `radius` > 0
+    /// (m), `e1` and `e2` finite unit vectors perpendicular to each
+    /// other (within [`super::FRAME_TOLERANCE`]), a finite `sweep` > 0 (rad).
+    fn validate(&self) -> Result<(), PathError> {
+        check_point("center", &self.center)?;
+        check_finite("radius", self.radius, "m")?;
+        if !(self.radius > 0.0) {
+            return Err(PathError::invalid(
+                "radius",
+                Num(self.radius).to_string(),
+                "the arc's radius must be > 0 (m)",
+            ));
+        }
+        let builders = "Arc::from_center and Arc::through build";
+        check_unit("e1", &self.e1, ("arc", builders))?;
+        check_unit("e2", &self.e2, ("arc", builders))?;
+        check_perpendicular(("e1", &self.e1), ("e2", &self.e2), builders)?;
+        check_finite("sweep", self.sweep, "rad")?;
+        if !(self.sweep > 0.0) {
+            return Err(PathError::invalid(
+                "sweep",
+                Num(self.sweep).to_string(),
+                "the swept angle must be > 0 (rad; the arc turns from e1 toward e2)",
+            ));
+        }
+        Ok(())
     }
 
     fn eval(&self, u: f64) -> CurvePoint {

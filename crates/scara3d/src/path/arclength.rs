@@ -270,13 +270,15 @@ impl Path {
     /// ([`DEFAULT_TOLERANCE`] is 1e-10).
     ///
     /// # Errors
-    /// [`PathError::BadTolerance`] outside [`TOL_RANGE`], [1e-14, 1e-6]; [`PathError::BadDomain`] for an
+    /// The curve's own [`Curve::validate`] error (a line, arc or helix built by hand
+    /// with broken fields); [`PathError::BadTolerance`] outside [`TOL_RANGE`], [1e-14, 1e-6]; [`PathError::BadDomain`] for an
     /// empty, reversed or non-finite domain; [`PathError::NonFinite`] when C or a
     /// derivative is NaN/∞ somewhere the table samples (with the parameter and the
     /// curve's own diagnosis); [`PathError::ZeroLength`] when L < 1e-12 m;
     /// [`PathError::NoConvergence`] when the tolerance cannot be met within
     /// [`MAX_TABLE_INTERVALS`] intervals.
     pub fn new(curve: Box<dyn Curve>, tolerance: f64) -> Result<Path, PathError> {
+        curve.validate()?;
         if !(TOL_RANGE.0..=TOL_RANGE.1).contains(&tolerance) {
             return Err(PathError::BadTolerance {
                 field: "tolerance".into(),
@@ -1265,16 +1267,30 @@ mod tests {
                 "claimed {speed}: {exact} vs {s}"
             );
         }
-        // A helix with e1 and e2 not orthogonal: |C'| varies, so the claim (from the
-        // formula for an orthonormal frame) is refused too.
+        // A helix with e1 and e2 not quite orthogonal (within the frame tolerance of
+        // `Helix::validate`, which refuses more): |C'| varies, by about 1e-7
+        // relative, so the claim (from the formula for an orthonormal frame) is
+        // refused too, and the table's inversion is exact for the curve as it is.
         let mut helix =
             crate::path::Helix::new(Vec3::new(0.3, 0.0, 0.1), 0.05, 0.02, 2.0, 0.0, Vec3::z())
                 .unwrap();
         let good = Path::new(Box::new(helix), 1e-10).unwrap();
         assert!(good.constant_speed().is_some());
-        helix.e2 = (helix.e2 + helix.e1 * 0.1).normalize();
+        helix.e2 = (helix.e2 + helix.e1 * (0.5 * crate::path::FRAME_TOLERANCE)).normalize();
         let skewed = Path::new(Box::new(helix), 1e-10).unwrap();
         assert_eq!(skewed.constant_speed(), None);
+        let s = 0.3 * skewed.length();
+        let u = skewed.u_at(s);
+        // The arc length to u by composite Simpson (an independent quadrature).
+        let n = 20_000;
+        let h = u / f64::from(n);
+        let speed = |k: i32| helix.tangent(f64::from(k) * h).norm();
+        let simpson = (1..n).map(|k| speed(k) * if k % 2 == 1 { 4.0 } else { 2.0 });
+        let direct = h / 3.0 * (speed(0) + speed(n) + simpson.sum::<f64>());
+        assert!(
+            (direct - s).abs() <= 1e-11 * skewed.length(),
+            "{direct} vs {s}"
+        );
         // A true claim is kept: a line from (0.3, 0.1, 0) to (0.1, 0.3, 0.2) has
         // |C'| = 0.2·√3 and u = s / |C'|.
         let from = Vec3::new(0.3, 0.1, 0.0);

@@ -67,7 +67,8 @@ impl Composite {
     /// Joins `segments` (at least one) and classifies every joint.
     ///
     /// # Errors
-    /// No segment; a segment with an empty/reversed/non-finite domain or non-finite
+    /// No segment; a segment that fails its [`Curve::validate`] (the error names
+    /// `segments[j].` and the field); a segment with an empty/reversed/non-finite domain or non-finite
     /// end points; a gap over [`MAX_GAP`] between consecutive segments (naming the
     /// joint and the gap).
     pub fn new(segments: Vec<Box<dyn Curve>>) -> Result<Composite, PathError> {
@@ -80,6 +81,9 @@ impl Composite {
         }
         let mut offsets = vec![0.0];
         for (j, s) in segments.iter().enumerate() {
+            let field = format!("segments[{j}]");
+            s.validate()
+                .map_err(|e| e.prefixed(&format!("{field}.")).in_segment(&field))?;
             let (a, b) = s.domain();
             if !(a.is_finite() && b.is_finite() && a < b) {
                 return Err(PathError::BadDomain {

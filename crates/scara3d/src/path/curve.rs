@@ -1,5 +1,6 @@
 //! The capability traits every path implements.
 
+use super::error::PathError;
 use crate::math::Vec3;
 
 /// A point of a curve with its first three derivatives with respect to the curve
@@ -97,6 +98,19 @@ impl Continuity {
 pub trait Curve: Send + Sync + std::fmt::Debug {
     /// The parameter domain `(u0, u1)`, u0 < u1.
     fn domain(&self) -> (f64, f64);
+
+    /// Checks the curve's own invariants, which its constructors establish: for a
+    /// value built or changed by hand through public fields ([`super::Line`],
+    /// [`super::Arc`], [`super::Helix`]). [`super::Path::new`] and
+    /// [`super::Composite::new`] call it first. The default accepts (a curve whose
+    /// fields are private is valid once built).
+    ///
+    /// # Errors
+    /// The first broken invariant, naming the field, its value and what would be
+    /// valid.
+    fn validate(&self) -> Result<(), PathError> {
+        Ok(())
+    }
 
     /// C(u) and its first three derivatives. May contain non-finite numbers where the
     /// curve itself is undefined (a user formula such as `sqrt(t - 1)`); callers

@@ -369,6 +369,61 @@ pub(crate) fn check_point(field: &str, p: &crate::math::Vec3) -> Result<(), Path
     }
 }
 
+/// How far from unit length, and from perpendicular (the cosine of the angle
+/// between two of them), the frame vectors of an [`super::Arc`] or a
+/// [`super::Helix`] built by hand may be: their `validate` refuses frames beyond
+/// it. It catches a frame that is not one (an unnormalised or skewed vector); a
+/// nearly orthonormal frame still gives the right motion, since the constant speed
+/// such a curve claims is checked to 10⁻¹² when its path is built, and the table
+/// inverts the arc length where it fails.
+pub const FRAME_TOLERANCE: f64 = 1e-6;
+
+/// Checks that `v` (the frame vector `field` of a `kind`, whose constructors are
+/// named by `builders`) is finite and of unit length within [`FRAME_TOLERANCE`].
+pub(crate) fn check_unit(
+    field: &str,
+    v: &crate::math::Vec3,
+    (kind, builders): (&str, &str),
+) -> Result<(), PathError> {
+    let n = v.norm();
+    if crate::math::is_finite3(v) && (n - 1.0).abs() <= FRAME_TOLERANCE {
+        return Ok(());
+    }
+    Err(PathError::invalid(
+        field,
+        fmt_point(v),
+        format!(
+            "the {kind}'s frame vectors must be finite unit vectors (this one's length is {}; \
+             1 within {FRAME_TOLERANCE} is valid); {builders} the frame",
+            Num(n)
+        ),
+    ))
+}
+
+/// Checks that the frame vectors `a` and `b` (fields `field_a`, `field_b`, both
+/// unit) are perpendicular within [`FRAME_TOLERANCE`]; `builders` names the
+/// constructors that build such a frame.
+pub(crate) fn check_perpendicular(
+    (field_a, a): (&str, &crate::math::Vec3),
+    (field_b, b): (&str, &crate::math::Vec3),
+    builders: &str,
+) -> Result<(), PathError> {
+    let cos = a.dot(b);
+    if cos.abs() <= FRAME_TOLERANCE {
+        return Ok(());
+    }
+    Err(PathError::invalid(
+        field_b,
+        fmt_point(b),
+        format!(
+            "must be perpendicular to {field_a} = {} (their dot product is {}; at most \
+             {FRAME_TOLERANCE} in magnitude is valid); {builders} the frame",
+            fmt_point(a),
+            Num(cos)
+        ),
+    ))
+}
+
 /// Checks that a scalar is finite; `field` names it in the error.
 pub(crate) fn check_finite(field: &str, v: f64, unit: &str) -> Result<f64, PathError> {
     if v.is_finite() {

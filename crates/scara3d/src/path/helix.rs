@@ -6,7 +6,9 @@
 )]
 
 use super::curve::{Curve, CurvePoint};
-use super::error::{PathError, check_finite, check_point, fmt_point};
+use super::error::{
+    PathError, check_finite, check_perpendicular, check_point, check_unit, fmt_point,
+};
 use crate::math::{Num, Vec3, sin_cos, unit};
 use std::f64::consts::TAU;
 
@@ -107,6 +109,61 @@ impl Helix {
 impl Curve for Helix {
     fn domain(&self) -> (f64, f64) {
         (0.0, TAU * self.turns)
+    }
+
+    /// What [`Helix::new`] establishes: a finite `center` (m), a finite `radius` > 0
+    /// (m), a finite `pitch` (m per turn), a finite `turns` > 0, a `start_angle`
+    /// within one turn (|β| ≤ 2π rad; `Helix::new` reduces any angle to [0, 2π),
+    /// since the sines of a huge angle lose the small steps of u), and `e1`, `e2`,
+    /// `e3` finite unit vectors, perpendicular to each other (within
+    /// [`super::FRAME_TOLERANCE`]), right-handed (e2 = e3 × e1).
+    fn validate(&self) -> Result<(), PathError> {
+        check_point("center", &self.center)?;
+        check_finite("radius", self.radius, "m")?;
+        check_finite("pitch", self.pitch, "m per turn")?;
+        check_finite("turns", self.turns, "turns")?;
+        check_finite("start_angle", self.start_angle, "rad")?;
+        if !(self.radius > 0.0) {
+            return Err(PathError::invalid(
+                "radius",
+                Num(self.radius).to_string(),
+                "the helix radius must be > 0 (m)",
+            ));
+        }
+        if !(self.turns > 0.0) {
+            return Err(PathError::invalid(
+                "turns",
+                Num(self.turns).to_string(),
+                "the number of turns must be > 0 (fractions allowed)",
+            ));
+        }
+        if !(self.start_angle.abs() <= TAU) {
+            return Err(PathError::invalid(
+                "start_angle",
+                Num(self.start_angle).to_string(),
+                "the start angle must lie within one turn, |start_angle| <= 2π rad \
+                 (Helix::new reduces any angle to [0, 2π))",
+            ));
+        }
+        let builders = "Helix::new builds";
+        for (field, v) in [("e1", &self.e1), ("e2", &self.e2), ("e3", &self.e3)] {
+            check_unit(field, v, ("helix", builders))?;
+        }
+        check_perpendicular(("e1", &self.e1), ("e2", &self.e2), builders)?;
+        check_perpendicular(("e3", &self.e3), ("e1", &self.e1), builders)?;
+        check_perpendicular(("e3", &self.e3), ("e2", &self.e2), builders)?;
+        if !(self.e3.cross(&self.e1).dot(&self.e2) > 0.0) {
+            return Err(PathError::invalid(
+                "e2",
+                fmt_point(&self.e2),
+                format!(
+                    "the frame must be right-handed: e2 = e3 × e1 = {} (this e2 is its \
+                     opposite); Helix::new builds the frame",
+                    fmt_point(&self.e3.cross(&self.e1))
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn eval(&self, u: f64) -> CurvePoint {

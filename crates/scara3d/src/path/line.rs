@@ -25,9 +25,23 @@ impl Line {
     /// # Errors
     /// A non-finite coordinate (`from`, `to`), or `from == to` ([`PathError::ZeroLength`]).
     pub fn new(from: Vec3, to: Vec3) -> Result<Line, PathError> {
-        check_point("from", &from)?;
-        check_point("to", &to)?;
-        let length = (to - from).norm();
+        let line = Line { from, to };
+        line.validate()?;
+        Ok(line)
+    }
+}
+
+impl Curve for Line {
+    fn domain(&self) -> (f64, f64) {
+        (0.0, 1.0)
+    }
+
+    /// What [`Line::new`] checks: finite end points (`from`, `to`, m) at least
+    /// 1e-12 m apart ([`PathError::ZeroLength`]).
+    fn validate(&self) -> Result<(), PathError> {
+        check_point("from", &self.from)?;
+        check_point("to", &self.to)?;
+        let length = (self.to - self.from).norm();
         if !(length >= 1e-12) {
             return Err(PathError::ZeroLength {
                 field: String::new(),
@@ -35,13 +49,7 @@ impl Line {
                 length,
             });
         }
-        Ok(Line { from, to })
-    }
-}
-
-impl Curve for Line {
-    fn domain(&self) -> (f64, f64) {
-        (0.0, 1.0)
+        Ok(())
     }
 
     fn eval(&self, u: f64) -> CurvePoint {

@@ -547,7 +547,7 @@ impl Trajectory {
     }
 
     /// [`Trajectory::reference_at`] of four parameters `u` in the lanes of `kind`:
-    /// the same numbers, to the bit (the same operations; `f64::clamp` by its
+    /// the same numbers, to the bit (the same operations; `math::clamp` by its
     /// comparisons, signed zeros and NaN included).
     #[inline(always)]
     fn reference_lanes<K: Lanes>(&self, kind: K, u: K::L) -> [K::L; 3] {
