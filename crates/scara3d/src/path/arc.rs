@@ -7,7 +7,8 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{
-    PathError, check_finite, check_perpendicular, check_point, check_unit, fmt_point,
+    PathError, check_finite, check_perpendicular, check_point, check_positive, check_unit,
+    fmt_point,
 };
 use crate::math::{Num, Vec3, sin_cos, unit};
 use std::f64::consts::TAU;
@@ -154,26 +155,17 @@ impl Curve for Arc {
     fn validate(&self) -> Result<(), PathError> {
         check_point("center", &self.center)?;
         check_finite("radius", self.radius, "m")?;
-        if !(self.radius > 0.0) {
-            return Err(PathError::invalid(
-                "radius",
-                Num(self.radius).to_string(),
-                "the arc's radius must be > 0 (m)",
-            ));
-        }
+        check_positive("radius", self.radius, "the arc's radius must be > 0 (m)")?;
         let builders = "Arc::from_center and Arc::through build";
         check_unit("e1", &self.e1, ("arc", builders))?;
         check_unit("e2", &self.e2, ("arc", builders))?;
         check_perpendicular(("e1", &self.e1), ("e2", &self.e2), builders)?;
         check_finite("sweep", self.sweep, "rad")?;
-        if !(self.sweep > 0.0) {
-            return Err(PathError::invalid(
-                "sweep",
-                Num(self.sweep).to_string(),
-                "the swept angle must be > 0 (rad; the arc turns from e1 toward e2)",
-            ));
-        }
-        Ok(())
+        check_positive(
+            "sweep",
+            self.sweep,
+            "the swept angle must be > 0 (rad; the arc turns from e1 toward e2)",
+        )
     }
 
     fn eval(&self, u: f64) -> CurvePoint {

@@ -424,6 +424,15 @@ pub(crate) fn check_perpendicular(
     ))
 }
 
+/// Checks that `v` (the field `field`) is > 0, else the error says `expected`.
+pub(crate) fn check_positive(field: &str, v: f64, expected: &str) -> Result<(), PathError> {
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(PathError::invalid(field, Num(v).to_string(), expected))
+    }
+}
+
 /// Checks that a scalar is finite; `field` names it in the error.
 pub(crate) fn check_finite(field: &str, v: f64, unit: &str) -> Result<f64, PathError> {
     if v.is_finite() {

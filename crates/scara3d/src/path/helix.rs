@@ -7,8 +7,14 @@
 
 use super::curve::{Curve, CurvePoint};
 use super::error::{
-    PathError, check_finite, check_perpendicular, check_point, check_unit, fmt_point,
+    PathError, check_finite, check_perpendicular, check_point, check_positive, check_unit,
+    fmt_point,
 };
+
+/// What the radius must be.
+const RADIUS_RULE: &str = "the helix radius must be > 0 (m)";
+/// What the number of turns must be.
+const TURNS_RULE: &str = "the number of turns must be > 0 (fractions allowed)";
 use crate::math::{Num, Vec3, sin_cos, unit};
 use std::f64::consts::TAU;
 
@@ -63,20 +69,8 @@ impl Helix {
         check_finite("pitch", pitch, "m per turn")?;
         check_finite("turns", turns, "turns")?;
         check_finite("start_angle", start_angle, "rad")?;
-        if !(radius > 0.0) {
-            return Err(PathError::invalid(
-                "radius",
-                Num(radius).to_string(),
-                "the helix radius must be > 0 (m)",
-            ));
-        }
-        if !(turns > 0.0) {
-            return Err(PathError::invalid(
-                "turns",
-                Num(turns).to_string(),
-                "the number of turns must be > 0 (fractions allowed)",
-            ));
-        }
+        check_positive("radius", radius, RADIUS_RULE)?;
+        check_positive("turns", turns, TURNS_RULE)?;
         let Some(e3) = unit(&axis) else {
             return Err(PathError::invalid(
                 "axis",
@@ -123,20 +117,8 @@ impl Curve for Helix {
         check_finite("pitch", self.pitch, "m per turn")?;
         check_finite("turns", self.turns, "turns")?;
         check_finite("start_angle", self.start_angle, "rad")?;
-        if !(self.radius > 0.0) {
-            return Err(PathError::invalid(
-                "radius",
-                Num(self.radius).to_string(),
-                "the helix radius must be > 0 (m)",
-            ));
-        }
-        if !(self.turns > 0.0) {
-            return Err(PathError::invalid(
-                "turns",
-                Num(self.turns).to_string(),
-                "the number of turns must be > 0 (fractions allowed)",
-            ));
-        }
+        check_positive("radius", self.radius, RADIUS_RULE)?;
+        check_positive("turns", self.turns, TURNS_RULE)?;
         if !(self.start_angle.abs() <= TAU) {
             return Err(PathError::invalid(
                 "start_angle",
