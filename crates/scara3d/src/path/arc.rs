@@ -10,7 +10,7 @@ use super::error::{
     PathError, check_finite, check_perpendicular, check_point, check_positive, check_unit,
     fmt_point,
 };
-use crate::math::{Num, Vec3, sin_cos, unit};
+use crate::math::{Num, Vec3, is_finite3, sin_cos, unit};
 use std::f64::consts::TAU;
 
 /// A circular arc C(u) = c + R (cos u · e1 + sin u · e2), u ∈ [0, α] (u is the swept
@@ -40,7 +40,8 @@ impl Arc {
     /// one clockwise. |angle| may exceed 2π.
     ///
     /// # Errors
-    /// Non-finite input; a zero `normal`; `start` at the centre; `start − center` not
+    /// Non-finite input; a zero `normal`; `start` at the centre, or so far from it
+    /// (about 1e154 m) that the radius overflows; `start − center` not
     /// perpendicular to `normal` (more than 1e-9 · R out of plane); `angle` = 0.
     pub fn from_center(
         center: Vec3,
@@ -66,6 +67,14 @@ impl Arc {
                 "start",
                 fmt_point(&start),
                 "the start point must differ from the centre",
+            ));
+        }
+        if !radius.is_finite() {
+            return Err(PathError::invalid(
+                "start",
+                fmt_point(&start),
+                "the distance from the centre to the start overflows floating point \
+                 (it must be below about 1e154 m)",
             ));
         }
         let off = r.dot(&n);
@@ -100,24 +109,39 @@ impl Arc {
     /// The arc from `p0` through `p1` to `p2` (on the circle through the three points).
     ///
     /// # Errors
-    /// Non-finite input, or points that coincide or are collinear (no unique circle).
+    /// Non-finite input; points that coincide or are collinear (no unique circle);
+    /// points so large or far apart (about 1e61 m) that the circle overflows.
     pub fn through(p0: Vec3, p1: Vec3, p2: Vec3) -> Result<Arc, PathError> {
         check_point("through[0]", &p0)?;
         check_point("through[1]", &p1)?;
         check_point("through[2]", &p2)?;
+        let points = || {
+            format!(
+                "[{}, {}, {}]",
+                fmt_point(&p0),
+                fmt_point(&p1),
+                fmt_point(&p2)
+            )
+        };
+        let overflow = || {
+            PathError::invalid(
+                "through",
+                points(),
+                "the circle through these points overflows floating point (their \
+                 coordinates and distances must be below about 1e60 m)",
+            )
+        };
         let a = p0 - p2;
         let b = p1 - p2;
         let axb = a.cross(&b);
         let scale = a.norm() * b.norm();
+        if !(scale.is_finite() && axb.norm().is_finite()) {
+            return Err(overflow());
+        }
         if !(axb.norm() > 1e-12 * scale) || !(scale > 0.0) {
             return Err(PathError::invalid(
                 "through",
-                format!(
-                    "[{}, {}, {}]",
-                    fmt_point(&p0),
-                    fmt_point(&p1),
-                    fmt_point(&p2)
-                ),
+                points(),
                 "three distinct points that are not collinear",
             ));
         }
@@ -134,13 +158,27 @@ impl Arc {
         if sweep <= 0.0 {
             sweep += TAU;
         }
-        Ok(Arc {
+        let arc = Arc {
             center,
             radius,
             e1,
             e2,
             sweep,
-        })
+        };
+        // Points of about 1e61 m or more: the circumcentre's fifth powers overflow.
+        if !(is_finite3(&center) && radius.is_finite() && is_finite3(&e2) && sweep.is_finite()) {
+            return Err(overflow());
+        }
+        // (Not seen: the frame of nearly collinear points stays orthonormal to about
+        // 1e-8, within the tolerance.)
+        arc.validate().map_err(|e| {
+            PathError::invalid(
+                "through",
+                points(),
+                format!("the points are too nearly collinear for a circle through them ({e})"),
+            )
+        })?;
+        Ok(arc)
     }
 }
 
@@ -324,5 +362,50 @@ mod tests {
         let e = Arc::through(Vec3::zeros(), Vec3::x(), Vec3::x() * 2.0).unwrap_err();
         assert!(e.to_string().contains("collinear"), "{e}");
         assert!(Arc::through(Vec3::zeros(), Vec3::zeros(), Vec3::x()).is_err());
+    }
+
+    /// Inputs whose circle overflows floating point are refused by the constructor,
+    /// naming the job file's key (found by helper 53: they reached `validate`, which
+    /// named the internal `radius` and `center`), and so is the job file.
+    #[test]
+    fn overflowing_circles_are_refused_naming_the_given_key() {
+        let field = |e: PathError| match e {
+            PathError::Invalid { field, .. } => field,
+            other => panic!("{other}"),
+        };
+        let far = Vec3::new(1e160, 0.0, 0.0);
+        let e = Arc::from_center(Vec3::zeros(), Vec3::z(), far, 1.0).unwrap_err();
+        assert!(e.to_string().contains("overflows"), "{e}");
+        assert_eq!(field(e), "start");
+        for k in [1e70, 1e100, 1e150, 1e200] {
+            let e = Arc::through(Vec3::x() * k, Vec3::y() * k, Vec3::x() * -k).unwrap_err();
+            assert!(e.to_string().contains("overflows"), "{k}: {e}");
+            assert_eq!(field(e), "through");
+        }
+        // Below the overflow, the same circle (scaled) is fine.
+        let a = Arc::through(Vec3::x() * 1e50, Vec3::y() * 1e50, Vec3::x() * -1e50).unwrap();
+        assert!(
+            (a.radius / 1e50 - 1.0).abs() < 1e-15 && (a.sweep - std::f64::consts::PI).abs() < 1e-15
+        );
+        let job = |path: &str| {
+            format!(
+                "[arm]\nl1 = 0.3\nl2 = 0.25\n[path]\n{path}\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.1\na_max = 1.0\n"
+            )
+        };
+        for (path, key) in [
+            (
+                "type = \"arc\"\nthrough = [[1e100, 0, 0], [0, 1e100, 0], [-1e100, 0, 0]]",
+                "path.through",
+            ),
+            (
+                "type = \"arc\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\nstart = [1e160, 0, 0]\nangle = 1.0",
+                "path.start",
+            ),
+        ] {
+            let e = crate::io::Job::from_toml(&job(path))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key) && e.contains("overflows"), "{e}");
+        }
     }
 }
