@@ -110,7 +110,7 @@ impl Arc {
     ///
     /// # Errors
     /// Non-finite input; points that coincide or are collinear (no unique circle);
-    /// points so large or far apart (about 1e61 m) that the circle overflows.
+    /// points so large or far apart (about 1e60 m) that the circle overflows.
     pub fn through(p0: Vec3, p1: Vec3, p2: Vec3) -> Result<Arc, PathError> {
         check_point("through[0]", &p0)?;
         check_point("through[1]", &p1)?;
@@ -165,7 +165,7 @@ impl Arc {
             e2,
             sweep,
         };
-        // Points of about 1e61 m or more: the circumcentre's fifth powers overflow.
+        // Points of about 1e60 m or more: the circumcentre's fifth powers overflow.
         if !(is_finite3(&center) && radius.is_finite() && is_finite3(&e2) && sweep.is_finite()) {
             return Err(overflow());
         }

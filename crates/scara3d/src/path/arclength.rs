@@ -271,8 +271,9 @@ impl Path {
     ///
     /// # Errors
     /// The curve's own [`Curve::validate`] error (a line, arc or helix built by hand
-    /// with broken fields); [`PathError::BadTolerance`] outside [`TOL_RANGE`], [1e-14, 1e-6]; [`PathError::BadDomain`] for an
-    /// empty, reversed or non-finite domain; [`PathError::NonFinite`] when C or a
+    /// with broken fields); [`PathError::BadTolerance`] outside [`TOL_RANGE`],
+    /// [1e-14, 1e-6]; [`PathError::BadDomain`] for an empty, reversed or non-finite
+    /// domain; [`PathError::NonFinite`] when C or a
     /// derivative is NaN/∞ somewhere the table samples (with the parameter and the
     /// curve's own diagnosis); [`PathError::ZeroLength`] when L < 1e-12 m;
     /// [`PathError::NoConvergence`] when the tolerance cannot be met within

@@ -68,9 +68,9 @@ impl Composite {
     ///
     /// # Errors
     /// No segment; a segment that fails its [`Curve::validate`] (the error names
-    /// `segments[j].` and the field); a segment with an empty/reversed/non-finite domain or non-finite
-    /// end points; a gap over [`MAX_GAP`] between consecutive segments (naming the
-    /// joint and the gap).
+    /// `segments[j].` and the field); a segment with an empty/reversed/non-finite
+    /// domain or non-finite end points; a gap over [`MAX_GAP`] between consecutive
+    /// segments (naming the joint and the gap).
     pub fn new(segments: Vec<Box<dyn Curve>>) -> Result<Composite, PathError> {
         if segments.is_empty() {
             return Err(PathError::invalid(
