@@ -1142,7 +1142,8 @@ impl Path {
     /// the rule, a stationary or non-finite point, or no convergence in three Newton
     /// steps) it returns None, leaving the cursor as it was, and the caller anchors
     /// on the table with K15. (A cursor on the interval's first node may start it:
-    /// a fresh cursor at u0, or the node cursor of [`Path::step_from_node`].) On success the cursor is advanced to the result.
+    /// a fresh cursor at u0, or the node cursor of [`Path::step_from_node`].) On
+    /// success the cursor is advanced to the result.
     #[inline]
     fn hermite_step(
         &self,
