@@ -4,6 +4,11 @@
 //! (IK + q̇ + q̈ + q⃛). Every input set is a fixed ring of 256 reachable states
 //! (a fixed-seed LCG), cycled so the branch predictor cannot learn a single input.
 //!
+//! Large results go to `black_box` by reference, where they were built: by value,
+//! LLVM moves them into `black_box`'s slot with a `memcpy` call inside the timed
+//! loop (176 bytes for `pose_jacobian`, 136 for `solutions`), which no caller pays
+//! (seventeenth session: `pose_jacobian` 30.2 → 25.6 ns, BENCHMARKS.md).
+//!
 //! Run: `cargo bench -p scara3d --bench kinematics`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -111,7 +116,7 @@ fn kinematics(c: &mut Criterion) {
     g.bench_function("ik_all_branches", |b| {
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(arm.solutions(black_box(&points[i])))
+            black_box(&arm.solutions(black_box(&points[i])));
         });
     });
     let mut i = 0usize;
@@ -129,14 +134,14 @@ fn kinematics(c: &mut Criterion) {
             let p = arm.forward(q);
             let j = arm.jacobian(q);
             let ji = arm.jacobian_inverse(q);
-            black_box((p, j, ji))
+            black_box(&(p, j, ji));
         });
     });
     let mut i = 0usize;
     g.bench_function("pose_jacobian", |b| {
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(arm.pose_jacobian(black_box(&qs[i]), &guard))
+            black_box(&arm.pose_jacobian(black_box(&qs[i]), &guard));
         });
     });
     let mut i = 0usize;

@@ -7,6 +7,11 @@
 //! `valgrind --tool=callgrind` on this binary, then the inclusive instructions of
 //! `ops::op_*` divided by the calls (`OPS_N`, default 20 000 per round).
 //!
+//! Results go to `black_box` by reference: a large one passed by value (or through
+//! `.ok()`) is copied with a `memcpy` call in the timed loop, which no caller pays
+//! (seventeenth session: `pose_jacobian` 31.6 → 23.4 ns, `pipeline_sample/line`
+//! 131 → 117 ns).
+//!
 //! Run: `cargo bench -p scara3d --bench ops` (or `OPS_N=2000 OPS_ROUNDS=1` under
 //! valgrind, see BENCHMARKS.md).
 
@@ -123,7 +128,7 @@ fn op_ik_sweep(arm: &Arm, points: &[Vec3], n: usize) {
 fn op_fk_j_jinv(arm: &Arm, js: &[JointState], n: usize) {
     for i in 0..n {
         let q = black_box(&js[i % RING].q);
-        black_box((
+        black_box(&(
             arm.forward(q),
             arm.jacobian(q),
             arm.jacobian_inverse(q).ok(),
@@ -135,7 +140,7 @@ fn op_fk_j_jinv(arm: &Arm, js: &[JointState], n: usize) {
 fn op_pose_jacobian(arm: &Arm, js: &[JointState], n: usize) {
     let guard = SingularityGuard::default();
     for i in 0..n {
-        black_box(arm.pose_jacobian(black_box(&js[i % RING].q), &guard).ok());
+        black_box(&arm.pose_jacobian(black_box(&js[i % RING].q), &guard));
     }
 }
 
@@ -200,7 +205,7 @@ fn op_pipeline(traj: &Trajectory, n: usize) {
         if k == 0 {
             sampler = traj.sampler();
         }
-        black_box(sampler.at(black_box(k as f64 / 1000.0)).ok());
+        black_box(&sampler.at(black_box(k as f64 / 1000.0)));
     }
 }
 
@@ -255,7 +260,7 @@ fn op_pipeline_stream(traj: &Trajectory, n: usize) {
     let mut done = 0;
     while done < n {
         for s in traj.samples(1000.0).expect("count").take(n - done) {
-            black_box(s.ok());
+            black_box(&s);
             done += 1;
         }
     }

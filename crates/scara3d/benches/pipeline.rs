@@ -14,6 +14,9 @@
 //!   building the job (spline, arc-length table, profile), joining it into a
 //!   trajectory (the θ3 reference table), and all three in one.
 //!
+//! A sample goes to `black_box` by reference: by value it would be copied with a
+//! `memcpy` call inside the timed loop (benches/kinematics.rs).
+//!
 //! Run: `cargo bench -p scara3d --bench pipeline`.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
@@ -72,7 +75,7 @@ fn pipeline(c: &mut Criterion) {
                     sampler = traj.sampler();
                 }
                 let t = k as f64 / 1000.0;
-                black_box(sampler.at(black_box(t)).expect("sample"))
+                black_box(&sampler.at(black_box(t)).expect("sample"));
             });
         });
     }
