@@ -349,10 +349,7 @@ pub(super) type Trig = super::lanes::TrigL<f64>;
 impl Trig {
     #[inline(always)]
     pub(super) fn new(arm: &Arm, q: &Joints) -> Trig {
-        let (s1, c1) = super::trig::sin_cos(q.x);
-        let (s2, c2) = super::trig::sin_cos(q.y);
-        let (s3, c3) = super::trig::sin_cos(q.z);
-        Trig::from_parts(arm, [s1, c1, s2, c2, s3, c3])
+        Trig::from_parts(arm, super::trig::sin_cos3(q.x, q.y, q.z))
     }
 }
 

@@ -2,7 +2,7 @@
 
 use super::arm::Arm;
 use super::error::KinematicsError;
-use super::trig::sin_cos;
+use super::trig::sin_cos3;
 use crate::math::{Joints, Vec3};
 
 impl Arm {
@@ -15,9 +15,7 @@ impl Arm {
     #[must_use]
     #[inline(always)]
     pub fn forward(&self, q: &Joints) -> Vec3 {
-        let (s1, c1) = sin_cos(q.x);
-        let (s2, c2) = sin_cos(q.y);
-        let (s3, c3) = sin_cos(q.z);
+        let [s1, c1, s2, c2, s3, c3] = sin_cos3(q.x, q.y, q.z);
         let r = self.l1 * c1 + self.l2 * c2 + self.tool.d_r;
         Vec3::new(
             self.base.x + r * s3,

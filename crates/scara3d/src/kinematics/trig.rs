@@ -238,6 +238,43 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     fast
 }
 
+/// `[sin x, cos x, sin y, cos y, sin z, cos z]`, each to the bit [`sin_cos`]'s (the
+/// joint angles' sines and cosines for FK and the Jacobians), with one range test
+/// for the three angles after the table's arithmetic instead of one per angle.
+///
+/// With no branch between them, LLVM packs the first two angles' table arithmetic
+/// into SSE2 pairs, and it shares the whole of it between the calls on one q
+/// (forward, J and J⁻¹). Seventeenth session, `ops` min: `forward` 16.4 → 14.3 ns,
+/// `fk_j_jinv` 28.5 → 26.6, `pose_jacobian` 23.4 → 20.9, `jacobian_dot` 22.4 →
+/// 19.9 (BENCHMARKS.md).
+#[inline(always)]
+pub(crate) fn sin_cos3(x: f64, y: f64, z: f64) -> [f64; 6] {
+    let (s1, c1) = table_sin_cos(x);
+    let (s2, c2) = table_sin_cos(y);
+    let (s3, c3) = table_sin_cos(z);
+    if (x.abs() >= SIN_COS_MAX) | (y.abs() >= SIN_COS_MAX) | (z.abs() >= SIN_COS_MAX) {
+        std::hint::cold_path();
+        return sin_cos3_slow(x, y, z);
+    }
+    [s1, c1, s2, c2, s3, c3]
+}
+
+/// [`sin_cos3`] when an angle is beyond the table's range: [`sin_cos`] of each.
+///
+/// `#[inline]`, not `#[inline(never)]`: LLVM then compiles a copy in the calling
+/// crate, sees that it writes no memory but its result, and keeps the angles it
+/// loaded before the call. Behind a declaration alone, every later load of an angle
+/// was redone after the call's block and the table's arithmetic with it
+/// (`fk_j_jinv` 28.5 → 51.5 ns, `ops` min). It stays out of line, being cold.
+#[cold]
+#[inline]
+fn sin_cos3_slow(x: f64, y: f64, z: f64) -> [f64; 6] {
+    let (s1, c1) = sin_cos(x);
+    let (s2, c2) = sin_cos(y);
+    let (s3, c3) = sin_cos(z);
+    [s1, c1, s2, c2, s3, c3]
+}
+
 /// [`sin_cos`]'s table method, right for |x| < [`SIN_COS_MAX`].
 #[inline(always)]
 fn table_sin_cos(x: f64) -> (f64, f64) {
@@ -262,6 +299,56 @@ mod tests {
     use super::*;
     use std::cell::Cell;
     use std::f64::consts::FRAC_PI_2;
+
+    /// `sin_cos3` is `sin_cos` of each angle to the bit, whichever angles are beyond
+    /// the table's range (one range test for three), on random triples mixing small,
+    /// boundary, large and non-finite angles.
+    #[test]
+    fn sin_cos3_is_sin_cos_of_each_angle_to_the_bit() {
+        let mut next = lcg(0x0dd_ba11_cafe_f00d);
+        let special = [
+            0.0,
+            -0.0,
+            SIN_COS_MAX,
+            -SIN_COS_MAX,
+            f64::from_bits(SIN_COS_MAX.to_bits() - 1),
+            -f64::from_bits(SIN_COS_MAX.to_bits() - 1),
+            1e3,
+            -4e4,
+            1e300,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut pick = || -> f64 {
+            let u = next();
+            if u < 0.5 {
+                (2.0 * next() - 1.0) * SIN_COS_MAX
+            } else if u < 0.6 {
+                (2.0 * next() - 1.0) * 8.0
+            } else if u < 0.75 {
+                (2.0 * next() - 1.0) * 1e6
+            } else {
+                special[(next() * special.len() as f64) as usize % special.len()]
+            }
+        };
+        let bits = |v: (f64, f64)| [v.0.to_bits(), v.1.to_bits()];
+        let (mut slow, mut fast) = (0, 0);
+        for _ in 0..200_000 {
+            let (x, y, z) = (pick(), pick(), pick());
+            let got = sin_cos3(x, y, z).map(f64::to_bits);
+            let want = [bits(sin_cos(x)), bits(sin_cos(y)), bits(sin_cos(z))].concat();
+            assert_eq!(got[..], want[..], "sin_cos3({x:e}, {y:e}, {z:e})");
+            if [x, y, z].iter().any(|v| v.abs() >= SIN_COS_MAX) {
+                slow += 1;
+            } else {
+                fast += 1;
+            }
+        }
+        // Both paths were taken often.
+        assert!(slow > 50_000 && fast > 50_000, "{slow} slow, {fast} fast");
+    }
 
     /// The fast atan2 against the platform's (independent implementation) on 400 000
     /// pseudo-random pairs over every octant and many magnitudes (within 1 ulp), at
