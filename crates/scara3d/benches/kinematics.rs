@@ -100,7 +100,7 @@ fn kinematics(c: &mut Criterion) {
     g.bench_function("ik_one_branch", |b| {
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(arm.inverse(black_box(&points[i]), branch))
+            black_box(&arm.inverse(black_box(&points[i]), branch));
         });
     });
     // The batch API (four points at a time in SIMD lanes): per call of N points.
@@ -123,7 +123,7 @@ fn kinematics(c: &mut Criterion) {
     g.bench_function("fk", |b| {
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(arm.forward(black_box(&qs[i])))
+            black_box(&arm.forward(black_box(&qs[i])));
         });
     });
     let mut i = 0usize;
@@ -149,7 +149,7 @@ fn kinematics(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % N;
             let s = black_box(&js[i]);
-            black_box(arm.jacobian_dot(&s.q, &s.qd))
+            black_box(&arm.jacobian_dot(&s.q, &s.qd));
         });
     });
     let mut i = 0usize;
@@ -157,14 +157,14 @@ fn kinematics(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % N;
             let near = js[i].q.z;
-            black_box(arm.inverse_state(black_box(&cs[i]), branch, near, &guard))
+            black_box(&arm.inverse_state(black_box(&cs[i]), branch, near, &guard));
         });
     });
     let mut i = 0usize;
     g.bench_function("forward_state", |b| {
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(arm.forward_state(black_box(&js[i])))
+            black_box(&arm.forward_state(black_box(&js[i])));
         });
     });
     g.finish();

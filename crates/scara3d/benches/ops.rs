@@ -83,10 +83,7 @@ fn states(arm: &Arm) -> (Vec<JointState>, Vec<CartesianState>) {
 #[inline(never)]
 fn op_ik(arm: &Arm, points: &[Vec3], n: usize) {
     for i in 0..n {
-        black_box(
-            arm.inverse(black_box(&points[i % RING]), Branch::default())
-                .ok(),
-        );
+        black_box(&arm.inverse(black_box(&points[i % RING]), Branch::default()));
     }
 }
 
@@ -108,7 +105,7 @@ fn op_ik_many(arm: &Arm, points: &[Vec3], n: usize) {
 #[inline(never)]
 fn op_forward(arm: &Arm, js: &[JointState], n: usize) {
     for i in 0..n {
-        black_box(arm.forward(black_box(&js[i % RING].q)));
+        black_box(&arm.forward(black_box(&js[i % RING].q)));
     }
 }
 
@@ -117,10 +114,7 @@ fn op_forward(arm: &Arm, js: &[JointState], n: usize) {
 #[inline(never)]
 fn op_ik_sweep(arm: &Arm, points: &[Vec3], n: usize) {
     for i in 0..n {
-        black_box(
-            arm.inverse(black_box(&points[i % points.len()]), Branch::default())
-                .ok(),
-        );
+        black_box(&arm.inverse(black_box(&points[i % points.len()]), Branch::default()));
     }
 }
 
@@ -148,7 +142,7 @@ fn op_pose_jacobian(arm: &Arm, js: &[JointState], n: usize) {
 fn op_jacobian_dot(arm: &Arm, js: &[JointState], n: usize) {
     for i in 0..n {
         let s = black_box(&js[i % RING]);
-        black_box(arm.jacobian_dot(&s.q, &s.qd));
+        black_box(&arm.jacobian_dot(&s.q, &s.qd));
     }
 }
 
@@ -157,10 +151,7 @@ fn op_inverse_state(arm: &Arm, js: &[JointState], cs: &[CartesianState], n: usiz
     let guard = SingularityGuard::default();
     for i in 0..n {
         let k = i % RING;
-        black_box(
-            arm.inverse_state(black_box(&cs[k]), Branch::default(), js[k].q.z, &guard)
-                .ok(),
-        );
+        black_box(&arm.inverse_state(black_box(&cs[k]), Branch::default(), js[k].q.z, &guard));
     }
 }
 
