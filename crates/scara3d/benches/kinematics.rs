@@ -4,10 +4,12 @@
 //! (IK + q̇ + q̈ + q⃛). Every input set is a fixed ring of 256 reachable states
 //! (a fixed-seed LCG), cycled so the branch predictor cannot learn a single input.
 //!
-//! Large results go to `black_box` by reference, where they were built: by value,
-//! LLVM moves them into `black_box`'s slot with a `memcpy` call inside the timed
-//! loop (176 bytes for `pose_jacobian`, 136 for `solutions`), which no caller pays
-//! (seventeenth session: `pose_jacobian` 30.2 → 25.6 ns, BENCHMARKS.md).
+//! Results go to `black_box` by reference, where they were built. By value, LLVM
+//! moved the large ones into `black_box`'s slot with a `memcpy` call inside the
+//! timed loop (176 bytes for `pose_jacobian`, 136 for `solutions`) and copied the
+//! IK's 64-byte result twice on the stack, costs no caller pays (seventeenth
+//! session: `pose_jacobian` 30.2 → 25.6 ns, `ik_one_branch` 38.7 → 34.0 ns;
+//! BENCHMARKS.md).
 //!
 //! Run: `cargo bench -p scara3d --bench kinematics`.
 

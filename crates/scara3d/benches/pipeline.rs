@@ -14,8 +14,9 @@
 //!   building the job (spline, arc-length table, profile), joining it into a
 //!   trajectory (the θ3 reference table), and all three in one.
 //!
-//! A sample goes to `black_box` by reference: by value it would be copied with a
-//! `memcpy` call inside the timed loop (benches/kinematics.rs).
+//! A sample goes to `black_box` by reference, as in benches/kinematics.rs, where
+//! results passed by value were copied with `memcpy` inside the timed loop (this
+//! bench's loop had no such copy, and reads the same either way).
 //!
 //! Run: `cargo bench -p scara3d --bench pipeline`.
 
