@@ -506,6 +506,39 @@ fn theta2_stays_continuous_on_the_back_reach_and_fits_a_shifted_limit() {
     assert!(lo >= 0.0 && hi <= 6.2, "θ2 in [{lo}, {hi}]");
 }
 
+/// A base whose window is four turns away ([22, 28] rad: a yaw axis counted from a
+/// cable's wound-up end) gets the whole motion shifted by 8π into it, and every
+/// sample's θ3 is the unlimited plan's plus 8π (within rounding); until the
+/// seventeenth session the planner tried three turns at most and refused it.
+#[test]
+fn a_base_window_several_turns_away_gets_the_motion_shifted_into_it() {
+    let line = "[path]\ntype = \"line\"\nfrom = [0.25, 0.15, 0.05]\nto = [-0.10, 0.35, 0.20]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+    let free = all_samples(&trajectory(&format!("{ARM}\n{line}")).0, 100.0);
+    for (window, turns) in [([22.0, 28.0], 4.0), ([-28.0, -22.0], -4.0)] {
+        let text = format!(
+            "{ARM}[arm.limits]\ntheta3 = [{}, {}]\n\n{line}",
+            window[0], window[1]
+        );
+        assert!(violations_of(&text).is_empty(), "{window:?}");
+        let shifted = all_samples(&trajectory(&text).0, 100.0);
+        assert_eq!(shifted.len(), free.len());
+        for (a, b) in shifted.iter().zip(&free) {
+            let want = b.joints.q.z + turns * std::f64::consts::TAU;
+            assert!(
+                (a.joints.q.z - want).abs() < 1e-12,
+                "{} vs {want}",
+                a.joints.q.z
+            );
+            assert!(
+                a.joints.q.z >= window[0] && a.joints.q.z <= window[1],
+                "{}",
+                a.joints.q.z
+            );
+            assert_eq!((a.joints.q.x, a.joints.q.y), (b.joints.q.x, b.joints.q.y));
+        }
+    }
+}
+
 fn violations_of(text: &str) -> Vec<scara3d::plan::Violation> {
     let (traj, mut opts) = trajectory(text);
     opts.rate = 100.0;

@@ -879,21 +879,46 @@ pub(crate) fn unwrap_near(angle: f64, near: f64) -> f64 {
 /// that puts its range inside `limit`, when one exists; otherwise leaves it (the
 /// per-sample check then reports the violation).
 fn shift_into_limits(table: &mut [[f64; 3]], i: usize, limit: Option<[f64; 2]>) {
-    let Some([lo, hi]) = limit else { return };
     let min = table.iter().map(|q| q[i]).fold(f64::INFINITY, f64::min);
     let max = table.iter().map(|q| q[i]).fold(f64::NEG_INFINITY, f64::max);
-    let tau = std::f64::consts::TAU;
-    let fits = |k: f64| min + k * tau >= lo - 1e-12 && max + k * tau <= hi + 1e-12;
-    for k in [0.0, 1.0, -1.0, 2.0, -2.0, 3.0, -3.0] {
-        if fits(k) {
-            if k != 0.0 {
-                for q in table.iter_mut() {
-                    q[i] += k * tau;
-                }
-            }
-            return;
+    if let Some(k) = turn_into_limits(min, max, limit)
+        && k != 0.0
+    {
+        for q in table.iter_mut() {
+            q[i] += k * std::f64::consts::TAU;
         }
     }
+}
+
+/// The number of turns k (a whole number, as f64) with the smallest |k| (the
+/// positive one of a tie) that puts the angles `[min, max]` (rad) inside `limit`
+/// once shifted by 2πk, within 1e-12 rad; `None` without a limit or when no turn
+/// fits (the range is wider than the window). Any k, not only a few near none: a
+/// base window of [22, 28] rad was refused until the seventeenth session, the
+/// search having stopped at three turns.
+pub(crate) fn turn_into_limits(min: f64, max: f64, limit: Option<[f64; 2]>) -> Option<f64> {
+    let [lo, hi] = limit?;
+    let tau = std::f64::consts::TAU;
+    let fits = |k: f64| min + k * tau >= lo - 1e-12 && max + k * tau <= hi + 1e-12;
+    // The turns that fit are the whole numbers in [(lo − min)/2π, (hi − max)/2π]
+    // (widened by the tolerance); the one nearest none is 0 clamped into it. The
+    // quotients round, so the neighbours of the clamped value are tried too.
+    let first = ((lo - 1e-12 - min) / tau).ceil();
+    let last = ((hi + 1e-12 - max) / tau).floor();
+    if !(first.is_finite() && last.is_finite() && first <= last + 1.0) {
+        return None;
+    }
+    let near = if first > 0.0 {
+        first
+    } else if last < 0.0 {
+        last
+    } else {
+        0.0
+    };
+    [near, near - 1.0, near + 1.0]
+        .into_iter()
+        .filter(|&k| fits(k))
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()).then(b.total_cmp(a)))
 }
 
 /// Sequential evaluation of a [`Trajectory`] (see [`Trajectory::sampler`]).
@@ -1299,6 +1324,67 @@ impl Iterator for Samples<'_> {
 
 #[cfg(test)]
 mod tests {
+    /// `turn_into_limits` against a search over every turn count from −1000 to 1000
+    /// (smallest |k| that fits, the positive one of a tie), on random ranges and
+    /// windows near and far (up to about 600 turns away), and a window of [22, 28]
+    /// rad for the base, which the earlier search (three turns at most) refused.
+    #[test]
+    fn the_turn_into_the_limits_is_the_nearest_that_fits() {
+        let tau = std::f64::consts::TAU;
+        let brute = |min: f64, max: f64, lo: f64, hi: f64| {
+            (-1000..=1000)
+                .map(f64::from)
+                .filter(|k| min + k * tau >= lo - 1e-12 && max + k * tau <= hi + 1e-12)
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()).then(b.total_cmp(a)))
+        };
+        assert_eq!(
+            turn_into_limits(-0.2783, 1.0304, Some([22.0, 28.0])),
+            Some(4.0)
+        );
+        assert_eq!(
+            turn_into_limits(-0.2783, 1.0304, Some([-28.0, -22.0])),
+            Some(-4.0)
+        );
+        assert_eq!(
+            turn_into_limits(-0.2783, 1.0304, Some([-3.0, 3.0])),
+            Some(0.0)
+        );
+        assert_eq!(turn_into_limits(-0.2783, 1.0304, Some([0.0, 1.0])), None);
+        assert_eq!(turn_into_limits(-0.2783, 1.0304, None), None);
+        // A window of exactly one turn: both ends fit; the nearer turn wins.
+        assert_eq!(turn_into_limits(0.0, tau, Some([0.0, tau])), Some(0.0));
+        let mut x: u64 = 0x005e_ed0f_7e11;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut found, mut none) = (0, 0);
+        for n in 0..200_000 {
+            let scale = [1.0, 10.0, 100.0, 2000.0][n % 4];
+            let min = (2.0 * next() - 1.0) * scale;
+            let max = min + next() * [0.5, 3.0, 7.0][n % 3];
+            let lo = (2.0 * next() - 1.0) * scale;
+            let hi = lo + next() * [1.0, 6.0, 20.0][n % 3];
+            let want = brute(min, max, lo, hi);
+            assert_eq!(
+                turn_into_limits(min, max, Some([lo, hi])),
+                want,
+                "[{min}, {max}] into [{lo}, {hi}]"
+            );
+            if want.is_some() {
+                found += 1;
+            } else {
+                none += 1;
+            }
+        }
+        assert!(
+            found > 30_000 && none > 30_000,
+            "{found} fitted, {none} not"
+        );
+    }
+
     use super::*;
     use crate::io::Job;
 
