@@ -506,15 +506,15 @@ fn theta2_stays_continuous_on_the_back_reach_and_fits_a_shifted_limit() {
     assert!(lo >= 0.0 && hi <= 6.2, "θ2 in [{lo}, {hi}]");
 }
 
-/// A base whose window is four turns away ([22, 28] rad: a yaw axis counted from a
-/// cable's wound-up end) gets the whole motion shifted by 8π into it, and every
-/// sample's θ3 is the unlimited plan's plus 8π (within rounding); until the
-/// seventeenth session the planner tried three turns at most and refused it.
+/// A base whose window is three turns away ([18, 21] or [−20, −17] rad: a yaw axis counted from a
+/// cable's wound-up end) gets the whole motion shifted by 6π into it, and every
+/// sample's θ3 is the unlimited plan's plus 6π (within rounding), θ1 and θ2 the
+/// same to the bit. (Any number of turns: `turn_into_limits`' test.)
 #[test]
 fn a_base_window_several_turns_away_gets_the_motion_shifted_into_it() {
     let line = "[path]\ntype = \"line\"\nfrom = [0.25, 0.15, 0.05]\nto = [-0.10, 0.35, 0.20]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
     let free = all_samples(&trajectory(&format!("{ARM}\n{line}")).0, 100.0);
-    for (window, turns) in [([22.0, 28.0], 4.0), ([-28.0, -22.0], -4.0)] {
+    for (window, turns) in [([18.0, 21.0], 3.0), ([-20.0, -17.0], -3.0)] {
         let text = format!(
             "{ARM}[arm.limits]\ntheta3 = [{}, {}]\n\n{line}",
             window[0], window[1]

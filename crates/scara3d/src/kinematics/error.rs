@@ -119,6 +119,27 @@ pub enum KinematicsError {
         /// Upper bound, as given.
         max: f64,
     },
+    /// A position limit of the base (θ3) beyond [`super::YAW_TURNS`] turns either
+    /// way: bases with stops turn a few turns at most (a cable's wrap), so the bounds
+    /// were most likely degrees given under the radian key (`theta3 = [-170, 170]`
+    /// planned a motion of many turns as within its limits; found by review).
+    #[error(
+        "arm.{field} = [{min}, {max}] {unit} is invalid: the base's bounds lie within {turns} turns either way (|bound| <= {max_bound} {unit}){hint}; a base without stops needs no theta3 limit",
+        min = Num(*min),
+        max = Num(*max),
+        unit = if field.ends_with("_deg") { "deg" } else { "rad" },
+        turns = super::YAW_TURNS,
+        max_bound = if field.ends_with("_deg") { "1440" } else { "25.13274" },
+        hint = if field.ends_with("_deg") { "" } else { "; degrees go under the key ending in _deg" }
+    )]
+    YawRange {
+        /// The field, `limits.theta3` (rad) or `limits.theta3_deg` (degrees).
+        field: &'static str,
+        /// Lower bound, as given.
+        min: f64,
+        /// Upper bound, as given.
+        max: f64,
+    },
     /// A [`super::SingularityGuard`] threshold that is negative or not finite, or a
     /// `min_elbow` of 1 or more (|sin(θ2 − θ1)| ≤ 1: every pose would be refused).
     #[error("singularity guard {field} = {value} is invalid: need {valid}", value = Num(*value))]

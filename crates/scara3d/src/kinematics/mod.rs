@@ -72,4 +72,4 @@ pub use inverse::{BatchError, IkSolution, IkSolutions, MAX_UNWRAPPED_ANGLE, REAC
 pub use jacobian::PoseJacobian;
 pub(crate) use lanes::LANES;
 pub use limits::JointLimits;
-pub use spec::{ArmSpec, LimitsSpec, arm_from_toml};
+pub use spec::{ArmSpec, LimitsSpec, YAW_TURNS, arm_from_toml};

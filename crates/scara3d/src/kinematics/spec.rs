@@ -158,6 +158,12 @@ fn pick<const N: usize>(
     }
 }
 
+/// The most turns either way a job's base (θ3) limits may reach: `theta3` within
+/// ±4·2π rad (±25.13 rad), `theta3_deg` within ±1440°. A base with stops turns a
+/// few turns at most; beyond, the bounds were most likely degrees under the radian
+/// key. (Limits built in code, [`JointLimits`], take any range.)
+pub const YAW_TURNS: u32 = 4;
+
 impl LimitsSpec {
     /// The limits in SI units (degrees converted to radians), validated.
     pub fn build(&self) -> Result<JointLimits, KinematicsError> {
@@ -192,6 +198,25 @@ impl LimitsSpec {
                 && lo.abs().max(hi.abs()) > turn
             {
                 return Err(KinematicsError::ElevationRange {
+                    field,
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
+        // The base's beyond YAW_TURNS turns: degrees under the radian key
+        // (`theta3 = [-170, 170]`, 27 turns), found by review.
+        let yaw_turns = f64::from(YAW_TURNS);
+        for (field, range, turn) in [
+            ("limits.theta3", self.theta3, std::f64::consts::TAU),
+            ("limits.theta3_deg", self.theta3_deg, 360.0),
+        ] {
+            if let Some([lo, hi]) = range
+                && lo.is_finite()
+                && hi.is_finite()
+                && lo.abs().max(hi.abs()) > yaw_turns * turn
+            {
+                return Err(KinematicsError::YawRange {
                     field,
                     min: lo,
                     max: hi,
@@ -336,10 +361,44 @@ mod tests {
         let tau = std::f64::consts::TAU;
         for limits in [
             format!("theta1 = [{}, {tau}]", -tau),
-            "theta3 = [-10, 120]".into(),
+            "theta3 = [-10, 25]".into(),
+            format!("theta3 = [{}, {}]", -4.0 * tau, 4.0 * tau),
+            "theta3_deg = [-1440, 1440]".into(),
             "theta1_deg = [-10, 120]".into(),
         ] {
             assert!(arm(&limits).is_ok(), "{limits}");
+        }
+        // The base's bounds beyond four turns: degrees under the radian key.
+        for (limits, field, bound) in [
+            (
+                "theta3 = [-170, 170]",
+                "limits.theta3 = [-170, 170] rad",
+                "25.13274 rad",
+            ),
+            (
+                "theta3 = [-10, 120]",
+                "limits.theta3 = [-10, 120] rad",
+                "25.13274 rad",
+            ),
+            (
+                "theta3 = [-25.2, 0]",
+                "limits.theta3 = [-25.2, 0] rad",
+                "25.13274 rad",
+            ),
+            (
+                "theta3_deg = [0, 1441]",
+                "limits.theta3_deg = [0, 1441] deg",
+                "1440 deg",
+            ),
+        ] {
+            let e = arm(limits).unwrap_err().to_string();
+            assert!(e.contains(field) && e.contains(bound), "{e}");
+            assert!(e.contains("4 turns") && e.contains("without stops"), "{e}");
+            assert_eq!(
+                e.contains("degrees go under"),
+                !field.contains("_deg"),
+                "{e}"
+            );
         }
     }
 

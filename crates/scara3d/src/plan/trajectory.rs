@@ -893,9 +893,10 @@ fn shift_into_limits(table: &mut [[f64; 3]], i: usize, limit: Option<[f64; 2]>) 
 /// The number of turns k (a whole number, as f64) with the smallest |k| (the
 /// positive one of a tie) that puts the angles `[min, max]` (rad) inside `limit`
 /// once shifted by 2πk, within 1e-12 rad; `None` without a limit or when no turn
-/// fits (the range is wider than the window). Any k, not only a few near none: a
-/// base window of [22, 28] rad was refused until the seventeenth session, the
-/// search having stopped at three turns.
+/// fits. Any k, not only a few near none (the search stopped at three turns until
+/// the seventeenth session: a window of [22, 28] rad for the base, from limits built
+/// in code, was refused; a job's base limits lie within
+/// [`YAW_TURNS`](crate::kinematics::YAW_TURNS) turns).
 pub(crate) fn turn_into_limits(min: f64, max: f64, limit: Option<[f64; 2]>) -> Option<f64> {
     let [lo, hi] = limit?;
     let tau = std::f64::consts::TAU;
