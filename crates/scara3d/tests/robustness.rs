@@ -1280,8 +1280,10 @@ fn denormal_rate_never_yields_an_infinite_time() {
     }
 }
 
-/// A helix start angle of 1e16 rad (or i64::MAX) lost all precision: the tool
-/// jumped 13 cm between two samples of a smooth helix, with "violations none".
+/// A helix start angle of 1e16 (or i64::MAX) lost all precision: the tool jumped
+/// 13 cm between two samples of a smooth helix, with "violations none". Under the
+/// radian key such an angle is now refused (beyond one turn: degrees under the radian
+/// key, seventeenth session); under `start_angle_deg` it plans a smooth motion.
 #[test]
 fn huge_helix_start_angle_plans_a_smooth_motion() {
     let helix = example("03-");
@@ -1293,6 +1295,14 @@ fn huge_helix_start_angle_plans_a_smooth_motion() {
     ] {
         let text = helix.replace("start_angle = 0.0", &format!("start_angle = {angle}"));
         match exercise_timed(text) {
+            Stage::Build(e) => assert!(
+                e.contains("path.start_angle = ") && e.contains("start_angle_deg"),
+                "{e}"
+            ),
+            other => panic!("start_angle = {angle}: {other:?}"),
+        }
+        let text = helix.replace("start_angle = 0.0", &format!("start_angle_deg = {angle}"));
+        match exercise_timed(text) {
             Stage::Planned(n, v) => {
                 assert!(
                     n > 1 && !v.contains(&ViolationKind::ChordExceedsArc),
@@ -1301,7 +1311,7 @@ fn huge_helix_start_angle_plans_a_smooth_motion() {
             }
             // Reaching a joint limit at another start angle is a clean outcome.
             Stage::Run(e) | Stage::Trajectory(e) => assert!(!e.is_empty()),
-            other => panic!("start_angle = {angle}: {other:?}"),
+            other => panic!("start_angle_deg = {angle}: {other:?}"),
         }
     }
 }

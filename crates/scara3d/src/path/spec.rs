@@ -20,7 +20,7 @@ use super::parametric::Parametric;
 use super::spherical::Spherical;
 use super::spherical_spline::SphericalSpline;
 use super::spline::{CubicSpline, EndCondition, Knots};
-use crate::math::Vec3;
+use crate::math::{Num, Vec3, fixed};
 
 /// The `[path]` table as written (before validation). Every key but `type` is
 /// optional here; [`PathSpec::build`] checks which keys the type needs and allows.
@@ -37,12 +37,14 @@ use crate::math::Vec3;
 /// type = "line"                    # from = [x, y, z], to = [x, y, z]   (m)
 ///
 /// type = "arc"                     # through = [p0, p1, p2]: from p0 via p1 to p2
-/// type = "arc"                     # center, normal, start (m), angle (rad) or angle_deg:
+/// type = "arc"                     # center, normal, start (m), angle (rad, within one
+///                                  # turn) or angle_deg (any, 720 = two turns):
 ///                                  # positive = counter-clockwise about normal
 ///
 /// type = "helix"                   # center (axis point at the start height, m), radius (m),
-///                                  # pitch (m per turn), turns, start_angle (rad, default 0)
-///                                  # or start_angle_deg, axis (default [0, 0, 1])
+///                                  # pitch (m per turn), turns, start_angle (rad within one
+///                                  # turn, default 0) or start_angle_deg, axis (default
+///                                  # [0, 0, 1])
 ///
 /// type = "parametric"              # x, y, z = "formula in t" (m), t = [t0, t1]
 /// type = "spherical"               # center (m), rho (m), phi, theta (rad) = "formula in t",
@@ -338,6 +340,30 @@ impl PathSpec {
                     (None, None) => Ok(None),
                 }
             };
+        // An angle in radians beyond one turn: degrees under the radian key
+        // (`angle = 90` planned 14.3 turns of circle; `start_angle = 90` started
+        // at 59°), found by review. Under the `_deg` key any value stands.
+        let within_a_turn = |v: Option<f64>, key: &str, what: &str, more: &str| match v {
+            Some(a) if a.is_finite() && a.abs() > std::f64::consts::TAU => Err(PathError::invalid(
+                format!("{prefix}{key}"),
+                format!(
+                    "{} rad ({} turns)",
+                    Num(a),
+                    fixed(a / std::f64::consts::TAU, 2)
+                ),
+                format!(
+                    "{what} in radians lies within one turn (|{key}| <= 6.283185 rad); degrees go under {key}_deg{more}"
+                ),
+            )),
+            _ => Ok(()),
+        };
+        within_a_turn(
+            self.angle,
+            "angle",
+            "an arc's angle",
+            " (angle_deg = 720 for two turns; several turns are also a helix with pitch = 0)",
+        )?;
+        within_a_turn(self.start_angle, "start_angle", "a start angle", "")?;
         let pre = |e: PathError| e.prefixed(prefix);
         let curve: Box<dyn Curve> = match kind {
             "line" => {
@@ -717,6 +743,19 @@ mod tests {
             (
                 "type = \"arc\"\nthrough = [[0, 0, 0], [1, 0, 0]]\n",
                 "path.through",
+            ),
+            // Degrees under a radian key.
+            (
+                "type = \"arc\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\nstart = [1, 0, 0]\nangle = 90\n",
+                "path.angle = 90 rad (14.32 turns): an arc's angle in radians lies within one turn (|angle| <= 6.283185 rad); degrees go under angle_deg (angle_deg = 720 for two turns; several turns are also a helix with pitch = 0)",
+            ),
+            (
+                "type = \"arc\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\nstart = [1, 0, 0]\nangle = -7\n",
+                "path.angle = -7 rad (-1.11 turns)",
+            ),
+            (
+                "type = \"helix\"\ncenter = [0, 0, 0]\nradius = 1\npitch = 0\nturns = 1\nstart_angle = 90\n",
+                "path.start_angle = 90 rad (14.32 turns): a start angle in radians lies within one turn (|start_angle| <= 6.283185 rad); degrees go under start_angle_deg",
             ),
             (
                 "type = \"arc\"\nthrough = [[0, 0, 0], [1, 0, 0], [2, 0, 0]]\n",
