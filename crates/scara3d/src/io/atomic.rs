@@ -50,6 +50,8 @@ const SYNC_EVERY: u64 = 64 << 20;
 #[derive(Debug)]
 pub struct AtomicFile {
     target: PathBuf,
+    /// The file the rename replaces: `target` with its links followed.
+    real: PathBuf,
     temp: PathBuf,
     writer: Option<BufWriter<File>>,
     /// The background writeback thread, started by the first 64 MiB.
@@ -98,37 +100,133 @@ impl Flusher {
     }
 }
 
+/// Where a write to a path lands: the file it names once its symbolic links are
+/// followed, and the permissions of the file already there (see [`destination`]).
+#[derive(Debug)]
+pub(crate) struct Destination {
+    /// The file the rename replaces (the path itself when it is no link).
+    pub(crate) real: PathBuf,
+    /// The directory of `real`, where the temporary file goes.
+    pub(crate) dir: PathBuf,
+    /// The permissions of the file at `real`, which the new file takes; `None` when
+    /// there is none yet.
+    pub(crate) permissions: Option<std::fs::Permissions>,
+}
+
+/// Most symbolic links followed from one path (Linux's limit).
+const MAX_LINKS: usize = 40;
+
+/// Where writing `target` through a temporary file and a rename must land so that
+/// the result is what writing the file in place would give: a symbolic link is
+/// followed (the link stays a link and the file it names gets the new contents,
+/// where a rename over the link replaced the link itself), an existing file keeps
+/// its permissions (the temporary file gets them before the rename), and an
+/// existing file this process may not write is refused, where a rename, which needs
+/// only the directory's permission, replaced it (found by review: `plan -o` over a
+/// read-only file, and over a link, succeeded and did both).
+///
+/// Errors (the reason, for the caller's error with the path as given): a
+/// directory, a file without write permission, a link that cannot be read or a
+/// chain of more than 40.
+pub(crate) fn destination(target: &Path) -> Result<Destination, String> {
+    let mut real = target.to_path_buf();
+    let mut existing = None;
+    for _ in 0..=MAX_LINKS {
+        match std::fs::symlink_metadata(&real) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                let link = std::fs::read_link(&real)
+                    .map_err(|e| format!("is a symbolic link that cannot be read ({e})"))?;
+                real = match real.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            Ok(meta) => {
+                existing = Some(meta);
+                break;
+            }
+            // Nothing there yet (a new file, or a link to one): the rename makes it.
+            Err(_) => break,
+        }
+    }
+    if std::fs::symlink_metadata(&real).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(format!(
+            "is a chain of more than {MAX_LINKS} symbolic links (a loop?)"
+        ));
+    }
+    if existing.as_ref().is_some_and(std::fs::Metadata::is_dir) {
+        return Err(if real == target {
+            "is a directory, not a file".into()
+        } else {
+            format!("is a link to a directory ({}), not a file", real.display())
+        });
+    }
+    // Whether this process may write the file, as the system decides it (its
+    // owner, its mode, root): opened for writing, neither created nor truncated,
+    // and closed again. Regular files only (opening a FIFO would wait for a reader).
+    if existing.as_ref().is_some_and(std::fs::Metadata::is_file)
+        && let Err(e) = std::fs::OpenOptions::new().write(true).open(&real)
+        && e.kind() == std::io::ErrorKind::PermissionDenied
+    {
+        return Err(
+            "is a file this process may not write (read-only?): it is left as it was; make it writable, or write elsewhere".into(),
+        );
+    }
+    let dir = match real.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    Ok(Destination {
+        real,
+        dir,
+        permissions: existing
+            .filter(std::fs::Metadata::is_file)
+            .map(|m| m.permissions()),
+    })
+}
+
 impl AtomicFile {
     /// Starts writing `target`. Fails if the directory does not exist or is not
-    /// writable, or if `target` is an existing directory.
+    /// writable, if `target` is an existing directory, or an existing file this
+    /// process may not write. A symbolic link is followed: the file it names gets the
+    /// contents, and the link stays. An existing file keeps its permissions.
     pub fn create(target: &Path) -> Result<AtomicFile, IoError> {
-        if target.is_dir() {
-            return Err(IoError::Invalid {
-                path: target.to_path_buf(),
-                reason: "is a directory, not a file".into(),
-            });
-        }
-        let name = target.file_name().ok_or_else(|| IoError::Invalid {
+        let invalid = |reason: String| IoError::Invalid {
             path: target.to_path_buf(),
-            reason: "has no file name".into(),
-        })?;
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
+            reason,
         };
-        let temp = dir.join(temp_name(name, &format!(".{}.tmp", std::process::id())));
+        let dest = destination(target).map_err(invalid)?;
+        let name = dest
+            .real
+            .file_name()
+            .ok_or_else(|| invalid("has no file name".into()))?;
+        let temp = dest
+            .dir
+            .join(temp_name(name, &format!(".{}.tmp", std::process::id())));
         // Registered before it exists, so that a signal handler running at any
         // moment after the creation finds it.
         live().push(temp.clone());
-        let file = File::create(&temp).map_err(|e| {
-            forget(&temp);
-            IoError::Io {
-                path: target.to_path_buf(),
-                source: e,
-            }
-        })?;
+        let io = |e| IoError::Io {
+            path: target.to_path_buf(),
+            source: e,
+        };
+        let file = File::create(&temp)
+            .and_then(|file| {
+                // The target's mode on the new file (writing goes on through the
+                // open handle whatever the mode).
+                if let Some(p) = dest.permissions.clone() {
+                    file.set_permissions(p)?;
+                }
+                Ok(file)
+            })
+            .map_err(|e| {
+                let _ = std::fs::remove_file(&temp);
+                forget(&temp);
+                io(e)
+            })?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
+            real: dest.real,
             temp,
             writer: Some(BufWriter::with_capacity(1 << 16, file)),
             flusher: None,
@@ -196,7 +294,7 @@ impl AtomicFile {
             return Err(io(e));
         }
         drop(file);
-        if let Err(e) = std::fs::rename(&self.temp, &self.target) {
+        if let Err(e) = std::fs::rename(&self.temp, &self.real) {
             let _ = std::fs::remove_file(&self.temp);
             return Err(io(e));
         }
@@ -427,6 +525,124 @@ mod tests {
         assert!(e.to_string().contains("no/such/dir/out.csv"), "{e}");
         let e = AtomicFile::create(&d).unwrap_err();
         assert!(e.to_string().contains("directory"), "{e}");
+    }
+
+    /// A symbolic link is followed, not replaced: the file it names (absolute or
+    /// relative, in another directory, or not there yet) gets the contents and the
+    /// link stays a link; a link to a directory and a loop of links are refused and
+    /// change nothing (found by review: the rename replaced the link with a file).
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_is_written_through() {
+        use std::os::unix::fs::symlink;
+        let d = tmpdir("link");
+        let real_dir = d.join("real");
+        std::fs::create_dir(&real_dir).unwrap();
+        let real = real_dir.join("target.csv");
+        std::fs::write(&real, "old").unwrap();
+        let write = |path: &Path, text: &str| -> Result<(), IoError> {
+            let mut f = AtomicFile::create(path)?;
+            f.write_all(text.as_bytes()).unwrap();
+            f.commit()
+        };
+        // Absolute, then relative (to the link's own directory), then a chain.
+        symlink(&real, d.join("abs.csv")).unwrap();
+        symlink("real/target.csv", d.join("rel.csv")).unwrap();
+        symlink("rel.csv", d.join("chain.csv")).unwrap();
+        for (link, text) in [
+            ("abs.csv", "one"),
+            ("rel.csv", "two"),
+            ("chain.csv", "three"),
+        ] {
+            write(&d.join(link), text).unwrap();
+            assert!(
+                std::fs::symlink_metadata(d.join(link))
+                    .unwrap()
+                    .file_type()
+                    .is_symlink(),
+                "{link} is still a link"
+            );
+            assert_eq!(std::fs::read_to_string(&real).unwrap(), text, "{link}");
+        }
+        assert_eq!(entries(&real_dir), vec!["target.csv".to_string()]);
+        // A link to a file not there yet: the file is made, the link stays.
+        symlink("real/new.csv", d.join("dangling.csv")).unwrap();
+        write(&d.join("dangling.csv"), "new").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(real_dir.join("new.csv")).unwrap(),
+            "new"
+        );
+        assert!(
+            std::fs::symlink_metadata(d.join("dangling.csv"))
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        // A link to a directory, and a loop.
+        symlink(&real_dir, d.join("dir.csv")).unwrap();
+        let e = write(&d.join("dir.csv"), "x").unwrap_err().to_string();
+        assert!(
+            e.contains("dir.csv") && e.contains("link to a directory"),
+            "{e}"
+        );
+        symlink("loop_b.csv", d.join("loop_a.csv")).unwrap();
+        symlink("loop_a.csv", d.join("loop_b.csv")).unwrap();
+        let e = write(&d.join("loop_a.csv"), "x").unwrap_err().to_string();
+        assert!(
+            e.contains("loop_a.csv") && e.contains("symbolic links"),
+            "{e}"
+        );
+        let mut names = entries(&d);
+        names.retain(|n| n.starts_with('.'));
+        assert!(names.is_empty(), "temporary files left: {names:?}");
+    }
+
+    /// An existing file keeps its mode; one this process may not write is refused
+    /// and left as it was (found by review: a read-only file was replaced, mode 644).
+    /// Whether a mode-444 file may be written is the system's decision (root may):
+    /// either way the outcome is checked.
+    #[cfg(unix)]
+    #[test]
+    fn an_existing_file_keeps_its_mode_and_a_read_only_one_is_refused() {
+        use std::os::unix::fs::PermissionsExt;
+        let d = tmpdir("mode");
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let target = d.join("out.csv");
+        std::fs::write(&target, "old").unwrap();
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o640)).unwrap();
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.write_all(b"new").unwrap();
+        f.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+        assert_eq!(mode(&target), 0o640);
+        // A new file gets the process's default mode (not the one above).
+        let fresh = d.join("fresh.csv");
+        AtomicFile::create(&fresh).unwrap().commit().unwrap();
+        assert!(fresh.exists());
+        // Read-only.
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let writable = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&target)
+            .is_ok();
+        match AtomicFile::create(&target) {
+            Ok(mut f) => {
+                assert!(writable, "a file this process may not write was accepted");
+                f.write_all(b"root").unwrap();
+                f.commit().unwrap();
+                assert_eq!(std::fs::read_to_string(&target).unwrap(), "root");
+                assert_eq!(mode(&target), 0o444);
+            }
+            Err(e) => {
+                assert!(!writable, "a writable file was refused: {e}");
+                let e = e.to_string();
+                assert!(e.contains("out.csv") && e.contains("may not write"), "{e}");
+                assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+            }
+        }
+        let mut names = entries(&d);
+        names.retain(|n| n.starts_with('.'));
+        assert!(names.is_empty(), "temporary files left: {names:?}");
     }
 
     #[test]

@@ -132,6 +132,12 @@ impl PlotFormat {
 /// A temporary file beside the target, removed on drop unless committed.
 struct TempFile {
     path: PathBuf,
+    /// The file the rename replaces: the target with its links followed
+    /// (`io::atomic::destination`).
+    real: PathBuf,
+    /// The permissions of the file there, which the new file takes at the commit
+    /// (after the encoder, which opens the file by its path, has written it).
+    permissions: Option<std::fs::Permissions>,
     committed: bool,
 }
 
@@ -142,16 +148,19 @@ impl TempFile {
             path: target.to_path_buf(),
             source,
         };
-        let name = target.file_name().ok_or_else(|| {
+        let dest = crate::io::atomic::destination(target).map_err(|reason| {
+            io(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                reason,
+            ))
+        })?;
+        let name = dest.real.file_name().ok_or_else(|| {
             io(std::io::Error::new(
                 std::io::ErrorKind::InvalidInput,
                 "the output path has no file name",
             ))
         })?;
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let dir = dest.dir;
         let suffix = format!(
             ".{}-{}.tmp.{}",
             std::process::id(),
@@ -166,6 +175,8 @@ impl TempFile {
         crate::io::atomic::track(path.clone());
         let file = TempFile {
             path,
+            real: dest.real,
+            permissions: dest.permissions,
             committed: false,
         };
         std::fs::OpenOptions::new()
@@ -177,10 +188,14 @@ impl TempFile {
     }
 
     fn commit(mut self, target: &Path) -> Result<(), PlotError> {
-        std::fs::rename(&self.path, target).map_err(|source| PlotError::Io {
+        let io = |source| PlotError::Io {
             path: target.to_path_buf(),
             source,
-        })?;
+        };
+        if let Some(p) = self.permissions.take() {
+            std::fs::set_permissions(&self.path, p).map_err(io)?;
+        }
+        std::fs::rename(&self.path, &self.real).map_err(io)?;
         self.committed = true;
         Ok(())
     }
