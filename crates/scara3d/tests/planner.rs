@@ -539,6 +539,41 @@ fn a_base_window_several_turns_away_gets_the_motion_shifted_into_it() {
     }
 }
 
+/// A trapezoid's acceleration steps at its switch times (from 0 to a_max at t = 0,
+/// a closed form), so each joint's jerk is infinite there: the summary's plain
+/// `peak_jerk` says ∞ (`null` in JSON), not the largest finite jerk beside the step,
+/// which `jerk[i].peak` keeps with `step_at` = 0 (found by review: a script reading
+/// `peak_jerk` saw 5.05 rad/s³). An S-curve's jerk is finite: the two agree.
+#[test]
+fn an_infinite_jerk_is_infinite_in_the_summary_peaks_and_null_in_json() {
+    let summary = |text: &str| {
+        let (traj, mut opts) = trajectory(text);
+        opts.rate = 100.0;
+        let out = plan::run(&traj, &opts, None, &mut |_, _| Ok(()), &mut |_, _| {}).unwrap();
+        plan::Summary::new(&traj, &out, opts.rate, false)
+    };
+    let line = "[path]\ntype = \"line\"\nfrom = [0.25, 0.15, 0.05]\nto = [-0.10, 0.35, 0.20]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+    let s = summary(&format!("{ARM}\n{line}"));
+    for j in 0..3 {
+        assert_eq!(s.peak_jerk[j], f64::INFINITY, "{:?}", s.jerk[j]);
+        assert_eq!(s.jerk[j].step_at, Some(0.0));
+        assert!(s.jerk[j].peak.is_finite() && s.jerk[j].peak > 0.0);
+        // The acceleration itself is finite.
+        assert!(s.peak_alpha[j].is_finite() && s.peak_alpha[j] == s.alpha[j].peak);
+    }
+    assert!(
+        s.to_json().contains("\"peak_jerk\":[null,null,null]"),
+        "{}",
+        s.to_json()
+    );
+    let s = summary(&helix_job("", SCURVE));
+    for j in 0..3 {
+        assert!(s.jerk[j].step_at.is_none());
+        assert_eq!(s.peak_jerk[j], s.jerk[j].peak);
+        assert!(s.peak_jerk[j].is_finite());
+    }
+}
+
 fn violations_of(text: &str) -> Vec<scara3d::plan::Violation> {
     let (traj, mut opts) = trajectory(text);
     opts.rate = 100.0;

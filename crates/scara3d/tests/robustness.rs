@@ -156,11 +156,22 @@ fn exercise(text: &str) -> Stage {
     let summary = Summary::new(&traj, &outcome, options.rate, fitted);
     let numbers = [summary.length, summary.duration, summary.time_scale]
         .into_iter()
-        .chain(summary.peak_omega)
-        .chain(summary.peak_alpha)
-        .chain(summary.peak_jerk);
+        .chain(summary.peak_omega);
     for v in numbers {
         assert!(v.is_finite(), "non-finite summary value {v}\njob:\n{text}");
+    }
+    // A peak is infinite only where its rate is, at a step.
+    for (peaks, joints, name) in [
+        (summary.peak_alpha, summary.alpha, "alpha"),
+        (summary.peak_jerk, summary.jerk, "jerk"),
+    ] {
+        for (v, j) in peaks.into_iter().zip(joints) {
+            assert!(
+                v.is_finite() || (v == f64::INFINITY && j.step_at.is_some()),
+                "summary peak_{name} {v} with {j:?}\njob:\n{text}"
+            );
+            assert!(j.peak.is_finite(), "{name} {j:?}\njob:\n{text}");
+        }
     }
     assert!(!summary.to_string().contains("NaN"), "{summary}");
     Stage::Planned(outcome.samples, violations)

@@ -74,9 +74,12 @@ pub struct Summary {
     pub fit_scale: Option<f64>,
     /// max |θ̇| per joint, rad/s.
     pub peak_omega: [f64; 3],
-    /// max |θ̈| per joint, rad/s².
+    /// max |θ̈| per joint, rad/s²: ∞ (`null` in JSON) where it is infinite at an
+    /// instant (`alpha[i].step_at`; `alpha[i].peak` is then the largest finite value
+    /// beside the step).
     pub peak_alpha: [f64; 3],
-    /// max |θ⃛| per joint, rad/s³.
+    /// max |θ⃛| per joint, rad/s³: ∞ (`null` in JSON) where it is infinite at an
+    /// instant (`jerk[i].step_at`, as for `peak_alpha`).
     pub peak_jerk: [f64; 3],
     /// Velocity peaks against limits, per joint.
     pub omega: [JointSummary; 3],
@@ -160,7 +163,7 @@ impl Summary {
             AccelerationBetweenSamples, AccelerationJump, AccelerationStepBetweenSamples,
             JerkBetweenSamples, Unresolved, VelocityJump, VelocityStepBetweenSamples,
         };
-        Summary {
+        let mut summary = Summary {
             path_type: trajectory.path().kind(),
             continuity: trajectory.path().continuity().as_str(),
             profile_type: trajectory.profile().kind(),
@@ -234,7 +237,20 @@ impl Summary {
                 elbow_at: r.singularity.elbow_at,
             },
             violations: r.violations.clone(),
+        };
+        // A rate infinite at a step is infinite in the plain peaks too (`null` in
+        // JSON), not the largest finite value beside the step, which the per-joint
+        // summaries keep with their `step_at` (found by review: a script reading
+        // `peak_jerk` of a trapezoid saw 5.05 rad/s³).
+        for i in 0..3 {
+            if summary.alpha[i].step_at.is_some() {
+                summary.peak_alpha[i] = f64::INFINITY;
+            }
+            if summary.jerk[i].step_at.is_some() {
+                summary.peak_jerk[i] = f64::INFINITY;
+            }
         }
+        summary
     }
 
     /// The summary as one JSON object (non-finite numbers become `null`).
