@@ -70,6 +70,10 @@ pub enum Side {
     Inside,
 }
 
+/// A reach or a distance beyond this (m) beside one below it reads as millimetres
+/// given as metres ([`KinematicsError::Unreachable`]'s hint).
+const MM_HINT: f64 = 20.0;
+
 /// Everything the kinematics can refuse. Each message names the field or joint, the
 /// value and what would be valid.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -178,11 +182,18 @@ pub enum KinematicsError {
     /// A point outside the reachable annulus of the arm on the requested reach.
     #[error(
         "point ({x}, {y}, {z}) is {d} m {where_} of the arm on reach {reach} \
-         (|w,dz| must lie in [|L1-L2|, L1+L2] = [{lo}, {hi}] m, it is {dist} m)",
+         (|w,dz| must lie in [|L1-L2|, L1+L2] = [{lo}, {hi}] m, it is {dist} m){mm}",
         x = Num(point[0]), y = Num(point[1]), z = Num(point[2]),
         d = Num(*distance_outside),
         where_ = match side { Side::Beyond => "beyond the reach", Side::Inside => "inside the inner limit of the reach" },
-        lo = Num(*inner), hi = Num(*outer), dist = Num(*distance)
+        lo = Num(*inner), hi = Num(*outer), dist = Num(*distance),
+        // Tens of metres on one side only: millimetres given as metres, most likely
+        // (`ik --l1 300 --l2 250` said "49.6 m inside the inner limit"; found by review).
+        mm = if (*outer > MM_HINT) != (*distance > MM_HINT) {
+            "; lengths and points are in metres (millimetres are 1000 times too large)"
+        } else {
+            ""
+        }
     )]
     Unreachable {
         /// The requested tool point, world frame, m.
@@ -204,7 +215,7 @@ pub enum KinematicsError {
     #[error(
         "configuration is singular: {kind}; {}",
         if *measure == 0.0 {
-            "exactly (measure 0)".to_string()
+            "its measure is exactly 0".to_string()
         } else {
             format!("measure {} is below the threshold {}", Num(*measure), Num(*threshold))
         }
@@ -290,10 +301,44 @@ mod tests {
             .to_string()
         };
         assert!(
-            e(0.0, 0.0).ends_with("exactly (measure 0)"),
+            e(0.0, 0.0).ends_with("; its measure is exactly 0"),
             "{}",
             e(0.0, 0.0)
         );
         assert!(e(0.001, 0.005).ends_with("measure 0.001 is below the threshold 0.005"));
+    }
+
+    /// Millimetres given as metres get a hint (the arm or the point tens of metres
+    /// across, the other not); a point merely out of reach does not.
+    #[test]
+    fn millimetres_as_metres_get_a_hint() {
+        let e = |distance: f64, inner: f64, outer: f64| {
+            KinematicsError::Unreachable {
+                point: [distance, 0.0, 0.0],
+                reach: Reach::Front,
+                side: if distance > outer {
+                    Side::Beyond
+                } else {
+                    Side::Inside
+                },
+                distance_outside: (distance - outer).max(inner - distance),
+                distance,
+                inner,
+                outer,
+            }
+            .to_string()
+        };
+        let hint = "lengths and points are in metres";
+        assert!(
+            e(0.37, 50.0, 550.0).contains(hint),
+            "{}",
+            e(0.37, 50.0, 550.0)
+        );
+        assert!(e(229.0, 0.05, 0.55).contains(hint));
+        assert!(!e(2.3, 0.05, 0.55).contains(hint));
+        assert!(
+            !e(300.0, 50.0, 250.0).contains(hint),
+            "a large arm, a point beyond it"
+        );
     }
 }
