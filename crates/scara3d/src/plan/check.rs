@@ -264,7 +264,7 @@ impl std::fmt::Display for Violation {
             )?,
             (ViolationKind::VelocityJump, Some(j)) => write!(
                 f,
-                "omega{j} jumps by {} rad/s at an instant (infinite joint acceleration): the path has a corner there (add a blend or stop at the corner), or the profile's speed changes there faster than can be resolved (an a_max so large that its ramp lasts less than about 1e-9 of the motion's duration)",
+                "omega{j} jumps by {} rad/s at an instant (infinite joint acceleration): the path has a corner there (round it with an arc segment, or split the job at the corner: a job's profile starts and ends at rest), or the profile's speed changes there faster than can be resolved (an a_max so large that its ramp lasts less than about 1e-9 of the motion's duration)",
                 fixed(self.worst_value, 6),
             )?,
             (ViolationKind::AccelerationJump, Some(j)) => write!(
