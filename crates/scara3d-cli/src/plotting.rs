@@ -30,11 +30,11 @@ pub(crate) struct PlotArgs {
     /// Tool offset of the drawn arm, m [default: 0 0] (with --l1/--l2).
     #[arg(long, num_args = 2, value_names = ["DR", "DZ"], requires = "l1", allow_negative_numbers = true)]
     tool: Option<Vec<f64>>,
-    /// Image width, pixels.
+    /// Image width, pixels, 600 to 8192.
     #[arg(long, value_name = "W", default_value_t = 1600,
           value_parser = clap::value_parser!(u32).range(i64::from(MIN_SIDE)..=i64::from(MAX_SIDE)))]
     width: u32,
-    /// Image height, pixels.
+    /// Image height, pixels, 600 to 8192.
     #[arg(long, value_name = "H", default_value_t = 1000,
           value_parser = clap::value_parser!(u32).range(i64::from(MIN_SIDE)..=i64::from(MAX_SIDE)))]
     height: u32,

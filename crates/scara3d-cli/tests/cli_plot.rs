@@ -250,3 +250,19 @@ fn usage_errors_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(!dir.path("x.png").exists());
 }
+
+/// `plot --help` gives the image size's range, the library's.
+#[test]
+fn help_gives_the_image_size_range() {
+    let o = run(&["plot", "--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    let range = format!("{} to {}", scara3d::plot::MIN_SIDE, scara3d::plot::MAX_SIDE);
+    for flag in ["--width", "--height"] {
+        let line = help
+            .lines()
+            .find(|l| l.contains(flag))
+            .unwrap_or_else(|| panic!("{flag} in {help}"));
+        assert!(line.contains(&range), "{line}");
+    }
+}
