@@ -99,8 +99,18 @@ fn prepare(a: &CommonArgs) -> Result<(Trajectory, RunOptions, bool), Failure> {
     }
     options.fit_joint_limits |= a.fit;
     let fitted = options.fit_joint_limits;
-    let (traj, _passes) = plan::fit(traj, &options).map_err(Failure::failed)?;
+    let (traj, _passes) = plan::fit(traj, &options).map_err(|e| job_failure(&a.job, &e))?;
     Ok((traj, options, fitted))
+}
+
+/// A planning error, prefixed with the job file it concerns, as the job's own errors
+/// are (found by review: the sample-count refusal named no file); an output file's
+/// I/O error names that file instead.
+fn job_failure(job: &Path, e: &PlanError) -> Failure {
+    match e {
+        PlanError::Io(_) => Failure::failed(e),
+        _ => Failure::failed(format!("{}: {e}", job.display())),
+    }
 }
 
 /// A progress bar on stderr that appears only when stderr is a terminal and the run
@@ -205,8 +215,11 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     }
     check_parent_dir(&out, "-o")?;
     let (traj, options, fitted) = prepare(&a.common)?;
-    let count = traj.sample_count(options.rate).map_err(Failure::failed)?;
-    plan::guard_count(&traj, &options).map_err(Failure::failed)?;
+    let job = a.common.job.as_path();
+    let count = traj
+        .sample_count(options.rate)
+        .map_err(|e| job_failure(job, &e))?;
+    plan::guard_count(&traj, &options).map_err(|e| job_failure(job, &e))?;
     let mut writer = TrajectoryWriter::create(&out, format, count).map_err(Failure::failed)?;
     let mut plot = PlotCollector::new(a.plot.is_some());
     let mut progress = Progress::new();
@@ -227,7 +240,7 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
         &mut |d, t| progress.update(d, t),
     );
     progress.finish();
-    let outcome = outcome.map_err(Failure::failed)?;
+    let outcome = outcome.map_err(|e| job_failure(job, &e))?;
     let summary = Summary::new(&traj, &outcome, options.rate, fitted);
     if !summary.violations.is_empty() && !a.allow_violations {
         drop(writer);
@@ -267,7 +280,7 @@ pub(crate) fn check(a: CheckArgs) -> Result<(), Failure> {
         progress.update(d, t)
     });
     progress.finish();
-    let outcome = outcome.map_err(Failure::failed)?;
+    let outcome = outcome.map_err(|e| job_failure(&a.common.job, &e))?;
     let summary = Summary::new(&traj, &outcome, options.rate, fitted);
     print_summary(&summary, a.json, &[]);
     if !summary.violations.is_empty() {

@@ -258,6 +258,16 @@ fn absurd_sample_counts_are_refused_before_any_work_unless_raised() {
     .unwrap();
     let e = one_line_error(&run(&["plan", s(&capped), "-o", s(&out)]), 1);
     assert!(e.contains("limit of 50"), "{e}");
+    // Named after the job, as the job's other errors are (plan and check alike).
+    assert!(
+        e.starts_with(&format!("error: {}: the plan would produce", s(&capped))),
+        "{e}"
+    );
+    let e = one_line_error(&run(&["check", s(&capped)]), 1);
+    assert!(
+        e.starts_with(&format!("error: {}: the plan would produce", s(&capped))),
+        "{e}"
+    );
     assert!(!out.exists());
     let o = run(&["plan", s(&capped), "-o", s(&out), "--max-samples", "1000"]);
     assert!(o.status.success(), "{}", stderr(&o));
