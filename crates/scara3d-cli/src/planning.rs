@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use scara3d::io::{Format, Job, JobError, TrajectoryWriter, same_file};
+use scara3d::io::{Format, Job, JobError, TrajectoryWriter, same_destination};
 use scara3d::plan::{self, PlanError, RunOptions, Sample, Summary, Trajectory, ViolationKind};
 
 use crate::Failure;
@@ -202,7 +202,7 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
             PathBuf::from(stem).with_extension("csv")
         }
     };
-    if same_file(&out, &a.common.job) {
+    if same_destination(&out, &a.common.job) {
         return Err(Failure::usage(format!(
             "refusing to write the trajectory over the job file {}",
             a.common.job.display()
@@ -212,6 +212,19 @@ pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     if let Some(p) = &a.plot {
         check_plot_extension(p)?;
         check_parent_dir(p, "--plot")?;
+        if same_destination(p, &a.common.job) {
+            return Err(Failure::usage(format!(
+                "refusing to write the plot over the job file {}",
+                a.common.job.display()
+            )));
+        }
+        if same_destination(p, &out) {
+            return Err(Failure::usage(format!(
+                "--plot {} and -o {} are the same file: give the plot a file of its own",
+                p.display(),
+                out.display()
+            )));
+        }
     }
     check_parent_dir(&out, "-o")?;
     let (traj, options, fitted) = prepare(&a.common)?;

@@ -1,5 +1,6 @@
 //! `plot`: read a trajectory CSV, draw it to PNG or SVG.
 use crate::Failure;
+use scara3d::io::same_destination;
 use scara3d::kinematics::arm_from_toml;
 use scara3d::plot::{
     ArmGeometry, MAX_SIDE, MIN_SIDE, PlotData, PlotFormat, PlotLimits, PlotOptions, render,
@@ -97,6 +98,21 @@ pub(crate) fn plot(a: PlotArgs) -> Result<(), Failure> {
             a.traj.display(),
             kind.to_ascii_uppercase()
         )));
+    }
+    // Writing the picture over its own input (a link to the CSV, or to the arm's
+    // file) would destroy it (found by review).
+    for (input, what) in [
+        (Some(&a.traj), "the trajectory"),
+        (a.arm.as_ref(), "the arm file"),
+    ] {
+        if let Some(input) = input
+            && same_destination(&a.output, input)
+        {
+            return Err(Failure::usage(format!(
+                "refusing to write the plot over {what} {}",
+                input.display()
+            )));
+        }
     }
     let data = PlotData::from_csv_path(&a.traj).map_err(Failure::failed)?;
     if data.is_empty() {

@@ -832,3 +832,58 @@ fn a_failure_behind_a_closed_stdout_still_says_why() {
     }
     assert!(!out.exists());
 }
+
+/// The plot never lands on a file the command reads or writes besides it: through
+/// a link to the job file, to the trajectory's `-o` file (not there yet), or, for
+/// `plot`, to its input CSV (found by review: each was overwritten, exit 0).
+#[cfg(unix)]
+#[test]
+fn a_plot_through_a_link_never_overwrites_the_job_nor_the_trajectory() {
+    use std::os::unix::fs::symlink;
+    let d = tmp("plotlink");
+    let job = d.join("job.toml");
+    std::fs::write(&job, example_text("01-")).unwrap();
+    symlink("job.toml", d.join("p.png")).unwrap();
+    symlink("o.csv", d.join("q.png")).unwrap();
+    let before = std::fs::read(&job).unwrap();
+    let out = d.join("o.csv");
+    let e = one_line_error(
+        &run(&[
+            "plan",
+            s(&job),
+            "-o",
+            s(&out),
+            "--plot",
+            s(&d.join("p.png")),
+        ]),
+        2,
+    );
+    assert!(e.contains("over the job file"), "{e}");
+    let e = one_line_error(
+        &run(&[
+            "plan",
+            s(&job),
+            "-o",
+            s(&out),
+            "--plot",
+            s(&d.join("q.png")),
+        ]),
+        2,
+    );
+    assert!(e.contains("are the same file"), "{e}");
+    assert_eq!(std::fs::read(&job).unwrap(), before);
+    assert!(!out.exists());
+    // `plot` over its own input.
+    let o = run(&["plan", s(&job), "-o", s(&out)]);
+    assert!(o.status.success());
+    let csv = std::fs::read(&out).unwrap();
+    let e = one_line_error(&run(&["plot", s(&out), "-o", s(&d.join("q.png"))]), 2);
+    assert!(e.contains("over the trajectory"), "{e}");
+    assert_eq!(std::fs::read(&out).unwrap(), csv);
+    let e = one_line_error(
+        &run(&["plot", s(&out), "-o", s(&d.join("p.png")), "--arm", s(&job)]),
+        2,
+    );
+    assert!(e.contains("over the arm file"), "{e}");
+    assert_eq!(std::fs::read(&job).unwrap(), before);
+}

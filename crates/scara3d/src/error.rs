@@ -47,7 +47,7 @@ pub(crate) fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
         .join("; ")
         // serde's names of the number types, in the words of the job file.
         .replace("expected f64", "expected a number")
-        .replace("expected u64", "expected a whole number, 0 or more");
+        .replace("expected u64", "expected a positive whole number");
     let Some(span) = e.span() else {
         return what;
     };

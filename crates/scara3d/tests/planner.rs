@@ -509,7 +509,7 @@ fn theta2_stays_continuous_on_the_back_reach_and_fits_a_shifted_limit() {
 /// A base whose window is three turns away ([18, 21] or [−20, −17] rad: a yaw axis counted from a
 /// cable's wound-up end) gets the whole motion shifted by 6π into it, and every
 /// sample's θ3 is the unlimited plan's plus 6π (within rounding), θ1 and θ2 the
-/// same to the bit. (Any number of turns: `turn_into_limits`' test.)
+/// same to the bit; four turns away too, beyond the earlier search's three.
 #[test]
 fn a_base_window_several_turns_away_gets_the_motion_shifted_into_it() {
     let line = "[path]\ntype = \"line\"\nfrom = [0.25, 0.15, 0.05]\nto = [-0.10, 0.35, 0.20]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
@@ -536,6 +536,22 @@ fn a_base_window_several_turns_away_gets_the_motion_shifted_into_it() {
             );
             assert_eq!((a.joints.q.x, a.joints.q.y), (b.joints.q.x, b.joints.q.y));
         }
+    }
+    // Four turns away, beyond the earlier search's three (found by review): a line
+    // whose θ3 lies in [−2.8, −2.1] rad fits [24, 25] rad after 8π.
+    let far = "[path]\ntype = \"line\"\nfrom = [-0.10, 0.35, 0.05]\nto = [-0.25, 0.15, 0.20]\n\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.2\na_max = 1.0\n";
+    let text = format!("{ARM}[arm.limits]\ntheta3 = [24.0, 25.0]\n\n{far}");
+    assert!(violations_of(&text).is_empty());
+    let free = all_samples(&trajectory(&format!("{ARM}\n{far}")).0, 100.0);
+    let shifted = all_samples(&trajectory(&text).0, 100.0);
+    for (a, b) in shifted.iter().zip(&free) {
+        let want = b.joints.q.z + 4.0 * std::f64::consts::TAU;
+        assert!(
+            (a.joints.q.z - want).abs() < 1e-12,
+            "{} vs {want}",
+            a.joints.q.z
+        );
+        assert!((24.0..=25.0).contains(&a.joints.q.z), "{}", a.joints.q.z);
     }
 }
 

@@ -111,26 +111,30 @@ pub(crate) struct Destination {
     /// The permissions of the file at `real`, which the new file takes; `None` when
     /// there is none yet.
     pub(crate) permissions: Option<std::fs::Permissions>,
+    /// Whether a link was followed (`real` differs from the path given).
+    pub(crate) followed: bool,
 }
 
-/// Most symbolic links followed from one path (Linux's limit).
-const MAX_LINKS: usize = 40;
+impl Destination {
+    /// An I/O error at the destination, saying which file a link led to (found by
+    /// review: a link into a missing folder said only "No such file or directory").
+    pub(crate) fn explain(&self, e: std::io::Error) -> std::io::Error {
+        if self.followed {
+            std::io::Error::new(
+                e.kind(),
+                format!("{e} (the link leads to {})", self.real.display()),
+            )
+        } else {
+            e
+        }
+    }
+}
 
-/// Where writing `target` through a temporary file and a rename must land so that
-/// the result is what writing the file in place would give: a symbolic link is
-/// followed (the link stays a link and the file it names gets the new contents,
-/// where a rename over the link replaced the link itself), an existing file keeps
-/// its permissions (the temporary file gets them before the rename), and an
-/// existing file this process may not write is refused, where a rename, which needs
-/// only the directory's permission, replaced it (found by review: `plan -o` over a
-/// read-only file, and over a link, succeeded and did both).
-///
-/// Errors (the reason, for the caller's error with the path as given): a
-/// directory, a file without write permission, a link that cannot be read or a
-/// chain of more than 40.
-pub(crate) fn destination(target: &Path) -> Result<Destination, String> {
+/// `target` with its symbolic links followed (absolute, or relative to the link's
+/// folder), and the metadata of what is there (`None`: nothing yet, a new file or a
+/// link to one). Errors: a link that cannot be read, a chain of more than 40.
+fn follow_links(target: &Path) -> Result<(PathBuf, Option<std::fs::Metadata>), String> {
     let mut real = target.to_path_buf();
-    let mut existing = None;
     for _ in 0..=MAX_LINKS {
         match std::fs::symlink_metadata(&real) {
             Ok(meta) if meta.file_type().is_symlink() => {
@@ -141,25 +145,73 @@ pub(crate) fn destination(target: &Path) -> Result<Destination, String> {
                     _ => link,
                 };
             }
-            Ok(meta) => {
-                existing = Some(meta);
-                break;
-            }
-            // Nothing there yet (a new file, or a link to one): the rename makes it.
-            Err(_) => break,
+            Ok(meta) => return Ok((real, Some(meta))),
+            Err(_) => return Ok((real, None)),
         }
     }
-    if std::fs::symlink_metadata(&real).is_ok_and(|m| m.file_type().is_symlink()) {
-        return Err(format!(
-            "is a chain of more than {MAX_LINKS} symbolic links (a loop?)"
-        ));
+    Err(format!(
+        "is a chain of more than {MAX_LINKS} symbolic links (a loop?)"
+    ))
+}
+
+/// True when writing `a` and writing `b` would land on the same file: each path
+/// with its symbolic links followed and its folder resolved, whether the file
+/// exists yet or not (found by review: `--plot p.png`, a link to the job file or
+/// to the trajectory's `-o` file, overwrote it). Paths that cannot be resolved
+/// compare as [`same_file`] does.
+#[must_use]
+pub fn same_destination(a: &Path, b: &Path) -> bool {
+    let land = |p: &Path| -> Option<PathBuf> {
+        let (real, _) = follow_links(p).ok()?;
+        let name = real.file_name()?;
+        let dir = match real.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        Some(dir.canonicalize().ok()?.join(name))
+    };
+    match (land(a), land(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => same_file(a, b),
     }
-    if existing.as_ref().is_some_and(std::fs::Metadata::is_dir) {
-        return Err(if real == target {
-            "is a directory, not a file".into()
+}
+
+/// Most symbolic links followed from one path (Linux's limit).
+const MAX_LINKS: usize = 40;
+
+/// Where writing `target` through a temporary file and a rename must land, and
+/// what it may replace: a symbolic link is followed (the link stays a link and the
+/// file it names gets the new contents, where a rename over the link replaced the
+/// link itself), an existing file keeps its permissions (the temporary file gets
+/// them before the rename; not its owner or group, which become the writer's, nor
+/// its hard links, which keep the old contents), and an existing file this process
+/// may not write is refused, where a rename, which needs only the directory's
+/// permission, replaced it (found by review: `plan -o` over a read-only file, and
+/// over a link, succeeded and did both). Only a regular file is ever replaced: a
+/// device, FIFO or socket, named or linked to, is refused (a link to `/dev/null`
+/// would otherwise have replaced the device with a file).
+///
+/// Errors (the reason, for the caller's error with the path as given): a
+/// directory, a special file, a file without write permission, a link that cannot
+/// be read or a chain of more than 40.
+pub(crate) fn destination(target: &Path) -> Result<Destination, String> {
+    let (real, existing) = follow_links(target)?;
+    let through = |what: &str| {
+        if real == target {
+            format!("is {what}")
         } else {
-            format!("is a link to a directory ({}), not a file", real.display())
-        });
+            format!("is a link to {what} ({})", real.display())
+        }
+    };
+    if let Some(meta) = &existing {
+        if meta.is_dir() {
+            return Err(through("a directory, not a file"));
+        }
+        if !meta.is_file() {
+            return Err(through(
+                "a special file (a device, FIFO or socket), not a regular file: only a regular file is written",
+            ));
+        }
     }
     // Whether this process may write the file, as the system decides it (its
     // owner, its mode, root): opened for writing, neither created nor truncated,
@@ -177,6 +229,7 @@ pub(crate) fn destination(target: &Path) -> Result<Destination, String> {
         _ => PathBuf::from("."),
     };
     Ok(Destination {
+        followed: real != target,
         real,
         dir,
         permissions: existing
@@ -187,8 +240,8 @@ pub(crate) fn destination(target: &Path) -> Result<Destination, String> {
 
 impl AtomicFile {
     /// Starts writing `target`. Fails if the directory does not exist or is not
-    /// writable, if `target` is an existing directory, or an existing file this
-    /// process may not write. A symbolic link is followed: the file it names gets the
+    /// writable, if `target` is an existing directory or special file (a device,
+    /// FIFO or socket), or an existing file this process may not write. A symbolic link is followed: the file it names gets the
     /// contents, and the link stays. An existing file keeps its permissions.
     pub fn create(target: &Path) -> Result<AtomicFile, IoError> {
         let invalid = |reason: String| IoError::Invalid {
@@ -208,7 +261,7 @@ impl AtomicFile {
         live().push(temp.clone());
         let io = |e| IoError::Io {
             path: target.to_path_buf(),
-            source: e,
+            source: dest.explain(e),
         };
         let file = File::create(&temp)
             .and_then(|file| {
@@ -595,6 +648,57 @@ mod tests {
         let mut names = entries(&d);
         names.retain(|n| n.starts_with('.'));
         assert!(names.is_empty(), "temporary files left: {names:?}");
+    }
+
+    /// A device, FIFO or socket is never replaced, named or linked to (found by
+    /// review: a link to `/dev/null` would have replaced the device with a file),
+    /// and a link into a missing folder names where it leads.
+    #[cfg(unix)]
+    #[test]
+    fn special_files_are_refused_and_links_say_where_they_lead() {
+        use std::os::unix::fs::{FileTypeExt, symlink};
+        let d = tmpdir("special");
+        let null = Path::new("/dev/null");
+        symlink(null, d.join("null.csv")).unwrap();
+        for path in [null.to_path_buf(), d.join("null.csv")] {
+            let e = AtomicFile::create(&path).unwrap_err().to_string();
+            assert!(e.contains("special file"), "{e}");
+        }
+        assert!(
+            std::fs::metadata(null)
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        symlink("missing/dir/out.csv", d.join("lost.csv")).unwrap();
+        let e = AtomicFile::create(&d.join("lost.csv"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("lost.csv") && e.contains("the link leads to"),
+            "{e}"
+        );
+        assert!(e.contains("missing/dir/out.csv"), "{e}");
+    }
+
+    /// `same_destination`: a link and the file it names, whether that exists yet
+    /// or not, and the same file by two spellings, land on one file; others do not.
+    #[cfg(unix)]
+    #[test]
+    fn same_destination_follows_links_to_files_not_there_yet() {
+        use std::os::unix::fs::symlink;
+        let d = tmpdir("samedest");
+        std::fs::write(d.join("job.toml"), "x").unwrap();
+        symlink("job.toml", d.join("p.png")).unwrap();
+        symlink("o.csv", d.join("q.png")).unwrap();
+        assert!(same_destination(&d.join("p.png"), &d.join("job.toml")));
+        assert!(same_destination(&d.join("q.png"), &d.join("o.csv")));
+        assert!(same_destination(
+            &d.join("o.csv"),
+            &d.join(".").join("o.csv")
+        ));
+        assert!(!same_destination(&d.join("q.png"), &d.join("job.toml")));
+        assert!(!same_destination(&d.join("a.csv"), &d.join("b.csv")));
     }
 
     /// An existing file keeps its mode; one this process may not write is refused

@@ -5,7 +5,7 @@ pub(crate) mod atomic;
 mod job;
 mod writers;
 
-pub use atomic::{AtomicFile, remove_temporary_files, same_file};
+pub use atomic::{AtomicFile, remove_temporary_files, same_destination, same_file};
 pub use job::{ChecksSpec, Job, JobError, JobSpec, MAX_JOB_BYTES, OutputSpec, read_job_text};
 pub use writers::{Format, TrajectoryWriter};
 

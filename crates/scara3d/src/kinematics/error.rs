@@ -134,7 +134,7 @@ pub enum KinematicsError {
         unit = if field.ends_with("_deg") { "deg" } else { "rad" },
         turns = super::YAW_TURNS,
         max_bound = if field.ends_with("_deg") { "1440" } else { "25.13274" },
-        hint = if field.ends_with("_deg") { "" } else { "; degrees go under the key ending in _deg" }
+        hint = if field.ends_with("_deg") { "" } else { "; degrees go under limits.theta3_deg" }
     )]
     YawRange {
         /// The field, `limits.theta3` (rad) or `limits.theta3_deg` (degrees).

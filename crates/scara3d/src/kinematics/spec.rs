@@ -207,9 +207,19 @@ impl LimitsSpec {
         // The base's beyond YAW_TURNS turns: degrees under the radian key
         // (`theta3 = [-170, 170]`, 27 turns), found by review.
         let yaw_turns = f64::from(YAW_TURNS);
+        // (Both keys given: the conflict is the error, below.)
+        let both = self.theta3.is_some() && self.theta3_deg.is_some();
         for (field, range, turn) in [
-            ("limits.theta3", self.theta3, std::f64::consts::TAU),
-            ("limits.theta3_deg", self.theta3_deg, 360.0),
+            (
+                "limits.theta3",
+                self.theta3.filter(|_| !both),
+                std::f64::consts::TAU,
+            ),
+            (
+                "limits.theta3_deg",
+                self.theta3_deg.filter(|_| !both),
+                360.0,
+            ),
         ] {
             if let Some([lo, hi]) = range
                 && lo.is_finite()
@@ -395,11 +405,16 @@ mod tests {
             assert!(e.contains(field) && e.contains(bound), "{e}");
             assert!(e.contains("4 turns") && e.contains("without stops"), "{e}");
             assert_eq!(
-                e.contains("degrees go under"),
+                e.contains("degrees go under limits.theta3_deg"),
                 !field.contains("_deg"),
                 "{e}"
             );
         }
+        // Both keys given: the conflict is the error.
+        let e = arm("theta3 = [-170, 170]\ntheta3_deg = [-170, 170]")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("either theta3 (rad) or theta3_deg"), "{e}");
     }
 
     #[test]

@@ -357,13 +357,19 @@ impl PathSpec {
             )),
             _ => Ok(()),
         };
+        // (With the `_deg` twin given too, the conflict is the error, below.)
         within_a_turn(
-            self.angle,
+            self.angle.filter(|_| self.angle_deg.is_none()),
             "angle",
             "an arc's angle",
             " (angle_deg = 720 for two turns; several turns are also a helix with pitch = 0)",
         )?;
-        within_a_turn(self.start_angle, "start_angle", "a start angle", "")?;
+        within_a_turn(
+            self.start_angle.filter(|_| self.start_angle_deg.is_none()),
+            "start_angle",
+            "a start angle",
+            "",
+        )?;
         let pre = |e: PathError| e.prefixed(prefix);
         let curve: Box<dyn Curve> = match kind {
             "line" => {
@@ -752,6 +758,11 @@ mod tests {
             (
                 "type = \"arc\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\nstart = [1, 0, 0]\nangle = -7\n",
                 "path.angle = -7 rad (-1.11 turns)",
+            ),
+            // Both keys: the conflict, not the turn.
+            (
+                "type = \"arc\"\ncenter = [0, 0, 0]\nnormal = [0, 0, 1]\nstart = [1, 0, 0]\nangle = 90\nangle_deg = 90\n",
+                "path.angle and path.angle_deg both given",
             ),
             (
                 "type = \"helix\"\ncenter = [0, 0, 0]\nradius = 1\npitch = 0\nturns = 1\nstart_angle = 90\n",

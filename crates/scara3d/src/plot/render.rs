@@ -160,7 +160,7 @@ impl TempFile {
                 "the output path has no file name",
             ))
         })?;
-        let dir = dest.dir;
+        let dir = dest.dir.clone();
         let suffix = format!(
             ".{}-{}.tmp.{}",
             std::process::id(),
@@ -175,15 +175,15 @@ impl TempFile {
         crate::io::atomic::track(path.clone());
         let file = TempFile {
             path,
-            real: dest.real,
-            permissions: dest.permissions,
+            real: dest.real.clone(),
+            permissions: dest.permissions.clone(),
             committed: false,
         };
         std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
             .open(&file.path)
-            .map_err(io)?;
+            .map_err(|e| io(dest.explain(e)))?;
         Ok(file)
     }
 
