@@ -13,7 +13,7 @@ use crate::Failure;
 /// Options shared by `plan` and `check`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct CommonArgs {
-    /// The job file (TOML with [arm], [path], [profile]; optional [output], [checks]).
+    /// The job file (TOML with [arm], [path], [profile]; optional [output], [checks]); `-` reads it from standard input.
     job: PathBuf,
     /// Sampling rate, Hz (default: [output] rate, else 1000).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
@@ -197,6 +197,11 @@ fn violations_failure(summary: &Summary, wrote: &[&Path]) -> Failure {
 pub(crate) fn plan(a: PlanArgs) -> Result<(), Failure> {
     let out = match &a.output {
         Some(p) => p.clone(),
+        None if a.common.job == Path::new(scara3d::io::STDIN) => {
+            return Err(Failure::usage(
+                "plan - reads the job from standard input: name the output with -o FILE.csv (or .npy, .json)",
+            ));
+        }
         None => {
             let stem = a.common.job.file_stem().unwrap_or_default();
             PathBuf::from(stem).with_extension("csv")

@@ -398,3 +398,40 @@ fn allow_violations_writes_and_names_every_file() {
     );
     assert!(out.exists() && svg.exists());
 }
+
+/// `-` reads the job from standard input: `check -` and `plan - -o FILE` give what
+/// the file gives, byte for byte; `plan -` without `-o` is a usage error (there is
+/// no file name to take the output's from).
+#[test]
+fn a_job_from_standard_input() {
+    use std::io::Write as _;
+    let d = tmp("stdin");
+    let job = examples().join("01-line.toml");
+    let text = std::fs::read(&job).unwrap();
+    let piped = |args: &[&str]| {
+        let mut child = bin()
+            .args(args)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(&text).unwrap();
+        child.wait_with_output().unwrap()
+    };
+    let from_file = run(&["check", job.to_str().unwrap()]);
+    let from_stdin = piped(&["check", "-"]);
+    assert!(from_stdin.status.success(), "{}", stderr(&from_stdin));
+    assert_eq!(from_stdin.stdout, from_file.stdout);
+    let (a, b) = (d.join("a.csv"), d.join("b.csv"));
+    assert!(
+        run(&["plan", job.to_str().unwrap(), "-o", a.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let o = piped(&["plan", "-", "-o", b.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let e = one_line_error(&piped(&["plan", "-"]), 2);
+    assert!(e.contains("-o FILE.csv"), "{e}");
+}

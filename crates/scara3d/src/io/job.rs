@@ -206,16 +206,19 @@ impl JobSpec {
 /// (UTF-8): a regular file is refused by its size before it is read, and any other
 /// (a pipe, `/dev/stdin`, `/dev/zero`) is read only until it passes the limit
 /// (found by review: `check /dev/zero` read 2 GB before running out of memory).
+/// The path `-` reads standard input, the same way (on every platform).
 ///
 /// # Errors
 /// [`JobError::Read`] when the file cannot be read or is not UTF-8,
 /// [`JobError::TooLarge`] beyond the limit.
 pub fn read_job_text(path: &FsPath) -> Result<String, JobError> {
-    use std::io::Read as _;
     let read_err = |e| JobError::Read {
         path: path.to_path_buf(),
         source: e,
     };
+    if path == FsPath::new(STDIN) {
+        return limited_text(path, std::io::stdin().lock()).map_err(read_err)?;
+    }
     let meta = std::fs::metadata(path).map_err(read_err)?;
     if meta.is_file() && meta.len() > MAX_JOB_BYTES {
         return Err(JobError::TooLarge {
@@ -224,20 +227,29 @@ pub fn read_job_text(path: &FsPath) -> Result<String, JobError> {
             exact: true,
         });
     }
+    limited_text(path, std::fs::File::open(path).map_err(read_err)?).map_err(read_err)?
+}
+
+/// The path that names standard input for [`read_job_text`].
+pub const STDIN: &str = "-";
+
+/// At most [`MAX_JOB_BYTES`] of UTF-8 from `source` (the file `path`, for the
+/// error); the outer error is the read's, the inner one the size's.
+fn limited_text(
+    path: &FsPath,
+    source: impl std::io::Read,
+) -> Result<Result<String, JobError>, std::io::Error> {
+    use std::io::Read as _;
     let mut text = String::new();
-    std::fs::File::open(path)
-        .map_err(read_err)?
-        .take(MAX_JOB_BYTES + 1)
-        .read_to_string(&mut text)
-        .map_err(read_err)?;
+    source.take(MAX_JOB_BYTES + 1).read_to_string(&mut text)?;
     if text.len() as u64 > MAX_JOB_BYTES {
-        return Err(JobError::TooLarge {
+        return Ok(Err(JobError::TooLarge {
             path: path.to_path_buf(),
             bytes: MAX_JOB_BYTES + 1,
             exact: false,
-        });
+        }));
     }
-    Ok(text)
+    Ok(Ok(text))
 }
 
 impl Job {

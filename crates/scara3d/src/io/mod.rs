@@ -6,7 +6,9 @@ mod job;
 mod writers;
 
 pub use atomic::{AtomicFile, remove_temporary_files, same_destination, same_file};
-pub use job::{ChecksSpec, Job, JobError, JobSpec, MAX_JOB_BYTES, OutputSpec, read_job_text};
+pub use job::{
+    ChecksSpec, Job, JobError, JobSpec, MAX_JOB_BYTES, OutputSpec, STDIN, read_job_text,
+};
 pub use writers::{Format, TrajectoryWriter};
 
 use std::path::PathBuf;
