@@ -601,6 +601,41 @@ fn violations_of(text: &str) -> Vec<scara3d::plan::Violation> {
 
 const CORNER_PATH: &str = "[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [0.20, 0.20, 0.10]\nto = [0.20, 0.35, 0.10]\n[[path.segments]]\ntype = \"line\"\nfrom = [0.20, 0.35, 0.10]\nto = [0.05, 0.35, 0.10]\n";
 
+/// Of two corners, the larger jump is the worst, also on a joint without an
+/// acceleration limit (found by review: the 5.7° kink's 0.0017 rad/s stayed the
+/// worst beside the 84° corner's 0.376). The jump there is J⁻¹ Δṗ at the corner
+/// point, with Δṗ = v (d₂ − d₁) at the cruise speed v = 0.1 m/s.
+#[test]
+fn the_worst_of_two_corners_is_the_larger_jump_without_limits() {
+    let text = format!(
+        "{ARM}\n[path]\ntype = \"composite\"\n[[path.segments]]\ntype = \"line\"\nfrom = [-0.1, 0.3, 0.1]\nto = [0.0, 0.3, 0.1]\n[[path.segments]]\ntype = \"line\"\nfrom = [0.0, 0.3, 0.1]\nto = [0.1, 0.31, 0.1]\n[[path.segments]]\ntype = \"line\"\nfrom = [0.1, 0.31, 0.1]\nto = [0.1, 0.41, 0.1]\n[profile]\ntype = \"trapezoidal\"\nv_max = 0.1\na_max = 0.5\n"
+    );
+    let arm = scara3d::kinematics::Arm::default();
+    let corner = scara3d::Vec3::new(0.1, 0.31, 0.1);
+    let q = arm
+        .inverse(&corner, scara3d::kinematics::Branch::default())
+        .unwrap();
+    let d1 = scara3d::Vec3::new(0.1, 0.01, 0.0).normalize();
+    let d2 = scara3d::Vec3::new(0.0, 1.0, 0.0);
+    let jump = arm.jacobian_inverse(&q).unwrap() * ((d2 - d1) * 0.1);
+    let v = violations_of(&text);
+    let mut seen = 0;
+    for v in v.iter().filter(|v| v.kind == ViolationKind::VelocityJump) {
+        let j = usize::from(v.joint.unwrap()) - 1;
+        // The 84° corner is at u = 2, the kink at u = 1.
+        if jump[j].abs() > 1e-3 {
+            assert!((v.worst.u - 2.0).abs() < 1e-6, "{v}: u = {}", v.worst.u);
+            assert!(
+                (v.worst_value - jump[j].abs()).abs() < 1e-6 * jump[j].abs().max(1.0),
+                "{v} vs {}",
+                jump[j]
+            );
+            seen += 1;
+        }
+    }
+    assert!(seen >= 2, "{v:?}");
+}
+
 /// Found by review: a 90° corner crossed at speed was "violations none", though the
 /// tool velocity steps there (infinite acceleration).
 #[test]

@@ -2149,7 +2149,15 @@ fn superseded(kind: ViolationKind) -> bool {
 /// or limit): a place between the samples takes the worst only then, so that a
 /// plateau broken at every sample keeps its worst at a sample.
 fn beats(excess: f64, old: f64, value: f64, limit: f64) -> bool {
-    excess > old + 1e-12 * value.abs().max(limit.abs())
+    // An infinite limit (a jump on a joint without the limit it breaks) scales
+    // nothing: with it in the tolerance no place ever beat the first (found by
+    // review: of two corners, the 5.7° one stayed the worst beside an 84° one).
+    let scale = if limit.is_finite() {
+        value.abs().max(limit.abs())
+    } else {
+        value.abs()
+    };
+    excess > old + 1e-12 * scale
 }
 
 /// Folds a place between the output samples into `v`: the first place moves to
