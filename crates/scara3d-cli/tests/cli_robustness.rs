@@ -847,29 +847,16 @@ fn a_plot_through_a_link_never_overwrites_the_job_nor_the_trajectory() {
     symlink("o.csv", d.join("q.png")).unwrap();
     let before = std::fs::read(&job).unwrap();
     let out = d.join("o.csv");
-    let e = one_line_error(
-        &run(&[
-            "plan",
-            s(&job),
-            "-o",
-            s(&out),
-            "--plot",
-            s(&d.join("p.png")),
-        ]),
-        2,
-    );
+    let plan_with_plot = |plot: &str| {
+        let plot = d.join(plot);
+        one_line_error(
+            &run(&["plan", s(&job), "-o", s(&out), "--plot", s(&plot)]),
+            2,
+        )
+    };
+    let e = plan_with_plot("p.png");
     assert!(e.contains("over the job file"), "{e}");
-    let e = one_line_error(
-        &run(&[
-            "plan",
-            s(&job),
-            "-o",
-            s(&out),
-            "--plot",
-            s(&d.join("q.png")),
-        ]),
-        2,
-    );
+    let e = plan_with_plot("q.png");
     assert!(e.contains("are the same file"), "{e}");
     assert_eq!(std::fs::read(&job).unwrap(), before);
     assert!(!out.exists());

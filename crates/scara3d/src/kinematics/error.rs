@@ -133,7 +133,7 @@ pub enum KinematicsError {
         max = Num(*max),
         unit = if field.ends_with("_deg") { "deg" } else { "rad" },
         turns = super::YAW_TURNS,
-        max_bound = if field.ends_with("_deg") { "1440" } else { "25.13274" },
+        max_bound = Num(f64::from(super::YAW_TURNS) * if field.ends_with("_deg") { 360.0 } else { std::f64::consts::TAU }),
         hint = if field.ends_with("_deg") { "" } else { "; degrees go under limits.theta3_deg" }
     )]
     YawRange {

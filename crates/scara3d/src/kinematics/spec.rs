@@ -383,17 +383,17 @@ mod tests {
             (
                 "theta3 = [-170, 170]",
                 "limits.theta3 = [-170, 170] rad",
-                "25.13274 rad",
+                "25.1327412 rad",
             ),
             (
                 "theta3 = [-10, 120]",
                 "limits.theta3 = [-10, 120] rad",
-                "25.13274 rad",
+                "25.1327412 rad",
             ),
             (
                 "theta3 = [-25.2, 0]",
                 "limits.theta3 = [-25.2, 0] rad",
-                "25.13274 rad",
+                "25.1327412 rad",
             ),
             (
                 "theta3_deg = [0, 1441]",
