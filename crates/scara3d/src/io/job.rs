@@ -217,7 +217,7 @@ pub fn read_job_text(path: &FsPath) -> Result<String, JobError> {
         source: e,
     };
     if path == FsPath::new(STDIN) {
-        return limited_text(path, std::io::stdin().lock()).map_err(read_err)?;
+        return limited_text(path, std::io::stdin().lock());
     }
     let meta = std::fs::metadata(path).map_err(read_err)?;
     if meta.is_file() && meta.len() > MAX_JOB_BYTES {
@@ -227,29 +227,32 @@ pub fn read_job_text(path: &FsPath) -> Result<String, JobError> {
             exact: true,
         });
     }
-    limited_text(path, std::fs::File::open(path).map_err(read_err)?).map_err(read_err)?
+    limited_text(path, std::fs::File::open(path).map_err(read_err)?)
 }
 
 /// The path that names standard input for [`read_job_text`].
 pub const STDIN: &str = "-";
 
-/// At most [`MAX_JOB_BYTES`] of UTF-8 from `source` (the file `path`, for the
-/// error); the outer error is the read's, the inner one the size's.
-fn limited_text(
-    path: &FsPath,
-    source: impl std::io::Read,
-) -> Result<Result<String, JobError>, std::io::Error> {
+/// At most [`MAX_JOB_BYTES`] of UTF-8 from `source`, the file `path` (for the
+/// errors).
+fn limited_text(path: &FsPath, source: impl std::io::Read) -> Result<String, JobError> {
     use std::io::Read as _;
     let mut text = String::new();
-    source.take(MAX_JOB_BYTES + 1).read_to_string(&mut text)?;
+    source
+        .take(MAX_JOB_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| JobError::Read {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
     if text.len() as u64 > MAX_JOB_BYTES {
-        return Ok(Err(JobError::TooLarge {
+        return Err(JobError::TooLarge {
             path: path.to_path_buf(),
             bytes: MAX_JOB_BYTES + 1,
             exact: false,
-        }));
+        });
     }
-    Ok(Ok(text))
+    Ok(text)
 }
 
 impl Job {

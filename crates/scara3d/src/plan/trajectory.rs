@@ -1354,13 +1354,7 @@ mod tests {
         assert_eq!(turn_into_limits(-0.2783, 1.0304, None), None);
         // A window of exactly one turn: both ends fit; the nearer turn wins.
         assert_eq!(turn_into_limits(0.0, tau, Some([0.0, tau])), Some(0.0));
-        let mut x: u64 = 0x005e_ed0f_7e11;
-        let mut next = || {
-            x = x
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::kinematics::test_util::lcg(0x005e_ed0f_7e11);
         let (mut found, mut none) = (0, 0);
         for n in 0..200_000 {
             let scale = [1.0, 10.0, 100.0, 2000.0][n % 4];

@@ -132,12 +132,10 @@ impl PlotFormat {
 /// A temporary file beside the target, removed on drop unless committed.
 struct TempFile {
     path: PathBuf,
-    /// The file the rename replaces: the target with its links followed
-    /// (`io::atomic::destination`).
-    real: PathBuf,
-    /// The permissions of the file there, which the new file takes at the commit
-    /// (after the encoder, which opens the file by its path, has written it).
-    permissions: Option<std::fs::Permissions>,
+    /// Where the rename lands (the target with its links followed) and the
+    /// permissions the new file takes at the commit (after the encoder, which opens
+    /// the file by its path, has written it).
+    dest: crate::io::atomic::Destination,
     committed: bool,
 }
 
@@ -160,7 +158,6 @@ impl TempFile {
                 "the output path has no file name",
             ))
         })?;
-        let dir = dest.dir.clone();
         let suffix = format!(
             ".{}-{}.tmp.{}",
             std::process::id(),
@@ -168,22 +165,21 @@ impl TempFile {
             // The bitmap encoder picks the format from the extension.
             format.extension()
         );
-        let path = dir.join(crate::io::atomic::temp_name(name, &suffix));
+        let path = dest.dir.join(crate::io::atomic::temp_name(name, &suffix));
         // On the list that a signal handler deletes (`io::remove_temporary_files`)
         // before the file exists, so that no instant leaves it behind (found by
         // review: an interrupted plot left its temporary file).
         crate::io::atomic::track(path.clone());
         let file = TempFile {
             path,
-            real: dest.real.clone(),
-            permissions: dest.permissions.clone(),
+            dest,
             committed: false,
         };
         std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
             .open(&file.path)
-            .map_err(|e| io(dest.explain(e)))?;
+            .map_err(|e| io(file.dest.explain(e)))?;
         Ok(file)
     }
 
@@ -192,10 +188,10 @@ impl TempFile {
             path: target.to_path_buf(),
             source,
         };
-        if let Some(p) = self.permissions.take() {
+        if let Some(p) = self.dest.permissions.take() {
             std::fs::set_permissions(&self.path, p).map_err(io)?;
         }
-        std::fs::rename(&self.path, &self.real).map_err(io)?;
+        std::fs::rename(&self.path, &self.dest.real).map_err(io)?;
         self.committed = true;
         Ok(())
     }
